@@ -1,0 +1,12 @@
+add_library(shearcell_core
+  couette_scene.cpp
+  forces.cpp
+  neighbour_list.cpp
+  particles_scene.cpp
+  phase_plan.cpp
+  simulation.cpp
+  state_hash.cpp
+  walls.cpp
+)
+target_include_directories(shearcell_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(shearcell_core PUBLIC OpenMP::OpenMP_CXX PRIVATE PkgConfig::XXHASH)

@@ -1,0 +1,35 @@
+#pragma once
+// The physical model a scene runs with: contact laws and time stepping (SPEC.md §1).
+// Pure configuration: nothing here changes while a run steps.
+
+namespace shearcell {
+
+// Linear spring-dashpot normal force and viscous tangential force with a Coulomb cap
+// (SPEC.md §1, paper Table I).
+struct ContactLaw {
+  double k_n_N_m = 352.1;
+  double gamma_n_kg_s = 0.19;
+  double gamma_t_kg_s = 0.15;
+  double mu = 0.44;
+  // The linear law f_n = k δ + γ δ' turns attractive at the end of a damped contact.
+  // Default false: the law as written, whose t_c and e are the analytic ones.
+  bool clamp_attraction = false;
+};
+
+// Sliding friction with the base plate, |f| = μ_b m g opposing the velocity; below
+// v_reg it falls linearly to zero so that the force is continuous at v = 0.
+struct BottomFriction {
+  double mu_b = 2e-5;
+  double g_m_s2 = 9.81;
+  double v_reg_m_s = 1e-5;
+  bool enabled() const { return mu_b > 0.0; }
+};
+
+struct Model {
+  ContactLaw contact;
+  BottomFriction bottom;
+  double dt_s = 0.0;
+  double skin_m = 0.0;  // Verlet-list skin
+};
+
+}  // namespace shearcell

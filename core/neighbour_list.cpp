@@ -1,0 +1,114 @@
+#include "neighbour_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace shearcell {
+
+bool NeighbourList::needs_rebuild(const DiskState& disks) const {
+  const double limit2 = 0.25 * skin_m_ * skin_m_;
+  const std::size_t n = disks.size();
+  const double* x = disks.x.data();
+  const double* y = disks.y.data();
+  const double* ax = anchor_x_.data();
+  const double* ay = anchor_y_.data();
+  bool moved = false;
+  for (std::size_t d = 0; d < n; ++d) {
+    const double dx = x[d] - ax[d];
+    const double dy = y[d] - ay[d];
+    moved |= dx * dx + dy * dy > limit2;
+  }
+  return moved;
+}
+
+void NeighbourList::build(const DiskProperties& props, const DiskState& disks) {
+  const std::size_t n = disks.size();
+  anchor_x_ = disks.x;
+  anchor_y_ = disks.y;
+  ++rebuilds_;
+  pair_i_.clear();
+  pair_j_.clear();
+  gather_offset_.assign(n + 1, 0);
+  gather_entry_.clear();
+  if (n == 0) return;
+
+  double max_radius = 0.0;
+  double xmin = std::numeric_limits<double>::infinity(), ymin = xmin;
+  double xmax = -xmin, ymax = -xmin;
+  for (std::size_t d = 0; d < n; ++d) {
+    max_radius = std::max(max_radius, props.radius_m[d]);
+    xmin = std::min(xmin, disks.x[d]);
+    xmax = std::max(xmax, disks.x[d]);
+    ymin = std::min(ymin, disks.y[d]);
+    ymax = std::max(ymax, disks.y[d]);
+  }
+  const double cell = 2.0 * max_radius + skin_m_;
+  const auto cells_along = [cell](double extent) {
+    return static_cast<std::size_t>(std::floor(extent / cell)) + 1;
+  };
+  const std::size_t nx = cells_along(xmax - xmin), ny = cells_along(ymax - ymin);
+  const auto cell_coord = [cell](double v, double v0, std::size_t count) {
+    auto c = static_cast<std::size_t>((v - v0) / cell);
+    return std::min(c, count - 1);
+  };
+
+  // Counting sort of disks into cells; within a cell, ascending id.
+  cell_start_.assign(nx * ny + 1, 0);
+  cell_of_.resize(n);
+  for (std::size_t d = 0; d < n; ++d) {
+    const std::size_t c =
+        cell_coord(disks.y[d], ymin, ny) * nx + cell_coord(disks.x[d], xmin, nx);
+    cell_of_[d] = static_cast<std::uint32_t>(c);
+    ++cell_start_[c + 1];
+  }
+  for (std::size_t c = 0; c < nx * ny; ++c) cell_start_[c + 1] += cell_start_[c];
+  cell_disks_.resize(n);
+  {
+    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t d = 0; d < n; ++d) cell_disks_[fill[cell_of_[d]]++] = static_cast<std::uint32_t>(d);
+  }
+
+  std::vector<std::uint32_t> partners;
+  for (std::size_t i = 0; i < n; ++i) {
+    partners.clear();
+    const bool i_mobile = is_mobile(props.kind[i]);
+    const std::size_t cx = cell_of_[i] % nx, cy = cell_of_[i] / nx;
+    for (std::size_t yy = (cy == 0 ? 0 : cy - 1); yy <= std::min(cy + 1, ny - 1); ++yy) {
+      for (std::size_t xx = (cx == 0 ? 0 : cx - 1); xx <= std::min(cx + 1, nx - 1); ++xx) {
+        const std::size_t c = yy * nx + xx;
+        for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+          const std::uint32_t j = cell_disks_[k];
+          if (j <= i) continue;
+          if (!i_mobile && !is_mobile(props.kind[j])) continue;  // walls never meet walls
+          const double dx = disks.x[i] - disks.x[j];
+          const double dy = disks.y[i] - disks.y[j];
+          const double reach = props.radius_m[i] + props.radius_m[j] + skin_m_;
+          if (dx * dx + dy * dy < reach * reach) partners.push_back(j);
+        }
+      }
+    }
+    std::sort(partners.begin(), partners.end());  // keys unique: the order is unique
+    for (std::uint32_t j : partners) {
+      pair_i_.push_back(static_cast<std::uint32_t>(i));
+      pair_j_.push_back(j);
+    }
+  }
+
+  // Gather lists: walking the pairs in (i, j) order appends to each disk's list in
+  // ascending partner id (all partners below it come first, then those above).
+  for (std::size_t p = 0; p < pair_i_.size(); ++p) {
+    ++gather_offset_[pair_i_[p] + 1];
+    ++gather_offset_[pair_j_[p] + 1];
+  }
+  for (std::size_t d = 0; d < n; ++d) gather_offset_[d + 1] += gather_offset_[d];
+  gather_entry_.resize(gather_offset_[n]);
+  std::vector<std::uint32_t> fill(gather_offset_.begin(), gather_offset_.end() - 1);
+  for (std::size_t p = 0; p < pair_i_.size(); ++p) {
+    const auto e = static_cast<std::uint32_t>(2 * p);
+    gather_entry_[fill[pair_i_[p]]++] = e;
+    gather_entry_[fill[pair_j_[p]]++] = e + 1;
+  }
+}
+
+}  // namespace shearcell

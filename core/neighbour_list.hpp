@@ -1,0 +1,50 @@
+#pragma once
+// Cell list plus Verlet pair list with a skin. The list holds every pair whose surfaces
+// are closer than the skin when it is built; it is rebuilt only when some disk has moved
+// more than half the skin since, so every touching pair is always in it. Because forces
+// are then gathered by partner id (forces.hpp), results do not depend on when the list
+// was rebuilt: the list is derived data, not state.
+
+#include <cstdint>
+#include <vector>
+
+#include "state.hpp"
+
+namespace shearcell {
+
+class NeighbourList {
+ public:
+  explicit NeighbourList(double skin_m = 0.0) : skin_m_(skin_m) {}
+
+  // Rebuild from scratch.
+  void build(const DiskProperties& props, const DiskState& disks);
+  // True when some disk has moved more than half the skin since the last build.
+  bool needs_rebuild(const DiskState& disks) const;
+  void update(const DiskProperties& props, const DiskState& disks) {
+    if (pair_i_.empty() && anchor_x_.empty()) return build(props, disks);
+    if (needs_rebuild(disks)) build(props, disks);
+  }
+
+  double skin_m() const { return skin_m_; }
+  std::uint64_t rebuilds() const { return rebuilds_; }
+  std::size_t pair_count() const { return pair_i_.size(); }
+
+  // Pairs (i, j), i < j, sorted by i then j.
+  const std::vector<std::uint32_t>& pair_i() const { return pair_i_; }
+  const std::vector<std::uint32_t>& pair_j() const { return pair_j_; }
+  // For disk d, entries gather_entry[gather_offset[d] .. gather_offset[d+1]) in ascending
+  // partner id; each is pair_index * 2 + side, side 0 when d is the pair's i.
+  const std::vector<std::uint32_t>& gather_offset() const { return gather_offset_; }
+  const std::vector<std::uint32_t>& gather_entry() const { return gather_entry_; }
+
+ private:
+  double skin_m_;
+  std::uint64_t rebuilds_ = 0;
+  std::vector<double> anchor_x_, anchor_y_;
+  std::vector<std::uint32_t> pair_i_, pair_j_;
+  std::vector<std::uint32_t> gather_offset_, gather_entry_;
+  // Cell-list scratch, kept to avoid reallocation.
+  std::vector<std::uint32_t> cell_start_, cell_disks_, cell_of_;
+};
+
+}  // namespace shearcell

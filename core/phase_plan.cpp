@@ -1,0 +1,33 @@
+#include "phase_plan.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace shearcell {
+
+std::uint64_t steps_for(double time_s, double dt_s) {
+  return static_cast<std::uint64_t>(std::llround(time_s / dt_s));
+}
+
+PhasePlan couette_plan(const CouetteProtocol& c, double ring_radius_m, double dt_s) {
+  const std::uint64_t until = steps_for(c.until_s, dt_s);
+  const std::uint64_t compress_steps = steps_for(c.compress_duration_s, dt_s);
+  PhasePlan plan;
+  plan.push_back({"prepare", 0, c.compress_omega_rad_s, false, 0.0, 0});
+  plan.push_back({"compress", std::min(compress_steps, until), c.compress_omega_rad_s, true,
+                  ring_radius_m, compress_steps});
+  if (until > compress_steps) plan.push_back({"shear", until, c.shear_omega_rad_s, false, 0.0, 0});
+  return plan;
+}
+
+PhasePlan particles_plan(double until_s, double dt_s) {
+  return {{"run", steps_for(until_s, dt_s), 0.0, false, 0.0, 0}};
+}
+
+void enter_phase(Simulation& sim, std::uint32_t index, const PhaseSpec& phase) {
+  sim.set_phase(index);
+  if (!sim.wall_geometry().empty()) sim.set_wheel_omega(phase.wheel_omega_rad_s);
+  if (phase.ring_ramp) sim.start_ring_ramp(phase.ring_to_m, phase.ring_ramp_steps);
+}
+
+}  // namespace shearcell

@@ -1,0 +1,40 @@
+#pragma once
+// The phases of a run (SPEC.md §1): each ends at a step and sets the walls' motion when it
+// starts. The plan is derived from the config; the current phase index is state.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "simulation.hpp"
+
+namespace shearcell {
+
+struct PhaseSpec {
+  std::string name;           // "prepare", "compress", "shear", "run"
+  std::uint64_t end_step = 0;
+  double wheel_omega_rad_s = 0.0;
+  bool ring_ramp = false;     // start a linear ring move when the phase starts
+  double ring_to_m = 0.0;
+  std::uint64_t ring_ramp_steps = 0;
+};
+
+using PhasePlan = std::vector<PhaseSpec>;
+
+struct CouetteProtocol {
+  double compress_omega_rad_s = 0.1;
+  double compress_duration_s = 2.0;
+  double shear_omega_rad_s = 0.1;
+  double until_s = 360.0;
+};
+
+std::uint64_t steps_for(double time_s, double dt_s);
+
+// prepare (ends at step 0), compress (ring to R_o), shear; phases past `until` are cut.
+PhasePlan couette_plan(const CouetteProtocol& protocol, double ring_radius_m, double dt_s);
+PhasePlan particles_plan(double until_s, double dt_s);
+
+// Apply a phase's wall settings at its start.
+void enter_phase(Simulation& sim, std::uint32_t index, const PhaseSpec& phase);
+
+}  // namespace shearcell

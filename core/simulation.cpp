@@ -1,0 +1,82 @@
+#include "simulation.hpp"
+
+#include <stdexcept>
+
+namespace shearcell {
+
+Simulation::Simulation(Model model, DiskProperties props, WallGeometry walls, State state)
+    : model_(model),
+      props_(std::move(props)),
+      walls_(std::move(walls)),
+      state_(std::move(state)),
+      list_(model.skin_m),
+      kernel_(select_force_kernel(model)) {
+  if (state_.disks.size() != props_.size())
+    throw std::invalid_argument("state and disk properties differ in size");
+  for (std::size_t d = 0; d < props_.size(); ++d)
+    if (is_mobile(props_.kind[d])) mobile_.push_back(static_cast<std::uint32_t>(d));
+  place_wall_disks(walls_, state_.walls, state_.disks);
+  list_.build(props_, state_.disks);
+}
+
+void Simulation::compute_initial_forces() { compute_forces(); }
+
+void Simulation::step() {
+  kick_drift();
+  move_walls();
+  update_neighbours();
+  compute_forces();
+  kick();
+  ++state_.step;
+  state_.time_s = static_cast<double>(state_.step) * model_.dt_s;
+}
+
+void Simulation::kick_drift() {
+  const double dt = model_.dt_s, half = 0.5 * model_.dt_s;
+  DiskState& s = state_.disks;
+  for (const std::uint32_t d : mobile_) {
+    s.vx[d] += half * s.fx[d] * props_.inv_mass[d];
+    s.vy[d] += half * s.fy[d] * props_.inv_mass[d];
+    s.spin[d] += half * s.torque[d] * props_.inv_inertia[d];
+    s.x[d] += dt * s.vx[d];
+    s.y[d] += dt * s.vy[d];
+    s.angle[d] += dt * s.spin[d];
+  }
+}
+
+void Simulation::move_walls() {
+  if (walls_.empty()) return;
+  advance_walls(state_.walls, state_.step + 1, model_.dt_s);
+  place_wall_disks(walls_, state_.walls, state_.disks);
+}
+
+void Simulation::update_neighbours() { list_.update(props_, state_.disks); }
+
+void Simulation::compute_forces() {
+  if (reference_)
+    reference_forces(model_, props_, state_.disks);
+  else
+    kernel_(model_, props_, mobile_, list_, state_.disks, scratch_);
+}
+
+void Simulation::kick() {
+  const double half = 0.5 * model_.dt_s;
+  DiskState& s = state_.disks;
+  for (const std::uint32_t d : mobile_) {
+    s.vx[d] += half * s.fx[d] * props_.inv_mass[d];
+    s.vy[d] += half * s.fy[d] * props_.inv_mass[d];
+    s.spin[d] += half * s.torque[d] * props_.inv_inertia[d];
+  }
+}
+
+void Simulation::set_wheel_omega(double omega_rad_s) {
+  state_.walls.wheel_omega_rad_s = omega_rad_s;
+  place_wall_disks(walls_, state_.walls, state_.disks);
+}
+
+void Simulation::start_ring_ramp(double to_m, std::uint64_t steps) {
+  shearcell::start_ring_ramp(state_.walls, to_m, state_.step, steps, model_.dt_s);
+  place_wall_disks(walls_, state_.walls, state_.disks);
+}
+
+}  // namespace shearcell

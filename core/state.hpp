@@ -1,0 +1,61 @@
+#pragma once
+// The simulation state: everything the next step reads, and nothing else (STYLE.md §1).
+// Per-disk arrays are indexed by disk id (structure of arrays).
+
+#include <cstdint>
+#include <vector>
+
+namespace shearcell {
+
+enum class DiskKind : std::uint8_t {
+  free = 0,   // integrated
+  fixed = 1,  // immovable (particles scene)
+  wheel = 2,  // glued to the rotating inner wheel
+  ring = 3,   // glued to the outer ring
+};
+
+inline bool is_mobile(DiskKind k) { return k == DiskKind::free; }
+
+// Per-disk constants, fixed when the scene is built.
+struct DiskProperties {
+  std::vector<double> radius_m;
+  std::vector<double> mass_kg;        // 0 for wall and fixed disks (infinite mass)
+  std::vector<double> inv_mass;       // 0 for wall and fixed disks
+  std::vector<double> inv_inertia;    // 1 / (m d^2 / 8), 0 for wall and fixed disks
+  std::vector<DiskKind> kind;
+  std::size_t size() const { return radius_m.size(); }
+};
+
+// Per-disk dynamic state. Forces and torques are state: velocity Verlet's first half kick
+// of the next step reads them.
+struct DiskState {
+  std::vector<double> x, y, vx, vy, angle, spin, fx, fy, torque;
+  void resize(std::size_t n) {
+    for (auto* v : {&x, &y, &vx, &vy, &angle, &spin, &fx, &fy, &torque}) v->assign(n, 0.0);
+  }
+  std::size_t size() const { return x.size(); }
+};
+
+// Prescribed wall motion: the wheel's angle and rate, and the ring's radius with an
+// optional linear ramp (used by compression).
+struct WallState {
+  double wheel_angle_rad = 0.0;
+  double wheel_omega_rad_s = 0.0;
+  double ring_radius_m = 0.0;
+  double ring_velocity_m_s = 0.0;
+  double ramp_from_m = 0.0;
+  double ramp_to_m = 0.0;
+  std::uint64_t ramp_start_step = 0;
+  std::uint64_t ramp_steps = 0;  // 0: no ramp in progress
+};
+
+struct State {
+  std::uint64_t step = 0;
+  double time_s = 0.0;
+  std::uint32_t phase = 0;  // index into the scene's phase plan
+  std::uint64_t rng = 0;    // generator state (SplitMix64)
+  WallState walls;
+  DiskState disks;
+};
+
+}  // namespace shearcell

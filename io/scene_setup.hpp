@@ -1,0 +1,24 @@
+#pragma once
+// From a validated config to a ready simulation and its phase plan.
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "config.hpp"
+#include "phase_plan.hpp"
+#include "simulation.hpp"
+
+namespace shearcell {
+
+struct Scenario {
+  Simulation sim;
+  PhasePlan plan;
+};
+
+// Builds the scene (placement included); throws InputError when it cannot be built.
+Scenario build_scenario(const Config& config);
+
+// What `shearcell check` prints: key = value lines.
+std::vector<std::pair<std::string, std::string>> check_report(const Config& config);
+
+}  // namespace shearcell

@@ -1,0 +1,2 @@
+add_executable(shearcell_tests test_main.cpp)
+target_link_libraries(shearcell_tests PRIVATE shearcell_cli)

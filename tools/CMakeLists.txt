@@ -1,0 +1,7 @@
+add_library(shearcell_cli cli.cpp)
+target_include_directories(shearcell_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(shearcell_cli PUBLIC shearcell_replay)
+
+add_executable(shearcell main.cpp)
+target_link_libraries(shearcell PRIVATE shearcell_cli)
+set_target_properties(shearcell PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

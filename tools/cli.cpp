@@ -1,0 +1,115 @@
+#include "cli.hpp"
+
+#include <omp.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+
+#include "config.hpp"
+#include "input_error.hpp"
+#include "run_driver.hpp"
+#include "scene_setup.hpp"
+#include "state_hash.hpp"
+
+namespace shearcell {
+namespace {
+
+constexpr int kBadInput = 2;
+
+std::vector<std::string> with_until(const Config& probe, std::vector<std::string> sets,
+                                    double until) {
+  if (until > 0.0) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.17g", until);
+    sets.push_back(std::string(probe.scene == Scene::couette ? "shear.until=" : "particles.until=") + buf);
+  }
+  return sets;
+}
+
+int cmd_check(const std::string& path, const std::vector<std::string>& sets) {
+  const Config config = load_config(path, sets);
+  build_scenario(config);  // placement too: "more disks than fit" is found here
+  for (const auto& [k, v] : check_report(config)) std::cout << k << " = " << v << "\n";
+  return 0;
+}
+
+int cmd_run(const std::string& path, const std::string& out, double until, int threads,
+            const std::vector<std::string>& sets) {
+  const Config probe = load_config(path, sets);
+  const Config config = load_config(path, with_until(probe, sets, until));
+  require_fresh_run_dir(out);
+  if (threads < 1) throw InputError("--threads must be at least 1");
+  omp_set_num_threads(threads);
+  Scenario scenario = build_scenario(config);
+  RunOptions options;
+  options.out_dir = out;
+  options.threads = threads;
+  options.progress = &std::cerr;
+  options.progress_is_terminal = ::isatty(STDERR_FILENO) != 0;
+  const RunResult r = run_new(config, std::move(scenario), options);
+  std::cout << "run_dir = " << out << "\n";
+  std::cout << "steps = " << r.steps << "\n";
+  std::cout << "wall_s = " << r.wall_s << "\n";
+  std::cout << "state_hash = " << hash_hex(r.state_hash) << "\n";
+  return 0;
+}
+
+}  // namespace
+
+int cli_main(const std::vector<std::string>& args) {
+  CLI::App app{"shearcell: a deterministic DEM simulator of the 2D granular Couette shear cell"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "shearcell 0.1.0");
+
+  std::string config_path, out_dir;
+  std::vector<std::string> sets;
+  double until = 0.0;
+  int threads = omp_get_max_threads();
+
+  auto* check = app.add_subcommand("check", "validate a config and print what it implies; writes nothing");
+  check->add_option("CONFIG", config_path, "scene config (TOML)")->required();
+  check->add_option("--set", sets, "override a config key, key=value (repeatable)");
+
+  auto* run = app.add_subcommand("run", "run a scene into a new run directory");
+  run->add_option("CONFIG", config_path, "scene config (TOML)")->required();
+  run->add_option("--out", out_dir, "run directory to create (must not exist or be empty)")->required();
+  run->add_option("--until", until, "simulated time to stop at, s (sets shear.until / particles.until)");
+  run->add_option("--threads", threads, "threads of the force loop (results do not depend on it)");
+  run->add_option("--set", sets, "override a config key, key=value (repeatable)");
+
+  auto* keys = app.add_subcommand("keys", "print the reference of every config key (Markdown)");
+
+  std::vector<std::string> argv_rev(args.rbegin(), args.rend());
+  try {
+    app.parse(argv_rev);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kBadInput;
+  }
+
+  try {
+    if (check->parsed()) return cmd_check(config_path, sets);
+    if (run->parsed()) {
+      if (until < 0.0) throw InputError("--until must not be negative");
+      return cmd_run(config_path, out_dir, until, threads, sets);
+    }
+    if (keys->parsed()) {
+      std::cout << schema_markdown();
+      return 0;
+    }
+  } catch (const InputError& e) {
+    std::cerr << "shearcell: error: " << e.what() << "\n";
+    return kBadInput;
+  }
+  return kBadInput;
+}
+
+}  // namespace shearcell
