@@ -1,4 +1,5 @@
 add_library(shearcell_core
+  collision_probe.cpp
   couette_scene.cpp
   forces.cpp
   neighbour_list.cpp

@@ -19,12 +19,17 @@ Simulation::Simulation(Model model, DiskProperties props, WallGeometry walls, St
   list_.build(props_, state_.disks);
 }
 
-void Simulation::compute_initial_forces() { compute_forces(); }
+void Simulation::compute_initial_forces() {
+  // At rest in time: the state's own velocities are the ones to use.
+  predicted_ = state_.disks;
+  compute_forces();
+}
 
 void Simulation::step() {
   kick_drift();
   move_walls();
   update_neighbours();
+  predict_velocities();
   compute_forces();
   kick();
   ++state_.step;
@@ -52,11 +57,34 @@ void Simulation::move_walls() {
 
 void Simulation::update_neighbours() { list_.update(props_, state_.disks); }
 
+// Velocity-dependent forces (dashpots, tangential and bottom friction) would otherwise
+// see the half-step velocity, half a step late: a first-order error in t_c and e.
+void Simulation::predict_velocities() {
+  const double half = 0.5 * model_.dt_s;
+  const DiskState& s = state_.disks;
+  predicted_.x = s.x;
+  predicted_.y = s.y;
+  predicted_.vx = s.vx;
+  predicted_.vy = s.vy;
+  predicted_.spin = s.spin;
+  for (const std::uint32_t d : mobile_) {
+    predicted_.vx[d] = s.vx[d] + half * s.fx[d] * props_.inv_mass[d];
+    predicted_.vy[d] = s.vy[d] + half * s.fy[d] * props_.inv_mass[d];
+    predicted_.spin[d] = s.spin[d] + half * s.torque[d] * props_.inv_inertia[d];
+  }
+}
+
 void Simulation::compute_forces() {
+  predicted_.fx.resize(props_.size());
+  predicted_.fy.resize(props_.size());
+  predicted_.torque.resize(props_.size());
   if (reference_)
-    reference_forces(model_, props_, state_.disks);
+    reference_forces(model_, props_, predicted_);
   else
-    kernel_(model_, props_, mobile_, list_, state_.disks, scratch_);
+    kernel_(model_, props_, mobile_, list_, predicted_, scratch_);
+  std::swap(state_.disks.fx, predicted_.fx);
+  std::swap(state_.disks.fy, predicted_.fy);
+  std::swap(state_.disks.torque, predicted_.torque);
 }
 
 void Simulation::kick() {

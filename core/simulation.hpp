@@ -25,7 +25,8 @@ class Simulation {
   //   v += dt/2 F/m, x += dt v          (kick_drift)
   //   walls to t + dt                    (move_walls)
   //   neighbour list, if stale           (update_neighbours)
-  //   F(x(t+dt), v(t+dt/2))              (compute_forces)
+  //   v* = v(t+dt/2) + dt/2 F(t)/m       (predict_velocities)
+  //   F(x(t+dt), v*)                     (compute_forces)
   //   v += dt/2 F/m                      (kick)
   void step();
   void advance(std::uint64_t steps) {
@@ -51,6 +52,7 @@ class Simulation {
   void kick_drift();
   void move_walls();
   void update_neighbours();
+  void predict_velocities();
   void compute_forces();
   void kick();
 
@@ -62,6 +64,9 @@ class Simulation {
   NeighbourList list_;
   ForceKernel kernel_;
   ForceScratch scratch_;
+  // v* = v(t) + dt a(t), the velocities the velocity-dependent forces see (derived from
+  // the state each step; not state).
+  DiskState predicted_;
   bool reference_ = false;
 };
 
