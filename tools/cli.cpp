@@ -49,6 +49,7 @@ int cmd_run(const std::string& path, const std::string& out, double until, int t
   options.progress = &std::cerr;
   options.progress_is_terminal = ::isatty(STDERR_FILENO) != 0;
   const RunResult r = run_new(config, std::move(scenario), options);
+  std::cerr << "results in " << out << "/: config.toml, events.jsonl, final_state.csv\n";
   std::cout << "run_dir = " << out << "\n";
   std::cout << "steps = " << r.steps << "\n";
   std::cout << "wall_s = " << r.wall_s << "\n";

@@ -1,0 +1,72 @@
+// The fast force kernel against the plain O(N^2) reference loop, bit for bit.
+#include <catch2/catch.hpp>
+#include <cstring>
+
+#include "config.hpp"
+#include "forces.hpp"
+#include "particles_scene.hpp"
+#include "rng.hpp"
+#include "run_driver.hpp"
+#include "scene_setup.hpp"
+#include "state_hash.hpp"
+#include "test_support.hpp"
+
+using namespace shearcell;
+
+namespace {
+
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+void require_kernels_agree(const Simulation& sim) {
+  DiskState fast = sim.state().disks, ref = sim.state().disks;
+  NeighbourList list(sim.model().skin_m);
+  list.build(sim.properties(), fast);
+  ForceScratch scratch;
+  select_force_kernel(sim.model())(sim.model(), sim.properties(), sim.mobile_ids(), list, fast, scratch);
+  reference_forces(sim.model(), sim.properties(), ref);
+  REQUIRE(contact_stats(sim.properties(), fast, list).contacts > 0);
+  CHECK(same_bits(fast.fx, ref.fx));
+  CHECK(same_bits(fast.fy, ref.fy));
+  CHECK(same_bits(fast.torque, ref.torque));
+}
+
+}  // namespace
+
+TEST_CASE("the fast force kernel equals the reference loop on a compressed Couette packing",
+          "[forces][slow]") {
+  const Config c = load_config(test::source_path("configs/paper/nu0804.toml"), {"shear.until=2.2"});
+  Scenario sc = build_scenario(c);
+  enter_phase(sc.sim, 0, sc.plan[0]);
+  run_plan(sc.sim, sc.plan, [](auto&, auto&) {}, [] {});
+  require_kernels_agree(sc.sim);
+  // The other kernel variants (attraction clamped, bottom friction off) on the same state.
+  Model m = sc.sim.model();
+  m.contact.clamp_attraction = true;
+  m.bottom.mu_b = 0.0;
+  require_kernels_agree(Simulation(m, sc.sim.properties(), sc.sim.wall_geometry(), sc.sim.state()));
+}
+
+TEST_CASE("stepping with the fast kernel and with the reference loop gives the same state",
+          "[forces]") {
+  // A dense random cluster of 150 disks, some fixed, colliding for 3,000 steps.
+  std::vector<DiskRecord> disks;
+  std::uint64_t rng = 7;
+  for (long long id = 0; id < 150; ++id) {
+    const double x = 0.1 * uniform01(rng), y = 0.1 * uniform01(rng);
+    const double diameter = id % 3 == 0 ? 8.99e-3 : 7.42e-3;
+    disks.push_back({id, x, y, uniform01(rng) - 0.5, uniform01(rng) - 0.5, 10 * (uniform01(rng) - 0.5),
+                     diameter, id % 3 == 0 ? 0.49e-3 : 0.275e-3, id % 17 == 0});
+  }
+  Model model;
+  model.dt_s = 4e-5;
+  model.skin_m = 1e-3;
+  Simulation fast = build_particles(disks, model);
+  Simulation ref = build_particles(disks, model);
+  ref.use_reference_forces(true);
+  fast.advance(3000);
+  ref.advance(3000);
+  CHECK(fast.neighbours().rebuilds() > 1);
+  CHECK(state_hash(fast.state(), fast.properties()) == state_hash(ref.state(), ref.properties()));
+}

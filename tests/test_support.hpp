@@ -1,0 +1,74 @@
+#pragma once
+// Shared helpers for the tests: temporary directories, files, captured output.
+#include <stdlib.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli.hpp"
+
+namespace shearcell::test {
+
+inline std::string source_path(const std::string& rel) { return std::string(SHEARCELL_SOURCE_DIR) + "/" + rel; }
+
+class TempDir {
+ public:
+  TempDir() {
+    std::string tmpl = (std::filesystem::temp_directory_path() / "shearcell-test-XXXXXX").string();
+    path_ = mkdtemp(tmpl.data());
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  std::string operator/(const std::string& name) const { return (path_ / name).string(); }
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+inline void write_text(const std::string& path, const std::string& text) {
+  std::ofstream(path) << text;
+}
+
+inline std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+struct CliResult {
+  int status;
+  std::string out, err;
+};
+
+// Run the command line in-process, capturing what it prints.
+inline CliResult run_cli(const std::vector<std::string>& args) {
+  std::ostringstream out, err;
+  auto* old_out = std::cout.rdbuf(out.rdbuf());
+  auto* old_err = std::cerr.rdbuf(err.rdbuf());
+  const int status = cli_main(args);
+  std::cout.rdbuf(old_out);
+  std::cerr.rdbuf(old_err);
+  return {status, out.str(), err.str()};
+}
+
+// Value of a `key = value` line in a command's output ("" when absent).
+inline std::string output_value(const std::string& out, const std::string& key) {
+  std::istringstream in(out);
+  std::string line;
+  std::string found;
+  while (std::getline(in, line))
+    if (line.rfind(key + " = ", 0) == 0) found = line.substr(key.size() + 3);
+  return found;
+}
+
+}  // namespace shearcell::test
