@@ -1,5 +1,6 @@
 #include "couette_scene.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -53,6 +54,35 @@ class Placer {
   std::vector<std::vector<std::uint32_t>> cells_;
   std::vector<double> xs_, ys_, rs_;
 };
+
+// Renumber the free disks so that ids follow space: by angular sector (about two disk
+// diameters wide at mid-radius), then by radius. Neighbours then have nearby ids, so the
+// force loops touch nearby memory and the threads' id ranges are nearly disjoint in space.
+// The compression moves disks mostly radially, which keeps the sectors coherent.
+void number_by_sector(DiskProperties& props, DiskState& disks, std::size_t n_free, double width_m) {
+  double r_mid = 0.0;
+  for (std::size_t d = 0; d < n_free; ++d) r_mid += std::hypot(disks.x[d], disks.y[d]);
+  r_mid /= static_cast<double>(n_free);
+  const double sector = 2.0 * width_m / r_mid;
+  std::vector<std::pair<std::pair<long, double>, std::uint32_t>> key(n_free);
+  for (std::size_t d = 0; d < n_free; ++d) {
+    const double angle = std::atan2(disks.y[d], disks.x[d]) + M_PI;
+    key[d] = {{static_cast<long>(angle / sector), std::hypot(disks.x[d], disks.y[d])},
+              static_cast<std::uint32_t>(d)};
+  }
+  std::sort(key.begin(), key.end());  // keys are distinct: the order is unique
+  const DiskProperties p0 = props;
+  const DiskState s0 = disks;
+  for (std::size_t to = 0; to < n_free; ++to) {
+    const std::uint32_t from = key[to].second;
+    props.radius_m[to] = p0.radius_m[from];
+    props.mass_kg[to] = p0.mass_kg[from];
+    props.inv_mass[to] = p0.inv_mass[from];
+    props.inv_inertia[to] = p0.inv_inertia[from];
+    disks.x[to] = s0.x[from];
+    disks.y[to] = s0.y[from];
+  }
+}
 
 }  // namespace
 
@@ -141,6 +171,7 @@ Simulation build_couette(const CouetteParams& p, const Model& model) {
   };
   for (std::size_t d = p.n_small; d < n_free; ++d) place(d);
   for (std::size_t d = 0; d < p.n_small; ++d) place(d);
+  number_by_sector(props, state.disks, n_free, p.large.diameter_m);
 
   Simulation sim(model, std::move(props), std::move(walls), std::move(state));
   sim.compute_initial_forces();

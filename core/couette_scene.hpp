@@ -39,8 +39,9 @@ struct CouetteLayout {
 
 CouetteLayout couette_layout(const CouetteParams& p);
 
-// Disk ids: small disks, then large, then wheel disks, then ring disks. The ring starts
-// at prepare_radius; free disks are placed at random without overlap (seeded).
+// Disk ids: free disks numbered along the ring (by angular sector, then radius), then
+// wheel disks, then ring disks. The ring starts at prepare_radius; free disks are placed
+// at random without overlap (seeded).
 // Throws SceneError when the disks cannot be placed.
 Simulation build_couette(const CouetteParams& p, const Model& model);
 

@@ -3,77 +3,13 @@
 #include <algorithm>
 
 #include "contact_law.hpp"
+#include "force_kernel.hpp"
 
 namespace shearcell {
 namespace {
 
 DiskKinematics kinematics(const DiskProperties& props, const DiskState& s, std::size_t d) {
   return {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d], props.radius_m[d]};
-}
-
-template <bool kClampAttraction, bool kBottomFriction>
-void fast_forces(const Model& model, const DiskProperties& props,
-                 const std::vector<std::uint32_t>& mobile, const NeighbourList& list,
-                 DiskState& s, ForceScratch& scratch) {
-  const auto& pi = list.pair_i();
-  const auto& pj = list.pair_j();
-  const auto npairs = static_cast<std::ptrdiff_t>(pi.size());
-  scratch.fx.resize(pi.size());
-  scratch.fy.resize(pi.size());
-  scratch.torque_i.resize(pi.size());
-  scratch.torque_j.resize(pi.size());
-  double* pfx = scratch.fx.data();
-  double* pfy = scratch.fy.data();
-  double* pti = scratch.torque_i.data();
-  double* ptj = scratch.torque_j.data();
-  const ContactLaw law = model.contact;
-
-#pragma omp parallel
-  {
-#pragma omp for schedule(static)
-    for (std::ptrdiff_t p = 0; p < npairs; ++p) {
-      PairForce f;
-      if (contact_force<kClampAttraction>(law, kinematics(props, s, pi[p]),
-                                          kinematics(props, s, pj[p]), f)) {
-        pfx[p] = f.fx;
-        pfy[p] = f.fy;
-        pti[p] = f.torque_i;
-        ptj[p] = f.torque_j;
-      } else {
-        pfx[p] = pfy[p] = pti[p] = ptj[p] = 0.0;  // adding +0.0 equals skipping
-      }
-    }
-
-    const auto* offset = list.gather_offset().data();
-    const auto* entry = list.gather_entry().data();
-    const auto nmobile = static_cast<std::ptrdiff_t>(mobile.size());
-#pragma omp for schedule(static)
-    for (std::ptrdiff_t m = 0; m < nmobile; ++m) {
-      const std::uint32_t d = mobile[m];
-      double fx = 0.0, fy = 0.0, torque = 0.0;
-      for (std::uint32_t k = offset[d]; k < offset[d + 1]; ++k) {
-        const std::uint32_t p = entry[k] >> 1;
-        if ((entry[k] & 1u) == 0) {
-          fx += pfx[p];
-          fy += pfy[p];
-          torque += pti[p];
-        } else {
-          fx -= pfx[p];
-          fy -= pfy[p];
-          torque += ptj[p];
-        }
-      }
-      if constexpr (kBottomFriction) {
-        double bx, by;
-        bottom_friction_force(model.bottom, props.mass_kg[d], s.vx[d], s.vy[d], bx, by);
-        fx += bx;
-        fy += by;
-      }
-      s.fx[d] = fx;
-      s.fy[d] = fy;
-      s.torque[d] = torque;
-    }
-  }
 }
 
 template <bool kClampAttraction>
@@ -116,11 +52,35 @@ void reference_forces_impl(const Model& model, const DiskProperties& props, Disk
 
 }  // namespace
 
-ForceKernel select_force_kernel(const Model& model) {
-  const bool clamp = model.contact.clamp_attraction;
-  const bool bottom = model.bottom.enabled();
-  if (clamp) return bottom ? &fast_forces<true, true> : &fast_forces<true, false>;
-  return bottom ? &fast_forces<false, true> : &fast_forces<false, false>;
+void fast_forces(const Model& model, const DiskProperties& props, const NeighbourList& list,
+                 DiskState& s) {
+  const std::size_t n = props.size();
+  std::vector<HotDisk> hot(n);
+  for (std::size_t d = 0; d < n; ++d)
+    hot[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d], props.radius_m[d], 0.0, 0.0};
+  std::vector<SideOut> out(2 * list.pair_count());
+  const std::size_t np = list.pair_count();
+  if (model.contact.clamp_attraction)
+    pair_pass<true>(model.contact, hot.data(), list.pair_i().data(), list.pair_j().data(), 0, np, out.data());
+  else
+    pair_pass<false>(model.contact, hot.data(), list.pair_i().data(), list.pair_j().data(), 0, np, out.data());
+  for (std::size_t d = 0; d < n; ++d) {
+    if (!is_mobile(props.kind[d])) {
+      s.fx[d] = s.fy[d] = s.torque[d] = 0.0;
+      continue;
+    }
+    double fx, fy, torque;
+    gather(list, out.data(), static_cast<std::uint32_t>(d), fx, fy, torque);
+    if (model.bottom.enabled()) {
+      double bx, by;
+      bottom_friction_force(model.bottom, props.mass_kg[d], s.vx[d], s.vy[d], bx, by);
+      fx += bx;
+      fy += by;
+    }
+    s.fx[d] = fx;
+    s.fy[d] = fy;
+    s.torque[d] = torque;
+  }
 }
 
 void reference_forces(const Model& model, const DiskProperties& props, DiskState& disks) {

@@ -8,7 +8,6 @@
 // below, which knows nothing of neighbour lists, reproduces them exactly.
 
 #include <cstdint>
-#include <vector>
 
 #include "model.hpp"
 #include "neighbour_list.hpp"
@@ -16,20 +15,15 @@
 
 namespace shearcell {
 
-struct ForceScratch {
-  std::vector<double> fx, fy, torque_i, torque_j;  // one entry per listed pair
-};
-
 struct ForceStats {
-  std::uint64_t contacts = 0;  // touching pairs this evaluation
+  std::uint64_t contacts = 0;  // touching pairs
   double max_overlap_m = 0.0;
 };
 
-using ForceKernel = void (*)(const Model&, const DiskProperties&, const std::vector<std::uint32_t>&,
-                             const NeighbourList&, DiskState&, ForceScratch&);
-
-// The kernel for this model, assembled once: terms that are off are not in its loop.
-ForceKernel select_force_kernel(const Model& model);
+// The fast kernel's pair pass and gather on `disks` (positions and the velocities the
+// forces see), writing fx, fy, torque. Forces of non-free disks are set to 0.
+void fast_forces(const Model& model, const DiskProperties& props, const NeighbourList& list,
+                 DiskState& disks);
 
 // Plain O(N^2) loop over all pairs: the test oracle for the fast kernel.
 void reference_forces(const Model& model, const DiskProperties& props, DiskState& disks);

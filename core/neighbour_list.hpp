@@ -25,6 +25,15 @@ class NeighbourList {
     if (needs_rebuild(disks)) build(props, disks);
   }
 
+  // True when disk d, now at (x, y), is more than half the skin from where it was at the
+  // last build.
+  bool moved_far(std::size_t d, double x, double y) const {
+    const double dx = x - anchor_x_[d], dy = y - anchor_y_[d];
+    return dx * dx + dy * dy > 0.25 * skin_m_ * skin_m_;
+  }
+
+  const double* anchor_x() const { return anchor_x_.data(); }
+  const double* anchor_y() const { return anchor_y_.data(); }
   double skin_m() const { return skin_m_; }
   std::uint64_t rebuilds() const { return rebuilds_; }
   std::size_t pair_count() const { return pair_i_.size(); }

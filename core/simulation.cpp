@@ -1,52 +1,47 @@
 #include "simulation.hpp"
 
+#include <omp.h>
+
 #include <stdexcept>
 
+#include "integrator_stages.hpp"
+
 namespace shearcell {
+namespace {
+
+constexpr std::size_t kFlagStride = 64;
+
+}  // namespace
 
 Simulation::Simulation(Model model, DiskProperties props, WallGeometry walls, State state)
     : model_(model),
       props_(std::move(props)),
       walls_(std::move(walls)),
       state_(std::move(state)),
-      list_(model.skin_m),
-      kernel_(select_force_kernel(model)) {
+      list_(model.skin_m) {
   if (state_.disks.size() != props_.size())
     throw std::invalid_argument("state and disk properties differ in size");
   for (std::size_t d = 0; d < props_.size(); ++d)
     if (is_mobile(props_.kind[d])) mobile_.push_back(static_cast<std::uint32_t>(d));
+  // The kernel is assembled once: a term that is off is not in the loop (SPEC.md §6).
+  const bool clamp = model_.contact.clamp_attraction, bottom = model_.bottom.enabled();
+  step_fn_ = clamp ? (bottom ? &Simulation::step_fast<true, true> : &Simulation::step_fast<true, false>)
+                   : (bottom ? &Simulation::step_fast<false, true> : &Simulation::step_fast<false, false>);
   place_wall_disks(walls_, state_.walls, state_.disks);
   list_.build(props_, state_.disks);
+  const DiskState& s = state_.disks;
+  hot_.resize(props_.size());
+  for (std::size_t d = 0; d < props_.size(); ++d)
+    hot_[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d], props_.radius_m[d], 0.0, 0.0};
 }
 
-void Simulation::compute_initial_forces() {
-  // At rest in time: the state's own velocities are the ones to use.
-  predicted_ = state_.disks;
-  compute_forces();
-}
+void Simulation::compute_initial_forces() { fast_forces(model_, props_, list_, state_.disks); }
 
 void Simulation::step() {
-  kick_drift();
-  move_walls();
-  update_neighbours();
-  predict_velocities();
-  compute_forces();
-  kick();
-  ++state_.step;
-  state_.time_s = static_cast<double>(state_.step) * model_.dt_s;
-}
-
-void Simulation::kick_drift() {
-  const double dt = model_.dt_s, half = 0.5 * model_.dt_s;
-  DiskState& s = state_.disks;
-  for (const std::uint32_t d : mobile_) {
-    s.vx[d] += half * s.fx[d] * props_.inv_mass[d];
-    s.vy[d] += half * s.fy[d] * props_.inv_mass[d];
-    s.spin[d] += half * s.torque[d] * props_.inv_inertia[d];
-    s.x[d] += dt * s.vx[d];
-    s.y[d] += dt * s.vy[d];
-    s.angle[d] += dt * s.spin[d];
-  }
+  if (reference_)
+    step_reference();
+  else
+    (this->*step_fn_)();
 }
 
 void Simulation::move_walls() {
@@ -55,46 +50,90 @@ void Simulation::move_walls() {
   place_wall_disks(walls_, state_.walls, state_.disks);
 }
 
-void Simulation::update_neighbours() { list_.update(props_, state_.disks); }
-
-// Velocity-dependent forces (dashpots, tangential and bottom friction) would otherwise
-// see the half-step velocity, half a step late: a first-order error in t_c and e.
-void Simulation::predict_velocities() {
-  const double half = 0.5 * model_.dt_s;
-  const DiskState& s = state_.disks;
-  predicted_.x = s.x;
-  predicted_.y = s.y;
-  predicted_.vx = s.vx;
-  predicted_.vy = s.vy;
-  predicted_.spin = s.spin;
-  for (const std::uint32_t d : mobile_) {
-    predicted_.vx[d] = s.vx[d] + half * s.fx[d] * props_.inv_mass[d];
-    predicted_.vy[d] = s.vy[d] + half * s.fy[d] * props_.inv_mass[d];
-    predicted_.spin[d] = s.spin[d] + half * s.torque[d] * props_.inv_inertia[d];
-  }
+void Simulation::finish_step() {
+  ++state_.step;
+  state_.time_s = static_cast<double>(state_.step) * model_.dt_s;
 }
 
-void Simulation::compute_forces() {
-  predicted_.fx.resize(props_.size());
-  predicted_.fy.resize(props_.size());
-  predicted_.torque.resize(props_.size());
-  if (reference_)
-    reference_forces(model_, props_, predicted_);
-  else
-    kernel_(model_, props_, mobile_, list_, predicted_, scratch_);
-  std::swap(state_.disks.fx, predicted_.fx);
-  std::swap(state_.disks.fy, predicted_.fy);
-  std::swap(state_.disks.torque, predicted_.torque);
-}
-
-void Simulation::kick() {
-  const double half = 0.5 * model_.dt_s;
+template <bool kClampAttraction, bool kBottomFriction>
+void Simulation::step_fast() {
+  const std::size_t n = props_.size();
   DiskState& s = state_.disks;
+  const stages::DiskArrays arrays{s.x.data(),      s.y.data(),      s.vx.data(),
+                                  s.vy.data(),     s.angle.data(),  s.spin.data(),
+                                  s.fx.data(),     s.fy.data(),     s.torque.data(),
+                                  props_.inv_mass.data(), props_.inv_inertia.data()};
+  const double dt = model_.dt_s;
+  const double limit2 = 0.25 * model_.skin_m * model_.skin_m;
+  HotDisk* hot = hot_.data();
+  moved_.assign(static_cast<std::size_t>(omp_get_max_threads()) * kFlagStride, 0);
+
+#pragma omp parallel
+  {
+    const auto threads = static_cast<std::size_t>(omp_get_num_threads());
+    const auto tid = static_cast<std::size_t>(omp_get_thread_num());
+    const std::size_t d0 = n * tid / threads, d1 = n * (tid + 1) / threads;
+
+    moved_[tid * kFlagStride] =
+        stages::kick_drift(arrays, hot, list_.anchor_x(), list_.anchor_y(), limit2, dt, d0, d1);
+#pragma omp barrier
+#pragma omp single
+    {  // walls, then the neighbour list if stale (an OR of flags: order-free)
+      move_walls();
+      bool stale = false;
+      for (const auto* ids : {&walls_.wheel_ids, &walls_.ring_ids})
+        for (const std::uint32_t d : *ids) {
+          hot[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d], props_.radius_m[d], 0.0, 0.0};
+          stale |= list_.moved_far(d, s.x[d], s.y[d]);
+        }
+      for (std::size_t t = 0; t < moved_.size(); t += kFlagStride) stale |= moved_[t] != 0;
+      if (stale) list_.build(props_, s);
+      side_out_.resize(2 * list_.pair_count());
+    }  // implicit barrier
+
+    const std::size_t np = list_.pair_count();
+    pair_pass<kClampAttraction>(model_.contact, hot, list_.pair_i().data(), list_.pair_j().data(),
+                                np * tid / threads, np * (tid + 1) / threads, side_out_.data());
+#pragma omp barrier
+    stages::gather_kick<kBottomFriction>(arrays, hot, side_out_.data(), list_.gather_offset().data(),
+                                         list_.gather_entry().data(), props_.kind.data(),
+                                         props_.mass_kg.data(), model_.bottom, dt, d0, d1);
+  }
+  finish_step();
+}
+
+// The same step, serially, with the O(N^2) reference loop: the same arithmetic in the
+// same order, so the two agree bit for bit (tests/test_forces.cpp).
+void Simulation::step_reference() {
+  const double dt = model_.dt_s, half = 0.5 * model_.dt_s;
+  DiskState& s = state_.disks;
+  DiskState seen = s;  // positions and the velocities the forces see
   for (const std::uint32_t d : mobile_) {
     s.vx[d] += half * s.fx[d] * props_.inv_mass[d];
     s.vy[d] += half * s.fy[d] * props_.inv_mass[d];
     s.spin[d] += half * s.torque[d] * props_.inv_inertia[d];
+    s.x[d] += dt * s.vx[d];
+    s.y[d] += dt * s.vy[d];
+    s.angle[d] += dt * s.spin[d];
   }
+  move_walls();
+  list_.update(props_, s);
+  seen = s;
+  for (const std::uint32_t d : mobile_) {
+    seen.vx[d] = s.vx[d] + half * s.fx[d] * props_.inv_mass[d];
+    seen.vy[d] = s.vy[d] + half * s.fy[d] * props_.inv_mass[d];
+    seen.spin[d] = s.spin[d] + half * s.torque[d] * props_.inv_inertia[d];
+  }
+  reference_forces(model_, props_, seen);
+  for (const std::uint32_t d : mobile_) {
+    s.fx[d] = seen.fx[d];
+    s.fy[d] = seen.fy[d];
+    s.torque[d] = seen.torque[d];
+    s.vx[d] += half * s.fx[d] * props_.inv_mass[d];
+    s.vy[d] += half * s.fy[d] * props_.inv_mass[d];
+    s.spin[d] += half * s.torque[d] * props_.inv_inertia[d];
+  }
+  finish_step();
 }
 
 void Simulation::set_wheel_omega(double omega_rad_s) {

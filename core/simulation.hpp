@@ -1,10 +1,12 @@
 #pragma once
 // One simulated system: model (what the user chose), properties and walls (what the
-// scene built), state (what the step changes), and derived data (neighbour list).
+// scene built), state (what the step changes), and derived data (neighbour list and the
+// kernel's scratch arrays, rebuilt from the state at will).
 
 #include <cstdint>
 #include <vector>
 
+#include "force_kernel.hpp"
 #include "forces.hpp"
 #include "model.hpp"
 #include "neighbour_list.hpp"
@@ -21,13 +23,15 @@ class Simulation {
   // (a freshly built scene). A restored state carries its own.
   void compute_initial_forces();
 
-  // One velocity-Verlet step (SPEC.md §1):
-  //   v += dt/2 F/m, x += dt v          (kick_drift)
-  //   walls to t + dt                    (move_walls)
-  //   neighbour list, if stale           (update_neighbours)
-  //   v* = v(t+dt/2) + dt/2 F(t)/m       (predict_velocities)
-  //   F(x(t+dt), v*)                     (compute_forces)
-  //   v += dt/2 F/m                      (kick)
+  // One velocity-Verlet step (SPEC.md §1), in stages:
+  //   kick_drift   v(t+dt/2) = v + dt/2 F/m, x += dt v(t+dt/2), v* = v(t+dt/2) + dt/2 F/m
+  //   walls        prescribed wall motion to t + dt
+  //   neighbours   rebuild the Verlet list if some disk moved half the skin
+  //   pair forces  F(x(t+dt), v*) for every listed pair
+  //   gather_kick  sum per disk in partner-id order, bottom friction, v += dt/2 F/m
+  // v*, the predicted end-of-step velocity, is what the velocity-dependent forces see
+  // (with the half-step velocity, t_c and e would be only first-order accurate).
+  // The fast path runs the stages in one parallel region per step.
   void step();
   void advance(std::uint64_t steps) {
     for (std::uint64_t k = 0; k < steps; ++k) step();
@@ -45,16 +49,15 @@ class Simulation {
   void start_ring_ramp(double to_m, std::uint64_t steps);
   void set_phase(std::uint32_t phase) { state_.phase = phase; }
 
-  // Use the O(N^2) reference loop instead of the fast kernel (tests only).
+  // Step with the O(N^2) reference loop instead of the fast kernel (tests only).
   void use_reference_forces(bool on) { reference_ = on; }
 
  private:
-  void kick_drift();
+  template <bool kClampAttraction, bool kBottomFriction>
+  void step_fast();
+  void step_reference();
   void move_walls();
-  void update_neighbours();
-  void predict_velocities();
-  void compute_forces();
-  void kick();
+  void finish_step();
 
   Model model_;
   DiskProperties props_;
@@ -62,11 +65,10 @@ class Simulation {
   State state_;
   std::vector<std::uint32_t> mobile_;
   NeighbourList list_;
-  ForceKernel kernel_;
-  ForceScratch scratch_;
-  // v* = v(t) + dt a(t), the velocities the velocity-dependent forces see (derived from
-  // the state each step; not state).
-  DiskState predicted_;
+  void (Simulation::*step_fn_)();  // the fast step for this model's terms, chosen once
+  std::vector<HotDisk> hot_;
+  std::vector<SideOut> side_out_;
+  std::vector<std::uint8_t> moved_;  // per-thread flags, one cache line apart
   bool reference_ = false;
 };
 

@@ -129,10 +129,10 @@ until = 8.5
   }
   const double wheel_turned = 0.1 * (sim.state().time_s - 0.5);
   INFO("disk turned " << turned << " rad about the axis while the wheel turned " << wheel_turned
-                      << "; mean spin " << spin_sum / samples << " rad/s");
+                      << "; mean spin " << spin_sum / static_cast<double>(samples) << " rad/s");
   CHECK(turned > 0.1 * wheel_turned);   // dragged counter-clockwise, with the wheel
   CHECK(turned < wheel_turned);         // but slower than the wheel's surface
-  CHECK(spin_sum / samples < 0.0);      // rolling backwards between wheel and ring
+  CHECK(spin_sum / static_cast<double>(samples) < 0.0);      // rolling backwards between wheel and ring
 }
 
 TEST_CASE("every config key is documented once in configs/README.md", "[couette]") {

@@ -23,8 +23,7 @@ void require_kernels_agree(const Simulation& sim) {
   DiskState fast = sim.state().disks, ref = sim.state().disks;
   NeighbourList list(sim.model().skin_m);
   list.build(sim.properties(), fast);
-  ForceScratch scratch;
-  select_force_kernel(sim.model())(sim.model(), sim.properties(), sim.mobile_ids(), list, fast, scratch);
+  fast_forces(sim.model(), sim.properties(), list, fast);
   reference_forces(sim.model(), sim.properties(), ref);
   REQUIRE(contact_stats(sim.properties(), fast, list).contacts > 0);
   CHECK(same_bits(fast.fx, ref.fx));

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "bench.hpp"
 #include "config.hpp"
 #include "input_error.hpp"
 #include "run_driver.hpp"
@@ -82,6 +83,16 @@ int cli_main(const std::vector<std::string>& args) {
 
   auto* keys = app.add_subcommand("keys", "print the reference of every config key (Markdown)");
 
+  BenchOptions bench_opts;
+  auto* bench = app.add_subcommand("bench", "time a scene: us per step, wall time per rotation");
+  bench->add_option("CONFIG", bench_opts.config_path, "scene config (TOML)")->required();
+  bench->add_option("--threads", bench_opts.threads, "thread counts to time, e.g. --threads 1 2")->delimiter(',');
+  bench->add_option("--steps", bench_opts.steps, "timed steps per thread count");
+  bench->add_option("--warmup", bench_opts.warmup_s, "simulated time to run before timing, s");
+  bench->add_option("--set", bench_opts.sets, "override a config key, key=value (repeatable)");
+  bench->add_option("--csv", bench_opts.csv_path, "append the results to this CSV file");
+  bench->add_flag("--json", bench_opts.json, "one JSON object per thread count");
+
   std::vector<std::string> argv_rev(args.rbegin(), args.rend());
   try {
     app.parse(argv_rev);
@@ -102,6 +113,7 @@ int cli_main(const std::vector<std::string>& args) {
       if (until < 0.0) throw InputError("--until must not be negative");
       return cmd_run(config_path, out_dir, until, threads, sets);
     }
+    if (bench->parsed()) return run_bench(bench_opts);
     if (keys->parsed()) {
       std::cout << schema_markdown();
       return 0;

@@ -1,0 +1,66 @@
+#pragma once
+// The fast force kernel's stages, shared by the step (simulation.cpp) and by
+// fast_forces() (forces.cpp), which the tests hold against the reference loop.
+//
+// Layout: the pair pass reads one 64-byte line per disk (HotDisk: position, the
+// velocities the forces see, radius) and writes two 32-byte SideOuts per listed pair; the
+// gather walks each disk's pairs in ascending partner id.
+
+#include <cstdint>
+#include <vector>
+
+#include "contact_law.hpp"
+#include "neighbour_list.hpp"
+#include "state.hpp"
+
+namespace shearcell {
+
+struct alignas(64) HotDisk {
+  double x, y, vx, vy, spin, radius, pad0, pad1;
+};
+static_assert(sizeof(HotDisk) == 64);
+
+// What one side of a pair receives: out[2p] for the pair's i, out[2p + 1] for its j (the
+// exact negation of i's force; a - b and a + (-b) are the same bits).
+struct SideOut {
+  double fx, fy, torque, pad;
+};
+static_assert(sizeof(SideOut) == 32);
+
+// Forces of pairs [begin, end); +0.0 when the disks do not touch (adding +0.0 to a sum
+// that started at +0.0 is the same as skipping it).
+template <bool kClampAttraction>
+inline void pair_pass(const ContactLaw& law, const HotDisk* __restrict hot,
+                      const std::uint32_t* __restrict pi, const std::uint32_t* __restrict pj,
+                      std::size_t begin, std::size_t end, SideOut* __restrict out) {
+  for (std::size_t p = begin; p < end; ++p) {
+    const HotDisk& a = hot[pi[p]];
+    const HotDisk& b = hot[pj[p]];
+    PairForce f;
+    if (contact_force<kClampAttraction>(law, {a.x, a.y, a.vx, a.vy, a.spin, a.radius},
+                                        {b.x, b.y, b.vx, b.vy, b.spin, b.radius}, f)) {
+      out[2 * p] = {f.fx, f.fy, f.torque_i, 0.0};
+      out[2 * p + 1] = {-f.fx, -f.fy, f.torque_j, 0.0};
+    } else {
+      out[2 * p] = {0.0, 0.0, 0.0, 0.0};
+      out[2 * p + 1] = {0.0, 0.0, 0.0, 0.0};
+    }
+  }
+}
+
+// Sum of disk d's contact forces, in ascending partner id, from +0.0.
+inline void gather(const NeighbourList& list, const SideOut* out, std::uint32_t d, double& fx,
+                   double& fy, double& torque) {
+  const std::uint32_t* entry = list.gather_entry().data();
+  fx = 0.0;
+  fy = 0.0;
+  torque = 0.0;
+  for (std::uint32_t k = list.gather_offset()[d]; k < list.gather_offset()[d + 1]; ++k) {
+    const SideOut& o = out[entry[k]];
+    fx += o.fx;
+    fy += o.fy;
+    torque += o.torque;
+  }
+}
+
+}  // namespace shearcell

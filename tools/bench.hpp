@@ -1,0 +1,21 @@
+#pragma once
+// `shearcell bench`: µs per step and wall time per rotation of a scene, for a list of
+// thread counts, measured from one warmed-up state (SPEC.md §6).
+#include <string>
+#include <vector>
+
+namespace shearcell {
+
+struct BenchOptions {
+  std::string config_path;
+  std::vector<std::string> sets;
+  std::vector<int> threads = {1, 2};
+  double warmup_s = 2.5;      // simulated time before timing (through compression)
+  unsigned long long steps = 20000;
+  bool json = false;
+  std::string csv_path;       // append rows here when set
+};
+
+int run_bench(const BenchOptions& options);
+
+}  // namespace shearcell
