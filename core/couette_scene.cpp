@@ -101,6 +101,25 @@ CouetteLayout couette_layout(const CouetteParams& p) {
   return L;
 }
 
+WallGeometry couette_walls(const CouetteParams& p, std::size_t n_free) {
+  const CouetteLayout L = couette_layout(p);
+  WallGeometry walls;
+  walls.wheel_radius_m = p.wheel_radius_m;
+  for (std::uint32_t k = 0; k < L.n_wheel; ++k) {
+    const double a = 2.0 * M_PI * k / L.n_wheel;
+    walls.wheel_ids.push_back(static_cast<std::uint32_t>(n_free + k));
+    walls.wheel_ux.push_back(std::cos(a));
+    walls.wheel_uy.push_back(std::sin(a));
+  }
+  for (std::uint32_t k = 0; k < L.n_ring; ++k) {
+    const double a = 2.0 * M_PI * k / L.n_ring;
+    walls.ring_ids.push_back(static_cast<std::uint32_t>(n_free + L.n_wheel + k));
+    walls.ring_ux.push_back(std::cos(a));
+    walls.ring_uy.push_back(std::sin(a));
+  }
+  return walls;
+}
+
 Simulation build_couette(const CouetteParams& p, const Model& model) {
   const CouetteLayout L = couette_layout(p);
   const std::size_t n_free = std::size_t{p.n_small} + p.n_large;
@@ -119,27 +138,12 @@ Simulation build_couette(const CouetteParams& p, const Model& model) {
     props.inv_inertia[d] = 8.0 / (s.mass_kg * s.diameter_m * s.diameter_m);  // I = m d²/8
   }
 
-  WallGeometry walls;
-  walls.wheel_radius_m = p.wheel_radius_m;
+  WallGeometry walls = couette_walls(p, n_free);
   const double wall_r = 0.5 * p.wall_disk_diameter_m;
-  for (std::uint32_t k = 0; k < L.n_wheel; ++k) {
-    const auto d = static_cast<std::uint32_t>(n_free + k);
-    const double a = 2.0 * M_PI * k / L.n_wheel;
-    walls.wheel_ids.push_back(d);
-    walls.wheel_ux.push_back(std::cos(a));
-    walls.wheel_uy.push_back(std::sin(a));
-    props.radius_m[d] = wall_r;
-    props.kind[d] = DiskKind::wheel;
-  }
-  for (std::uint32_t k = 0; k < L.n_ring; ++k) {
-    const auto d = static_cast<std::uint32_t>(n_free + L.n_wheel + k);
-    const double a = 2.0 * M_PI * k / L.n_ring;
-    walls.ring_ids.push_back(d);
-    walls.ring_ux.push_back(std::cos(a));
-    walls.ring_uy.push_back(std::sin(a));
-    props.radius_m[d] = wall_r;
-    props.kind[d] = DiskKind::ring;
-  }
+  for (const auto* ids : {&walls.wheel_ids, &walls.ring_ids})
+    for (const std::uint32_t d : *ids) props.radius_m[d] = wall_r;
+  for (const std::uint32_t d : walls.wheel_ids) props.kind[d] = DiskKind::wheel;
+  for (const std::uint32_t d : walls.ring_ids) props.kind[d] = DiskKind::ring;
 
   State state;
   state.rng = p.seed;

@@ -45,4 +45,7 @@ CouetteLayout couette_layout(const CouetteParams& p);
 // Throws SceneError when the disks cannot be placed.
 Simulation build_couette(const CouetteParams& p, const Model& model);
 
+// The wall geometry of the cell, its wall disks numbered from n_free on.
+WallGeometry couette_walls(const CouetteParams& p, std::size_t n_free);
+
 }  // namespace shearcell

@@ -30,7 +30,8 @@ struct CouetteProtocol {
 
 std::uint64_t steps_for(double time_s, double dt_s);
 
-// prepare (ends at step 0), compress (ring to R_o), shear; phases past `until` are cut.
+// prepare (ends at step 0), compress (ring to R_o), shear (to `until`). A run stops at
+// `until` even when that falls inside compression.
 PhasePlan couette_plan(const CouetteProtocol& protocol, double ring_radius_m, double dt_s);
 PhasePlan particles_plan(double until_s, double dt_s);
 

@@ -59,6 +59,10 @@ const std::vector<KeySpec>& config_schema() {
       {"particles.file", 's', "\"\"", "-", "file", "particles",
        "CSV disk list (id,x,y,vx,vy,spin,diameter,mass,fixed), relative to the config file"},
       {"particles.until", 'r', "0.01", "s", "positive", "particles", "simulated time at which the run ends"},
+      {"output.checkpoint_every", 'r', "10", "s", "non-negative", "all",
+       "simulated time between periodic checkpoints; 0: only at phase boundaries, the end and on signals"},
+      {"output.frame_every", 'r', "0.5", "s", "non-negative", "all",
+       "simulated time between trajectory frames; 0: no frames"},
       {"output.progress_every", 'r', "5", "s (wall)", "positive", "all",
        "interval of the plain progress lines when not on a terminal"},
   };
@@ -254,6 +258,8 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
   c.model.skin_m = real(c, "neighbours.skin");
   c.dt_per_contact = real(c, "time.steps_per_contact");
   c.progress_every_s = real(c, "output.progress_every");
+  c.checkpoint_every_s = real(c, "output.checkpoint_every");
+  c.frame_every_s = real(c, "output.frame_every");
 
   std::vector<double> free_masses;
   bool has_immovable = false;

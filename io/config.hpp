@@ -43,6 +43,8 @@ struct Config {
   Model model;
   double dt_per_contact = 50.0;
   double progress_every_s = 5.0;
+  double checkpoint_every_s = 10.0;
+  double frame_every_s = 0.5;
 
   double until_s() const { return scene == Scene::couette ? protocol.until_s : particles_until_s; }
 };

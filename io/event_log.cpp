@@ -40,6 +40,111 @@ EventLog::EventLog(const std::string& path) : path_(path) {
   if (fd_ < 0) throw std::runtime_error(path + ": cannot create the event log: " + std::strerror(errno));
 }
 
+std::unique_ptr<EventLog> EventLog::continue_after(const std::string& path, const std::string& kept) {
+  const LogCheck check = check_event_log(kept);
+  if (!check.error.empty()) throw std::runtime_error(path + ": " + check.error);
+  auto log = std::make_unique<EventLog>();
+  log->path_ = path;
+  log->fd_ = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
+  if (log->fd_ < 0 || ::ftruncate(log->fd_, static_cast<off_t>(kept.size())) != 0)
+    throw std::runtime_error(path + ": cannot cut the event log: " + std::strerror(errno));
+  ::fsync(log->fd_);
+  ::close(log->fd_);
+  log->fd_ = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+  if (log->fd_ < 0) throw std::runtime_error(path + ": cannot open the event log: " + std::strerror(errno));
+  log->seq_ = check.events.size();
+  if (!check.events.empty()) log->prev_ = line_hash(check.events.back().text);
+  return log;
+}
+
+namespace {
+
+// Value of a top-level key in one of our own JSON lines (flat keys, no nesting but
+// payload, which is returned as its raw object text).
+std::string field(const std::string& line, const std::string& key) {
+  const std::string tag = "\"" + key + "\":";
+  const auto at = line.find(tag);
+  if (at == std::string::npos) return {};
+  std::size_t b = at + tag.size();
+  if (line[b] == '"') {
+    std::string out;
+    for (std::size_t k = b + 1; k < line.size(); ++k) {
+      if (line[k] == '\\' && k + 1 < line.size()) {
+        out += line[++k];
+        continue;
+      }
+      if (line[k] == '"') return out;
+      out += line[k];
+    }
+    return {};
+  }
+  if (line[b] == '{') {
+    int depth = 0;
+    bool in_string = false;
+    for (std::size_t k = b; k < line.size(); ++k) {
+      const char c = line[k];
+      if (in_string) {
+        if (c == '\\') ++k;
+        else if (c == '"') in_string = false;
+      } else if (c == '"') {
+        in_string = true;
+      } else if (c == '{') {
+        ++depth;
+      } else if (c == '}' && --depth == 0) {
+        return line.substr(b, k - b + 1);
+      }
+    }
+    return {};
+  }
+  const auto e = line.find_first_of(",}", b);
+  return line.substr(b, e - b);
+}
+
+}  // namespace
+
+LogCheck check_event_log(const std::string& text) {
+  LogCheck out;
+  std::string prev = "0000000000000000";
+  std::size_t begin = 0, line_no = 0;
+  while (begin < text.size()) {
+    const auto end = text.find('\n', begin);
+    ++line_no;
+    if (end == std::string::npos) {
+      out.error = "line " + std::to_string(line_no) + " is incomplete (no newline): a write was cut short";
+      return out;
+    }
+    EventLine e;
+    e.text = text.substr(begin, end - begin);
+    begin = end + 1;
+    try {
+      e.seq = std::stoull(field(e.text, "seq"));
+      e.step = std::stoull(field(e.text, "step"));
+      e.time_s = std::stod(field(e.text, "time"));
+    } catch (const std::exception&) {
+      out.error = "line " + std::to_string(line_no) + " is not an event";
+      return out;
+    }
+    e.type = field(e.text, "type");
+    e.state_hash = field(e.text, "state_hash");
+    e.prev = field(e.text, "prev");
+    e.payload = field(e.text, "payload");
+    e.wall_time = field(e.text, "wall_time");
+    if (e.seq != out.events.size()) {
+      out.error = "line " + std::to_string(line_no) + " has sequence number " + std::to_string(e.seq) +
+                  ", expected " + std::to_string(out.events.size());
+      return out;
+    }
+    if (e.prev != prev) {
+      out.error = "line " + std::to_string(line_no) + " (seq " + std::to_string(e.seq) +
+                  ") breaks the hash chain: the line before it was edited, removed or reordered";
+      return out;
+    }
+    prev = line_hash(e.text);
+    out.events.push_back(std::move(e));
+  }
+  return out;
+}
+
 EventLog::~EventLog() {
   if (fd_ >= 0) ::close(fd_);
 }

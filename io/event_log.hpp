@@ -5,7 +5,9 @@
 // written and synced before the call returns.
 
 #include <cstdint>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "json.hpp"
 
@@ -15,6 +17,9 @@ class EventLog {
  public:
   EventLog() = default;
   explicit EventLog(const std::string& path);  // creates the file; throws on failure
+  // Continue an existing log whose verified content is `kept` (its first lines): the file
+  // is cut to exactly that, synced, and appending goes on from there.
+  static std::unique_ptr<EventLog> continue_after(const std::string& path, const std::string& kept);
   EventLog(const EventLog&) = delete;
   EventLog& operator=(const EventLog&) = delete;
   ~EventLog();
@@ -32,5 +37,20 @@ class EventLog {
 
 // Hash that chains a line to the next (hex of XXH64 over the line's bytes).
 std::string line_hash(const std::string& line);
+
+// One line of a log, as the reader sees it.
+struct EventLine {
+  std::uint64_t seq = 0, step = 0;
+  double time_s = 0.0;
+  std::string type, state_hash, prev, payload, wall_time, text;
+};
+
+struct LogCheck {
+  std::vector<EventLine> events;  // the lines up to the first break
+  std::string error;              // empty when every line parses and the chain holds
+};
+
+// Parse events.jsonl text and verify sequence numbers and the hash chain.
+LogCheck check_event_log(const std::string& text);
 
 }  // namespace shearcell

@@ -33,6 +33,18 @@ Scenario build_scenario(const Config& c) {
   }
 }
 
+Scenario restore_scenario(const Config& c, const State& state, const DiskProperties& props) {
+  if (c.scene == Scene::couette) {
+    const std::size_t n_free = std::size_t{c.couette.n_small} + c.couette.n_large;
+    WallGeometry walls = couette_walls(c.couette, n_free);
+    if (props.size() != n_free + walls.wheel_ids.size() + walls.ring_ids.size())
+      throw InputError(c.path + ": the checkpoint's disk count does not match the config");
+    return {Simulation(c.model, props, std::move(walls), state),
+            couette_plan(c.protocol, c.couette.ring_radius_m, c.model.dt_s)};
+  }
+  return {Simulation(c.model, props, WallGeometry{}, state), particles_plan(c.particles_until_s, c.model.dt_s)};
+}
+
 std::vector<std::pair<std::string, std::string>> check_report(const Config& c) {
   std::vector<std::pair<std::string, std::string>> r;
   r.emplace_back("config", c.path);

@@ -1,16 +1,18 @@
 #include "run_driver.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
-
+#include <algorithm>
 #include <chrono>
+#include <cinttypes>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <ostream>
+#include <sstream>
 
 #include "build_info.hpp"
+#include "checkpoint.hpp"
 #include "input_error.hpp"
 #include "particles_csv.hpp"
 #include "state_hash.hpp"
@@ -20,30 +22,38 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Write `text` to `path` atomically: temporary name, fsync, rename, fsync the directory.
-void write_file_atomic(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd < 0) throw std::runtime_error(tmp.string() + ": cannot create");
-    std::size_t done = 0;
-    while (done < text.size()) {
-      const ssize_t w = ::write(fd, text.data() + done, text.size() - done);
-      if (w < 0) {
-        ::close(fd);
-        throw std::runtime_error(tmp.string() + ": write failed");
-      }
-      done += static_cast<std::size_t>(w);
-    }
-    ::fsync(fd);
-    ::close(fd);
+volatile std::sig_atomic_t g_signal = 0;
+extern "C" void on_stop_signal(int sig) { g_signal = sig; }
+
+class SignalGuard {
+ public:
+  explicit SignalGuard(bool on) : on_(on) {
+    if (!on_) return;
+    g_signal = 0;
+    struct sigaction sa {};
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
   }
-  fs::rename(tmp, path);
-  const int dfd = ::open(path.parent_path().c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dfd >= 0) {
-    ::fsync(dfd);
-    ::close(dfd);
+  ~SignalGuard() {
+    if (!on_) return;
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
   }
+  SignalGuard(const SignalGuard&) = delete;
+  SignalGuard& operator=(const SignalGuard&) = delete;
+
+ private:
+  bool on_;
+  struct sigaction old_int_ {}, old_term_ {};
+};
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
 }
 
 std::string clock_text(double s) {
@@ -54,21 +64,25 @@ std::string clock_text(double s) {
   return buf;
 }
 
+std::uint64_t every(double interval_s, double dt_s) {
+  return interval_s > 0.0 ? std::max<std::uint64_t>(1, steps_for(interval_s, dt_s)) : 0;
+}
+
 class Progress {
  public:
-  Progress(const RunOptions& o, double interval_s, std::uint64_t end_step, double dt_s)
+  Progress(const RunOptions& o, double interval_s, std::uint64_t end_step, double dt_s, std::uint64_t step0)
       : out_(o.progress), tty_(o.progress_is_terminal), interval_s_(tty_ ? 0.5 : interval_s),
-        end_step_(end_step), dt_s_(dt_s), start_(clock::now()), last_(start_) {}
+        end_step_(end_step), dt_s_(dt_s), start_(clock::now()), last_(start_), last_step_(step0) {}
 
   void maybe_report(const State& s, const std::string& phase) {
     if (!out_) return;
     const auto now = clock::now();
-    if (std::chrono::duration<double>(now - last_).count() < interval_s_) return;
     const double since = std::chrono::duration<double>(now - last_).count();
+    if (since < interval_s_) return;
     const double rate = static_cast<double>(s.step - last_step_) / since;
     last_ = now;
     last_step_ = s.step;
-    const double left = static_cast<double>(end_step_ - s.step) / rate;
+    const double left = static_cast<double>(end_step_ - std::min(end_step_, s.step)) / rate;
     char buf[256];
     std::snprintf(buf, sizeof buf, "t = %.3f s of %.3f s | %s | rotations %.3f | %.0f steps/s | left %s",
                   s.time_s, static_cast<double>(end_step_) * dt_s_, phase.c_str(),
@@ -91,23 +105,28 @@ class Progress {
   std::uint64_t end_step_;
   double dt_s_;
   clock::time_point start_, last_;
-  std::uint64_t last_step_ = 0;
+  std::uint64_t last_step_;
 };
+
+std::string checkpoint_name(std::uint64_t step, std::uint32_t phase) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "ckpt_%012" PRIu64 "_p%u.h5", step, phase);
+  return buf;
+}
 
 }  // namespace
 
 void require_fresh_run_dir(const std::string& out_dir) {
   std::error_code ec;
   if (!fs::exists(out_dir, ec)) return;
-  if (!fs::is_directory(out_dir, ec))
-    throw InputError(out_dir + ": --out exists and is not a directory");
+  if (!fs::is_directory(out_dir, ec)) throw InputError(out_dir + ": --out exists and is not a directory");
   if (!fs::is_empty(out_dir, ec))
     throw InputError(out_dir + ": --out is not empty; choose a new directory (runs are never overwritten)");
 }
 
-void run_plan(Simulation& sim, const PhasePlan& plan, const PhaseEvent& on_phase,
-              const std::function<void()>& on_chunk) {
-  constexpr std::uint64_t kChunk = 1000;  // steps between progress looks
+bool run_plan(Simulation& sim, const PhasePlan& plan, const PhaseEvent& on_phase,
+              const std::function<void()>& on_chunk, const std::function<bool()>& stop) {
+  constexpr std::uint64_t kChunk = 1000;  // steps between looks at the clock and signals
   while (sim.state().phase < plan.size()) {
     const std::uint32_t ph = sim.state().phase;
     if (sim.state().step >= plan[ph].end_step) {
@@ -122,59 +141,257 @@ void run_plan(Simulation& sim, const PhasePlan& plan, const PhaseEvent& on_phase
     }
     sim.advance(std::min(kChunk, plan[ph].end_step - sim.state().step));
     on_chunk();
+    if (stop && stop()) return false;
   }
+  return true;
 }
 
-RunResult run_new(const Config& config, Scenario scenario, const RunOptions& o) {
-  require_fresh_run_dir(o.out_dir);
-  const fs::path dir(o.out_dir);
-  fs::create_directories(dir);
-  write_file_atomic(dir / "config.toml", resolved_toml(config));
+Run::Run(Config config, Scenario scenario, std::string dir, RunOptions options)
+    : config_(std::move(config)), config_toml_(resolved_toml(config_)), sc_(std::move(scenario)),
+      dir_(std::move(dir)), options_(options) {
+  frame_steps_ = every(config_.frame_every_s, config_.model.dt_s);
+  checkpoint_steps_ = every(config_.checkpoint_every_s, config_.model.dt_s);
+}
 
-  Simulation& sim = scenario.sim;
-  const PhasePlan& plan = scenario.plan;
-  EventLog log((dir / "events.jsonl").string());
-  const auto hash = [&] { return hash_hex(state_hash(sim.state(), sim.properties())); };
-  const auto event = [&](const std::string& type, const JsonObject& payload) {
-    log.append(type, sim.state().step, sim.state().time_s, hash(), payload);
-  };
+std::unique_ptr<Run> Run::create(const Config& config, Scenario scenario, const std::string& dir,
+                                 const RunOptions& options) {
+  require_fresh_run_dir(dir);
+  std::unique_ptr<Run> run(new Run(config, std::move(scenario), dir, options));
+  fs::create_directories(fs::path(dir) / "checkpoints");
+  fs::create_directories(fs::path(dir) / "frames");
+  write_file_atomic((fs::path(dir) / "config.toml").string(), run->config_toml_);
+  run->log_ = std::make_unique<EventLog>((fs::path(dir) / "events.jsonl").string());
+  Simulation& sim = run->sc_.sim;
+  run->event("run_started", JsonObject()
+                                .add("scene", config.scene == Scene::couette ? "couette" : "particles")
+                                .add("config", config.path)
+                                .add("disks", static_cast<std::uint64_t>(sim.properties().size()))
+                                .add("free_disks", static_cast<std::uint64_t>(sim.mobile_ids().size()))
+                                .add("dt_s", config.model.dt_s)
+                                .add("until_s", config.until_s())
+                                .add("threads", options.threads)
+                                .add("version", build::version)
+                                .add("commit", build::commit)
+                                .add("compiler", build::compiler)
+                                .add("flags", build::flags));
+  enter_phase(sim, 0, run->sc_.plan[0]);
+  run->event("phase_started", JsonObject().add("phase", run->sc_.plan[0].name));
+  if (run->frame_steps_ > 0) run->frame();
+  return run;
+}
 
-  JsonObject started;
-  started.add("scene", config.scene == Scene::couette ? "couette" : "particles")
-      .add("config", config.path)
-      .add("disks", static_cast<std::uint64_t>(sim.properties().size()))
-      .add("free_disks", static_cast<std::uint64_t>(sim.mobile_ids().size()))
-      .add("dt_s", config.model.dt_s)
-      .add("threads", o.threads)
-      .add("version", build::version)
-      .add("commit", build::commit)
-      .add("compiler", build::compiler)
-      .add("flags", build::flags);
-  event("run_started", started);
+std::unique_ptr<Run> Run::resume(const std::string& dir, double until_s, const RunOptions& options) {
+  const fs::path root(dir);
+  if (!fs::is_directory(root)) throw InputError(dir + ": no such run directory");
+  for (const char* need : {"config.toml", "events.jsonl", "checkpoints"})
+    if (!fs::exists(root / need))
+      throw InputError(dir + ": not a shearcell run directory (no " + std::string(need) + ")");
 
-  Progress progress(o, config.progress_every_s, plan.back().end_step, config.model.dt_s);
-  enter_phase(sim, 0, plan[0]);
-  event("phase_started", JsonObject().add("phase", plan[0].name));
-  run_plan(
-      sim, plan,
-      [&](const std::string& type, const std::string& phase) {
-        event(type, JsonObject().add("phase", phase));
-      },
-      [&] {
-        const std::size_t ph = std::min<std::size_t>(sim.state().phase, plan.size() - 1);
-        progress.maybe_report(sim.state(), plan[ph].name);
-      });
-  progress.finish();
+  const std::string log_text = read_file(root / "events.jsonl");
+  const LogCheck log = check_event_log(log_text);
+  std::string notes;
+  // Newest checkpoint first; a damaged one is reported and the previous one is used.
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(root / "checkpoints"))
+    if (e.path().extension() == ".h5") files.push_back(e.path());
+  std::sort(files.rbegin(), files.rend());
+  for (const fs::path& file : files) {
+    Checkpoint c;
+    try {
+      c = read_checkpoint(file.string());
+    } catch (const CheckpointError& e) {
+      if (std::string(e.what()).find("format version") != std::string::npos ||
+          std::string(e.what()).find("not a shearcell checkpoint") != std::string::npos)
+        throw InputError(e.what());
+      notes += "warning: skipping " + file.string() + ": " + e.what() + "\n";
+      continue;
+    }
+    // The log must continue the checkpoint's own copy, and (when it got that far) say the
+    // checkpoint was written, with the same hash.
+    if (log_text.compare(0, c.events.size(), c.events) != 0 ||
+        check_event_log(c.events).events.size() > log.events.size()) {
+      notes += "warning: skipping " + file.string() + ": the event log does not continue it\n";
+      continue;
+    }
+    std::size_t keep = check_event_log(c.events).events.size();
+    const std::string rel = "checkpoints/" + file.filename().string();
+    bool logged = false;
+    if (keep < log.events.size() && log.events[keep].type == "checkpoint_written" &&
+        log.events[keep].payload.find("\"" + rel + "\"") != std::string::npos) {
+      if (log.events[keep].state_hash != c.state_hash) {
+        notes += "warning: skipping " + file.string() + ": its hash differs from the event log's\n";
+        continue;
+      }
+      ++keep;
+      logged = true;
+      // A run that ended cleanly (finished or stopped by a signal) keeps its closing event.
+      if (keep + 1 == log.events.size() &&
+          (log.events[keep].type == "run_finished" || log.events[keep].type == "stopped"))
+        ++keep;
+    }
+    const std::string toml = read_file(root / "config.toml");
+    if (toml != c.config_toml)
+      throw InputError((root / "config.toml").string() +
+                       ": differs from the config the run was started with; a run's config cannot change "
+                       "on resume (branch the run instead)");
+    Config config = load_config((root / "config.toml").string());
+    if (until_s > 0.0) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%.17g", until_s);
+      config = load_config((root / "config.toml").string(),
+                           {std::string(config.scene == Scene::couette ? "shear.until=" : "particles.until=") + buf});
+    }
+    const double old_until = load_config((root / "config.toml").string()).until_s();
+    const PhasePlan plan = restore_scenario(config, c.state, c.props).plan;
+    if (until_s > 0.0 && steps_for(until_s, config.model.dt_s) < c.state.step)
+      throw InputError(dir + ": --until " + std::to_string(until_s) + " s is before the newest checkpoint (t = " +
+                       std::to_string(c.state.time_s) + " s)");
+    if (c.state.step >= steps_for(config.until_s(), config.model.dt_s))
+      throw RunAlreadyFinished("the run finished at t = " + std::to_string(c.state.time_s) +
+                               " s; nothing to do (resume with a later --until to go on)");
+    // Checkpoints after the one used were skipped as damaged: set them aside.
+    for (const fs::path& other : files) {
+      if (other == file) break;
+      fs::rename(other, other.string() + ".bad");
+    }
+    Scenario sc = restore_scenario(config, c.state, c.props);
+    std::unique_ptr<Run> run(new Run(config, std::move(sc), dir, options));
+    run->config_toml_ = toml;  // the run's config stays the one it was started with
+    std::string kept;
+    for (std::size_t k = 0; k < keep; ++k) kept += log.events[k].text + "\n";
+    const bool crashed = keep < log.events.size() || !log.error.empty();
+    run->log_ = EventLog::continue_after((root / "events.jsonl").string(), kept);
+    remove_segments_from((root / "frames").string(), c.state.step);
+    for (const auto& e : fs::directory_iterator(root / "checkpoints"))
+      if (e.path().extension() == ".tmp") fs::remove(e.path());
+    if (!logged)
+      run->event("checkpoint_written",
+                 JsonObject().add("file", rel).add("state_hash", c.state_hash).add("reason", "recovered on resume"));
+    run->event("resumed", JsonObject()
+                              .add("checkpoint", rel)
+                              .add("checkpoint_state_hash", c.state_hash)
+                              .add("after_crash", crashed)
+                              .add("dropped_events", static_cast<std::uint64_t>(log.events.size() - keep))
+                              .add("threads", options.threads)
+                              .add("checkpoint_build", c.build_commit + " " + c.build_compiler)
+                              .add("this_build", std::string(build::commit) + " " + build::compiler));
+    if (c.build_commit != build::commit || c.build_compiler != build::compiler || c.build_flags != build::flags)
+      notes += "warning: the checkpoint was written by build " + c.build_commit + " (" + c.build_compiler +
+               "); this is " + build::commit + " (" + build::compiler +
+               "): results may differ from the run that never stopped\n";
+    if (until_s > 0.0 && until_s != old_until) {
+      run->event("parameter_changed", JsonObject().add("key", "until_s").add("from", old_until).add("to", until_s));
+      // A finished run whose end moves later continues its last phase.
+      Simulation& sim = run->sc_.sim;
+      if (sim.state().phase >= run->sc_.plan.size() && sim.state().step < run->sc_.plan.back().end_step)
+        sim.set_phase(static_cast<std::uint32_t>(run->sc_.plan.size() - 1));
+    }
+    if (crashed) notes += "resumed after an interrupted run: events after " + rel + " were dropped\n";
+    notes += "resuming from " + rel + " (step " + std::to_string(c.state.step) + ", t = " +
+             std::to_string(c.state.time_s) + " s)\n";
+    run->notes_ = notes;
+    return run;
+  }
+  throw InputError(notes + dir + ": no valid checkpoint to resume from");
+}
 
+bool Run::finished() const { return sc_.sim.state().phase >= sc_.plan.size(); }
+
+void Run::event(const std::string& type, const JsonObject& payload) {
+  const Simulation& sim = sc_.sim;
+  log_->append(type, sim.state().step, sim.state().time_s, hash_hex(state_hash(sim.state(), sim.properties())),
+               payload);
+}
+
+void Run::frame() {
+  const Simulation& sim = sc_.sim;
+  if (!segment_)
+    segment_ = std::make_unique<FrameSegment>((fs::path(dir_) / "frames").string(), sim.state().step,
+                                              sim.properties().size());
+  segment_->append(sim.state(), state_hash(sim.state(), sim.properties()));
+}
+
+void Run::close_segment() {
+  if (!segment_) return;
+  segment_->close();
+  segment_.reset();
+}
+
+void Run::checkpoint(const std::string& why) {
+  const Simulation& sim = sc_.sim;
+  const std::string rel = "checkpoints/" + checkpoint_name(sim.state().step, sim.state().phase);
+  const fs::path path = fs::path(dir_) / rel;
+  if (fs::exists(path)) return;  // this very state is already saved
+  close_segment();
+  const std::string hash = write_checkpoint(path.string(), sim.state(), sim.properties(), config_toml_,
+                                            read_file(fs::path(dir_) / "events.jsonl"));
+  event("checkpoint_written", JsonObject().add("file", rel).add("state_hash", hash).add("reason", why));
+}
+
+bool Run::stop_requested() const { return options_.handle_signals && g_signal != 0; }
+
+RunResult Run::execute() {
+  SignalGuard guard(options_.handle_signals);
+  Simulation& sim = sc_.sim;
+  const PhasePlan& plan = sc_.plan;
+  Progress progress(options_, config_.progress_every_s, plan.back().end_step, config_.model.dt_s, sim.state().step);
   RunResult result;
+  const auto phase_name = [&] {
+    return plan[std::min<std::size_t>(sim.state().phase, plan.size() - 1)].name;
+  };
+  // Steps where something is written: frames and periodic checkpoints fall on multiples of
+  // their intervals in absolute steps, so a resumed run writes them where the original did.
+  const auto next_multiple = [](std::uint64_t step, std::uint64_t every_steps) {
+    return every_steps == 0 ? UINT64_MAX : (step / every_steps + 1) * every_steps;
+  };
+  const std::uint64_t stop_step = steps_for(config_.until_s(), config_.model.dt_s);
+  bool stopped = false;
+  while (!finished() && !stopped) {
+    const std::uint32_t ph = sim.state().phase;
+    if (sim.state().step >= plan[ph].end_step) {
+      event("phase_finished", JsonObject().add("phase", plan[ph].name));
+      if (ph + 1 == plan.size()) {
+        sim.set_phase(ph + 1);
+        break;
+      }
+      enter_phase(sim, ph + 1, plan[ph + 1]);
+      event("phase_started", JsonObject().add("phase", plan[ph + 1].name));
+      checkpoint("phase boundary");
+      continue;
+    }
+    if (sim.state().step >= stop_step) break;  // `until` inside a phase (compression)
+    const std::uint64_t target = std::min({plan[ph].end_step, stop_step, next_multiple(sim.state().step, frame_steps_),
+                                           next_multiple(sim.state().step, checkpoint_steps_)});
+    while (sim.state().step < target && !stopped) {
+      sim.advance(std::min<std::uint64_t>(1000, target - sim.state().step));
+      progress.maybe_report(sim.state(), phase_name());
+      stopped = stop_requested();
+    }
+    if (frame_steps_ && sim.state().step % frame_steps_ == 0 && sim.state().step == target) frame();
+    if (checkpoint_steps_ && sim.state().step % checkpoint_steps_ == 0 && sim.state().step < plan[ph].end_step &&
+        sim.state().step == target)
+      checkpoint("periodic");
+  }
+  progress.finish();
+  if (stopped && finished()) stopped = false;  // the signal came as the run ended anyway
+  if (stopped) {
+    result.end = RunEnd::stopped_by_signal;
+    result.signal = g_signal;
+    checkpoint(g_signal == SIGINT ? "SIGINT" : "SIGTERM");
+    event("stopped", JsonObject().add("signal", g_signal == SIGINT ? "SIGINT" : "SIGTERM"));
+  } else {
+    checkpoint("end");
+    write_file_atomic((fs::path(dir_) / "final_state.csv").string(), particles_csv(sim));
+    event("run_finished", JsonObject()
+                              .add("steps", sim.state().step)
+                              .add("wall_s", progress.elapsed_s())
+                              .add("neighbour_rebuilds", sim.neighbours().rebuilds()));
+  }
+  close_segment();
   result.wall_s = progress.elapsed_s();
   result.steps = sim.state().step;
+  result.time_s = sim.state().time_s;
   result.state_hash = state_hash(sim.state(), sim.properties());
-  write_file_atomic(dir / "final_state.csv", particles_csv(sim));
-  event("run_finished", JsonObject()
-                            .add("steps", result.steps)
-                            .add("wall_s", result.wall_s)
-                            .add("neighbour_rebuilds", sim.neighbours().rebuilds()));
   return result;
 }
 

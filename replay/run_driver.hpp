@@ -1,40 +1,87 @@
 #pragma once
-// Runs a scenario through its phase plan into a run directory (SPEC.md §4): config.toml,
-// events.jsonl, final_state.csv. Resume and branch will enter the same loop.
+// A run directory (SPEC.md §4) and the loop that fills it: config.toml, events.jsonl,
+// checkpoints/, frames/, final_state.csv. A new run and a resumed one go through the same
+// loop, so a resumed run is the run that never stopped.
 
+#include <csignal>
 #include <cstdint>
 #include <functional>
 #include <iosfwd>
+#include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "config.hpp"
 #include "event_log.hpp"
+#include "frames.hpp"
 #include "scene_setup.hpp"
 
 namespace shearcell {
 
 struct RunOptions {
-  std::string out_dir;
   int threads = 1;
   std::ostream* progress = nullptr;  // null: silent
   bool progress_is_terminal = false;
+  bool handle_signals = true;        // SIGINT/SIGTERM: finish the step, checkpoint, stop
 };
+
+enum class RunEnd { finished, stopped_by_signal };
 
 struct RunResult {
+  RunEnd end = RunEnd::finished;
   std::uint64_t state_hash = 0;
   std::uint64_t steps = 0;
+  double time_s = 0.0;
   double wall_s = 0.0;
+  int signal = 0;
 };
 
-// Refuses (InputError) an out_dir that exists and is not an empty directory.
+// Resuming a run that has nothing left to do (not an error: exit status 0).
+class RunAlreadyFinished : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Refuses (InputError) a directory that exists and is not empty.
 void require_fresh_run_dir(const std::string& out_dir);
 
-// A new run: builds nothing on disk until the scenario exists (bad input writes nothing).
-RunResult run_new(const Config& config, Scenario scenario, const RunOptions& options);
+class Run {
+ public:
+  // A new run in `dir`; nothing is written before the scenario exists.
+  static std::unique_ptr<Run> create(const Config& config, Scenario scenario, const std::string& dir,
+                                     const RunOptions& options);
+  // Continue `dir` from its newest valid checkpoint; until_s > 0 moves the end time.
+  // Throws InputError for a directory that is not a run or cannot be resumed.
+  static std::unique_ptr<Run> resume(const std::string& dir, double until_s, const RunOptions& options);
+
+  RunResult execute();
+  bool finished() const;  // nothing left to run
+  const Simulation& simulation() const { return sc_.sim; }
+  const std::string& notes() const { return notes_; }  // what resume found and did
+
+ private:
+  Run(Config config, Scenario scenario, std::string dir, RunOptions options);
+  void event(const std::string& type, const JsonObject& payload = {});
+  void checkpoint(const std::string& why);
+  void frame();
+  void close_segment();
+  bool stop_requested() const;
+
+  Config config_;
+  std::string config_toml_;
+  Scenario sc_;
+  std::string dir_;
+  RunOptions options_;
+  std::unique_ptr<EventLog> log_;
+  std::unique_ptr<FrameSegment> segment_;
+  std::uint64_t frame_steps_ = 0, checkpoint_steps_ = 0;
+  std::string notes_;
+};
 
 // Step through the plan from the current state to its end, reporting phase boundaries.
+// `stop` is asked between chunks; true ends the loop early (returns false then).
 using PhaseEvent = std::function<void(const std::string& type, const std::string& phase)>;
-void run_plan(Simulation& sim, const PhasePlan& plan, const PhaseEvent& on_phase,
-              const std::function<void()>& on_chunk);
+bool run_plan(Simulation& sim, const PhasePlan& plan, const PhaseEvent& on_phase,
+              const std::function<void()>& on_chunk, const std::function<bool()>& stop = {});
 
 }  // namespace shearcell

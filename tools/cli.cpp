@@ -5,7 +5,10 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <csignal>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include "bench.hpp"
 #include "config.hpp"
@@ -36,25 +39,70 @@ int cmd_check(const std::string& path, const std::vector<std::string>& sets) {
   return 0;
 }
 
+RunOptions run_options(int threads) {
+  if (threads < 1) throw InputError("--threads must be at least 1");
+  omp_set_num_threads(threads);
+  RunOptions options;
+  options.threads = threads;
+  options.progress = &std::cerr;
+  options.progress_is_terminal = ::isatty(STDERR_FILENO) != 0;
+  return options;
+}
+
+int report(const std::string& dir, const RunResult& r) {
+  if (r.end == RunEnd::stopped_by_signal)
+    std::cerr << "stopped by " << (r.signal == SIGINT ? "SIGINT" : "SIGTERM") << " at t = " << r.time_s
+              << " s with a checkpoint; continue with: shearcell resume " << dir << "\n";
+  std::cerr << "results in " << dir << "/: config.toml, events.jsonl, checkpoints/, frames/, final_state.csv\n";
+  std::cout << "run_dir = " << dir << "\n";
+  std::cout << "steps = " << r.steps << "\n";
+  std::cout << "time_s = " << r.time_s << "\n";
+  std::cout << "wall_s = " << r.wall_s << "\n";
+  std::cout << "state_hash = " << hash_hex(r.state_hash) << "\n";
+  return 0;
+}
+
 int cmd_run(const std::string& path, const std::string& out, double until, int threads,
             const std::vector<std::string>& sets) {
   const Config probe = load_config(path, sets);
   const Config config = load_config(path, with_until(probe, sets, until));
   require_fresh_run_dir(out);
-  if (threads < 1) throw InputError("--threads must be at least 1");
-  omp_set_num_threads(threads);
-  Scenario scenario = build_scenario(config);
-  RunOptions options;
-  options.out_dir = out;
-  options.threads = threads;
-  options.progress = &std::cerr;
-  options.progress_is_terminal = ::isatty(STDERR_FILENO) != 0;
-  const RunResult r = run_new(config, std::move(scenario), options);
-  std::cerr << "results in " << out << "/: config.toml, events.jsonl, final_state.csv\n";
-  std::cout << "run_dir = " << out << "\n";
-  std::cout << "steps = " << r.steps << "\n";
-  std::cout << "wall_s = " << r.wall_s << "\n";
-  std::cout << "state_hash = " << hash_hex(r.state_hash) << "\n";
+  const RunOptions options = run_options(threads);
+  auto run = Run::create(config, build_scenario(config), out, options);
+  return report(out, run->execute());
+}
+
+int cmd_resume(const std::string& dir, double until, int threads) {
+  const RunOptions options = run_options(threads);
+  std::unique_ptr<Run> run;
+  try {
+    run = Run::resume(dir, until, options);
+  } catch (const RunAlreadyFinished& e) {
+    std::cerr << dir << ": " << e.what() << "\n";
+    return 0;
+  }
+  std::cerr << run->notes();
+  return report(dir, run->execute());
+}
+
+int cmd_log(const std::string& dir) {
+  const std::string path = dir + "/events.jsonl";
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(dir + ": not a shearcell run directory (no events.jsonl)");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const LogCheck check = check_event_log(ss.str());
+  for (const EventLine& e : check.events) {
+    char head[128];
+    std::snprintf(head, sizeof head, "%5llu  step %10llu  t = %11.6f s  %-18s", static_cast<unsigned long long>(e.seq),
+                  static_cast<unsigned long long>(e.step), e.time_s, e.type.c_str());
+    std::cout << head << " " << e.state_hash << "  " << e.wall_time << "  " << e.payload << "\n";
+  }
+  if (!check.error.empty()) {
+    std::cout << "event log broken: " << check.error << "\n";
+    return 1;
+  }
+  std::cout << check.events.size() << " events, hash chain intact\n";
   return 0;
 }
 
@@ -80,6 +128,15 @@ int cli_main(const std::vector<std::string>& args) {
   run->add_option("--until", until, "simulated time to stop at, s (sets shear.until / particles.until)");
   run->add_option("--threads", threads, "threads of the force loop (results do not depend on it)");
   run->add_option("--set", sets, "override a config key, key=value (repeatable)");
+
+  std::string run_dir;
+  auto* resume = app.add_subcommand("resume", "continue a run from its newest valid checkpoint");
+  resume->add_option("DIR", run_dir, "run directory")->required();
+  resume->add_option("--until", until, "simulated time to stop at, s (later than the run's end: go on)");
+  resume->add_option("--threads", threads, "threads of the force loop (results do not depend on it)");
+
+  auto* log = app.add_subcommand("log", "print a run's events and check the hash chain");
+  log->add_option("DIR", run_dir, "run directory")->required();
 
   auto* keys = app.add_subcommand("keys", "print the reference of every config key (Markdown)");
 
@@ -114,6 +171,11 @@ int cli_main(const std::vector<std::string>& args) {
       return cmd_run(config_path, out_dir, until, threads, sets);
     }
     if (bench->parsed()) return run_bench(bench_opts);
+    if (resume->parsed()) {
+      if (until < 0.0) throw InputError("--until must not be negative");
+      return cmd_resume(run_dir, until, threads);
+    }
+    if (log->parsed()) return cmd_log(run_dir);
     if (keys->parsed()) {
       std::cout << schema_markdown();
       return 0;

@@ -1,0 +1,196 @@
+#include "checkpoint.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "build_info.hpp"
+#include "hdf5_file.hpp"
+#include "state_hash.hpp"
+
+namespace shearcell {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::vector<double> interleave(const std::vector<double>& a, const std::vector<double>& b) {
+  std::vector<double> v(2 * a.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    v[2 * k] = a[k];
+    v[2 * k + 1] = b[k];
+  }
+  return v;
+}
+
+void split(const std::vector<double>& v, std::vector<double>& a, std::vector<double>& b) {
+  a.resize(v.size() / 2);
+  b.resize(v.size() / 2);
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    a[k] = v[2 * k];
+    b[k] = v[2 * k + 1];
+  }
+}
+
+}  // namespace
+
+void fsync_path(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd >= 0) {
+    ::fsync(fd);
+    ::close(fd);
+  }
+}
+
+void fsync_dir_of(const std::string& path) {
+  const std::string dir = fs::path(path).parent_path().string();
+  const int fd = ::open(dir.empty() ? "." : dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd >= 0) {
+    ::fsync(fd);
+    ::close(fd);
+  }
+}
+
+void write_file_atomic(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error(tmp + ": cannot create");
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t w = ::write(fd, text.data() + done, text.size() - done);
+    if (w < 0) {
+      ::close(fd);
+      throw std::runtime_error(tmp + ": write failed");
+    }
+    done += static_cast<std::size_t>(w);
+  }
+  ::fsync(fd);
+  ::close(fd);
+  fs::rename(tmp, path);
+  fsync_dir_of(path);
+}
+
+std::string write_checkpoint(const std::string& path, const State& st, const DiskProperties& props,
+                             const std::string& config_toml, const std::string& events) {
+  const std::string hash = hash_hex(state_hash(st, props));
+  const std::string tmp = path + ".tmp";
+  {
+    Hdf5File f = Hdf5File::create(tmp);
+    f.attr("/", "format", kCheckpointFormat);
+    f.attr("/", "format_version", kCheckpointVersion);
+    f.attr("/", "state_hash", hash);
+    f.attr("/", "build_version", build::version);
+    f.attr("/", "build_commit", build::commit);
+    f.attr("/", "build_compiler", build::compiler);
+    f.attr("/", "build_flags", build::flags);
+    f.attr("/", "contents",
+           "/state: what the step changes (the next step reads all of it); "
+           "/properties: per-disk constants of the scene; /config: the resolved config; "
+           "/events: the event log when this checkpoint was taken");
+    f.create_group("/state");
+    f.attr("/state", "step", st.step);
+    f.attr("/state", "time_s", st.time_s);
+    f.attr("/state", "phase", static_cast<std::uint64_t>(st.phase));
+    f.attr("/state", "rng", st.rng);
+    const WallState& w = st.walls;
+    f.create_group("/state/walls");
+    f.attr("/state/walls", "wheel_angle_rad", w.wheel_angle_rad);
+    f.attr("/state/walls", "wheel_omega_rad_s", w.wheel_omega_rad_s);
+    f.attr("/state/walls", "ring_radius_m", w.ring_radius_m);
+    f.attr("/state/walls", "ring_velocity_m_s", w.ring_velocity_m_s);
+    f.attr("/state/walls", "ramp_from_m", w.ramp_from_m);
+    f.attr("/state/walls", "ramp_to_m", w.ramp_to_m);
+    f.attr("/state/walls", "ramp_start_step", w.ramp_start_step);
+    f.attr("/state/walls", "ramp_steps", w.ramp_steps);
+    const DiskState& d = st.disks;
+    f.create_group("/state/disks");
+    f.write("/state/disks/position", interleave(d.x, d.y), 2);
+    f.write("/state/disks/velocity", interleave(d.vx, d.vy), 2);
+    f.write("/state/disks/angle", d.angle);
+    f.write("/state/disks/spin", d.spin);
+    f.write("/state/disks/force", interleave(d.fx, d.fy), 2);
+    f.write("/state/disks/torque", d.torque);
+    f.create_group("/properties");
+    f.write("/properties/radius", props.radius_m);
+    f.write("/properties/mass", props.mass_kg);
+    std::vector<std::uint8_t> kind(props.kind.size());
+    for (std::size_t k = 0; k < kind.size(); ++k) kind[k] = static_cast<std::uint8_t>(props.kind[k]);
+    f.write("/properties/kind", kind);
+    f.attr("/properties/kind", "meaning", "0 free, 1 fixed, 2 wheel wall disk, 3 ring wall disk");
+    f.write_text("/config", config_toml);
+    f.write_text("/events", events);
+    f.close();
+  }
+  fsync_path(tmp);
+  fs::rename(tmp, path);
+  fsync_dir_of(path);
+  return hash;
+}
+
+Checkpoint read_checkpoint(const std::string& path) {
+  try {
+    const Hdf5File f = Hdf5File::open_read(path);
+    if (f.attr_string("/", "format") != kCheckpointFormat)
+      throw CheckpointError(path + ": not a shearcell checkpoint (format '" + f.attr_string("/", "format") + "')");
+    const std::uint64_t version = f.attr_u64("/", "format_version");
+    if (version != kCheckpointVersion)
+      throw CheckpointError(path + ": checkpoint format version " + std::to_string(version) +
+                            " is not supported by this build (it reads version " +
+                            std::to_string(kCheckpointVersion) + ")");
+    Checkpoint c;
+    c.state_hash = f.attr_string("/", "state_hash");
+    c.build_version = f.attr_string("/", "build_version");
+    c.build_commit = f.attr_string("/", "build_commit");
+    c.build_compiler = f.attr_string("/", "build_compiler");
+    c.build_flags = f.attr_string("/", "build_flags");
+    State& st = c.state;
+    st.step = f.attr_u64("/state", "step");
+    st.time_s = f.attr_double("/state", "time_s");
+    st.phase = static_cast<std::uint32_t>(f.attr_u64("/state", "phase"));
+    st.rng = f.attr_u64("/state", "rng");
+    WallState& w = st.walls;
+    w.wheel_angle_rad = f.attr_double("/state/walls", "wheel_angle_rad");
+    w.wheel_omega_rad_s = f.attr_double("/state/walls", "wheel_omega_rad_s");
+    w.ring_radius_m = f.attr_double("/state/walls", "ring_radius_m");
+    w.ring_velocity_m_s = f.attr_double("/state/walls", "ring_velocity_m_s");
+    w.ramp_from_m = f.attr_double("/state/walls", "ramp_from_m");
+    w.ramp_to_m = f.attr_double("/state/walls", "ramp_to_m");
+    w.ramp_start_step = f.attr_u64("/state/walls", "ramp_start_step");
+    w.ramp_steps = f.attr_u64("/state/walls", "ramp_steps");
+    const auto kind = f.read_bytes("/properties/kind");
+    const std::size_t n = kind.size();
+    DiskProperties& p = c.props;
+    p.radius_m = f.read_doubles("/properties/radius", n);
+    p.mass_kg = f.read_doubles("/properties/mass", n);
+    p.kind.resize(n);
+    p.inv_mass.assign(n, 0.0);
+    p.inv_inertia.assign(n, 0.0);
+    for (std::size_t k = 0; k < n; ++k) {
+      if (kind[k] > 3) throw CheckpointError(path + ": /properties/kind has an unknown value");
+      p.kind[k] = static_cast<DiskKind>(kind[k]);
+      if (p.kind[k] == DiskKind::free) {
+        const double dia = 2.0 * p.radius_m[k];
+        p.inv_mass[k] = 1.0 / p.mass_kg[k];
+        p.inv_inertia[k] = 8.0 / (p.mass_kg[k] * dia * dia);  // as the scenes compute it
+      }
+    }
+    DiskState& d = st.disks;
+    split(f.read_doubles("/state/disks/position", n, 2), d.x, d.y);
+    split(f.read_doubles("/state/disks/velocity", n, 2), d.vx, d.vy);
+    d.angle = f.read_doubles("/state/disks/angle", n);
+    d.spin = f.read_doubles("/state/disks/spin", n);
+    split(f.read_doubles("/state/disks/force", n, 2), d.fx, d.fy);
+    d.torque = f.read_doubles("/state/disks/torque", n);
+    c.config_toml = f.read_text("/config");
+    c.events = f.read_text("/events");
+    const std::string actual = hash_hex(state_hash(st, p));
+    if (actual != c.state_hash)
+      throw CheckpointError(path + ": state hash " + actual + " does not match the recorded " + c.state_hash +
+                            " (corrupt checkpoint)");
+    return c;
+  } catch (const Hdf5Error& e) {
+    throw CheckpointError(e.what());
+  }
+}
+
+}  // namespace shearcell

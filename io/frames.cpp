@@ -1,0 +1,64 @@
+#include "frames.hpp"
+
+#include <cinttypes>
+#include <cstdio>
+#include <filesystem>
+
+#include "checkpoint.hpp"
+
+namespace shearcell {
+namespace fs = std::filesystem;
+
+FrameSegment::FrameSegment(const std::string& dir, std::uint64_t first_step, std::size_t disks)
+    : disks_(disks) {
+  char name[64];
+  std::snprintf(name, sizeof name, "segment_%012" PRIu64 ".h5", first_step);
+  final_ = (fs::path(dir) / name).string();
+  part_ = final_ + ".part";
+  file_ = Hdf5File::create(part_);
+  file_.attr("/", "format", kFramesFormat);
+  file_.attr("/", "format_version", kFramesVersion);
+  file_.attr("/", "first_step", first_step);
+  file_.attr("/", "contents",
+             "per frame: position [frame, disk, xy] m, velocity [frame, disk, xy] m/s, spin [frame, disk] "
+             "rad/s counter-clockwise, step, time_s, state_hash (XXH64 of the full state, as printed in hex)");
+  file_.create_series("/position", H5T_IEEE_F64LE, disks, 2);
+  file_.create_series("/velocity", H5T_IEEE_F64LE, disks, 2);
+  file_.create_series("/spin", H5T_IEEE_F64LE, disks, 0);
+  file_.create_series("/step", H5T_STD_U64LE, 1, 0);
+  file_.create_series("/time_s", H5T_IEEE_F64LE, 1, 0);
+  file_.create_series("/state_hash", H5T_STD_U64LE, 1, 0);
+}
+
+void FrameSegment::append(const State& st, std::uint64_t state_hash) {
+  const DiskState& d = st.disks;
+  buf_.resize(2 * disks_);
+  for (std::size_t k = 0; k < disks_; ++k) buf_[2 * k] = d.x[k], buf_[2 * k + 1] = d.y[k];
+  file_.append("/position", H5T_NATIVE_DOUBLE, buf_.data(), disks_, 2);
+  for (std::size_t k = 0; k < disks_; ++k) buf_[2 * k] = d.vx[k], buf_[2 * k + 1] = d.vy[k];
+  file_.append("/velocity", H5T_NATIVE_DOUBLE, buf_.data(), disks_, 2);
+  file_.append("/spin", H5T_NATIVE_DOUBLE, d.spin.data(), disks_, 0);
+  file_.append("/step", H5T_NATIVE_UINT64, &st.step, 1, 0);
+  file_.append("/time_s", H5T_NATIVE_DOUBLE, &st.time_s, 1, 0);
+  file_.append("/state_hash", H5T_NATIVE_UINT64, &state_hash, 1, 0);
+  ++frames_;
+}
+
+void FrameSegment::close() {
+  file_.close();
+  fsync_path(part_);
+  fs::rename(part_, final_);
+  fsync_dir_of(final_);
+}
+
+void remove_segments_from(const std::string& dir, std::uint64_t step) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    unsigned long long first = 0;
+    if (std::sscanf(name.c_str(), "segment_%llu.h5", &first) == 1 && first >= step) fs::remove(e.path());
+  }
+}
+
+}  // namespace shearcell

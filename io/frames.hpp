@@ -1,0 +1,38 @@
+#pragma once
+// Trajectory frames (SPEC.md §4): positions, velocities and spins of all disks, with step,
+// time and state hash, in zstd-compressed HDF5 segment files DIR/frames/segment_<step>.h5.
+// A segment is written as segment_<step>.h5.part and renamed when it closes (at each
+// checkpoint), so a crash loses only the open segment, which resume writes again.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "hdf5_file.hpp"
+#include "state.hpp"
+
+namespace shearcell {
+
+inline constexpr const char* kFramesFormat = "shearcell-frames";
+inline constexpr std::uint64_t kFramesVersion = 1;
+
+class FrameSegment {
+ public:
+  FrameSegment(const std::string& frames_dir, std::uint64_t first_step, std::size_t disks);
+  void append(const State& state, std::uint64_t state_hash);
+  void close();  // finish and rename to its final name
+  std::uint64_t frames() const { return frames_; }
+
+ private:
+  std::string part_, final_;
+  Hdf5File file_;
+  std::size_t disks_;
+  std::uint64_t frames_ = 0;
+  std::vector<double> buf_;
+};
+
+// Remove frame segments (open or closed) that start at or after `step`: resuming from a
+// checkpoint at `step` writes them again, identically.
+void remove_segments_from(const std::string& frames_dir, std::uint64_t step);
+
+}  // namespace shearcell
