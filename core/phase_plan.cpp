@@ -10,17 +10,18 @@ std::uint64_t steps_for(double time_s, double dt_s) {
 }
 
 PhasePlan couette_plan(const CouetteProtocol& c, double ring_radius_m, double dt_s) {
-  const std::uint64_t until = steps_for(c.until_s, dt_s);
   const std::uint64_t compress_steps = steps_for(c.compress_duration_s, dt_s);
   PhasePlan plan;
   plan.push_back({"prepare", 0, c.compress_omega_rad_s, false, 0.0, 0});
   plan.push_back({"compress", compress_steps, c.compress_omega_rad_s, true, ring_radius_m, compress_steps});
-  plan.push_back({"shear", std::max(until, compress_steps), c.shear_omega_rad_s, false, 0.0, 0});
+  plan.push_back({"shear", kOpenEnded, c.shear_omega_rad_s, false, 0.0, 0});
   return plan;
 }
 
 PhasePlan particles_plan(double until_s, double dt_s) {
-  return {{"run", steps_for(until_s, dt_s), 0.0, false, 0.0, 0}};
+  (void)until_s;
+  (void)dt_s;
+  return {{"run", kOpenEnded, 0.0, false, 0.0, 0}};
 }
 
 void enter_phase(Simulation& sim, std::uint32_t index, const PhaseSpec& phase) {

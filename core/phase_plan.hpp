@@ -21,6 +21,10 @@ struct PhaseSpec {
 
 using PhasePlan = std::vector<PhaseSpec>;
 
+// The last phase of a plan has no end of its own: a run stops at its `until` time, and a
+// later `until` (resume) simply goes on in it.
+inline constexpr std::uint64_t kOpenEnded = ~std::uint64_t{0};
+
 struct CouetteProtocol {
   double compress_omega_rad_s = 0.1;
   double compress_duration_s = 2.0;
@@ -30,8 +34,8 @@ struct CouetteProtocol {
 
 std::uint64_t steps_for(double time_s, double dt_s);
 
-// prepare (ends at step 0), compress (ring to R_o), shear (to `until`). A run stops at
-// `until` even when that falls inside compression.
+// prepare (ends at step 0), compress (ring to R_o), shear (open-ended). A run stops at
+// `until`, also when that falls inside compression.
 PhasePlan couette_plan(const CouetteProtocol& protocol, double ring_radius_m, double dt_s);
 PhasePlan particles_plan(double until_s, double dt_s);
 

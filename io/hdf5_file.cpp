@@ -14,6 +14,7 @@ H5Id dataset_props(int rank, const hsize_t* chunk) {
   H5Pset_shuffle(dcpl.get());
   const unsigned level = kZstdLevel;
   H5Pset_filter(dcpl.get(), kZstdFilterId, H5Z_FLAG_MANDATORY, 1, &level);
+  H5Pset_fletcher32(dcpl.get());  // a checksum per chunk, checked on every read
   return dcpl;
 }
 
@@ -49,7 +50,12 @@ Hdf5File Hdf5File::create(const std::string& path) {
   init_hdf5();
   Hdf5File f;
   f.path_ = path;
-  f.file_ = H5Id(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+  // The 1.8 file format and later checksum their metadata too.
+  H5Id fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+  H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_LATEST);
+  H5Id fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
+  H5Pset_obj_track_times(fcpl.get(), 0);
+  f.file_ = H5Id(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()), H5Fclose);
   if (!f.file_.valid()) f.fail("cannot create HDF5 file");
   return f;
 }

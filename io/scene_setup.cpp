@@ -75,16 +75,19 @@ std::vector<std::pair<std::string, std::string>> check_report(const Config& c) {
     r.emplace_back("steps_per_rotation",
                    omega > 0 ? num(std::round(2.0 * M_PI / (omega * c.model.dt_s))) : "inf");
     const PhasePlan plan = couette_plan(c.protocol, p.ring_radius_m, c.model.dt_s);
+    const std::uint64_t stop = steps_for(c.protocol.until_s, c.model.dt_s);
     std::string phases;
     std::uint64_t begin = 0;
     for (const PhaseSpec& ph : plan) {
+      if (begin > stop) break;
       if (!phases.empty()) phases += ", ";
+      const std::uint64_t end = std::min(ph.end_step, stop);
       phases += ph.name + " " + num(static_cast<double>(begin) * c.model.dt_s) + "-" +
-                num(static_cast<double>(ph.end_step) * c.model.dt_s) + " s";
+                num(static_cast<double>(end) * c.model.dt_s) + " s";
       begin = ph.end_step;
     }
     r.emplace_back("phases", phases);
-    r.emplace_back("total_steps", std::to_string(plan.back().end_step));
+    r.emplace_back("total_steps", std::to_string(stop));
   } else {
     const auto disks = read_particles_csv(c.particles_file);
     std::size_t fixed = 0;

@@ -32,7 +32,13 @@ size_t zstd_filter(unsigned flags, size_t cd_nelmts, const unsigned cd_values[],
   const size_t bound = ZSTD_compressBound(nbytes);
   void* out = std::malloc(bound);
   if (!out) return 0;
-  const size_t got = ZSTD_compress(out, bound, *buf, nbytes, level);
+  // With the frame checksum, a damaged chunk fails to decompress instead of decoding to
+  // different numbers.
+  ZSTD_CCtx* cctx = ZSTD_createCCtx();
+  ZSTD_CCtx_setParameter(cctx, ZSTD_c_compressionLevel, level);
+  ZSTD_CCtx_setParameter(cctx, ZSTD_c_checksumFlag, 1);
+  const size_t got = ZSTD_compress2(cctx, out, bound, *buf, nbytes);
+  ZSTD_freeCCtx(cctx);
   if (ZSTD_isError(got)) {
     std::free(out);
     return 0;

@@ -124,26 +124,22 @@ void require_fresh_run_dir(const std::string& out_dir) {
     throw InputError(out_dir + ": --out is not empty; choose a new directory (runs are never overwritten)");
 }
 
-bool run_plan(Simulation& sim, const PhasePlan& plan, const PhaseEvent& on_phase,
-              const std::function<void()>& on_chunk, const std::function<bool()>& stop) {
-  constexpr std::uint64_t kChunk = 1000;  // steps between looks at the clock and signals
+void run_plan(Simulation& sim, const PhasePlan& plan, std::uint64_t stop_step, const PhaseEvent& on_phase) {
   while (sim.state().phase < plan.size()) {
     const std::uint32_t ph = sim.state().phase;
     if (sim.state().step >= plan[ph].end_step) {
-      on_phase("phase_finished", plan[ph].name);
+      if (on_phase) on_phase("phase_finished", plan[ph].name);
       if (ph + 1 == plan.size()) {
         sim.set_phase(ph + 1);
-        break;
+        return;
       }
       enter_phase(sim, ph + 1, plan[ph + 1]);
-      on_phase("phase_started", plan[ph + 1].name);
+      if (on_phase) on_phase("phase_started", plan[ph + 1].name);
       continue;
     }
-    sim.advance(std::min(kChunk, plan[ph].end_step - sim.state().step));
-    on_chunk();
-    if (stop && stop()) return false;
+    if (sim.state().step >= stop_step) return;
+    sim.advance(std::min(plan[ph].end_step, stop_step) - sim.state().step);
   }
-  return true;
 }
 
 Run::Run(Config config, Scenario scenario, std::string dir, RunOptions options)
@@ -279,13 +275,8 @@ std::unique_ptr<Run> Run::resume(const std::string& dir, double until_s, const R
       notes += "warning: the checkpoint was written by build " + c.build_commit + " (" + c.build_compiler +
                "); this is " + build::commit + " (" + build::compiler +
                "): results may differ from the run that never stopped\n";
-    if (until_s > 0.0 && until_s != old_until) {
+    if (until_s > 0.0 && until_s != old_until)
       run->event("parameter_changed", JsonObject().add("key", "until_s").add("from", old_until).add("to", until_s));
-      // A finished run whose end moves later continues its last phase.
-      Simulation& sim = run->sc_.sim;
-      if (sim.state().phase >= run->sc_.plan.size() && sim.state().step < run->sc_.plan.back().end_step)
-        sim.set_phase(static_cast<std::uint32_t>(run->sc_.plan.size() - 1));
-    }
     if (crashed) notes += "resumed after an interrupted run: events after " + rel + " were dropped\n";
     notes += "resuming from " + rel + " (step " + std::to_string(c.state.step) + ", t = " +
              std::to_string(c.state.time_s) + " s)\n";
@@ -295,7 +286,10 @@ std::unique_ptr<Run> Run::resume(const std::string& dir, double until_s, const R
   throw InputError(notes + dir + ": no valid checkpoint to resume from");
 }
 
-bool Run::finished() const { return sc_.sim.state().phase >= sc_.plan.size(); }
+bool Run::finished() const {
+  return sc_.sim.state().phase >= sc_.plan.size() ||
+         sc_.sim.state().step >= steps_for(config_.until_s(), config_.model.dt_s);
+}
 
 void Run::event(const std::string& type, const JsonObject& payload) {
   const Simulation& sim = sc_.sim;
@@ -334,7 +328,8 @@ RunResult Run::execute() {
   SignalGuard guard(options_.handle_signals);
   Simulation& sim = sc_.sim;
   const PhasePlan& plan = sc_.plan;
-  Progress progress(options_, config_.progress_every_s, plan.back().end_step, config_.model.dt_s, sim.state().step);
+  const std::uint64_t stop_step = steps_for(config_.until_s(), config_.model.dt_s);
+  Progress progress(options_, config_.progress_every_s, stop_step, config_.model.dt_s, sim.state().step);
   RunResult result;
   const auto phase_name = [&] {
     return plan[std::min<std::size_t>(sim.state().phase, plan.size() - 1)].name;
@@ -344,9 +339,8 @@ RunResult Run::execute() {
   const auto next_multiple = [](std::uint64_t step, std::uint64_t every_steps) {
     return every_steps == 0 ? UINT64_MAX : (step / every_steps + 1) * every_steps;
   };
-  const std::uint64_t stop_step = steps_for(config_.until_s(), config_.model.dt_s);
   bool stopped = false;
-  while (!finished() && !stopped) {
+  while (sim.state().phase < plan.size() && !stopped) {
     const std::uint32_t ph = sim.state().phase;
     if (sim.state().step >= plan[ph].end_step) {
       event("phase_finished", JsonObject().add("phase", plan[ph].name));

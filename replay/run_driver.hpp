@@ -78,10 +78,9 @@ class Run {
   std::string notes_;
 };
 
-// Step through the plan from the current state to its end, reporting phase boundaries.
-// `stop` is asked between chunks; true ends the loop early (returns false then).
+// Step through the plan from the current state to `stop_step`, entering phases as they
+// come (for tools and tests that need no run directory).
 using PhaseEvent = std::function<void(const std::string& type, const std::string& phase)>;
-bool run_plan(Simulation& sim, const PhasePlan& plan, const PhaseEvent& on_phase,
-              const std::function<void()>& on_chunk, const std::function<bool()>& stop = {});
+void run_plan(Simulation& sim, const PhasePlan& plan, std::uint64_t stop_step, const PhaseEvent& on_phase = {});
 
 }  // namespace shearcell

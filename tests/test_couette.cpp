@@ -113,13 +113,13 @@ until = 8.5
   const Config c = load_config(cfg);
   Scenario sc = build_scenario(c);
   Simulation& sim = sc.sim;
-  run_plan(sim, PhasePlan(sc.plan.begin(), sc.plan.begin() + 2), [](auto&, auto&) {}, [] {});
+  enter_phase(sim, 0, sc.plan[0]);
+  run_plan(sim, sc.plan, sc.plan[1].end_step + 1);  // through compression into shear
   const auto& s = sim.state().disks;
   const double theta0 = std::atan2(s.y[0], s.x[0]);
   double theta = theta0, turned = 0.0, spin_sum = 0.0;
   std::uint64_t samples = 0;
-  enter_phase(sim, 2, sc.plan[2]);
-  while (sim.state().step < sc.plan[2].end_step) {
+  while (sim.state().step < steps_for(8.5, c.model.dt_s)) {
     sim.advance(10);
     const double now = std::atan2(s.y[0], s.x[0]);
     turned += std::remainder(now - theta, 2 * M_PI);

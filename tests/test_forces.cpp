@@ -38,7 +38,7 @@ TEST_CASE("the fast force kernel equals the reference loop on a compressed Couet
   const Config c = load_config(test::source_path("configs/paper/nu0804.toml"), {"shear.until=2.2"});
   Scenario sc = build_scenario(c);
   enter_phase(sc.sim, 0, sc.plan[0]);
-  run_plan(sc.sim, sc.plan, [](auto&, auto&) {}, [] {});
+  run_plan(sc.sim, sc.plan, steps_for(2.2, c.model.dt_s));
   require_kernels_agree(sc.sim);
   // The other kernel variants (attraction clamped, bottom friction off) on the same state.
   Model m = sc.sim.model();

@@ -28,12 +28,8 @@ int run_bench(const BenchOptions& o) {
 
   // Warm up through the plan (compression included) to the timing window.
   const std::uint64_t warm_steps = steps_for(o.warmup_s, config.model.dt_s);
-  PhasePlan warm = sc.plan;
-  for (auto& ph : warm) ph.end_step = std::min(ph.end_step, warm_steps);
-  enter_phase(sc.sim, 0, warm[0]);
-  run_plan(sc.sim, warm, [](auto&, auto&) {}, [] {});
-  const std::uint32_t phase = std::min<std::uint32_t>(sc.sim.state().phase, static_cast<std::uint32_t>(sc.plan.size() - 1));
-  enter_phase(sc.sim, phase, sc.plan[phase]);
+  enter_phase(sc.sim, 0, sc.plan[0]);
+  run_plan(sc.sim, sc.plan, warm_steps);
 
   const double omega = sc.sim.state().walls.wheel_omega_rad_s;
   const std::size_t n = sc.sim.properties().size();

@@ -1,0 +1,243 @@
+// Stop and resume, by choice or by crash: the resumed run is the run that never stopped
+// (SPEC.md §3.2, §4).
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <filesystem>
+#include <map>
+#include <thread>
+
+#include "checkpoint.hpp"
+#include "event_log.hpp"
+#include "hdf5_file.hpp"
+#include "rng.hpp"
+#include "test_support.hpp"
+
+extern char** environ;
+
+using namespace shearcell;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kCell = test::source_path("tests/data/small_cell.toml");
+
+// checkpoint file -> state hash, as the run's event log records them.
+std::map<std::string, std::string> logged_checkpoints(const std::string& dir) {
+  std::map<std::string, std::string> out;
+  for (const EventLine& e : check_event_log(test::read_text(dir + "/events.jsonl")).events) {
+    if (e.type != "checkpoint_written") continue;
+    const auto at = e.payload.find("checkpoints/");
+    out[e.payload.substr(at, e.payload.find('"', at) - at)] = e.state_hash;
+  }
+  return out;
+}
+
+std::vector<std::string> names_in(const std::string& dir) {
+  std::vector<std::string> out;
+  for (const auto& e : fs::directory_iterator(dir)) out.push_back(e.path().filename().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// Same checkpoints (names and hashes), byte-identical frame segments and final state.
+void require_same_run(const std::string& a, const std::string& b) {
+  CHECK(logged_checkpoints(a) == logged_checkpoints(b));
+  CHECK(names_in(a + "/checkpoints") == names_in(b + "/checkpoints"));
+  const auto frames = names_in(a + "/frames");
+  REQUIRE(frames.size() > 10);
+  CHECK(names_in(b + "/frames") == frames);
+  for (const std::string& f : frames) {
+    INFO(f);
+    CHECK(test::read_text(a + "/frames/" + f) == test::read_text(b + "/frames/" + f));
+  }
+  CHECK(test::read_text(a + "/final_state.csv") == test::read_text(b + "/final_state.csv"));
+}
+
+pid_t spawn(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  std::string bin = SHEARCELL_BINARY;
+  argv.push_back(bin.data());
+  std::vector<std::string> copy = args;
+  for (auto& a : copy) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+  pid_t pid = -1;
+  REQUIRE(posix_spawn(&pid, bin.c_str(), &actions, nullptr, argv.data(), environ) == 0);
+  posix_spawn_file_actions_destroy(&actions);
+  return pid;
+}
+
+int wait_exit(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+}
+
+}  // namespace
+
+TEST_CASE("a run stopped halfway and resumed on another thread count is the run that never stopped",
+          "[resume]") {
+  test::TempDir dir;
+  REQUIRE(test::run_cli({"run", kCell, "--out", dir / "whole", "--threads", "2"}).status == 0);
+  REQUIRE(test::run_cli({"run", kCell, "--out", dir / "halves", "--until", "1.5", "--threads", "1"}).status == 0);
+  const auto r = test::run_cli({"resume", dir / "halves", "--until", "3.0", "--threads", "2"});
+  REQUIRE(r.status == 0);
+  const std::string whole_hash = logged_checkpoints(dir / "whole").rbegin()->second;
+  CHECK(test::output_value(r.out, "state_hash") == whole_hash);
+  require_same_run(dir / "whole", dir / "halves");
+  // Resuming a finished run says so, changes nothing and exits 0.
+  const std::string log_before = test::read_text(dir / "halves/events.jsonl");
+  const auto again = test::run_cli({"resume", dir / "halves"});
+  CHECK(again.status == 0);
+  CHECK(again.err.find("nothing to do") != std::string::npos);
+  CHECK(test::read_text(dir / "halves/events.jsonl") == log_before);
+}
+
+TEST_CASE("a run killed at random moments and resumed each time ends as the uninterrupted run",
+          "[resume][crash]") {
+  test::TempDir dir;
+  REQUIRE(test::run_cli({"run", kCell, "--out", dir / "whole"}).status == 0);
+  const std::string crashed = dir / "crashed";
+  std::uint64_t rng = 2026;
+  bool started = false;
+  for (int kill_no = 0; kill_no < 5; ++kill_no) {
+    const pid_t pid = started ? spawn({"resume", crashed}) : spawn({"run", kCell, "--out", crashed});
+    const auto delay = std::chrono::milliseconds(100 + static_cast<int>(400 * uniform01(rng)));
+    std::this_thread::sleep_for(delay);
+    kill(pid, SIGKILL);
+    wait_exit(pid);
+    started = fs::exists(fs::path(crashed) / "checkpoints") &&
+              !names_in(crashed + "/checkpoints").empty();
+    // Whatever the moment, every checkpoint under a final name is whole.
+    if (fs::exists(fs::path(crashed) / "checkpoints"))
+      for (const auto& name : names_in(crashed + "/checkpoints")) {
+        if (fs::path(name).extension() != ".h5") continue;
+        INFO("kill " << kill_no << " after " << delay.count() << " ms: " << name);
+        CHECK_NOTHROW(read_checkpoint(crashed + "/checkpoints/" + name));
+      }
+    if (!started) fs::remove_all(crashed);  // killed before its first checkpoint: start again
+  }
+  REQUIRE(started);
+  const auto r = test::run_cli({"resume", crashed});  // to the end, or "nothing to do"
+  REQUIRE(r.status == 0);
+  require_same_run(dir / "whole", crashed);
+}
+
+TEST_CASE("SIGTERM and SIGINT stop a run cleanly with a checkpoint, and resume goes on identically",
+          "[resume][signals]") {
+  test::TempDir dir;
+  REQUIRE(test::run_cli({"run", kCell, "--out", dir / "whole"}).status == 0);
+  for (const int sig : {SIGTERM, SIGINT}) {
+    const std::string run = dir / (sig == SIGTERM ? "term" : "int");
+    const pid_t pid = spawn({"run", kCell, "--out", run, "--set", "output.checkpoint_every=0"});
+    std::this_thread::sleep_for(std::chrono::milliseconds(600));
+    kill(pid, sig);
+    CHECK(wait_exit(pid) == 0);
+    const auto events = check_event_log(test::read_text(run + "/events.jsonl")).events;
+    REQUIRE(events.size() >= 2);
+    CHECK(events.back().type == "stopped");
+    CHECK(events[events.size() - 2].type == "checkpoint_written");
+    CHECK_FALSE(fs::exists(run + "/final_state.csv"));
+    const auto r = test::run_cli({"resume", run});
+    REQUIRE(r.status == 0);
+    CHECK(test::output_value(r.out, "state_hash") == logged_checkpoints(dir / "whole").rbegin()->second);
+    CHECK(test::read_text(run + "/final_state.csv") == test::read_text(dir / "whole/final_state.csv"));
+  }
+}
+
+TEST_CASE("a damaged newest checkpoint is reported and the previous one is used", "[resume]") {
+  test::TempDir dir;
+  REQUIRE(test::run_cli({"run", kCell, "--out", dir / "whole"}).status == 0);
+  const std::string final_hash = logged_checkpoints(dir / "whole").rbegin()->second;
+  for (const char* damage : {"truncated", "one byte flipped"}) {
+    SECTION(damage) {
+      const std::string run = dir / "damaged";
+      REQUIRE(test::run_cli({"run", kCell, "--out", run, "--until", "2.0"}).status == 0);
+      const auto ckpts = names_in(run + "/checkpoints");
+      const std::string newest = run + "/checkpoints/" + ckpts.back();
+      const auto size = fs::file_size(newest);
+      if (std::string(damage) == "truncated") {
+        fs::resize_file(newest, size / 2);
+      } else {
+        // One bit in the middle of the stored (compressed) positions.
+        haddr_t addr = 0;
+        hsize_t chunk_bytes = 0;
+        {
+          const Hdf5File f = Hdf5File::open_read(newest);
+          H5Id ds(H5Dopen2(f.id(), "/state/disks/position", H5P_DEFAULT), H5Dclose);
+          hsize_t offset[2];
+          unsigned mask = 0;
+          H5Id space(H5Dget_space(ds.get()), H5Sclose);
+          REQUIRE(H5Dget_chunk_info(ds.get(), space.get(), 0, offset, &mask, &addr, &chunk_bytes) >= 0);
+        }
+        std::string bytes = test::read_text(newest);
+        const std::size_t at = static_cast<std::size_t>(addr + chunk_bytes / 2);
+        bytes[at] = static_cast<char>(bytes[at] ^ 0x10);
+        test::write_text(newest, bytes);
+      }
+      CHECK_THROWS_AS(read_checkpoint(newest), CheckpointError);
+      const auto r = test::run_cli({"resume", run, "--until", "3.0"});
+      REQUIRE(r.status == 0);
+      CHECK(r.err.find("skipping") != std::string::npos);
+      CHECK(r.err.find(ckpts.back()) != std::string::npos);
+      CHECK(test::output_value(r.out, "state_hash") == final_hash);
+      CHECK(test::read_text(run + "/final_state.csv") == test::read_text(dir / "whole/final_state.csv"));
+    }
+  }
+}
+
+TEST_CASE("an edited event line breaks the hash chain and is reported", "[resume]") {
+  test::TempDir dir;
+  REQUIRE(test::run_cli({"run", kCell, "--out", dir / "run", "--until", "0.5"}).status == 0);
+  CHECK(test::run_cli({"log", dir / "run"}).status == 0);
+  std::string log = test::read_text(dir / "run/events.jsonl");
+  const auto at = log.find("\"phase\":\"compress\"");
+  REQUIRE(at != std::string::npos);
+  log.replace(at, 18, "\"phase\":\"compresS\"");
+  test::write_text(dir / "run/events.jsonl", log);
+  const auto r = test::run_cli({"log", dir / "run"});
+  CHECK(r.status == 1);
+  CHECK(r.out.find("breaks the hash chain") != std::string::npos);
+  CHECK_FALSE(check_event_log(log).error.empty());
+}
+
+TEST_CASE("resume refuses what is not a resumable run with status 2 and changes nothing", "[resume][input]") {
+  test::TempDir dir;
+  SECTION("missing directory") {
+    const auto r = test::run_cli({"resume", dir / "nope"});
+    CHECK(r.status == 2);
+    CHECK(r.err.find("no such run directory") != std::string::npos);
+    CHECK_FALSE(fs::exists(dir / "nope"));
+  }
+  SECTION("a directory that is not a run") {
+    fs::create_directories(dir / "other");
+    test::write_text(dir / "other/notes.txt", "hello");
+    const auto r = test::run_cli({"resume", dir / "other"});
+    CHECK(r.status == 2);
+    CHECK(r.err.find("not a shearcell run directory") != std::string::npos);
+    CHECK(names_in(dir / "other") == std::vector<std::string>{"notes.txt"});
+  }
+  SECTION("a checkpoint of an incompatible format version") {
+    REQUIRE(test::run_cli({"run", kCell, "--out", dir / "run", "--until", "0.5"}).status == 0);
+    for (const auto& name : names_in(dir / "run/checkpoints")) {
+      Hdf5File f = Hdf5File::open_write(dir / ("run/checkpoints/" + name));
+      H5Adelete(f.id(), "format_version");
+      f.attr("/", "format_version", std::uint64_t{99});
+      f.close();
+    }
+    const std::string log_before = test::read_text(dir / "run/events.jsonl");
+    const auto r = test::run_cli({"resume", dir / "run", "--until", "1.0"});
+    CHECK(r.status == 2);
+    CHECK(r.err.find("format version 99") != std::string::npos);
+    CHECK(test::read_text(dir / "run/events.jsonl") == log_before);
+  }
+}
