@@ -8,6 +8,7 @@ add_library(shearcell_core
   simulation.cpp
   state_hash.cpp
   walls.cpp
+  watchdog.cpp
 )
 target_include_directories(shearcell_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(shearcell_core PUBLIC OpenMP::OpenMP_CXX PRIVATE PkgConfig::XXHASH)

@@ -63,6 +63,11 @@ const std::vector<KeySpec>& config_schema() {
        "simulated time between periodic checkpoints; 0: only at phase boundaries, the end and on signals"},
       {"output.frame_every", 'r', "0.5", "s", "non-negative", "all",
        "simulated time between trajectory frames; 0: no frames"},
+      {"watchdog.max_overlap", 'r', "0.1", "d", "non-negative", "all",
+       "stop with exit status 3 when an overlap exceeds this fraction of the smallest free diameter; 0: off"},
+      {"watchdog.max_speed", 'r', "10", "m/s", "non-negative", "all",
+       "stop with exit status 3 when a disk is faster than this; 0: off"},
+      {"watchdog.every", 'i', "100", "steps", "non-negative", "all", "steps between watchdog checks; 0: off"},
       {"output.progress_every", 'r', "5", "s (wall)", "positive", "all",
        "interval of the plain progress lines when not on a terminal"},
   };
@@ -260,6 +265,9 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
   c.progress_every_s = real(c, "output.progress_every");
   c.checkpoint_every_s = real(c, "output.checkpoint_every");
   c.frame_every_s = real(c, "output.frame_every");
+  c.watchdog_every = static_cast<std::uint64_t>(integer(c, "watchdog.every"));
+  c.watchdog.max_speed_m_s = real(c, "watchdog.max_speed");
+  const double overlap_fraction = real(c, "watchdog.max_overlap");
 
   std::vector<double> free_masses;
   bool has_immovable = false;
@@ -297,6 +305,11 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
       throw InputError(path + ": keys 'disks.n_small', 'disks.n_large': more disks than fit the ring "
                        "(packing fraction " + fmt_double(L.packing_fraction) +
                        " above the hexagonal limit 0.9069)");
+    c.watchdog.max_overlap_m = overlap_fraction * std::min(p.n_small > 0 ? p.small.diameter_m : 1.0,
+                                                           p.n_large > 0 ? p.large.diameter_m : 1.0);
+    c.watchdog.annulus = true;
+    c.watchdog.inner_radius_m = p.wheel_radius_m;
+    c.watchdog.ring_margin_m = 0.5 * p.wall_disk_diameter_m;
     if (p.n_small > 0) free_masses.push_back(p.small.mass_kg);
     if (p.n_large > 0) free_masses.push_back(p.large.mass_kg);
     has_immovable = true;
@@ -309,12 +322,16 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
     c.values["particles.file"] = c.particles_file;
     c.particles_until_s = real(c, "particles.until");
     std::set<double> masses;
+    double smallest = std::numeric_limits<double>::infinity();
     for (const DiskRecord& r : read_particles_csv(c.particles_file)) {
-      if (r.fixed)
+      if (r.fixed) {
         has_immovable = true;
-      else if (r.mass > 0.0)
-        masses.insert(r.mass);
+      } else {
+        if (r.mass > 0.0) masses.insert(r.mass);
+        smallest = std::min(smallest, r.diameter);
+      }
     }
+    if (std::isfinite(smallest)) c.watchdog.max_overlap_m = overlap_fraction * smallest;
     free_masses.assign(masses.begin(), masses.end());
     if (free_masses.empty())
       throw InputError(c.particles_file + ": no free (fixed = 0) disk with a positive mass");

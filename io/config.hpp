@@ -12,6 +12,7 @@
 #include "couette_scene.hpp"
 #include "model.hpp"
 #include "phase_plan.hpp"
+#include "watchdog.hpp"
 
 namespace shearcell {
 
@@ -45,6 +46,8 @@ struct Config {
   double progress_every_s = 5.0;
   double checkpoint_every_s = 10.0;
   double frame_every_s = 0.5;
+  std::uint64_t watchdog_every = 100;
+  WatchdogLimits watchdog;
 
   double until_s() const { return scene == Scene::couette ? protocol.until_s : particles_until_s; }
 };

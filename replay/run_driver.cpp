@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <ostream>
 #include <sstream>
 
@@ -340,7 +341,9 @@ RunResult Run::execute() {
     return every_steps == 0 ? UINT64_MAX : (step / every_steps + 1) * every_steps;
   };
   bool stopped = false;
-  while (sim.state().phase < plan.size() && !stopped) {
+  std::optional<Instability> unstable;
+  const std::uint64_t chunk = config_.watchdog_every > 0 ? config_.watchdog_every : 1000;
+  while (sim.state().phase < plan.size() && !stopped && !unstable) {
     const std::uint32_t ph = sim.state().phase;
     if (sim.state().step >= plan[ph].end_step) {
       event("phase_finished", JsonObject().add("phase", plan[ph].name));
@@ -356,11 +359,13 @@ RunResult Run::execute() {
     if (sim.state().step >= stop_step) break;  // `until` inside a phase (compression)
     const std::uint64_t target = std::min({plan[ph].end_step, stop_step, next_multiple(sim.state().step, frame_steps_),
                                            next_multiple(sim.state().step, checkpoint_steps_)});
-    while (sim.state().step < target && !stopped) {
-      sim.advance(std::min<std::uint64_t>(1000, target - sim.state().step));
+    while (sim.state().step < target && !stopped && !unstable) {
+      sim.advance(std::min<std::uint64_t>(chunk, target - sim.state().step));
       progress.maybe_report(sim.state(), phase_name());
       stopped = stop_requested();
+      if (config_.watchdog_every > 0) unstable = check_stability(sim, config_.watchdog);
     }
+    if (unstable) break;
     if (frame_steps_ && sim.state().step % frame_steps_ == 0 && sim.state().step == target) frame();
     if (checkpoint_steps_ && sim.state().step % checkpoint_steps_ == 0 && sim.state().step < plan[ph].end_step &&
         sim.state().step == target)
@@ -368,7 +373,19 @@ RunResult Run::execute() {
   }
   progress.finish();
   if (stopped && finished()) stopped = false;  // the signal came as the run ended anyway
-  if (stopped) {
+  if (unstable) {
+    // The state is bad: no checkpoint of it; the last good one stays the newest.
+    result.end = RunEnd::unstable;
+    const Instability& u = *unstable;
+    result.instability = u.cause + " at step " + std::to_string(u.step) + ", disk " + std::to_string(u.disk) +
+                         " (value " + std::to_string(u.value) + ", limit " + std::to_string(u.limit) + ")";
+    event("instability_detected", JsonObject()
+                                      .add("cause", u.cause)
+                                      .add("disk", static_cast<std::uint64_t>(u.disk))
+                                      .add("value", u.value)
+                                      .add("limit", u.limit));
+    segment_.reset();  // the open segment stays a .part file: it is past the last checkpoint
+  } else if (stopped) {
     result.end = RunEnd::stopped_by_signal;
     result.signal = g_signal;
     checkpoint(g_signal == SIGINT ? "SIGINT" : "SIGTERM");

@@ -25,7 +25,7 @@ struct RunOptions {
   bool handle_signals = true;        // SIGINT/SIGTERM: finish the step, checkpoint, stop
 };
 
-enum class RunEnd { finished, stopped_by_signal };
+enum class RunEnd { finished, stopped_by_signal, unstable };
 
 struct RunResult {
   RunEnd end = RunEnd::finished;
@@ -34,6 +34,7 @@ struct RunResult {
   double time_s = 0.0;
   double wall_s = 0.0;
   int signal = 0;
+  std::string instability;  // what the watchdog saw
 };
 
 // Resuming a run that has nothing left to do (not an error: exit status 0).

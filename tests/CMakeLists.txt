@@ -7,6 +7,7 @@ add_executable(shearcell_tests
   test_determinism.cpp
   test_bad_input.cpp
   test_resume.cpp
+  test_watchdog.cpp
 )
 target_link_libraries(shearcell_tests PRIVATE shearcell_cli)
 target_compile_definitions(shearcell_tests PRIVATE SHEARCELL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
@@ -20,6 +21,7 @@ add_test(NAME forces COMMAND shearcell_tests "[forces]")
 add_test(NAME determinism COMMAND shearcell_tests "[determinism]")
 add_test(NAME input COMMAND shearcell_tests "[input]")
 add_test(NAME resume COMMAND shearcell_tests "[resume]")
+add_test(NAME watchdog COMMAND shearcell_tests "[watchdog]")
 add_test(NAME hdf5_readers
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_hdf5_readers.py
                  $<TARGET_FILE:shearcell> ${CMAKE_BINARY_DIR}/plugins

@@ -50,6 +50,12 @@ RunOptions run_options(int threads) {
 }
 
 int report(const std::string& dir, const RunResult& r) {
+  if (r.end == RunEnd::unstable) {
+    std::cerr << "shearcell: instability: " << r.instability << "; the run stopped, its last good checkpoint is kept ("
+              << dir << "/checkpoints)\n";
+    std::cout << "state_hash = " << hash_hex(r.state_hash) << "\n";
+    return 3;
+  }
   if (r.end == RunEnd::stopped_by_signal)
     std::cerr << "stopped by " << (r.signal == SIGINT ? "SIGINT" : "SIGTERM") << " at t = " << r.time_s
               << " s with a checkpoint; continue with: shearcell resume " << dir << "\n";
