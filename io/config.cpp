@@ -1,5 +1,6 @@
 #include "config.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -63,13 +64,13 @@ const std::vector<KeySpec>& config_schema() {
        "simulated time between periodic checkpoints; 0: only at phase boundaries, the end and on signals"},
       {"output.frame_every", 'r', "0.5", "s", "non-negative", "all",
        "simulated time between trajectory frames; 0: no frames"},
+      {"output.progress_every", 'r', "5", "s (wall)", "positive", "all",
+       "interval of the plain progress lines when not on a terminal"},
       {"watchdog.max_overlap", 'r', "0.1", "d", "non-negative", "all",
        "stop with exit status 3 when an overlap exceeds this fraction of the smallest free diameter; 0: off"},
       {"watchdog.max_speed", 'r', "10", "m/s", "non-negative", "all",
        "stop with exit status 3 when a disk is faster than this; 0: off"},
       {"watchdog.every", 'i', "100", "steps", "non-negative", "all", "steps between watchdog checks; 0: off"},
-      {"output.progress_every", 'r', "5", "s (wall)", "positive", "all",
-       "interval of the plain progress lines when not on a terminal"},
   };
   return schema;
 }
@@ -356,19 +357,24 @@ std::string resolved_toml(const Config& c) {
   std::ostringstream os;
   os << "# shearcell resolved config: every key, every default filled in.\n";
   os << "# read from " << c.path << "\n";
-  std::string section;
+  // Sections in the order they first appear in the schema, each written once.
+  std::vector<std::string> sections;
   for (const KeySpec& k : config_schema()) {
-    const auto it = c.values.find(k.key);
-    if (it == c.values.end()) continue;
     const std::string key = k.key;
     const auto dot = key.find('.');
     const std::string sec = dot == std::string::npos ? "" : key.substr(0, dot);
-    const std::string name = dot == std::string::npos ? key : key.substr(dot + 1);
-    if (sec != section) {
-      os << "\n[" << sec << "]\n";
-      section = sec;
+    if (std::find(sections.begin(), sections.end(), sec) == sections.end()) sections.push_back(sec);
+  }
+  for (const std::string& sec : sections) {
+    if (!sec.empty()) os << "\n[" << sec << "]\n";
+    for (const KeySpec& k : config_schema()) {
+      const std::string key = k.key;
+      const auto dot = key.find('.');
+      if ((dot == std::string::npos ? "" : key.substr(0, dot)) != sec) continue;
+      const auto it = c.values.find(k.key);
+      if (it == c.values.end()) continue;
+      os << (dot == std::string::npos ? key : key.substr(dot + 1)) << " = " << value_text(it->second) << "\n";
     }
-    os << name << " = " << value_text(it->second) << "\n";
   }
   return os.str();
 }

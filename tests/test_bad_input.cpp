@@ -95,3 +95,15 @@ TEST_CASE("a particle file with a bad row is refused with its line number", "[in
   CHECK(r.err.find("disks.csv:3") != std::string::npos);
   CHECK(r.err.find("diameter") != std::string::npos);
 }
+
+TEST_CASE("the resolved config reads back as the same config", "[input]") {
+  test::TempDir dir;
+  const auto r = test::run_cli({"run", test::source_path("configs/quickstart.toml"), "--out", dir / "run",
+                                "--until", "0.01"});
+  REQUIRE(r.status == 0);
+  const auto again = test::run_cli({"check", dir / "run/config.toml"});
+  REQUIRE(again.status == 0);
+  const auto orig = test::run_cli({"check", test::source_path("configs/quickstart.toml"), "--set", "shear.until=0.01"});
+  for (const char* key : {"packing_fraction", "dt_s", "n_wall_outer", "phases"})
+    CHECK(test::output_value(again.out, key) == test::output_value(orig.out, key));
+}
