@@ -1,21 +1,26 @@
 #include "bench.hpp"
 
 #include <omp.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 
 #include "build_info.hpp"
+#include "checkpoint.hpp"
 #include "config.hpp"
+#include "frames.hpp"
 #include "json.hpp"
 #include "run_driver.hpp"
 #include "scene_setup.hpp"
 #include "state_hash.hpp"
 
 namespace shearcell {
+namespace fs = std::filesystem;
 
 int run_bench(const BenchOptions& o) {
   char until[64];
@@ -39,6 +44,7 @@ int run_bench(const BenchOptions& o) {
   if (!o.json)
     std::printf("%8s %12s %16s %16s %10s %10s %10s %18s\n", "threads", "us/step", "particle-steps/s",
                 "s/rotation", "rebuilds", "pairs", "contacts", "state_hash");
+  double first_us = 0.0;
   for (const int t : o.threads) {
     omp_set_num_threads(t);
     Simulation sim = sc.sim;
@@ -47,6 +53,7 @@ int run_bench(const BenchOptions& o) {
     sim.advance(o.steps);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double us = 1e6 * wall / static_cast<double>(o.steps);
+    if (first_us == 0.0) first_us = us;
     const double per_rotation =
         omega > 0 ? 2 * M_PI / (omega * config.model.dt_s) * wall / static_cast<double>(o.steps) : 0.0;
     const auto contacts = contact_stats(sim.properties(), sim.state().disks, sim.neighbours()).contacts;
@@ -78,6 +85,53 @@ int run_bench(const BenchOptions& o) {
       csv << build::commit << "," << o.config_path << "," << n << "," << t << "," << o.steps << "," << us
           << "," << per_rotation << "," << rebuilds << "," << contacts << "," << hash << "\n";
     }
+  }
+  if (o.output) {
+    // Checkpoint and frame cost on the warmed state, into a scratch directory.
+    const fs::path scratch = fs::temp_directory_path() / ("shearcell-bench-" + std::to_string(::getpid()));
+    fs::create_directories(scratch);
+    const std::string events = "{}\n";
+    const std::string toml = resolved_toml(config);
+    constexpr int kRepeats = 5;
+    double write_s = 0.0, read_s = 0.0;
+    std::uintmax_t bytes = 0;
+    for (int k = 0; k < kRepeats; ++k) {
+      char name[32];
+      std::snprintf(name, sizeof name, "c%d.h5", k);
+      const std::string path = (scratch / name).string();
+      const auto t0 = std::chrono::steady_clock::now();
+      write_checkpoint(path, sc.sim.state(), sc.sim.properties(), toml, events);
+      const auto t1 = std::chrono::steady_clock::now();
+      read_checkpoint(path);
+      const auto t2 = std::chrono::steady_clock::now();
+      write_s += std::chrono::duration<double>(t1 - t0).count();
+      read_s += std::chrono::duration<double>(t2 - t1).count();
+      bytes = fs::file_size(path);
+    }
+    constexpr int kFrames = 20;
+    const auto t0 = std::chrono::steady_clock::now();
+    {
+      FrameSegment seg(scratch.string(), sc.sim.state().step, n);
+      for (int k = 0; k < kFrames; ++k) seg.append(sc.sim.state(), state_hash(sc.sim.state(), sc.sim.properties()));
+      seg.close();
+    }
+    const double frame_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / kFrames;
+    std::uintmax_t frame_bytes = 0;
+    for (const auto& e : fs::directory_iterator(scratch))
+      if (e.path().filename().string().rfind("segment_", 0) == 0) frame_bytes = fs::file_size(e.path());
+    const double per_frame = static_cast<double>(frame_bytes) / kFrames;
+    const double rate = config.frame_every_s > 0 ? per_frame / config.frame_every_s / 1e6 : 0.0;
+    std::printf("checkpoint: %ju bytes, write %.2f ms (fsync included), read+verify %.2f ms\n", bytes,
+                1e3 * write_s / kRepeats, 1e3 * read_s / kRepeats);
+    std::printf("frames: %.0f bytes/frame, %.2f ms/frame; at output.frame_every = %g s: %.3f MB per simulated "
+                "second, %.1f MB for 360 s\n",
+                per_frame, 1e3 * frame_s, config.frame_every_s, rate, rate * 360.0);
+    const double steps_per_s_sim = 1.0 / config.model.dt_s;
+    std::printf("output cost at the defaults: checkpoints %.3f%%, frames %.3f%% of the 1-thread step time\n",
+                100.0 * (write_s / kRepeats) /
+                    (config.checkpoint_every_s * steps_per_s_sim * first_us * 1e-6),
+                100.0 * frame_s / (config.frame_every_s * steps_per_s_sim * first_us * 1e-6));
+    fs::remove_all(scratch);
   }
   return 0;
 }

@@ -13,6 +13,7 @@ struct BenchOptions {
   double warmup_s = 2.5;      // simulated time before timing (through compression)
   unsigned long long steps = 20000;
   bool json = false;
+  bool output = false;        // also time checkpoint and frame writes
   std::string csv_path;       // append rows here when set
 };
 

@@ -155,6 +155,7 @@ int cli_main(const std::vector<std::string>& args) {
   bench->add_option("--set", bench_opts.sets, "override a config key, key=value (repeatable)");
   bench->add_option("--csv", bench_opts.csv_path, "append the results to this CSV file");
   bench->add_flag("--json", bench_opts.json, "one JSON object per thread count");
+  bench->add_flag("--output", bench_opts.output, "also time checkpoint and frame writes");
 
   std::vector<std::string> argv_rev(args.rbegin(), args.rend());
   try {
