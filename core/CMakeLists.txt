@@ -3,6 +3,7 @@ add_library(shearcell_core
   couette_scene.cpp
   forces.cpp
   neighbour_list.cpp
+  pair_pass_avx.cpp
   particles_scene.cpp
   phase_plan.cpp
   simulation.cpp

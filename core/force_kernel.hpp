@@ -48,6 +48,22 @@ inline void pair_pass(const ContactLaw& law, const HotDisk* __restrict hot,
   }
 }
 
+// The same pass four pairs at a time with AVX, bit-identical (pair_pass_avx.cpp).
+bool cpu_has_avx();
+template <bool kClampAttraction>
+void pair_pass_avx(const ContactLaw& law, const HotDisk* hot, const std::uint32_t* pi, const std::uint32_t* pj,
+                   std::size_t begin, std::size_t end, SideOut* out);
+
+// The fastest pass this processor runs.
+template <bool kClampAttraction>
+inline void pair_pass_best(const ContactLaw& law, const HotDisk* hot, const std::uint32_t* pi,
+                           const std::uint32_t* pj, std::size_t begin, std::size_t end, SideOut* out) {
+  if (cpu_has_avx())
+    pair_pass_avx<kClampAttraction>(law, hot, pi, pj, begin, end, out);
+  else
+    pair_pass<kClampAttraction>(law, hot, pi, pj, begin, end, out);
+}
+
 // Sum of disk d's contact forces, in ascending partner id, from +0.0.
 inline void gather(const NeighbourList& list, const SideOut* out, std::uint32_t d, double& fx,
                    double& fy, double& torque) {

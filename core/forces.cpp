@@ -61,9 +61,9 @@ void fast_forces(const Model& model, const DiskProperties& props, const Neighbou
   std::vector<SideOut> out(2 * list.pair_count());
   const std::size_t np = list.pair_count();
   if (model.contact.clamp_attraction)
-    pair_pass<true>(model.contact, hot.data(), list.pair_i().data(), list.pair_j().data(), 0, np, out.data());
+    pair_pass_best<true>(model.contact, hot.data(), list.pair_i().data(), list.pair_j().data(), 0, np, out.data());
   else
-    pair_pass<false>(model.contact, hot.data(), list.pair_i().data(), list.pair_j().data(), 0, np, out.data());
+    pair_pass_best<false>(model.contact, hot.data(), list.pair_i().data(), list.pair_j().data(), 0, np, out.data());
   for (std::size_t d = 0; d < n; ++d) {
     if (!is_mobile(props.kind[d])) {
       s.fx[d] = s.fy[d] = s.torque[d] = 0.0;

@@ -92,7 +92,7 @@ void Simulation::step_fast() {
     }  // implicit barrier
 
     const std::size_t np = list_.pair_count();
-    pair_pass<kClampAttraction>(model_.contact, hot, list_.pair_i().data(), list_.pair_j().data(),
+    pair_pass_best<kClampAttraction>(model_.contact, hot, list_.pair_i().data(), list_.pair_j().data(),
                                 np * tid / threads, np * (tid + 1) / threads, side_out_.data());
 #pragma omp barrier
     stages::gather_kick<kBottomFriction>(arrays, hot, side_out_.data(), list_.gather_offset().data(),

@@ -1,0 +1,129 @@
+// The pair pass four pairs at a time with AVX. Every lane does exactly the operations of
+// contact_force() (contact_law.hpp) in the same order — no FMA, IEEE sqrt and division —
+// so the results are bit-identical to the scalar pass (tests/test_forces.cpp holds the
+// whole step to the reference loop).
+
+#include <immintrin.h>
+
+#include "force_kernel.hpp"
+
+namespace shearcell {
+namespace {
+
+#define SHEARCELL_AVX __attribute__((target("avx")))
+
+// Rows r0..r3 in, columns out.
+SHEARCELL_AVX inline void transpose4(__m256d& r0, __m256d& r1, __m256d& r2, __m256d& r3) {
+  const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
+  const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
+  r0 = _mm256_permute2f128_pd(t0, t2, 0x20);
+  r1 = _mm256_permute2f128_pd(t1, t3, 0x20);
+  r2 = _mm256_permute2f128_pd(t0, t2, 0x31);
+  r3 = _mm256_permute2f128_pd(t1, t3, 0x31);
+}
+
+struct Lanes {
+  __m256d x, y, vx, vy, spin, radius;
+};
+
+// Fields of four disks, one lane each.
+SHEARCELL_AVX inline Lanes load4(const HotDisk* hot, const std::uint32_t* ids) {
+  const double* d0 = &hot[ids[0]].x;
+  const double* d1 = &hot[ids[1]].x;
+  const double* d2 = &hot[ids[2]].x;
+  const double* d3 = &hot[ids[3]].x;
+  Lanes l;
+  l.x = _mm256_load_pd(d0);
+  l.y = _mm256_load_pd(d1);
+  l.vx = _mm256_load_pd(d2);
+  l.vy = _mm256_load_pd(d3);
+  transpose4(l.x, l.y, l.vx, l.vy);
+  l.spin = _mm256_load_pd(d0 + 4);
+  l.radius = _mm256_load_pd(d1 + 4);
+  __m256d p2 = _mm256_load_pd(d2 + 4), p3 = _mm256_load_pd(d3 + 4);
+  transpose4(l.spin, l.radius, p2, p3);
+  return l;
+}
+
+template <bool kClampAttraction>
+SHEARCELL_AVX void pass(const ContactLaw& law, const HotDisk* __restrict hot, const std::uint32_t* __restrict pi,
+                        const std::uint32_t* __restrict pj, std::size_t begin, std::size_t end,
+                        SideOut* __restrict out) {
+  const __m256d k = _mm256_set1_pd(law.k_n_N_m), gn = _mm256_set1_pd(law.gamma_n_kg_s);
+  const __m256d neg_gt = _mm256_set1_pd(-law.gamma_t_kg_s), mu = _mm256_set1_pd(law.mu);
+  const __m256d half = _mm256_set1_pd(0.5), one = _mm256_set1_pd(1.0), zero = _mm256_setzero_pd();
+  const __m256d sign = _mm256_set1_pd(-0.0);
+  std::size_t p = begin;
+  for (; p + 4 <= end; p += 4) {
+    const Lanes a = load4(hot, pi + p), b = load4(hot, pj + p);
+    const __m256d dx = _mm256_sub_pd(a.x, b.x), dy = _mm256_sub_pd(a.y, b.y);
+    const __m256d reach = _mm256_add_pd(a.radius, b.radius);
+    const __m256d dist2 = _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
+    const __m256d touch = _mm256_cmp_pd(dist2, _mm256_mul_pd(reach, reach), _CMP_LT_OQ);
+    if (_mm256_movemask_pd(touch) == 0) {
+      for (int q = 0; q < 4; ++q) out[2 * (p + q)] = out[2 * (p + q) + 1] = {0.0, 0.0, 0.0, 0.0};
+      continue;
+    }
+    const __m256d dist = _mm256_sqrt_pd(dist2);
+    const __m256d inv = _mm256_div_pd(one, dist);
+    const __m256d nx = _mm256_mul_pd(dx, inv), ny = _mm256_mul_pd(dy, inv);
+    const __m256d overlap = _mm256_sub_pd(reach, dist);
+    const __m256d dvx = _mm256_sub_pd(a.vx, b.vx), dvy = _mm256_sub_pd(a.vy, b.vy);
+    const __m256d rate = _mm256_xor_pd(_mm256_add_pd(_mm256_mul_pd(dvx, nx), _mm256_mul_pd(dvy, ny)), sign);
+    __m256d fn = _mm256_add_pd(_mm256_mul_pd(k, overlap), _mm256_mul_pd(gn, rate));
+    if constexpr (kClampAttraction) fn = _mm256_blendv_pd(fn, zero, _mm256_cmp_pd(fn, zero, _CMP_LT_OQ));
+    const __m256d tx = _mm256_xor_pd(ny, sign), ty = nx;
+    const __m256d arm_i = _mm256_sub_pd(a.radius, _mm256_mul_pd(half, overlap));
+    const __m256d arm_j = _mm256_sub_pd(b.radius, _mm256_mul_pd(half, overlap));
+    const __m256d slip = _mm256_sub_pd(_mm256_add_pd(_mm256_mul_pd(dvx, tx), _mm256_mul_pd(dvy, ty)),
+                                       _mm256_add_pd(_mm256_mul_pd(arm_i, a.spin), _mm256_mul_pd(arm_j, b.spin)));
+    const __m256d cap = _mm256_mul_pd(mu, _mm256_andnot_pd(sign, fn));
+    const __m256d neg_cap = _mm256_xor_pd(cap, sign);
+    const __m256d ft0 = _mm256_mul_pd(neg_gt, slip);
+    // std::clamp(ft0, -cap, cap): (ft0 < -cap) ? -cap : (cap < ft0) ? cap : ft0
+    const __m256d upper = _mm256_blendv_pd(ft0, cap, _mm256_cmp_pd(cap, ft0, _CMP_LT_OQ));
+    const __m256d ft = _mm256_blendv_pd(upper, neg_cap, _mm256_cmp_pd(ft0, neg_cap, _CMP_LT_OQ));
+    __m256d fx = _mm256_add_pd(_mm256_mul_pd(fn, nx), _mm256_mul_pd(ft, tx));
+    __m256d fy = _mm256_add_pd(_mm256_mul_pd(fn, ny), _mm256_mul_pd(ft, ty));
+    __m256d ti = _mm256_mul_pd(_mm256_xor_pd(arm_i, sign), ft);
+    __m256d tj = _mm256_mul_pd(_mm256_xor_pd(arm_j, sign), ft);
+    fx = _mm256_and_pd(fx, touch);  // +0.0 where the disks do not touch
+    fy = _mm256_and_pd(fy, touch);
+    ti = _mm256_and_pd(ti, touch);
+    tj = _mm256_and_pd(tj, touch);
+    __m256d nfx = _mm256_and_pd(_mm256_xor_pd(fx, sign), touch), nfy = _mm256_and_pd(_mm256_xor_pd(fy, sign), touch);
+    __m256d pad = zero, pad2 = zero;
+    transpose4(fx, fy, ti, pad);     // rows: {fx, fy, torque_i, 0} of each pair
+    transpose4(nfx, nfy, tj, pad2);  // rows: {-fx, -fy, torque_j, 0}
+    double* o = &out[2 * p].fx;
+    _mm256_storeu_pd(o + 0, fx);
+    _mm256_storeu_pd(o + 4, nfx);
+    _mm256_storeu_pd(o + 8, fy);
+    _mm256_storeu_pd(o + 12, nfy);
+    _mm256_storeu_pd(o + 16, ti);
+    _mm256_storeu_pd(o + 20, tj);
+    _mm256_storeu_pd(o + 24, pad);
+    _mm256_storeu_pd(o + 28, pad2);
+  }
+  pair_pass<kClampAttraction>(law, hot, pi, pj, p, end, out);  // the last 0-3 pairs
+}
+
+}  // namespace
+
+bool cpu_has_avx() {
+  static const bool avx = __builtin_cpu_supports("avx");
+  return avx;
+}
+
+template <bool kClampAttraction>
+void pair_pass_avx(const ContactLaw& law, const HotDisk* hot, const std::uint32_t* pi, const std::uint32_t* pj,
+                   std::size_t begin, std::size_t end, SideOut* out) {
+  pass<kClampAttraction>(law, hot, pi, pj, begin, end, out);
+}
+
+template void pair_pass_avx<true>(const ContactLaw&, const HotDisk*, const std::uint32_t*, const std::uint32_t*,
+                                  std::size_t, std::size_t, SideOut*);
+template void pair_pass_avx<false>(const ContactLaw&, const HotDisk*, const std::uint32_t*, const std::uint32_t*,
+                                   std::size_t, std::size_t, SideOut*);
+
+}  // namespace shearcell
