@@ -82,7 +82,10 @@ int run_bench(const BenchOptions& o) {
     }
     if (!o.csv_path.empty()) {
       std::ofstream csv(o.csv_path, std::ios::app);
-      csv << build::commit << "," << o.config_path << "," << n << "," << t << "," << o.steps << "," << us
+      std::string sets_text;
+      for (const std::string& set : o.sets) sets_text += (sets_text.empty() ? "" : ";") + set;
+      csv << build::commit << "," << o.config_path << "," << sets_text << "," << n << "," << t << "," << o.steps
+          << "," << us
           << "," << per_rotation << "," << rebuilds << "," << contacts << "," << hash << "\n";
     }
   }
