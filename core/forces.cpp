@@ -58,7 +58,7 @@ void fast_forces(const Model& model, const DiskProperties& props, const Neighbou
   std::vector<HotDisk> hot(n);
   for (std::size_t d = 0; d < n; ++d)
     hot[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d], props.radius_m[d], 0.0, 0.0};
-  std::vector<SideOut> out(2 * list.pair_count());
+  std::vector<PairOut> out(list.pair_count());
   const std::size_t np = list.pair_count();
   if (model.contact.clamp_attraction)
     pair_pass_best<true>(model.contact, hot.data(), list.pair_i().data(), list.pair_j().data(), 0, np, out.data());

@@ -60,7 +60,7 @@ inline bool kick_drift(const DiskArrays& s, HotDisk* __restrict hot, const doubl
 // Contact forces per disk in partner-id order, then bottom friction, then the second
 // half kick. Non-free disks keep F = 0.
 template <bool kBottomFriction>
-inline void gather_kick(const DiskArrays& s, const HotDisk* __restrict hot, const SideOut* __restrict out,
+inline void gather_kick(const DiskArrays& s, const HotDisk* __restrict hot, const PairOut* __restrict out,
                         const std::uint32_t* __restrict offset, const std::uint32_t* __restrict entry,
                         const DiskKind* __restrict kind, const double* __restrict mass,
                         const BottomFriction& bottom, double dt, std::size_t begin, std::size_t end) {
@@ -69,10 +69,11 @@ inline void gather_kick(const DiskArrays& s, const HotDisk* __restrict hot, cons
     if (kind[d] != DiskKind::free) continue;
     double fx = 0.0, fy = 0.0, torque = 0.0;
     for (std::uint32_t k = offset[d]; k < offset[d + 1]; ++k) {
-      const SideOut& o = out[entry[k]];
-      fx += o.fx;
-      fy += o.fy;
-      torque += o.torque;
+      const PairOut& o = out[entry[k] >> 1];
+      const std::uint32_t side = entry[k] & 1u;
+      fx += kSideSign[side] * o.fx;
+      fy += kSideSign[side] * o.fy;
+      torque += o.torque[side];
     }
     if constexpr (kBottomFriction) {
       double bx, by;

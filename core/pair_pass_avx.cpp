@@ -48,7 +48,7 @@ SHEARCELL_AVX inline Lanes load4(const HotDisk* hot, const std::uint32_t* ids) {
 template <bool kClampAttraction>
 SHEARCELL_AVX void pass(const ContactLaw& law, const HotDisk* __restrict hot, const std::uint32_t* __restrict pi,
                         const std::uint32_t* __restrict pj, std::size_t begin, std::size_t end,
-                        SideOut* __restrict out) {
+                        PairOut* __restrict out) {
   const __m256d k = _mm256_set1_pd(law.k_n_N_m), gn = _mm256_set1_pd(law.gamma_n_kg_s);
   const __m256d neg_gt = _mm256_set1_pd(-law.gamma_t_kg_s), mu = _mm256_set1_pd(law.mu);
   const __m256d half = _mm256_set1_pd(0.5), one = _mm256_set1_pd(1.0), zero = _mm256_setzero_pd();
@@ -61,7 +61,7 @@ SHEARCELL_AVX void pass(const ContactLaw& law, const HotDisk* __restrict hot, co
     const __m256d dist2 = _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
     const __m256d touch = _mm256_cmp_pd(dist2, _mm256_mul_pd(reach, reach), _CMP_LT_OQ);
     if (_mm256_movemask_pd(touch) == 0) {
-      for (int q = 0; q < 4; ++q) out[2 * (p + q)] = out[2 * (p + q) + 1] = {0.0, 0.0, 0.0, 0.0};
+      for (int q = 0; q < 4; ++q) out[p + q] = {0.0, 0.0, {0.0, 0.0}};
       continue;
     }
     const __m256d dist = _mm256_sqrt_pd(dist2);
@@ -91,19 +91,12 @@ SHEARCELL_AVX void pass(const ContactLaw& law, const HotDisk* __restrict hot, co
     fy = _mm256_and_pd(fy, touch);
     ti = _mm256_and_pd(ti, touch);
     tj = _mm256_and_pd(tj, touch);
-    __m256d nfx = _mm256_and_pd(_mm256_xor_pd(fx, sign), touch), nfy = _mm256_and_pd(_mm256_xor_pd(fy, sign), touch);
-    __m256d pad = zero, pad2 = zero;
-    transpose4(fx, fy, ti, pad);     // rows: {fx, fy, torque_i, 0} of each pair
-    transpose4(nfx, nfy, tj, pad2);  // rows: {-fx, -fy, torque_j, 0}
-    double* o = &out[2 * p].fx;
+    transpose4(fx, fy, ti, tj);  // rows: {fx, fy, torque_i, torque_j} of each pair
+    double* o = &out[p].fx;
     _mm256_storeu_pd(o + 0, fx);
-    _mm256_storeu_pd(o + 4, nfx);
-    _mm256_storeu_pd(o + 8, fy);
-    _mm256_storeu_pd(o + 12, nfy);
-    _mm256_storeu_pd(o + 16, ti);
-    _mm256_storeu_pd(o + 20, tj);
-    _mm256_storeu_pd(o + 24, pad);
-    _mm256_storeu_pd(o + 28, pad2);
+    _mm256_storeu_pd(o + 4, fy);
+    _mm256_storeu_pd(o + 8, ti);
+    _mm256_storeu_pd(o + 12, tj);
   }
   pair_pass<kClampAttraction>(law, hot, pi, pj, p, end, out);  // the last 0-3 pairs
 }
@@ -117,13 +110,13 @@ bool cpu_has_avx() {
 
 template <bool kClampAttraction>
 void pair_pass_avx(const ContactLaw& law, const HotDisk* hot, const std::uint32_t* pi, const std::uint32_t* pj,
-                   std::size_t begin, std::size_t end, SideOut* out) {
+                   std::size_t begin, std::size_t end, PairOut* out) {
   pass<kClampAttraction>(law, hot, pi, pj, begin, end, out);
 }
 
 template void pair_pass_avx<true>(const ContactLaw&, const HotDisk*, const std::uint32_t*, const std::uint32_t*,
-                                  std::size_t, std::size_t, SideOut*);
+                                  std::size_t, std::size_t, PairOut*);
 template void pair_pass_avx<false>(const ContactLaw&, const HotDisk*, const std::uint32_t*, const std::uint32_t*,
-                                   std::size_t, std::size_t, SideOut*);
+                                   std::size_t, std::size_t, PairOut*);
 
 }  // namespace shearcell

@@ -88,14 +88,14 @@ void Simulation::step_fast() {
         }
       for (std::size_t t = 0; t < moved_.size(); t += kFlagStride) stale |= moved_[t] != 0;
       if (stale) list_.build(props_, s);
-      side_out_.resize(2 * list_.pair_count());
+      pair_out_.resize(list_.pair_count());
     }  // implicit barrier
 
     const std::size_t np = list_.pair_count();
     pair_pass_best<kClampAttraction>(model_.contact, hot, list_.pair_i().data(), list_.pair_j().data(),
-                                np * tid / threads, np * (tid + 1) / threads, side_out_.data());
+                                np * tid / threads, np * (tid + 1) / threads, pair_out_.data());
 #pragma omp barrier
-    stages::gather_kick<kBottomFriction>(arrays, hot, side_out_.data(), list_.gather_offset().data(),
+    stages::gather_kick<kBottomFriction>(arrays, hot, pair_out_.data(), list_.gather_offset().data(),
                                          list_.gather_entry().data(), props_.kind.data(),
                                          props_.mass_kg.data(), model_.bottom, dt, d0, d1);
   }

@@ -67,7 +67,7 @@ class Simulation {
   NeighbourList list_;
   void (Simulation::*step_fn_)();  // the fast step for this model's terms, chosen once
   std::vector<HotDisk> hot_;
-  std::vector<SideOut> side_out_;
+  std::vector<PairOut> pair_out_;
   std::vector<std::uint8_t> moved_;  // per-thread flags, one cache line apart
   bool reference_ = false;
 };
