@@ -25,10 +25,12 @@ struct DiskArrays {
   const double* __restrict inv_inertia;  // 0 for non-free disks
 };
 
-// v(t+dt/2) = v + dt/2 F/m; x += dt v(t+dt/2); v* = v(t+dt/2) + dt/2 F/m into hot.
+// v(t+dt/2) = v + dt/2 F/m; x += dt v(t+dt/2); into hot the velocity the forces see:
+// v* = v(t+dt/2) + dt/2 F/m when kPredict, else v(t+dt/2).
 // Non-free disks pass through unchanged in velocity (F = 0, 1/m = 0); the walls' positions
 // are overwritten by the wall stage, and fixed disks have v = 0.
 // Returns whether some disk in the range moved more than half the skin.
+template <bool kPredict>
 inline bool kick_drift(const DiskArrays& s, HotDisk* __restrict hot, const double* __restrict anchor_x,
                        const double* __restrict anchor_y, double limit2, double dt, std::size_t begin,
                        std::size_t end) {
@@ -48,9 +50,9 @@ inline bool kick_drift(const DiskArrays& s, HotDisk* __restrict hot, const doubl
     s.angle[d] += dt * w;
     hot[d].x = x;
     hot[d].y = y;
-    hot[d].vx = vx + ax;
-    hot[d].vy = vy + ay;
-    hot[d].spin = w + aw;
+    hot[d].vx = kPredict ? vx + ax : vx;
+    hot[d].vy = kPredict ? vy + ay : vy;
+    hot[d].spin = kPredict ? w + aw : w;
     const double dx = x - anchor_x[d], dy = y - anchor_y[d];
     moved |= dx * dx + dy * dy > limit2;
   }

@@ -25,9 +25,18 @@ struct BottomFriction {
   bool enabled() const { return mu_b > 0.0; }
 };
 
+// Velocity Verlet, in two variants of what the velocity-dependent forces (dashpots,
+// tangential and bottom friction) see:
+//   verlet       the predicted end-of-step velocity v(t) + dt a(t): second order in dt
+//                for the damped collision (the default);
+//   verlet_half  the half-step velocity v(t + dt/2), as LAMMPS's gran/hooke does: first
+//                order (the damping lags half a step).
+enum class Integrator { verlet, verlet_half };
+
 struct Model {
   ContactLaw contact;
   BottomFriction bottom;
+  Integrator integrator = Integrator::verlet;
   double dt_s = 0.0;
   double skin_m = 0.0;  // Verlet-list skin
 };

@@ -24,9 +24,7 @@ Simulation::Simulation(Model model, DiskProperties props, WallGeometry walls, St
   for (std::size_t d = 0; d < props_.size(); ++d)
     if (is_mobile(props_.kind[d])) mobile_.push_back(static_cast<std::uint32_t>(d));
   // The kernel is assembled once: a term that is off is not in the loop (SPEC.md §6).
-  const bool clamp = model_.contact.clamp_attraction, bottom = model_.bottom.enabled();
-  step_fn_ = clamp ? (bottom ? &Simulation::step_fast<true, true> : &Simulation::step_fast<true, false>)
-                   : (bottom ? &Simulation::step_fast<false, true> : &Simulation::step_fast<false, false>);
+  select_step(model_.bottom.enabled());
   place_wall_disks(walls_, state_.walls, state_.disks);
   list_.build(props_, state_.disks);
   const DiskState& s = state_.disks;
@@ -34,6 +32,20 @@ Simulation::Simulation(Model model, DiskProperties props, WallGeometry walls, St
   for (std::size_t d = 0; d < props_.size(); ++d)
     hot_[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d], props_.radius_m[d], 0.0, 0.0};
 }
+
+void Simulation::select_step(bool bottom) {
+  const bool clamp = model_.contact.clamp_attraction;
+  const bool predict = model_.integrator == Integrator::verlet;
+  using Step = void (Simulation::*)();
+  static const Step table[2][2][2] = {
+      {{&Simulation::step_fast<false, false, false>, &Simulation::step_fast<false, false, true>},
+       {&Simulation::step_fast<false, true, false>, &Simulation::step_fast<false, true, true>}},
+      {{&Simulation::step_fast<true, false, false>, &Simulation::step_fast<true, false, true>},
+       {&Simulation::step_fast<true, true, false>, &Simulation::step_fast<true, true, true>}}};
+  step_fn_ = table[clamp][bottom][predict];
+}
+
+void Simulation::force_bottom_friction_term() { select_step(true); }
 
 void Simulation::compute_initial_forces() { fast_forces(model_, props_, list_, state_.disks); }
 
@@ -55,7 +67,7 @@ void Simulation::finish_step() {
   state_.time_s = static_cast<double>(state_.step) * model_.dt_s;
 }
 
-template <bool kClampAttraction, bool kBottomFriction>
+template <bool kClampAttraction, bool kBottomFriction, bool kPredict>
 void Simulation::step_fast() {
   const std::size_t n = props_.size();
   DiskState& s = state_.disks;
@@ -75,7 +87,7 @@ void Simulation::step_fast() {
     const std::size_t d0 = n * tid / threads, d1 = n * (tid + 1) / threads;
 
     moved_[tid * kFlagStride] =
-        stages::kick_drift(arrays, hot, list_.anchor_x(), list_.anchor_y(), limit2, dt, d0, d1);
+        stages::kick_drift<kPredict>(arrays, hot, list_.anchor_x(), list_.anchor_y(), limit2, dt, d0, d1);
 #pragma omp barrier
 #pragma omp single
     {  // walls, then the neighbour list if stale (an OR of flags: order-free)
@@ -119,11 +131,12 @@ void Simulation::step_reference() {
   move_walls();
   list_.update(props_, s);
   seen = s;
-  for (const std::uint32_t d : mobile_) {
-    seen.vx[d] = s.vx[d] + half * s.fx[d] * props_.inv_mass[d];
-    seen.vy[d] = s.vy[d] + half * s.fy[d] * props_.inv_mass[d];
-    seen.spin[d] = s.spin[d] + half * s.torque[d] * props_.inv_inertia[d];
-  }
+  if (model_.integrator == Integrator::verlet)
+    for (const std::uint32_t d : mobile_) {
+      seen.vx[d] = s.vx[d] + half * s.fx[d] * props_.inv_mass[d];
+      seen.vy[d] = s.vy[d] + half * s.fy[d] * props_.inv_mass[d];
+      seen.spin[d] = s.spin[d] + half * s.torque[d] * props_.inv_inertia[d];
+    }
   reference_forces(model_, props_, seen);
   for (const std::uint32_t d : mobile_) {
     s.fx[d] = seen.fx[d];

@@ -51,11 +51,15 @@ class Simulation {
 
   // Step with the O(N^2) reference loop instead of the fast kernel (tests only).
   void use_reference_forces(bool on) { reference_ = on; }
+  // Use the kernel with bottom friction in its loop even when mu_b = 0 (tests: a term that
+  // is off must change nothing but the cost).
+  void force_bottom_friction_term();
 
  private:
-  template <bool kClampAttraction, bool kBottomFriction>
+  template <bool kClampAttraction, bool kBottomFriction, bool kPredict>
   void step_fast();
   void step_reference();
+  void select_step(bool bottom_friction);
   void move_walls();
   void finish_step();
 

@@ -49,6 +49,9 @@ const std::vector<KeySpec>& config_schema() {
        "below this speed bottom friction falls linearly to zero (continuity at v = 0)"},
       {"time.dt", 'r', "0", "s", "non-negative", "all",
        "time step; 0 chooses t_c,min / time.steps_per_contact"},
+      {"time.integrator", 's', "\"verlet\"", "-", "integrator", "all",
+       "\"verlet\": velocity Verlet, damping sees the predicted end-of-step velocity (2nd order); "
+       "\"verlet_half\": damping sees the half-step velocity, as LAMMPS gran/hooke (1st order)"},
       {"time.steps_per_contact", 'r', "50", "-", "positive", "all",
        "steps per shortest contact duration when time.dt = 0"},
       {"neighbours.skin", 'r', "1.5e-3", "m", "positive", "all",
@@ -262,6 +265,16 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
   c.model.bottom.g_m_s2 = real(c, "bottom.g");
   c.model.bottom.v_reg_m_s = real(c, "bottom.v_reg");
   c.model.skin_m = real(c, "neighbours.skin");
+  {
+    const std::string integrator = std::get<std::string>(c.values.at("time.integrator"));
+    if (integrator == "verlet")
+      c.model.integrator = Integrator::verlet;
+    else if (integrator == "verlet_half")
+      c.model.integrator = Integrator::verlet_half;
+    else
+      throw InputError(path + ": key 'time.integrator' must be \"verlet\" or \"verlet_half\", not \"" +
+                       integrator + "\"");
+  }
   c.dt_per_contact = real(c, "time.steps_per_contact");
   c.progress_every_s = real(c, "output.progress_every");
   c.checkpoint_every_s = real(c, "output.checkpoint_every");

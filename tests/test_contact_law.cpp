@@ -144,3 +144,29 @@ TEST_CASE("the tangential force is viscous below the cap and equals mu |f_n| abo
   CHECK(fast.torque_j > 0.0);
   CHECK(fast.torque_i == Approx(a * law.mu * fn - 0.5e-4 * law.mu * fn).epsilon(1e-12));
 }
+
+TEST_CASE("collision errors are second order for verlet and first order for verlet_half",
+          "[contact]") {
+  // Convergence order = log2 of the error ratio for dt halved (t_c/50 -> t_c/100),
+  // small-small. Measured: verlet 2.05 (e) and 1.99 (t_c); verlet_half 1.28 (e, its
+  // first-order term not yet dominant) and 1.03 (t_c).
+  const auto order = [](Integrator integrator, bool restitution) {
+    CollisionSetup s;
+    std::vector<double> err;
+    for (double spc : {25.0, 50.0, 100.0}) {
+      Model model = paper_model(spc, s.mass_a_kg, s.mass_b_kg);
+      model.integrator = integrator;
+      const PairTiming exact = pair_timing(model.contact, s.mass_a_kg, s.mass_b_kg);
+      const CollisionResult r = probe_collision(s, model);
+      err.push_back(restitution ? std::fabs(r.restitution / exact.restitution - 1.0)
+                                : std::fabs(r.contact_duration_s / exact.contact_duration_s - 1.0));
+    }
+    return std::log2(err[1] / err[2]);
+  };
+  for (const bool e : {true, false}) {
+    INFO((e ? "restitution" : "contact duration"));
+    CHECK(order(Integrator::verlet, e) > 1.8);
+    CHECK(order(Integrator::verlet_half, e) > 0.8);
+    CHECK(order(Integrator::verlet_half, e) < 1.5);
+  }
+}

@@ -1,5 +1,7 @@
 // The fast force kernel against the plain O(N^2) reference loop, bit for bit.
 #include <catch2/catch.hpp>
+#include <omp.h>
+
 #include <cstring>
 
 #include "config.hpp"
@@ -68,4 +70,32 @@ TEST_CASE("stepping with the fast kernel and with the reference loop gives the s
   ref.advance(3000);
   CHECK(fast.neighbours().rebuilds() > 1);
   CHECK(state_hash(fast.state(), fast.properties()) == state_hash(ref.state(), ref.properties()));
+}
+
+TEST_CASE("a term that is off costs nothing and changes nothing: bottom friction with mu_b = 0",
+          "[forces]") {
+  const Config c = load_config(test::source_path("tests/data/small_cell.toml"), {"bottom.mu=0", "shear.until=1.2"});
+  Scenario lean = build_scenario(c), full = build_scenario(c);
+  full.sim.force_bottom_friction_term();  // the loop with the bottom-friction term, mu_b = 0
+  for (Scenario* sc : {&lean, &full}) {
+    enter_phase(sc->sim, 0, sc->plan[0]);
+    run_plan(sc->sim, sc->plan, steps_for(1.2, c.model.dt_s));
+  }
+  CHECK(state_hash(lean.sim.state(), lean.sim.properties()) == state_hash(full.sim.state(), full.sim.properties()));
+}
+
+TEST_CASE("1, 2, 3 and 4 threads give the same bits", "[forces]") {
+  const Config c = load_config(test::source_path("tests/data/small_cell.toml"), {"shear.until=1.2"});
+  std::vector<std::uint64_t> hashes;
+  for (const int threads : {1, 2, 3, 4}) {
+    omp_set_num_threads(threads);
+    Scenario sc = build_scenario(c);
+    enter_phase(sc.sim, 0, sc.plan[0]);
+    run_plan(sc.sim, sc.plan, steps_for(1.2, c.model.dt_s));
+    hashes.push_back(state_hash(sc.sim.state(), sc.sim.properties()));
+  }
+  omp_set_num_threads(2);
+  CHECK(hashes[1] == hashes[0]);
+  CHECK(hashes[2] == hashes[0]);
+  CHECK(hashes[3] == hashes[0]);
 }
