@@ -1,6 +1,7 @@
 add_library(shearcell_core
   collision_probe.cpp
   couette_scene.cpp
+  energy_probe.cpp
   forces.cpp
   neighbour_list.cpp
   pair_pass_avx.cpp

@@ -10,6 +10,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "accuracy.hpp"
 #include "bench.hpp"
 #include "config.hpp"
 #include "input_error.hpp"
@@ -144,6 +145,13 @@ int cli_main(const std::vector<std::string>& args) {
   auto* log = app.add_subcommand("log", "print a run's events and check the hash chain");
   log->add_option("DIR", run_dir, "run directory")->required();
 
+  AccuracyOptions acc;
+  auto* accuracy = app.add_subcommand("accuracy", "run time against error for each integrator and time step");
+  accuracy->add_option("--config", acc.config_path, "couette scene to measure the shear-cell errors on");
+  accuracy->add_option("--out", acc.out_dir, "directory for accuracy.csv (must not exist or be empty)");
+  accuracy->add_option("--horizon", acc.horizon_s, "time after which positions are compared, s");
+  accuracy->add_option("--window", acc.window_s, "time over which the velocity profile is compared, s");
+
   auto* keys = app.add_subcommand("keys", "print the reference of every config key (Markdown)");
 
   BenchOptions bench_opts;
@@ -178,6 +186,7 @@ int cli_main(const std::vector<std::string>& args) {
       return cmd_run(config_path, out_dir, until, threads, sets);
     }
     if (bench->parsed()) return run_bench(bench_opts);
+    if (accuracy->parsed()) return run_accuracy(acc);
     if (resume->parsed()) {
       if (until < 0.0) throw InputError("--until must not be negative");
       return cmd_resume(run_dir, until, threads);
