@@ -1,4 +1,4 @@
-add_library(shearcell_cli accuracy.cpp bench.cpp cli.cpp)
+add_library(shearcell_cli accuracy.cpp bench.cpp cli.cpp stress.cpp)
 target_include_directories(shearcell_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shearcell_cli PUBLIC shearcell_replay)
 

@@ -12,6 +12,7 @@
 
 #include "accuracy.hpp"
 #include "bench.hpp"
+#include "stress.hpp"
 #include "config.hpp"
 #include "input_error.hpp"
 #include "run_driver.hpp"
@@ -152,6 +153,10 @@ int cli_main(const std::vector<std::string>& args) {
   accuracy->add_option("--horizon", acc.horizon_s, "time after which positions are compared, s");
   accuracy->add_option("--window", acc.window_s, "time over which the velocity profile is compared, s");
 
+  StressOptions stress_opts;
+  auto* stress = app.add_subcommand("stress", "raise dt, k_n, Omega and density until runs break (run from the source tree)");
+  stress->add_option("--shear", stress_opts.shear_s, "simulated shear per run after compression, s");
+
   auto* keys = app.add_subcommand("keys", "print the reference of every config key (Markdown)");
 
   BenchOptions bench_opts;
@@ -187,6 +192,7 @@ int cli_main(const std::vector<std::string>& args) {
     }
     if (bench->parsed()) return run_bench(bench_opts);
     if (accuracy->parsed()) return run_accuracy(acc);
+    if (stress->parsed()) return run_stress(stress_opts);
     if (resume->parsed()) {
       if (until < 0.0) throw InputError("--until must not be negative");
       return cmd_resume(run_dir, until, threads);
