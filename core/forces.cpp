@@ -8,6 +8,20 @@
 namespace shearcell {
 namespace {
 
+// Bottom friction last, then store: the same tail for both loops.
+void finish_disk(const Model& model, const DiskProperties& props, std::size_t d, double fx, double fy,
+                 double torque, DiskState& s) {
+  if (model.bottom.enabled()) {
+    double bx, by;
+    bottom_friction_force(model.bottom, props.mass_kg[d], s.vx[d], s.vy[d], bx, by);
+    fx += bx;
+    fy += by;
+  }
+  s.fx[d] = fx;
+  s.fy[d] = fy;
+  s.torque[d] = torque;
+}
+
 DiskKinematics kinematics(const DiskProperties& props, const DiskState& s, std::size_t d) {
   return {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d], props.radius_m[d]};
 }
@@ -38,15 +52,7 @@ void reference_forces_impl(const Model& model, const DiskProperties& props, Disk
         torque += f.torque_j;
       }
     }
-    if (model.bottom.enabled()) {
-      double bx, by;
-      bottom_friction_force(model.bottom, props.mass_kg[i], s.vx[i], s.vy[i], bx, by);
-      fx += bx;
-      fy += by;
-    }
-    s.fx[i] = fx;
-    s.fy[i] = fy;
-    s.torque[i] = torque;
+    finish_disk(model, props, i, fx, fy, torque, s);
   }
 }
 
@@ -71,15 +77,7 @@ void fast_forces(const Model& model, const DiskProperties& props, const Neighbou
     }
     double fx, fy, torque;
     gather(list, out.data(), static_cast<std::uint32_t>(d), fx, fy, torque);
-    if (model.bottom.enabled()) {
-      double bx, by;
-      bottom_friction_force(model.bottom, props.mass_kg[d], s.vx[d], s.vy[d], bx, by);
-      fx += bx;
-      fy += by;
-    }
-    s.fx[d] = fx;
-    s.fy[d] = fy;
-    s.torque[d] = torque;
+    finish_disk(model, props, d, fx, fy, torque, s);
   }
 }
 

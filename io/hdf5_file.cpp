@@ -170,20 +170,21 @@ void Hdf5File::attr(const std::string& obj, const std::string& name, const std::
   if (!a.valid() || H5Awrite(a.get(), type.get(), data.data()) < 0) fail("cannot write attribute " + obj + "@" + name);
 }
 
-void Hdf5File::attr(const std::string& obj, const std::string& name, std::uint64_t value) {
+void Hdf5File::write_scalar_attr(const std::string& obj, const std::string& name, hid_t file_type,
+                                 hid_t mem_type, const void* value) {
   H5Id space(H5Screate(H5S_SCALAR), H5Sclose);
-  H5Id a(H5Acreate_by_name(id(), obj.c_str(), name.c_str(), H5T_STD_U64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT,
+  H5Id a(H5Acreate_by_name(id(), obj.c_str(), name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT,
                            H5P_DEFAULT),
          H5Aclose);
-  if (!a.valid() || H5Awrite(a.get(), H5T_NATIVE_UINT64, &value) < 0) fail("cannot write attribute " + obj + "@" + name);
+  if (!a.valid() || H5Awrite(a.get(), mem_type, value) < 0) fail("cannot write attribute " + obj + "@" + name);
+}
+
+void Hdf5File::attr(const std::string& obj, const std::string& name, std::uint64_t value) {
+  write_scalar_attr(obj, name, H5T_STD_U64LE, H5T_NATIVE_UINT64, &value);
 }
 
 void Hdf5File::attr(const std::string& obj, const std::string& name, double value) {
-  H5Id space(H5Screate(H5S_SCALAR), H5Sclose);
-  H5Id a(H5Acreate_by_name(id(), obj.c_str(), name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT,
-                           H5P_DEFAULT),
-         H5Aclose);
-  if (!a.valid() || H5Awrite(a.get(), H5T_NATIVE_DOUBLE, &value) < 0) fail("cannot write attribute " + obj + "@" + name);
+  write_scalar_attr(obj, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &value);
 }
 
 std::string Hdf5File::attr_string(const std::string& obj, const std::string& name) const {
@@ -198,17 +199,21 @@ std::string Hdf5File::attr_string(const std::string& obj, const std::string& nam
   return s;
 }
 
-std::uint64_t Hdf5File::attr_u64(const std::string& obj, const std::string& name) const {
+void Hdf5File::read_scalar_attr(const std::string& obj, const std::string& name, hid_t mem_type,
+                                void* value) const {
   H5Id a(H5Aopen_by_name(id(), obj.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  if (!a.valid() || H5Aread(a.get(), mem_type, value) < 0) fail("missing attribute " + obj + "@" + name);
+}
+
+std::uint64_t Hdf5File::attr_u64(const std::string& obj, const std::string& name) const {
   std::uint64_t v = 0;
-  if (!a.valid() || H5Aread(a.get(), H5T_NATIVE_UINT64, &v) < 0) fail("missing attribute " + obj + "@" + name);
+  read_scalar_attr(obj, name, H5T_NATIVE_UINT64, &v);
   return v;
 }
 
 double Hdf5File::attr_double(const std::string& obj, const std::string& name) const {
-  H5Id a(H5Aopen_by_name(id(), obj.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
   double v = 0;
-  if (!a.valid() || H5Aread(a.get(), H5T_NATIVE_DOUBLE, &v) < 0) fail("missing attribute " + obj + "@" + name);
+  read_scalar_attr(obj, name, H5T_NATIVE_DOUBLE, &v);
   return v;
 }
 

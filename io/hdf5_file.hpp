@@ -69,6 +69,9 @@ class Hdf5File {
 
  private:
   [[noreturn]] void fail(const std::string& what) const;
+  void write_scalar_attr(const std::string& obj, const std::string& name, hid_t file_type, hid_t mem_type,
+                         const void* value);
+  void read_scalar_attr(const std::string& obj, const std::string& name, hid_t mem_type, void* value) const;
   std::string path_;
   H5Id file_;
 };

@@ -84,7 +84,8 @@ int run_bench(const BenchOptions& o) {
       std::ofstream csv(o.csv_path, std::ios::app);
       std::string sets_text;
       for (const std::string& set : o.sets) sets_text += (sets_text.empty() ? "" : ";") + set;
-      csv << build::commit << "," << o.config_path << "," << sets_text << "," << n << "," << t << "," << o.steps
+      csv << build::commit << "," << o.config_path << "," << sets_text << "," << o.warmup_s << "," << n << "," << t
+          << "," << o.steps
           << "," << us
           << "," << per_rotation << "," << rebuilds << "," << contacts << "," << hash << "\n";
     }
