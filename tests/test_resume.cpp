@@ -195,6 +195,25 @@ TEST_CASE("a damaged newest checkpoint is reported and the previous one is used"
   }
 }
 
+TEST_CASE("a crash during a checkpoint write leaves only a temporary file, which resume ignores",
+          "[resume][crash]") {
+  test::TempDir dir;
+  REQUIRE(test::run_cli({"run", kCell, "--out", dir / "whole"}).status == 0);
+  const std::string run = dir / "run";
+  REQUIRE(test::run_cli({"run", kCell, "--out", run, "--until", "1.5"}).status == 0);
+  // What a write cut short leaves: the next checkpoint's temporary name, half written,
+  // and the open frame segment. Final names are only ever whole files.
+  const auto ckpts = names_in(run + "/checkpoints");
+  const std::string whole_file = test::read_text(run + "/checkpoints/" + ckpts.back());
+  test::write_text(run + "/checkpoints/ckpt_000000040000_p2.h5.tmp", whole_file.substr(0, whole_file.size() / 3));
+  test::write_text(run + "/frames/segment_000000040000.h5.part", "partial");
+  const auto r = test::run_cli({"resume", run, "--until", "3.0"});
+  REQUIRE(r.status == 0);
+  CHECK_FALSE(fs::exists(run + "/checkpoints/ckpt_000000040000_p2.h5.tmp"));
+  CHECK_FALSE(fs::exists(run + "/frames/segment_000000040000.h5.part"));
+  require_same_run(dir / "whole", run);
+}
+
 TEST_CASE("an edited event line breaks the hash chain and is reported", "[resume]") {
   test::TempDir dir;
   REQUIRE(test::run_cli({"run", kCell, "--out", dir / "run", "--until", "0.5"}).status == 0);

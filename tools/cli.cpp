@@ -117,7 +117,7 @@ int cmd_log(const std::string& dir) {
 }  // namespace
 
 int cli_main(const std::vector<std::string>& args) {
-  CLI::App app{"shearcell: a deterministic DEM simulator of the 2D granular Couette shear cell"};
+  CLI::App app{"shearcell: a deterministic DEM simulator of the 2D granular Couette shear cell", "shearcell"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "shearcell 0.1.0");
 
