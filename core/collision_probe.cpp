@@ -21,9 +21,7 @@ CollisionResult probe_collision(const CollisionSetup& c, const Model& model) {
 
   const auto& s = sim.state().disks;
   const auto& props = sim.properties();
-  const auto overlap = [&] {
-    return ra + rb - std::hypot(s.x[0] - s.x[1], s.y[0] - s.y[1]);
-  };
+  const auto overlap = [&] { return ra + rb - std::hypot(s.x[0] - s.x[1], s.y[0] - s.y[1]); };
   const auto angular_momentum = [&] {
     double L = 0.0;
     for (std::size_t d = 0; d < 2; ++d) {
@@ -34,7 +32,8 @@ CollisionResult probe_collision(const CollisionSetup& c, const Model& model) {
     return L;
   };
   // Line of centres at first touch (from b to a) and its tangent.
-  const double n0x = -std::sqrt((ra + rb) * (ra + rb) - c.impact_parameter_m * c.impact_parameter_m) / (ra + rb);
+  const double n0x =
+      -std::sqrt((ra + rb) * (ra + rb) - c.impact_parameter_m * c.impact_parameter_m) / (ra + rb);
   const double n0y = -c.impact_parameter_m / (ra + rb);
   const double t0x = -n0y, t0y = n0x;
 
@@ -44,7 +43,8 @@ CollisionResult probe_collision(const CollisionSetup& c, const Model& model) {
   const double vrel_n0 = (s.vx[0] - s.vx[1]) * n0x + (s.vy[0] - s.vy[1]) * n0y;
   double prev = overlap();
   double t_on = -1.0;
-  const double max_time = gap_time + 20.0 * pair_timing(model.contact, c.mass_a_kg, c.mass_b_kg).contact_duration_s;
+  const double max_time =
+      gap_time + 20.0 * pair_timing(model.contact, c.mass_a_kg, c.mass_b_kg).contact_duration_s;
   while (sim.state().time_s < max_time) {
     const double t_prev = sim.state().time_s;
     sim.step();

@@ -18,11 +18,11 @@ struct CollisionSetup {
 
 struct CollisionResult {
   double contact_duration_s = 0.0;
-  double restitution = 0.0;            // -v_n,after / v_n,before
-  double normal_impulse_N_s = 0.0;     // on a, along the line of centres at first touch
-  double tangential_impulse_N_s = 0.0; // on a, perpendicular to it
+  double restitution = 0.0;             // -v_n,after / v_n,before
+  double normal_impulse_N_s = 0.0;      // on a, along the line of centres at first touch
+  double tangential_impulse_N_s = 0.0;  // on a, perpendicular to it
   double spin_a_after_rad_s = 0.0, spin_b_after_rad_s = 0.0;
-  double vt_a_after_m_s = 0.0;         // a's velocity along the initial tangent, after
+  double vt_a_after_m_s = 0.0;  // a's velocity along the initial tangent, after
   double angular_momentum_before = 0.0, angular_momentum_after = 0.0;  // about the origin
   bool completed = false;
 };

@@ -10,10 +10,10 @@
 namespace shearcell {
 
 struct PairForce {
-  double fx, fy;      // force on disk i; disk j receives the exact negation
-  double torque_i;    // torque on i about its centre
-  double torque_j;    // torque on j about its centre
-  double overlap_m;   // δ > 0 in contact
+  double fx, fy;     // force on disk i; disk j receives the exact negation
+  double torque_i;   // torque on i about its centre
+  double torque_j;   // torque on j about its centre
+  double overlap_m;  // δ > 0 in contact
 };
 
 struct DiskKinematics {

@@ -20,8 +20,10 @@ std::uint32_t wall_count(double radius_m, double spacing_m) {
 class Placer {
  public:
   Placer(double extent_m, double cell_m)
-      : cell_(cell_m), n_(static_cast<std::size_t>(std::ceil(2.0 * extent_m / cell_m)) + 1),
-        origin_(-extent_m), cells_(n_ * n_) {}
+      : cell_(cell_m),
+        n_(static_cast<std::size_t>(std::ceil(2.0 * extent_m / cell_m)) + 1),
+        origin_(-extent_m),
+        cells_(n_ * n_) {}
 
   bool fits(double x, double y, double r) const {
     const auto [cx, cy] = cell_of(x, y);
@@ -93,8 +95,8 @@ CouetteLayout couette_layout(const CouetteParams& p) {
   L.annulus_area_m2 =
       M_PI * (p.ring_radius_m * p.ring_radius_m - p.wheel_radius_m * p.wheel_radius_m);
   const auto disk_area = [](double d) { return M_PI * 0.25 * d * d; };
-  const double free_area = p.n_small * disk_area(p.small.diameter_m) +
-                           p.n_large * disk_area(p.large.diameter_m);
+  const double free_area =
+      p.n_small * disk_area(p.small.diameter_m) + p.n_large * disk_area(p.large.diameter_m);
   const double wall_area = 0.5 * (L.n_wheel + L.n_ring) * disk_area(p.wall_disk_diameter_m);
   L.wall_packing_fraction = wall_area / L.annulus_area_m2;
   L.packing_fraction = (free_area + wall_area) / L.annulus_area_m2;
@@ -168,9 +170,8 @@ Simulation build_couette(const CouetteParams& p, const Model& model) {
         return;
       }
     }
-    throw SceneError("could not place disk " + std::to_string(d) + " of " +
-                     std::to_string(n_free) + " without overlap in the expanded ring after " +
-                     std::to_string(kAttempts) +
+    throw SceneError("could not place disk " + std::to_string(d) + " of " + std::to_string(n_free) +
+                     " without overlap in the expanded ring after " + std::to_string(kAttempts) +
                      " tries: more disks than fit; raise walls.prepare_radius or use fewer disks");
   };
   for (std::size_t d = p.n_small; d < n_free; ++d) place(d);

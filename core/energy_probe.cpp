@@ -20,7 +20,8 @@ double total_energy(const Simulation& sim, std::uint64_t* contacts) {
   const auto& list = sim.neighbours();
   for (std::size_t k = 0; k < list.pair_count(); ++k) {
     const auto i = list.pair_i()[k], j = list.pair_j()[k];
-    const double overlap = p.radius_m[i] + p.radius_m[j] - std::hypot(s.x[i] - s.x[j], s.y[i] - s.y[j]);
+    const double overlap =
+        p.radius_m[i] + p.radius_m[j] - std::hypot(s.x[i] - s.x[j], s.y[i] - s.y[j]);
     if (overlap > 0) {
       e += 0.5 * sim.model().contact.k_n_N_m * overlap * overlap;
       ++n;
@@ -74,6 +75,5 @@ EnergyRun probe_undamped_gas(double steps_per_contact, Integrator integrator) {
   run.steps = steps;
   return run;
 }
-
 
 }  // namespace shearcell

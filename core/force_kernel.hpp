@@ -53,13 +53,14 @@ inline constexpr double kSideSign[2] = {1.0, -1.0};
 // The same pass four pairs at a time with AVX, bit-identical (pair_pass_avx.cpp).
 bool cpu_has_avx();
 template <bool kClampAttraction>
-void pair_pass_avx(const ContactLaw& law, const HotDisk* hot, const std::uint32_t* pi, const std::uint32_t* pj,
-                   std::size_t begin, std::size_t end, PairOut* out);
+void pair_pass_avx(const ContactLaw& law, const HotDisk* hot, const std::uint32_t* pi,
+                   const std::uint32_t* pj, std::size_t begin, std::size_t end, PairOut* out);
 
 // The fastest pass this processor runs.
 template <bool kClampAttraction>
 inline void pair_pass_best(const ContactLaw& law, const HotDisk* hot, const std::uint32_t* pi,
-                           const std::uint32_t* pj, std::size_t begin, std::size_t end, PairOut* out) {
+                           const std::uint32_t* pj, std::size_t begin, std::size_t end,
+                           PairOut* out) {
   if (cpu_has_avx())
     pair_pass_avx<kClampAttraction>(law, hot, pi, pj, begin, end, out);
   else

@@ -9,8 +9,8 @@ namespace shearcell {
 namespace {
 
 // Bottom friction last, then store: the same tail for both loops.
-void finish_disk(const Model& model, const DiskProperties& props, std::size_t d, double fx, double fy,
-                 double torque, DiskState& s) {
+void finish_disk(const Model& model, const DiskProperties& props, std::size_t d, double fx,
+                 double fy, double torque, DiskState& s) {
   if (model.bottom.enabled()) {
     double bx, by;
     bottom_friction_force(model.bottom, props.mass_kg[d], s.vx[d], s.vy[d], bx, by);
@@ -67,9 +67,11 @@ void fast_forces(const Model& model, const DiskProperties& props, const Neighbou
   std::vector<PairOut> out(list.pair_count());
   const std::size_t np = list.pair_count();
   if (model.contact.clamp_attraction)
-    pair_pass_best<true>(model.contact, hot.data(), list.pair_i().data(), list.pair_j().data(), 0, np, out.data());
+    pair_pass_best<true>(model.contact, hot.data(), list.pair_i().data(), list.pair_j().data(), 0,
+                         np, out.data());
   else
-    pair_pass_best<false>(model.contact, hot.data(), list.pair_i().data(), list.pair_j().data(), 0, np, out.data());
+    pair_pass_best<false>(model.contact, hot.data(), list.pair_i().data(), list.pair_j().data(), 0,
+                          np, out.data());
   for (std::size_t d = 0; d < n; ++d) {
     if (!is_mobile(props.kind[d])) {
       s.fx[d] = s.fy[d] = s.torque[d] = 0.0;

@@ -31,9 +31,9 @@ struct DiskArrays {
 // are overwritten by the wall stage, and fixed disks have v = 0.
 // Returns whether some disk in the range moved more than half the skin.
 template <bool kPredict>
-inline bool kick_drift(const DiskArrays& s, HotDisk* __restrict hot, const double* __restrict anchor_x,
-                       const double* __restrict anchor_y, double limit2, double dt, std::size_t begin,
-                       std::size_t end) {
+inline bool kick_drift(const DiskArrays& s, HotDisk* __restrict hot,
+                       const double* __restrict anchor_x, const double* __restrict anchor_y,
+                       double limit2, double dt, std::size_t begin, std::size_t end) {
   const double half = 0.5 * dt;
   bool moved = false;
   for (std::size_t d = begin; d < end; ++d) {
@@ -62,10 +62,11 @@ inline bool kick_drift(const DiskArrays& s, HotDisk* __restrict hot, const doubl
 // Contact forces per disk in partner-id order, then bottom friction, then the second
 // half kick. Non-free disks keep F = 0.
 template <bool kBottomFriction>
-inline void gather_kick(const DiskArrays& s, const HotDisk* __restrict hot, const PairOut* __restrict out,
-                        const std::uint32_t* __restrict offset, const std::uint32_t* __restrict entry,
-                        const DiskKind* __restrict kind, const double* __restrict mass,
-                        const BottomFriction& bottom, double dt, std::size_t begin, std::size_t end) {
+inline void gather_kick(const DiskArrays& s, const HotDisk* __restrict hot,
+                        const PairOut* __restrict out, const std::uint32_t* __restrict offset,
+                        const std::uint32_t* __restrict entry, const DiskKind* __restrict kind,
+                        const double* __restrict mass, const BottomFriction& bottom, double dt,
+                        std::size_t begin, std::size_t end) {
   const double half = 0.5 * dt;
   for (std::size_t d = begin; d < end; ++d) {
     if (kind[d] != DiskKind::free) continue;

@@ -57,8 +57,7 @@ void NeighbourList::build(const DiskProperties& props, const DiskState& disks) {
   cell_start_.assign(nx * ny + 1, 0);
   cell_of_.resize(n);
   for (std::size_t d = 0; d < n; ++d) {
-    const std::size_t c =
-        cell_coord(disks.y[d], ymin, ny) * nx + cell_coord(disks.x[d], xmin, nx);
+    const std::size_t c = cell_coord(disks.y[d], ymin, ny) * nx + cell_coord(disks.x[d], xmin, nx);
     cell_of_[d] = static_cast<std::uint32_t>(c);
     ++cell_start_[c + 1];
   }
@@ -66,7 +65,8 @@ void NeighbourList::build(const DiskProperties& props, const DiskState& disks) {
   cell_disks_.resize(n);
   {
     std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t d = 0; d < n; ++d) cell_disks_[fill[cell_of_[d]]++] = static_cast<std::uint32_t>(d);
+    for (std::size_t d = 0; d < n; ++d)
+      cell_disks_[fill[cell_of_[d]]++] = static_cast<std::uint32_t>(d);
   }
 
   std::vector<std::uint32_t> partners;

@@ -46,9 +46,9 @@ SHEARCELL_AVX inline Lanes load4(const HotDisk* hot, const std::uint32_t* ids) {
 }
 
 template <bool kClampAttraction>
-SHEARCELL_AVX void pass(const ContactLaw& law, const HotDisk* __restrict hot, const std::uint32_t* __restrict pi,
-                        const std::uint32_t* __restrict pj, std::size_t begin, std::size_t end,
-                        PairOut* __restrict out) {
+SHEARCELL_AVX void pass(const ContactLaw& law, const HotDisk* __restrict hot,
+                        const std::uint32_t* __restrict pi, const std::uint32_t* __restrict pj,
+                        std::size_t begin, std::size_t end, PairOut* __restrict out) {
   const __m256d k = _mm256_set1_pd(law.k_n_N_m), gn = _mm256_set1_pd(law.gamma_n_kg_s);
   const __m256d neg_gt = _mm256_set1_pd(-law.gamma_t_kg_s), mu = _mm256_set1_pd(law.mu);
   const __m256d half = _mm256_set1_pd(0.5), one = _mm256_set1_pd(1.0), zero = _mm256_setzero_pd();
@@ -69,14 +69,17 @@ SHEARCELL_AVX void pass(const ContactLaw& law, const HotDisk* __restrict hot, co
     const __m256d nx = _mm256_mul_pd(dx, inv), ny = _mm256_mul_pd(dy, inv);
     const __m256d overlap = _mm256_sub_pd(reach, dist);
     const __m256d dvx = _mm256_sub_pd(a.vx, b.vx), dvy = _mm256_sub_pd(a.vy, b.vy);
-    const __m256d rate = _mm256_xor_pd(_mm256_add_pd(_mm256_mul_pd(dvx, nx), _mm256_mul_pd(dvy, ny)), sign);
+    const __m256d rate =
+        _mm256_xor_pd(_mm256_add_pd(_mm256_mul_pd(dvx, nx), _mm256_mul_pd(dvy, ny)), sign);
     __m256d fn = _mm256_add_pd(_mm256_mul_pd(k, overlap), _mm256_mul_pd(gn, rate));
-    if constexpr (kClampAttraction) fn = _mm256_blendv_pd(fn, zero, _mm256_cmp_pd(fn, zero, _CMP_LT_OQ));
+    if constexpr (kClampAttraction)
+      fn = _mm256_blendv_pd(fn, zero, _mm256_cmp_pd(fn, zero, _CMP_LT_OQ));
     const __m256d tx = _mm256_xor_pd(ny, sign), ty = nx;
     const __m256d arm_i = _mm256_sub_pd(a.radius, _mm256_mul_pd(half, overlap));
     const __m256d arm_j = _mm256_sub_pd(b.radius, _mm256_mul_pd(half, overlap));
-    const __m256d slip = _mm256_sub_pd(_mm256_add_pd(_mm256_mul_pd(dvx, tx), _mm256_mul_pd(dvy, ty)),
-                                       _mm256_add_pd(_mm256_mul_pd(arm_i, a.spin), _mm256_mul_pd(arm_j, b.spin)));
+    const __m256d slip =
+        _mm256_sub_pd(_mm256_add_pd(_mm256_mul_pd(dvx, tx), _mm256_mul_pd(dvy, ty)),
+                      _mm256_add_pd(_mm256_mul_pd(arm_i, a.spin), _mm256_mul_pd(arm_j, b.spin)));
     const __m256d cap = _mm256_mul_pd(mu, _mm256_andnot_pd(sign, fn));
     const __m256d neg_cap = _mm256_xor_pd(cap, sign);
     const __m256d ft0 = _mm256_mul_pd(neg_gt, slip);
@@ -109,14 +112,14 @@ bool cpu_has_avx() {
 }
 
 template <bool kClampAttraction>
-void pair_pass_avx(const ContactLaw& law, const HotDisk* hot, const std::uint32_t* pi, const std::uint32_t* pj,
-                   std::size_t begin, std::size_t end, PairOut* out) {
+void pair_pass_avx(const ContactLaw& law, const HotDisk* hot, const std::uint32_t* pi,
+                   const std::uint32_t* pj, std::size_t begin, std::size_t end, PairOut* out) {
   pass<kClampAttraction>(law, hot, pi, pj, begin, end, out);
 }
 
-template void pair_pass_avx<true>(const ContactLaw&, const HotDisk*, const std::uint32_t*, const std::uint32_t*,
-                                  std::size_t, std::size_t, PairOut*);
-template void pair_pass_avx<false>(const ContactLaw&, const HotDisk*, const std::uint32_t*, const std::uint32_t*,
-                                   std::size_t, std::size_t, PairOut*);
+template void pair_pass_avx<true>(const ContactLaw&, const HotDisk*, const std::uint32_t*,
+                                  const std::uint32_t*, std::size_t, std::size_t, PairOut*);
+template void pair_pass_avx<false>(const ContactLaw&, const HotDisk*, const std::uint32_t*,
+                                   const std::uint32_t*, std::size_t, std::size_t, PairOut*);
 
 }  // namespace shearcell

@@ -11,10 +11,10 @@
 namespace shearcell {
 
 struct PhaseSpec {
-  std::string name;           // "prepare", "compress", "shear", "run"
+  std::string name;  // "prepare", "compress", "shear", "run"
   std::uint64_t end_step = 0;
   double wheel_omega_rad_s = 0.0;
-  bool ring_ramp = false;     // start a linear ring move when the phase starts
+  bool ring_ramp = false;  // start a linear ring move when the phase starts
   double ring_to_m = 0.0;
   std::uint64_t ring_ramp_steps = 0;
 };

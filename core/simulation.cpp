@@ -45,9 +45,13 @@ void Simulation::select_step(bool bottom) {
   step_fn_ = table[clamp][bottom][predict];
 }
 
-void Simulation::force_bottom_friction_term() { select_step(true); }
+void Simulation::force_bottom_friction_term() {
+  select_step(true);
+}
 
-void Simulation::compute_initial_forces() { fast_forces(model_, props_, list_, state_.disks); }
+void Simulation::compute_initial_forces() {
+  fast_forces(model_, props_, list_, state_.disks);
+}
 
 void Simulation::step() {
   if (reference_)
@@ -71,10 +75,17 @@ template <bool kClampAttraction, bool kBottomFriction, bool kPredict>
 void Simulation::step_fast() {
   const std::size_t n = props_.size();
   DiskState& s = state_.disks;
-  const stages::DiskArrays arrays{s.x.data(),      s.y.data(),      s.vx.data(),
-                                  s.vy.data(),     s.angle.data(),  s.spin.data(),
-                                  s.fx.data(),     s.fy.data(),     s.torque.data(),
-                                  props_.inv_mass.data(), props_.inv_inertia.data()};
+  const stages::DiskArrays arrays{s.x.data(),
+                                  s.y.data(),
+                                  s.vx.data(),
+                                  s.vy.data(),
+                                  s.angle.data(),
+                                  s.spin.data(),
+                                  s.fx.data(),
+                                  s.fy.data(),
+                                  s.torque.data(),
+                                  props_.inv_mass.data(),
+                                  props_.inv_inertia.data()};
   const double dt = model_.dt_s;
   const double limit2 = 0.25 * model_.skin_m * model_.skin_m;
   HotDisk* hot = hot_.data();
@@ -86,8 +97,8 @@ void Simulation::step_fast() {
     const auto tid = static_cast<std::size_t>(omp_get_thread_num());
     const std::size_t d0 = n * tid / threads, d1 = n * (tid + 1) / threads;
 
-    moved_[tid * kFlagStride] =
-        stages::kick_drift<kPredict>(arrays, hot, list_.anchor_x(), list_.anchor_y(), limit2, dt, d0, d1);
+    moved_[tid * kFlagStride] = stages::kick_drift<kPredict>(arrays, hot, list_.anchor_x(),
+                                                             list_.anchor_y(), limit2, dt, d0, d1);
 #pragma omp barrier
 #pragma omp single
     {  // walls, then the neighbour list if stale (an OR of flags: order-free)
@@ -104,12 +115,13 @@ void Simulation::step_fast() {
     }  // implicit barrier
 
     const std::size_t np = list_.pair_count();
-    pair_pass_best<kClampAttraction>(model_.contact, hot, list_.pair_i().data(), list_.pair_j().data(),
-                                np * tid / threads, np * (tid + 1) / threads, pair_out_.data());
+    pair_pass_best<kClampAttraction>(model_.contact, hot, list_.pair_i().data(),
+                                     list_.pair_j().data(), np * tid / threads,
+                                     np * (tid + 1) / threads, pair_out_.data());
 #pragma omp barrier
-    stages::gather_kick<kBottomFriction>(arrays, hot, pair_out_.data(), list_.gather_offset().data(),
-                                         list_.gather_entry().data(), props_.kind.data(),
-                                         props_.mass_kg.data(), model_.bottom, dt, d0, d1);
+    stages::gather_kick<kBottomFriction>(
+        arrays, hot, pair_out_.data(), list_.gather_offset().data(), list_.gather_entry().data(),
+        props_.kind.data(), props_.mass_kg.data(), model_.bottom, dt, d0, d1);
   }
   finish_step();
 }

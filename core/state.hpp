@@ -14,14 +14,16 @@ enum class DiskKind : std::uint8_t {
   ring = 3,   // glued to the outer ring
 };
 
-inline bool is_mobile(DiskKind k) { return k == DiskKind::free; }
+inline bool is_mobile(DiskKind k) {
+  return k == DiskKind::free;
+}
 
 // Per-disk constants, fixed when the scene is built.
 struct DiskProperties {
   std::vector<double> radius_m;
-  std::vector<double> mass_kg;        // 0 for wall and fixed disks (infinite mass)
-  std::vector<double> inv_mass;       // 0 for wall and fixed disks
-  std::vector<double> inv_inertia;    // 1 / (m d^2 / 8), 0 for wall and fixed disks
+  std::vector<double> mass_kg;      // 0 for wall and fixed disks (infinite mass)
+  std::vector<double> inv_mass;     // 0 for wall and fixed disks
+  std::vector<double> inv_inertia;  // 1 / (m d^2 / 8), 0 for wall and fixed disks
   std::vector<DiskKind> kind;
   std::size_t size() const { return radius_m.size(); }
 };

@@ -14,7 +14,9 @@ struct Hasher {
   Hasher(const Hasher&) = delete;
   Hasher& operator=(const Hasher&) = delete;
   template <class T>
-  void add(const T& v) { XXH64_update(s, &v, sizeof v); }
+  void add(const T& v) {
+    XXH64_update(s, &v, sizeof v);
+  }
   template <class T>
   void add_array(const std::vector<T>& v) {
     add(static_cast<std::uint64_t>(v.size()));

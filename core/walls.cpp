@@ -24,7 +24,8 @@ void start_ring_ramp(WallState& w, double to_m, std::uint64_t step, std::uint64_
   w.ramp_to_m = to_m;
   w.ramp_start_step = step;
   w.ramp_steps = steps;
-  w.ring_velocity_m_s = steps == 0 ? 0.0 : (to_m - w.ring_radius_m) / (static_cast<double>(steps) * dt_s);
+  w.ring_velocity_m_s =
+      steps == 0 ? 0.0 : (to_m - w.ring_radius_m) / (static_cast<double>(steps) * dt_s);
   if (steps == 0) w.ring_radius_m = to_m;
 }
 

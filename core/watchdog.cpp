@@ -11,7 +11,8 @@ std::optional<Instability> check_stability(const Simulation& sim, const Watchdog
   // In id order, so the report names the same disk whatever the threads.
   for (const std::uint32_t d : sim.mobile_ids()) {
     const double v2 = s.vx[d] * s.vx[d] + s.vy[d] * s.vy[d];
-    if (!std::isfinite(s.x[d]) || !std::isfinite(s.y[d]) || !std::isfinite(v2) || !std::isfinite(s.spin[d]))
+    if (!std::isfinite(s.x[d]) || !std::isfinite(s.y[d]) || !std::isfinite(v2) ||
+        !std::isfinite(s.spin[d]))
       return Instability{step, d, "nan", 0.0, 0.0};
     if (lim.max_speed_m_s > 0.0 && v2 > lim.max_speed_m_s * lim.max_speed_m_s)
       return Instability{step, d, "speed", std::sqrt(v2), lim.max_speed_m_s};
@@ -19,7 +20,8 @@ std::optional<Instability> check_stability(const Simulation& sim, const Watchdog
       const double r = std::hypot(s.x[d], s.y[d]);
       const double outer = sim.state().walls.ring_radius_m + lim.ring_margin_m;
       if (r < lim.inner_radius_m || r > outer)
-        return Instability{step, d, "escaped", r, r < lim.inner_radius_m ? lim.inner_radius_m : outer};
+        return Instability{step, d, "escaped", r,
+                           r < lim.inner_radius_m ? lim.inner_radius_m : outer};
     }
   }
   if (lim.max_overlap_m > 0.0) {

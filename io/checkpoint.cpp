@@ -114,7 +114,8 @@ std::string write_checkpoint(const std::string& path, const State& st, const Dis
     f.write("/properties/radius", props.radius_m);
     f.write("/properties/mass", props.mass_kg);
     std::vector<std::uint8_t> kind(props.kind.size());
-    for (std::size_t k = 0; k < kind.size(); ++k) kind[k] = static_cast<std::uint8_t>(props.kind[k]);
+    for (std::size_t k = 0; k < kind.size(); ++k)
+      kind[k] = static_cast<std::uint8_t>(props.kind[k]);
     f.write("/properties/kind", kind);
     f.attr("/properties/kind", "meaning", "0 free, 1 fixed, 2 wheel wall disk, 3 ring wall disk");
     f.write_text("/config", config_toml);
@@ -131,7 +132,8 @@ Checkpoint read_checkpoint(const std::string& path) {
   try {
     const Hdf5File f = Hdf5File::open_read(path);
     if (f.attr_string("/", "format") != kCheckpointFormat)
-      throw CheckpointError(path + ": not a shearcell checkpoint (format '" + f.attr_string("/", "format") + "')");
+      throw CheckpointError(path + ": not a shearcell checkpoint (format '" +
+                            f.attr_string("/", "format") + "')");
     const std::uint64_t version = f.attr_u64("/", "format_version");
     if (version != kCheckpointVersion)
       throw CheckpointError(path + ": checkpoint format version " + std::to_string(version) +
@@ -185,8 +187,8 @@ Checkpoint read_checkpoint(const std::string& path) {
     c.events = f.read_text("/events");
     const std::string actual = hash_hex(state_hash(st, p));
     if (actual != c.state_hash)
-      throw CheckpointError(path + ": state hash " + actual + " does not match the recorded " + c.state_hash +
-                            " (corrupt checkpoint)");
+      throw CheckpointError(path + ": state hash " + actual + " does not match the recorded " +
+                            c.state_hash + " (corrupt checkpoint)");
     return c;
   } catch (const Hdf5Error& e) {
     throw CheckpointError(e.what());

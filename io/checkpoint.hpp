@@ -27,8 +27,9 @@ struct Checkpoint {
 };
 
 // Write atomically to `path`. Returns the state hash written.
-std::string write_checkpoint(const std::string& path, const State& state, const DiskProperties& props,
-                             const std::string& config_toml, const std::string& events);
+std::string write_checkpoint(const std::string& path, const State& state,
+                             const DiskProperties& props, const std::string& config_toml,
+                             const std::string& events);
 
 // Read and verify (format, version, shapes, state hash). Throws CheckpointError.
 Checkpoint read_checkpoint(const std::string& path);

@@ -1,5 +1,7 @@
 #include "config.hpp"
 
+#include <toml++/toml.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -7,7 +9,6 @@
 #include <limits>
 #include <set>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "contact_time.hpp"
 #include "input_error.hpp"
@@ -18,33 +19,46 @@ namespace shearcell {
 const std::vector<KeySpec>& config_schema() {
   static const std::vector<KeySpec> schema = {
       {"scene", 's', "\"couette\"", "-", "scene", "all",
-       "which scene: \"couette\" (the paper's shear cell) or \"particles\" (disks from a CSV file)"},
+       "which scene: \"couette\" (the paper's shear cell) or \"particles\" (disks from a CSV "
+       "file)"},
       {"seed", 'i', "1", "-", "non-negative", "couette",
        "seed of the random placement in the expanded ring"},
-      {"disks.n_small", 'i', "2511", "-", "non-negative", "couette", "number of small disks (Table II)"},
-      {"disks.n_large", 'i', "410", "-", "non-negative", "couette", "number of large disks (Table II)"},
-      {"disks.small_diameter", 'r', "7.42e-3", "m", "positive", "couette", "small disk diameter d (Table I)"},
-      {"disks.small_mass", 'r', "0.275e-3", "kg", "positive", "couette", "small disk mass (Table I)"},
-      {"disks.large_diameter", 'r', "8.99e-3", "m", "positive", "couette", "large disk diameter (Table I)"},
-      {"disks.large_mass", 'r', "0.490e-3", "kg", "positive", "couette", "large disk mass (Table I)"},
+      {"disks.n_small", 'i', "2511", "-", "non-negative", "couette",
+       "number of small disks (Table II)"},
+      {"disks.n_large", 'i', "410", "-", "non-negative", "couette",
+       "number of large disks (Table II)"},
+      {"disks.small_diameter", 'r', "7.42e-3", "m", "positive", "couette",
+       "small disk diameter d (Table I)"},
+      {"disks.small_mass", 'r', "0.275e-3", "kg", "positive", "couette",
+       "small disk mass (Table I)"},
+      {"disks.large_diameter", 'r', "8.99e-3", "m", "positive", "couette",
+       "large disk diameter (Table I)"},
+      {"disks.large_mass", 'r', "0.490e-3", "kg", "positive", "couette",
+       "large disk mass (Table I)"},
       {"walls.wheel_radius", 'r', "0.10049", "m", "positive", "couette",
        "radius R of the wheel, where its wall-disk centres sit (see configs/README.md for why)"},
       {"walls.ring_radius", 'r', "0.2524", "m", "positive", "couette",
        "radius R_o of the outer ring after compression, where its wall-disk centres sit"},
       {"walls.prepare_radius", 'r', "0.34", "m", "positive", "couette",
        "radius of the expanded ring in which the disks are placed (R_prepare > R_o)"},
-      {"walls.disk_diameter", 'r', "2.5e-3", "m", "positive", "couette", "diameter d_wall of the wall disks (Table I)"},
+      {"walls.disk_diameter", 'r', "2.5e-3", "m", "positive", "couette",
+       "diameter d_wall of the wall disks (Table I)"},
       {"walls.spacing", 'r', "6.91e-3", "m", "positive", "couette",
        "target arc spacing of wall-disk centres; counts are round(2 pi r / spacing)"},
       {"contact.k_n", 'r', "352.1", "N/m", "positive", "all", "normal spring constant (Table I)"},
-      {"contact.gamma_n", 'r', "0.19", "kg/s", "non-negative", "all", "normal viscous coefficient (Table I)"},
-      {"contact.gamma_t", 'r', "0.15", "kg/s", "non-negative", "all", "tangential viscous coefficient (Table I)"},
-      {"contact.mu", 'r', "0.44", "-", "non-negative", "all", "Coulomb friction coefficient (Table I)"},
+      {"contact.gamma_n", 'r', "0.19", "kg/s", "non-negative", "all",
+       "normal viscous coefficient (Table I)"},
+      {"contact.gamma_t", 'r', "0.15", "kg/s", "non-negative", "all",
+       "tangential viscous coefficient (Table I)"},
+      {"contact.mu", 'r', "0.44", "-", "non-negative", "all",
+       "Coulomb friction coefficient (Table I)"},
       {"contact.clamp_attraction", 'b', "false", "-", "any", "all",
        "true: f_n = max(0, k delta + gamma delta'); false: the linear law as written, "
        "attractive at the end of a damped contact (analytic t_c and e hold)"},
-      {"bottom.mu", 'r', "2e-5", "-", "non-negative", "all", "bottom friction coefficient mu_b (Table I); 0 turns it off"},
-      {"bottom.g", 'r', "9.81", "m/s^2", "positive", "all", "gravitational acceleration pressing disks on the plate"},
+      {"bottom.mu", 'r', "2e-5", "-", "non-negative", "all",
+       "bottom friction coefficient mu_b (Table I); 0 turns it off"},
+      {"bottom.g", 'r', "9.81", "m/s^2", "positive", "all",
+       "gravitational acceleration pressing disks on the plate"},
       {"bottom.v_reg", 'r', "1e-5", "m/s", "positive", "all",
        "below this speed bottom friction falls linearly to zero (continuity at v = 0)"},
       {"time.dt", 'r', "0", "s", "non-negative", "all",
@@ -56,24 +70,32 @@ const std::vector<KeySpec>& config_schema() {
        "steps per shortest contact duration when time.dt = 0"},
       {"neighbours.skin", 'r', "1.5e-3", "m", "positive", "all",
        "Verlet-list skin; the list is rebuilt when a disk has moved half of it"},
-      {"compress.omega", 'r', "0.1", "1/s", "non-negative", "couette", "wheel rate while the ring is compressed"},
-      {"compress.duration", 'r', "2.0", "s", "positive", "couette", "time over which the ring shrinks to R_o"},
-      {"shear.omega", 'r', "0.1", "1/s", "non-negative", "couette", "wheel rate Omega of the shear phase"},
-      {"shear.until", 'r', "360", "s", "positive", "couette", "simulated time at which the run ends"},
+      {"compress.omega", 'r', "0.1", "1/s", "non-negative", "couette",
+       "wheel rate while the ring is compressed"},
+      {"compress.duration", 'r', "2.0", "s", "positive", "couette",
+       "time over which the ring shrinks to R_o"},
+      {"shear.omega", 'r', "0.1", "1/s", "non-negative", "couette",
+       "wheel rate Omega of the shear phase"},
+      {"shear.until", 'r', "360", "s", "positive", "couette",
+       "simulated time at which the run ends"},
       {"particles.file", 's', "\"\"", "-", "file", "particles",
        "CSV disk list (id,x,y,vx,vy,spin,diameter,mass,fixed), relative to the config file"},
-      {"particles.until", 'r', "0.01", "s", "positive", "particles", "simulated time at which the run ends"},
+      {"particles.until", 'r', "0.01", "s", "positive", "particles",
+       "simulated time at which the run ends"},
       {"output.checkpoint_every", 'r', "10", "s", "non-negative", "all",
-       "simulated time between periodic checkpoints; 0: only at phase boundaries, the end and on signals"},
+       "simulated time between periodic checkpoints; 0: only at phase boundaries, the end and on "
+       "signals"},
       {"output.frame_every", 'r', "0.5", "s", "non-negative", "all",
        "simulated time between trajectory frames; 0: no frames"},
       {"output.progress_every", 'r', "5", "s (wall)", "positive", "all",
        "interval of the plain progress lines when not on a terminal"},
       {"watchdog.max_overlap", 'r', "0.1", "d", "non-negative", "all",
-       "stop with exit status 3 when an overlap exceeds this fraction of the smallest free diameter; 0: off"},
+       "stop with exit status 3 when an overlap exceeds this fraction of the smallest free "
+       "diameter; 0: off"},
       {"watchdog.max_speed", 'r', "10", "m/s", "non-negative", "all",
        "stop with exit status 3 when a disk is faster than this; 0: off"},
-      {"watchdog.every", 'i', "100", "steps", "non-negative", "all", "steps between watchdog checks; 0: off"},
+      {"watchdog.every", 'i', "100", "steps", "non-negative", "all",
+       "steps between watchdog checks; 0: off"},
   };
   return schema;
 }
@@ -93,10 +115,14 @@ bool applies(const KeySpec& k, Scene scene) {
 
 std::string type_name(char t) {
   switch (t) {
-    case 'r': return "a number";
-    case 'i': return "a whole number";
-    case 'b': return "true or false";
-    default: return "a string";
+    case 'r':
+      return "a number";
+    case 'i':
+      return "a whole number";
+    case 'b':
+      return "true or false";
+    default:
+      return "a string";
   }
 }
 
@@ -129,7 +155,8 @@ ConfigValue parse_default(const KeySpec& k) {
 void flatten(const toml::table& t, const std::string& prefix,
              std::vector<std::pair<std::string, const toml::node*>>& out) {
   for (auto&& [key, node] : t) {
-    const std::string full = prefix.empty() ? std::string(key.str()) : prefix + "." + std::string(key.str());
+    const std::string full =
+        prefix.empty() ? std::string(key.str()) : prefix + "." + std::string(key.str());
     if (const toml::table* sub = node.as_table())
       flatten(*sub, full, out);
     else
@@ -154,7 +181,9 @@ std::string value_text(const ConfigValue& v) {
   return os.str();
 }
 
-double real(const Config& c, const char* key) { return std::get<double>(c.values.at(key)); }
+double real(const Config& c, const char* key) {
+  return std::get<double>(c.values.at(key));
+}
 std::int64_t integer(const Config& c, const char* key) {
   return std::get<std::int64_t>(c.values.at(key));
 }
@@ -185,8 +214,8 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
   try {
     table = toml::parse_file(path);
   } catch (const toml::parse_error& e) {
-    throw InputError(path + ":" + std::to_string(e.source().begin.line) + ": TOML syntax error: " +
-                     std::string(e.description()));
+    throw InputError(path + ":" + std::to_string(e.source().begin.line) +
+                     ": TOML syntax error: " + std::string(e.description()));
   }
 
   std::vector<std::pair<std::string, const toml::node*>> entries;
@@ -203,11 +232,11 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
   }
   for (const std::string& o : overrides) {
     const auto eq = o.find('=');
-    if (eq == std::string::npos)
-      throw InputError("--set " + o + ": expected key=value");
+    if (eq == std::string::npos) throw InputError("--set " + o + ": expected key=value");
     const std::string key = o.substr(0, eq), text = o.substr(eq + 1);
     const KeySpec* spec = find_key(key);
-    if (!spec) throw InputError("--set " + o + ": unknown key '" + key + "' (see configs/README.md)");
+    if (!spec)
+      throw InputError("--set " + o + ": unknown key '" + key + "' (see configs/README.md)");
     ConfigValue v;
     bool ok = false;
     try {
@@ -216,7 +245,8 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
     } catch (const toml::parse_error&) {
       if (spec->type == 's') v = text, ok = true;
     }
-    if (!ok) throw InputError("--set " + o + ": key '" + key + "' must be " + type_name(spec->type));
+    if (!ok)
+      throw InputError("--set " + o + ": key '" + key + "' must be " + type_name(spec->type));
     given[key] = {v, "--set " + o};
   }
 
@@ -228,13 +258,14 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
   else if (scene == "particles")
     c.scene = Scene::particles;
   else
-    throw InputError(scene_it->second.second + ": key 'scene' must be \"couette\" or \"particles\", not \"" +
-                     scene + "\"");
+    throw InputError(scene_it->second.second +
+                     ": key 'scene' must be \"couette\" or \"particles\", not \"" + scene + "\"");
 
   for (const KeySpec& k : config_schema()) {
     const auto it = given.find(k.key);
     if (it != given.end() && !applies(k, c.scene))
-      throw InputError(it->second.second + ": key '" + k.key + "' does not apply to scene '" + scene + "'");
+      throw InputError(it->second.second + ": key '" + k.key + "' does not apply to scene '" +
+                       scene + "'");
     if (!applies(k, c.scene)) continue;
     const ConfigValue v = it != given.end() ? it->second.first : parse_default(k);
     const std::string where = it != given.end() ? it->second.second : path + " (default)";
@@ -242,9 +273,11 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
     if (const double* d = std::get_if<double>(&v)) {
       if (!std::isfinite(*d)) throw InputError(where + ": key '" + k.key + "' must be finite");
       if (rule == "positive" && !(*d > 0.0))
-        throw InputError(where + ": key '" + std::string(k.key) + "' must be positive (" + k.unit + "), not " + fmt_double(*d));
+        throw InputError(where + ": key '" + std::string(k.key) + "' must be positive (" + k.unit +
+                         "), not " + fmt_double(*d));
       if (rule == "non-negative" && *d < 0.0)
-        throw InputError(where + ": key '" + std::string(k.key) + "' must not be negative, not " + fmt_double(*d));
+        throw InputError(where + ": key '" + std::string(k.key) + "' must not be negative, not " +
+                         fmt_double(*d));
     }
     if (const auto* i = std::get_if<std::int64_t>(&v)) {
       if (rule == "non-negative" && *i < 0)
@@ -272,7 +305,8 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
     else if (integrator == "verlet_half")
       c.model.integrator = Integrator::verlet_half;
     else
-      throw InputError(path + ": key 'time.integrator' must be \"verlet\" or \"verlet_half\", not \"" +
+      throw InputError(path +
+                       ": key 'time.integrator' must be \"verlet\" or \"verlet_half\", not \"" +
                        integrator + "\"");
   }
   c.dt_per_contact = real(c, "time.steps_per_contact");
@@ -302,25 +336,33 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
     c.protocol.shear_omega_rad_s = real(c, "shear.omega");
     c.protocol.until_s = real(c, "shear.until");
     if (p.n_small + p.n_large == 0)
-      throw InputError(path + ": keys 'disks.n_small' and 'disks.n_large' are both 0: no disks to simulate");
+      throw InputError(
+          path + ": keys 'disks.n_small' and 'disks.n_large' are both 0: no disks to simulate");
     if (!(p.wheel_radius_m < p.ring_radius_m && p.ring_radius_m < p.prepare_radius_m))
-      throw InputError(path + ": keys 'walls.wheel_radius' < 'walls.ring_radius' < 'walls.prepare_radius' must hold");
+      throw InputError(
+          path +
+          ": keys 'walls.wheel_radius' < 'walls.ring_radius' < 'walls.prepare_radius' must hold");
     // A small disk must not slip through the gaps of the expanded ring.
-    const double gap = p.wall_spacing_m * p.prepare_radius_m / p.ring_radius_m - p.wall_disk_diameter_m;
+    const double gap =
+        p.wall_spacing_m * p.prepare_radius_m / p.ring_radius_m - p.wall_disk_diameter_m;
     const double smallest = std::min(p.small.diameter_m, p.large.diameter_m);
     if (gap >= smallest)
-      throw InputError(path + ": key 'walls.prepare_radius': at that radius the gaps between ring disks (" +
-                       fmt_double(gap) + " m) let disks of " + fmt_double(smallest) +
-                       " m escape; keep it below " +
-                       fmt_double(p.ring_radius_m * (smallest + p.wall_disk_diameter_m) / p.wall_spacing_m) + " m");
+      throw InputError(
+          path + ": key 'walls.prepare_radius': at that radius the gaps between ring disks (" +
+          fmt_double(gap) + " m) let disks of " + fmt_double(smallest) +
+          " m escape; keep it below " +
+          fmt_double(p.ring_radius_m * (smallest + p.wall_disk_diameter_m) / p.wall_spacing_m) +
+          " m");
     const CouetteLayout L = couette_layout(p);
     constexpr double kHexagonal = 0.9068996821171089;  // π / (2√3), densest disk packing
     if (L.packing_fraction > kHexagonal)
-      throw InputError(path + ": keys 'disks.n_small', 'disks.n_large': more disks than fit the ring "
-                       "(packing fraction " + fmt_double(L.packing_fraction) +
-                       " above the hexagonal limit 0.9069)");
-    c.watchdog.max_overlap_m = overlap_fraction * std::min(p.n_small > 0 ? p.small.diameter_m : 1.0,
-                                                           p.n_large > 0 ? p.large.diameter_m : 1.0);
+      throw InputError(path +
+                       ": keys 'disks.n_small', 'disks.n_large': more disks than fit the ring "
+                       "(packing fraction " +
+                       fmt_double(L.packing_fraction) + " above the hexagonal limit 0.9069)");
+    c.watchdog.max_overlap_m =
+        overlap_fraction * std::min(p.n_small > 0 ? p.small.diameter_m : 1.0,
+                                    p.n_large > 0 ? p.large.diameter_m : 1.0);
     c.watchdog.annulus = true;
     c.watchdog.inner_radius_m = p.wheel_radius_m;
     c.watchdog.ring_margin_m = 0.5 * p.wall_disk_diameter_m;
@@ -329,9 +371,11 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
     has_immovable = true;
   } else {
     std::string file = std::get<std::string>(c.values.at("particles.file"));
-    if (file.empty()) throw InputError(path + ": key 'particles.file' is required for scene 'particles'");
+    if (file.empty())
+      throw InputError(path + ": key 'particles.file' is required for scene 'particles'");
     std::filesystem::path fp(file);
-    if (fp.is_relative()) fp = std::filesystem::absolute(std::filesystem::path(path).parent_path() / fp);
+    if (fp.is_relative())
+      fp = std::filesystem::absolute(std::filesystem::path(path).parent_path() / fp);
     c.particles_file = fp.lexically_normal().string();
     c.values["particles.file"] = c.particles_file;
     c.particles_until_s = real(c, "particles.until");
@@ -353,16 +397,17 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
 
   const PairTiming shortest = shortest_contact(c, free_masses, has_immovable);
   if (!std::isfinite(shortest.contact_duration_s))
-    throw InputError(path + ": keys 'contact.gamma_n', 'contact.k_n': the contact is overdamped "
+    throw InputError(path +
+                     ": keys 'contact.gamma_n', 'contact.k_n': the contact is overdamped "
                      "(gamma_n^2 >= 4 k_n m_r), so no contact duration exists");
   const double dt_given = real(c, "time.dt");
   c.model.dt_s = dt_given > 0.0 ? dt_given : shortest.contact_duration_s / c.dt_per_contact;
   c.values["time.dt"] = c.model.dt_s;  // resolved: re-reading the file gives the same dt
   if (c.model.dt_s > shortest.dt_limit_s())
-    throw InputError(path + ": key '" + std::string(dt_given > 0.0 ? "time.dt" : "time.steps_per_contact") +
-                     "': dt = " + fmt_double(c.model.dt_s) +
-                     " s is above the stability limit 2/omega_0 = " + fmt_double(shortest.dt_limit_s()) +
-                     " s of velocity Verlet for the stiffest pair");
+    throw InputError(
+        path + ": key '" + std::string(dt_given > 0.0 ? "time.dt" : "time.steps_per_contact") +
+        "': dt = " + fmt_double(c.model.dt_s) + " s is above the stability limit 2/omega_0 = " +
+        fmt_double(shortest.dt_limit_s()) + " s of velocity Verlet for the stiffest pair");
   return c;
 }
 
@@ -386,7 +431,8 @@ std::string resolved_toml(const Config& c) {
       if ((dot == std::string::npos ? "" : key.substr(0, dot)) != sec) continue;
       const auto it = c.values.find(k.key);
       if (it == c.values.end()) continue;
-      os << (dot == std::string::npos ? key : key.substr(dot + 1)) << " = " << value_text(it->second) << "\n";
+      os << (dot == std::string::npos ? key : key.substr(dot + 1)) << " = "
+         << value_text(it->second) << "\n";
     }
   }
   return os.str();

@@ -21,12 +21,12 @@ enum class Scene { couette, particles };
 using ConfigValue = std::variant<bool, std::int64_t, double, std::string>;
 
 struct KeySpec {
-  const char* key;      // dotted, e.g. "contact.k_n"
-  char type;            // 'r' real, 'i' integer, 'b' boolean, 's' string
-  const char* fallback; // default, as TOML text
+  const char* key;       // dotted, e.g. "contact.k_n"
+  char type;             // 'r' real, 'i' integer, 'b' boolean, 's' string
+  const char* fallback;  // default, as TOML text
   const char* unit;
-  const char* rule;     // "positive", "non-negative", "any", "scene", "file", "optional-file"
-  const char* scenes;   // "couette", "particles" or "all"
+  const char* rule;    // "positive", "non-negative", "any", "scene", "file", "optional-file"
+  const char* scenes;  // "couette", "particles" or "all"
   const char* meaning;
 };
 

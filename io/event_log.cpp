@@ -17,12 +17,13 @@ namespace {
 std::string utc_now() {
   const auto now = std::chrono::system_clock::now();
   const std::time_t t = std::chrono::system_clock::to_time_t(now);
-  const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000;
+  const auto ms =
+      std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000;
   std::tm tm{};
   gmtime_r(&t, &tm);
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", tm.tm_year + 1900, tm.tm_mon + 1,
-                tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec, static_cast<int>(ms));
+  std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", tm.tm_year + 1900,
+                tm.tm_mon + 1, tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec, static_cast<int>(ms));
   return buf;
 }
 
@@ -37,10 +38,12 @@ std::string line_hash(const std::string& line) {
 
 EventLog::EventLog(const std::string& path) : path_(path) {
   fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_APPEND | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw std::runtime_error(path + ": cannot create the event log: " + std::strerror(errno));
+  if (fd_ < 0)
+    throw std::runtime_error(path + ": cannot create the event log: " + std::strerror(errno));
 }
 
-std::unique_ptr<EventLog> EventLog::continue_after(const std::string& path, const std::string& kept) {
+std::unique_ptr<EventLog> EventLog::continue_after(const std::string& path,
+                                                   const std::string& kept) {
   const LogCheck check = check_event_log(kept);
   if (!check.error.empty()) throw std::runtime_error(path + ": " + check.error);
   auto log = std::make_unique<EventLog>();
@@ -51,7 +54,8 @@ std::unique_ptr<EventLog> EventLog::continue_after(const std::string& path, cons
   ::fsync(log->fd_);
   ::close(log->fd_);
   log->fd_ = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
-  if (log->fd_ < 0) throw std::runtime_error(path + ": cannot open the event log: " + std::strerror(errno));
+  if (log->fd_ < 0)
+    throw std::runtime_error(path + ": cannot open the event log: " + std::strerror(errno));
   log->seq_ = check.events.size();
   if (!check.events.empty()) log->prev_ = line_hash(check.events.back().text);
   return log;
@@ -84,8 +88,10 @@ std::string field(const std::string& line, const std::string& key) {
     for (std::size_t k = b; k < line.size(); ++k) {
       const char c = line[k];
       if (in_string) {
-        if (c == '\\') ++k;
-        else if (c == '"') in_string = false;
+        if (c == '\\')
+          ++k;
+        else if (c == '"')
+          in_string = false;
       } else if (c == '"') {
         in_string = true;
       } else if (c == '{') {
@@ -110,7 +116,8 @@ LogCheck check_event_log(const std::string& text) {
     const auto end = text.find('\n', begin);
     ++line_no;
     if (end == std::string::npos) {
-      out.error = "line " + std::to_string(line_no) + " is incomplete (no newline): a write was cut short";
+      out.error =
+          "line " + std::to_string(line_no) + " is incomplete (no newline): a write was cut short";
       return out;
     }
     EventLine e;
@@ -130,8 +137,8 @@ LogCheck check_event_log(const std::string& text) {
     e.payload = field(e.text, "payload");
     e.wall_time = field(e.text, "wall_time");
     if (e.seq != out.events.size()) {
-      out.error = "line " + std::to_string(line_no) + " has sequence number " + std::to_string(e.seq) +
-                  ", expected " + std::to_string(out.events.size());
+      out.error = "line " + std::to_string(line_no) + " has sequence number " +
+                  std::to_string(e.seq) + ", expected " + std::to_string(out.events.size());
       return out;
     }
     if (e.prev != prev) {

@@ -19,9 +19,11 @@ FrameSegment::FrameSegment(const std::string& dir, std::uint64_t first_step, std
   file_.attr("/", "format", kFramesFormat);
   file_.attr("/", "format_version", kFramesVersion);
   file_.attr("/", "first_step", first_step);
-  file_.attr("/", "contents",
-             "per frame: position [frame, disk, xy] m, velocity [frame, disk, xy] m/s, spin [frame, disk] "
-             "rad/s counter-clockwise, step, time_s, state_hash (XXH64 of the full state, as printed in hex)");
+  file_.attr(
+      "/", "contents",
+      "per frame: position [frame, disk, xy] m, velocity [frame, disk, xy] m/s, spin [frame, disk] "
+      "rad/s counter-clockwise, step, time_s, state_hash (XXH64 of the full state, as printed in "
+      "hex)");
   file_.create_series("/position", H5T_IEEE_F64LE, disks, 2);
   file_.create_series("/velocity", H5T_IEEE_F64LE, disks, 2);
   file_.create_series("/spin", H5T_IEEE_F64LE, disks, 0);
@@ -57,7 +59,8 @@ void remove_segments_from(const std::string& dir, std::uint64_t step) {
   for (const auto& e : fs::directory_iterator(dir)) {
     const std::string name = e.path().filename().string();
     unsigned long long first = 0;
-    if (std::sscanf(name.c_str(), "segment_%llu.h5", &first) == 1 && first >= step) fs::remove(e.path());
+    if (std::sscanf(name.c_str(), "segment_%llu.h5", &first) == 1 && first >= step)
+      fs::remove(e.path());
   }
 }
 

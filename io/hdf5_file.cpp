@@ -44,7 +44,9 @@ void H5Id::reset() {
   id_ = -1;
 }
 
-void Hdf5File::fail(const std::string& what) const { throw Hdf5Error(path_ + ": " + what); }
+void Hdf5File::fail(const std::string& what) const {
+  throw Hdf5Error(path_ + ": " + what);
+}
 
 Hdf5File Hdf5File::create(const std::string& path) {
   init_hdf5();
@@ -103,9 +105,11 @@ void Hdf5File::write(const std::string& name, const std::vector<double>& v, std:
   const hsize_t dims[2] = {rows, cols};
   H5Id space(H5Screate_simple(rank, dims, nullptr), H5Sclose);
   H5Id dcpl = dataset_props(rank, dims);
-  H5Id ds(H5Dcreate2(id(), name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+  H5Id ds(H5Dcreate2(id(), name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, dcpl.get(),
+                     H5P_DEFAULT),
           H5Dclose);
-  if (!ds.valid() || H5Dwrite(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
+  if (!ds.valid() ||
+      H5Dwrite(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
     fail("cannot write dataset " + name);
 }
 
@@ -114,9 +118,11 @@ void Hdf5File::write(const std::string& name, const std::vector<std::uint8_t>& v
   std::vector<std::uint8_t> data = v.empty() ? std::vector<std::uint8_t>{0} : v;
   H5Id space(H5Screate_simple(1, dims, nullptr), H5Sclose);
   H5Id dcpl = dataset_props(1, dims);
-  H5Id ds(H5Dcreate2(id(), name.c_str(), H5T_STD_U8LE, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+  H5Id ds(H5Dcreate2(id(), name.c_str(), H5T_STD_U8LE, space.get(), H5P_DEFAULT, dcpl.get(),
+                     H5P_DEFAULT),
           H5Dclose);
-  if (!ds.valid() || H5Dwrite(ds.get(), H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0)
+  if (!ds.valid() ||
+      H5Dwrite(ds.get(), H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0)
     fail("cannot write dataset " + name);
   attr(name, "length", static_cast<std::uint64_t>(v.size()));
 }
@@ -163,20 +169,22 @@ void Hdf5File::attr(const std::string& obj, const std::string& name, const std::
   H5Tset_size(type.get(), value.empty() ? 1 : value.size());
   H5Tset_cset(type.get(), H5T_CSET_UTF8);
   H5Id space(H5Screate(H5S_SCALAR), H5Sclose);
-  H5Id a(H5Acreate_by_name(id(), obj.c_str(), name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT,
-                           H5P_DEFAULT),
+  H5Id a(H5Acreate_by_name(id(), obj.c_str(), name.c_str(), type.get(), space.get(), H5P_DEFAULT,
+                           H5P_DEFAULT, H5P_DEFAULT),
          H5Aclose);
   const std::string data = value.empty() ? std::string(1, '\0') : value;
-  if (!a.valid() || H5Awrite(a.get(), type.get(), data.data()) < 0) fail("cannot write attribute " + obj + "@" + name);
+  if (!a.valid() || H5Awrite(a.get(), type.get(), data.data()) < 0)
+    fail("cannot write attribute " + obj + "@" + name);
 }
 
 void Hdf5File::write_scalar_attr(const std::string& obj, const std::string& name, hid_t file_type,
                                  hid_t mem_type, const void* value) {
   H5Id space(H5Screate(H5S_SCALAR), H5Sclose);
-  H5Id a(H5Acreate_by_name(id(), obj.c_str(), name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT,
-                           H5P_DEFAULT),
+  H5Id a(H5Acreate_by_name(id(), obj.c_str(), name.c_str(), file_type, space.get(), H5P_DEFAULT,
+                           H5P_DEFAULT, H5P_DEFAULT),
          H5Aclose);
-  if (!a.valid() || H5Awrite(a.get(), mem_type, value) < 0) fail("cannot write attribute " + obj + "@" + name);
+  if (!a.valid() || H5Awrite(a.get(), mem_type, value) < 0)
+    fail("cannot write attribute " + obj + "@" + name);
 }
 
 void Hdf5File::attr(const std::string& obj, const std::string& name, std::uint64_t value) {
@@ -202,7 +210,8 @@ std::string Hdf5File::attr_string(const std::string& obj, const std::string& nam
 void Hdf5File::read_scalar_attr(const std::string& obj, const std::string& name, hid_t mem_type,
                                 void* value) const {
   H5Id a(H5Aopen_by_name(id(), obj.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-  if (!a.valid() || H5Aread(a.get(), mem_type, value) < 0) fail("missing attribute " + obj + "@" + name);
+  if (!a.valid() || H5Aread(a.get(), mem_type, value) < 0)
+    fail("missing attribute " + obj + "@" + name);
 }
 
 std::uint64_t Hdf5File::attr_u64(const std::string& obj, const std::string& name) const {
@@ -217,13 +226,15 @@ double Hdf5File::attr_double(const std::string& obj, const std::string& name) co
   return v;
 }
 
-void Hdf5File::create_series(const std::string& name, hid_t type, std::size_t rows, std::size_t cols) {
+void Hdf5File::create_series(const std::string& name, hid_t type, std::size_t rows,
+                             std::size_t cols) {
   const int rank = cols == 0 ? 2 : 3;
   const hsize_t dims[3] = {0, rows, cols}, maxdims[3] = {H5S_UNLIMITED, rows, cols};
   const hsize_t chunk[3] = {1, rows, cols};
   H5Id space(H5Screate_simple(rank, dims, maxdims), H5Sclose);
   H5Id dcpl = dataset_props(rank, chunk);
-  H5Id ds(H5Dcreate2(id(), name.c_str(), type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT), H5Dclose);
+  H5Id ds(H5Dcreate2(id(), name.c_str(), type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+          H5Dclose);
   if (!ds.valid()) fail("cannot create dataset " + name);
 }
 

@@ -51,7 +51,8 @@ class Hdf5File {
   void write(const std::string& name, const std::vector<double>& v, std::size_t cols = 0);
   void write(const std::string& name, const std::vector<std::uint8_t>& v);
   void write_text(const std::string& name, const std::string& text);  // 1-D uint8, compressed
-  std::vector<double> read_doubles(const std::string& name, std::size_t expect_rows, std::size_t cols = 0) const;
+  std::vector<double> read_doubles(const std::string& name, std::size_t expect_rows,
+                                   std::size_t cols = 0) const;
   std::vector<std::uint8_t> read_bytes(const std::string& name) const;
   std::string read_text(const std::string& name) const;
 
@@ -65,13 +66,15 @@ class Hdf5File {
 
   // Extendible frame datasets: [frames, rows, cols], one chunk per frame.
   void create_series(const std::string& name, hid_t type, std::size_t rows, std::size_t cols);
-  void append(const std::string& name, hid_t mem_type, const void* data, std::size_t rows, std::size_t cols);
+  void append(const std::string& name, hid_t mem_type, const void* data, std::size_t rows,
+              std::size_t cols);
 
  private:
   [[noreturn]] void fail(const std::string& what) const;
-  void write_scalar_attr(const std::string& obj, const std::string& name, hid_t file_type, hid_t mem_type,
-                         const void* value);
-  void read_scalar_attr(const std::string& obj, const std::string& name, hid_t mem_type, void* value) const;
+  void write_scalar_attr(const std::string& obj, const std::string& name, hid_t file_type,
+                         hid_t mem_type, const void* value);
+  void read_scalar_attr(const std::string& obj, const std::string& name, hid_t mem_type,
+                        void* value) const;
   std::string path_;
   H5Id file_;
 };

@@ -8,7 +8,9 @@ namespace shearcell {
 class JsonObject {
  public:
   JsonObject& add(const std::string& key, const std::string& value);
-  JsonObject& add(const std::string& key, const char* value) { return add(key, std::string(value)); }
+  JsonObject& add(const std::string& key, const char* value) {
+    return add(key, std::string(value));
+  }
   JsonObject& add(const std::string& key, double value);
   JsonObject& add(const std::string& key, std::uint64_t value);
   JsonObject& add(const std::string& key, std::int64_t value);

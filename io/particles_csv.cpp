@@ -47,8 +47,8 @@ std::vector<DiskRecord> read_particles_csv(const std::string& path) {
     }
     if (v[0] != std::floor(v[0])) fail("column 'id' must be a whole number");
     if (v[8] != 0.0 && v[8] != 1.0) fail("column 'fixed' must be 0 or 1");
-    out.push_back({static_cast<long long>(v[0]), v[1], v[2], v[3], v[4], v[5], v[6], v[7],
-                   v[8] == 1.0});
+    out.push_back(
+        {static_cast<long long>(v[0]), v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8] == 1.0});
   }
   if (line_no == 0) throw InputError(path + ": the particle file is empty");
   return out;

@@ -42,7 +42,8 @@ Scenario restore_scenario(const Config& c, const State& state, const DiskPropert
     return {Simulation(c.model, props, std::move(walls), state),
             couette_plan(c.protocol, c.couette.ring_radius_m, c.model.dt_s)};
   }
-  return {Simulation(c.model, props, WallGeometry{}, state), particles_plan(c.particles_until_s, c.model.dt_s)};
+  return {Simulation(c.model, props, WallGeometry{}, state),
+          particles_plan(c.particles_until_s, c.model.dt_s)};
 }
 
 std::vector<std::pair<std::string, std::string>> check_report(const Config& c) {

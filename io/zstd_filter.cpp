@@ -50,12 +50,15 @@ size_t zstd_filter(unsigned flags, size_t cd_nelmts, const unsigned cd_values[],
 }
 
 const H5Z_class2_t kZstdClass = {
-    H5Z_CLASS_T_VERS, kZstdFilterId, 1, 1, "zstd (shearcell, libzstd)", nullptr, nullptr, zstd_filter,
+    H5Z_CLASS_T_VERS, kZstdFilterId, 1,           1, "zstd (shearcell, libzstd)",
+    nullptr,          nullptr,       zstd_filter,
 };
 
 }  // namespace
 
-const H5Z_class2_t* zstd_filter_class() { return &kZstdClass; }
+const H5Z_class2_t* zstd_filter_class() {
+  return &kZstdClass;
+}
 
 void register_zstd_filter() {
   static const bool done = [] { return H5Zregister(&kZstdClass) >= 0; }();
@@ -66,6 +69,10 @@ void register_zstd_filter() {
 
 // Entry points of the HDF5 plugin interface (used only in libh5zstd.so).
 extern "C" {
-H5PL_type_t H5PLget_plugin_type(void) { return H5PL_TYPE_FILTER; }
-const void* H5PLget_plugin_info(void) { return shearcell::zstd_filter_class(); }
+H5PL_type_t H5PLget_plugin_type(void) {
+  return H5PL_TYPE_FILTER;
+}
+const void* H5PLget_plugin_info(void) {
+  return shearcell::zstd_filter_class();
+}
 }

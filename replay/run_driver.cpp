@@ -24,7 +24,9 @@ namespace fs = std::filesystem;
 namespace {
 
 volatile std::sig_atomic_t g_signal = 0;
-extern "C" void on_stop_signal(int sig) { g_signal = sig; }
+extern "C" void on_stop_signal(int sig) {
+  g_signal = sig;
+}
 
 class SignalGuard {
  public:
@@ -47,7 +49,8 @@ class SignalGuard {
 
  private:
   bool on_;
-  struct sigaction old_int_ {}, old_term_ {};
+  struct sigaction old_int_ {
+  }, old_term_{};
 };
 
 std::string read_file(const fs::path& p) {
@@ -71,9 +74,16 @@ std::uint64_t every(double interval_s, double dt_s) {
 
 class Progress {
  public:
-  Progress(const RunOptions& o, double interval_s, std::uint64_t end_step, double dt_s, std::uint64_t step0)
-      : out_(o.progress), tty_(o.progress_is_terminal), interval_s_(tty_ ? 0.5 : interval_s),
-        end_step_(end_step), dt_s_(dt_s), start_(clock::now()), last_(start_), last_step_(step0) {}
+  Progress(const RunOptions& o, double interval_s, std::uint64_t end_step, double dt_s,
+           std::uint64_t step0)
+      : out_(o.progress),
+        tty_(o.progress_is_terminal),
+        interval_s_(tty_ ? 0.5 : interval_s),
+        end_step_(end_step),
+        dt_s_(dt_s),
+        start_(clock::now()),
+        last_(start_),
+        last_step_(step0) {}
 
   void maybe_report(const State& s, const std::string& phase) {
     if (!out_) return;
@@ -85,8 +95,9 @@ class Progress {
     last_step_ = s.step;
     const double left = static_cast<double>(end_step_ - std::min(end_step_, s.step)) / rate;
     char buf[256];
-    std::snprintf(buf, sizeof buf, "t = %.3f s of %.3f s | %s | rotations %.3f | %.0f steps/s | left %s",
-                  s.time_s, static_cast<double>(end_step_) * dt_s_, phase.c_str(),
+    std::snprintf(buf, sizeof buf,
+                  "t = %.3f s of %.3f s | %s | rotations %.3f | %.0f steps/s | left %s", s.time_s,
+                  static_cast<double>(end_step_) * dt_s_, phase.c_str(),
                   s.walls.wheel_angle_rad / (2.0 * M_PI), rate, clock_text(left).c_str());
     if (tty_)
       *out_ << "\r" << buf << "\x1b[K" << std::flush;
@@ -120,12 +131,15 @@ std::string checkpoint_name(std::uint64_t step, std::uint32_t phase) {
 void require_fresh_run_dir(const std::string& out_dir) {
   std::error_code ec;
   if (!fs::exists(out_dir, ec)) return;
-  if (!fs::is_directory(out_dir, ec)) throw InputError(out_dir + ": --out exists and is not a directory");
+  if (!fs::is_directory(out_dir, ec))
+    throw InputError(out_dir + ": --out exists and is not a directory");
   if (!fs::is_empty(out_dir, ec))
-    throw InputError(out_dir + ": --out is not empty; choose a new directory (runs are never overwritten)");
+    throw InputError(out_dir +
+                     ": --out is not empty; choose a new directory (runs are never overwritten)");
 }
 
-void run_plan(Simulation& sim, const PhasePlan& plan, std::uint64_t stop_step, const PhaseEvent& on_phase) {
+void run_plan(Simulation& sim, const PhasePlan& plan, std::uint64_t stop_step,
+              const PhaseEvent& on_phase) {
   while (sim.state().phase < plan.size()) {
     const std::uint32_t ph = sim.state().phase;
     if (sim.state().step >= plan[ph].end_step) {
@@ -144,8 +158,11 @@ void run_plan(Simulation& sim, const PhasePlan& plan, std::uint64_t stop_step, c
 }
 
 Run::Run(Config config, Scenario scenario, std::string dir, RunOptions options)
-    : config_(std::move(config)), config_toml_(resolved_toml(config_)), sc_(std::move(scenario)),
-      dir_(std::move(dir)), options_(options) {
+    : config_(std::move(config)),
+      config_toml_(resolved_toml(config_)),
+      sc_(std::move(scenario)),
+      dir_(std::move(dir)),
+      options_(options) {
   frame_steps_ = every(config_.frame_every_s, config_.model.dt_s);
   checkpoint_steps_ = every(config_.checkpoint_every_s, config_.model.dt_s);
 }
@@ -159,25 +176,27 @@ std::unique_ptr<Run> Run::create(const Config& config, Scenario scenario, const 
   write_file_atomic((fs::path(dir) / "config.toml").string(), run->config_toml_);
   run->log_ = std::make_unique<EventLog>((fs::path(dir) / "events.jsonl").string());
   Simulation& sim = run->sc_.sim;
-  run->event("run_started", JsonObject()
-                                .add("scene", config.scene == Scene::couette ? "couette" : "particles")
-                                .add("config", config.path)
-                                .add("disks", static_cast<std::uint64_t>(sim.properties().size()))
-                                .add("free_disks", static_cast<std::uint64_t>(sim.mobile_ids().size()))
-                                .add("dt_s", config.model.dt_s)
-                                .add("until_s", config.until_s())
-                                .add("threads", options.threads)
-                                .add("version", build::version)
-                                .add("commit", build::commit)
-                                .add("compiler", build::compiler)
-                                .add("flags", build::flags));
+  run->event("run_started",
+             JsonObject()
+                 .add("scene", config.scene == Scene::couette ? "couette" : "particles")
+                 .add("config", config.path)
+                 .add("disks", static_cast<std::uint64_t>(sim.properties().size()))
+                 .add("free_disks", static_cast<std::uint64_t>(sim.mobile_ids().size()))
+                 .add("dt_s", config.model.dt_s)
+                 .add("until_s", config.until_s())
+                 .add("threads", options.threads)
+                 .add("version", build::version)
+                 .add("commit", build::commit)
+                 .add("compiler", build::compiler)
+                 .add("flags", build::flags));
   enter_phase(sim, 0, run->sc_.plan[0]);
   run->event("phase_started", JsonObject().add("phase", run->sc_.plan[0].name));
   if (run->frame_steps_ > 0) run->frame();
   return run;
 }
 
-std::unique_ptr<Run> Run::resume(const std::string& dir, double until_s, const RunOptions& options) {
+std::unique_ptr<Run> Run::resume(const std::string& dir, double until_s,
+                                 const RunOptions& options) {
   const fs::path root(dir);
   if (!fs::is_directory(root)) throw InputError(dir + ": no such run directory");
   for (const char* need : {"config.toml", "events.jsonl", "checkpoints"})
@@ -228,21 +247,25 @@ std::unique_ptr<Run> Run::resume(const std::string& dir, double until_s, const R
     }
     const std::string toml = read_file(root / "config.toml");
     if (toml != c.config_toml)
-      throw InputError((root / "config.toml").string() +
-                       ": differs from the config the run was started with; a run's config cannot change "
-                       "on resume (branch the run instead)");
+      throw InputError(
+          (root / "config.toml").string() +
+          ": differs from the config the run was started with; a run's config cannot change "
+          "on resume (branch the run instead)");
     Config config = load_config((root / "config.toml").string());
     if (until_s > 0.0) {
       char buf[64];
       std::snprintf(buf, sizeof buf, "%.17g", until_s);
-      config = load_config((root / "config.toml").string(),
-                           {std::string(config.scene == Scene::couette ? "shear.until=" : "particles.until=") + buf});
+      config = load_config(
+          (root / "config.toml").string(),
+          {std::string(config.scene == Scene::couette ? "shear.until=" : "particles.until=") +
+           buf});
     }
     const double old_until = load_config((root / "config.toml").string()).until_s();
     const PhasePlan plan = restore_scenario(config, c.state, c.props).plan;
     if (until_s > 0.0 && steps_for(until_s, config.model.dt_s) < c.state.step)
-      throw InputError(dir + ": --until " + std::to_string(until_s) + " s is before the newest checkpoint (t = " +
-                       std::to_string(c.state.time_s) + " s)");
+      throw InputError(dir + ": --until " + std::to_string(until_s) +
+                       " s is before the newest checkpoint (t = " + std::to_string(c.state.time_s) +
+                       " s)");
     if (c.state.step >= steps_for(config.until_s(), config.model.dt_s))
       throw RunAlreadyFinished("the run finished at t = " + std::to_string(c.state.time_s) +
                                " s; nothing to do (resume with a later --until to go on)");
@@ -262,25 +285,31 @@ std::unique_ptr<Run> Run::resume(const std::string& dir, double until_s, const R
     for (const auto& e : fs::directory_iterator(root / "checkpoints"))
       if (e.path().extension() == ".tmp") fs::remove(e.path());
     if (!logged)
-      run->event("checkpoint_written",
-                 JsonObject().add("file", rel).add("state_hash", c.state_hash).add("reason", "recovered on resume"));
-    run->event("resumed", JsonObject()
-                              .add("checkpoint", rel)
-                              .add("checkpoint_state_hash", c.state_hash)
-                              .add("after_crash", crashed)
-                              .add("dropped_events", static_cast<std::uint64_t>(log.events.size() - keep))
-                              .add("threads", options.threads)
-                              .add("checkpoint_build", c.build_commit + " " + c.build_compiler)
-                              .add("this_build", std::string(build::commit) + " " + build::compiler));
-    if (c.build_commit != build::commit || c.build_compiler != build::compiler || c.build_flags != build::flags)
-      notes += "warning: the checkpoint was written by build " + c.build_commit + " (" + c.build_compiler +
-               "); this is " + build::commit + " (" + build::compiler +
+      run->event("checkpoint_written", JsonObject()
+                                           .add("file", rel)
+                                           .add("state_hash", c.state_hash)
+                                           .add("reason", "recovered on resume"));
+    run->event("resumed",
+               JsonObject()
+                   .add("checkpoint", rel)
+                   .add("checkpoint_state_hash", c.state_hash)
+                   .add("after_crash", crashed)
+                   .add("dropped_events", static_cast<std::uint64_t>(log.events.size() - keep))
+                   .add("threads", options.threads)
+                   .add("checkpoint_build", c.build_commit + " " + c.build_compiler)
+                   .add("this_build", std::string(build::commit) + " " + build::compiler));
+    if (c.build_commit != build::commit || c.build_compiler != build::compiler ||
+        c.build_flags != build::flags)
+      notes += "warning: the checkpoint was written by build " + c.build_commit + " (" +
+               c.build_compiler + "); this is " + build::commit + " (" + build::compiler +
                "): results may differ from the run that never stopped\n";
     if (until_s > 0.0 && until_s != old_until)
-      run->event("parameter_changed", JsonObject().add("key", "until_s").add("from", old_until).add("to", until_s));
-    if (crashed) notes += "resumed after an interrupted run: events after " + rel + " were dropped\n";
-    notes += "resuming from " + rel + " (step " + std::to_string(c.state.step) + ", t = " +
-             std::to_string(c.state.time_s) + " s)\n";
+      run->event("parameter_changed",
+                 JsonObject().add("key", "until_s").add("from", old_until).add("to", until_s));
+    if (crashed)
+      notes += "resumed after an interrupted run: events after " + rel + " were dropped\n";
+    notes += "resuming from " + rel + " (step " + std::to_string(c.state.step) +
+             ", t = " + std::to_string(c.state.time_s) + " s)\n";
     run->notes_ = notes;
     return run;
   }
@@ -294,15 +323,15 @@ bool Run::finished() const {
 
 void Run::event(const std::string& type, const JsonObject& payload) {
   const Simulation& sim = sc_.sim;
-  log_->append(type, sim.state().step, sim.state().time_s, hash_hex(state_hash(sim.state(), sim.properties())),
-               payload);
+  log_->append(type, sim.state().step, sim.state().time_s,
+               hash_hex(state_hash(sim.state(), sim.properties())), payload);
 }
 
 void Run::frame() {
   const Simulation& sim = sc_.sim;
   if (!segment_)
-    segment_ = std::make_unique<FrameSegment>((fs::path(dir_) / "frames").string(), sim.state().step,
-                                              sim.properties().size());
+    segment_ = std::make_unique<FrameSegment>((fs::path(dir_) / "frames").string(),
+                                              sim.state().step, sim.properties().size());
   segment_->append(sim.state(), state_hash(sim.state(), sim.properties()));
 }
 
@@ -318,19 +347,24 @@ void Run::checkpoint(const std::string& why) {
   const fs::path path = fs::path(dir_) / rel;
   if (fs::exists(path)) return;  // this very state is already saved
   close_segment();
-  const std::string hash = write_checkpoint(path.string(), sim.state(), sim.properties(), config_toml_,
-                                            read_file(fs::path(dir_) / "events.jsonl"));
-  event("checkpoint_written", JsonObject().add("file", rel).add("state_hash", hash).add("reason", why));
+  const std::string hash =
+      write_checkpoint(path.string(), sim.state(), sim.properties(), config_toml_,
+                       read_file(fs::path(dir_) / "events.jsonl"));
+  event("checkpoint_written",
+        JsonObject().add("file", rel).add("state_hash", hash).add("reason", why));
 }
 
-bool Run::stop_requested() const { return options_.handle_signals && g_signal != 0; }
+bool Run::stop_requested() const {
+  return options_.handle_signals && g_signal != 0;
+}
 
 RunResult Run::execute() {
   SignalGuard guard(options_.handle_signals);
   Simulation& sim = sc_.sim;
   const PhasePlan& plan = sc_.plan;
   const std::uint64_t stop_step = steps_for(config_.until_s(), config_.model.dt_s);
-  Progress progress(options_, config_.progress_every_s, stop_step, config_.model.dt_s, sim.state().step);
+  Progress progress(options_, config_.progress_every_s, stop_step, config_.model.dt_s,
+                    sim.state().step);
   RunResult result;
   const auto phase_name = [&] {
     return plan[std::min<std::size_t>(sim.state().phase, plan.size() - 1)].name;
@@ -357,8 +391,9 @@ RunResult Run::execute() {
       continue;
     }
     if (sim.state().step >= stop_step) break;  // `until` inside a phase (compression)
-    const std::uint64_t target = std::min({plan[ph].end_step, stop_step, next_multiple(sim.state().step, frame_steps_),
-                                           next_multiple(sim.state().step, checkpoint_steps_)});
+    const std::uint64_t target =
+        std::min({plan[ph].end_step, stop_step, next_multiple(sim.state().step, frame_steps_),
+                  next_multiple(sim.state().step, checkpoint_steps_)});
     while (sim.state().step < target && !stopped && !unstable) {
       sim.advance(std::min<std::uint64_t>(chunk, target - sim.state().step));
       progress.maybe_report(sim.state(), phase_name());
@@ -367,8 +402,8 @@ RunResult Run::execute() {
     }
     if (unstable) break;
     if (frame_steps_ && sim.state().step % frame_steps_ == 0 && sim.state().step == target) frame();
-    if (checkpoint_steps_ && sim.state().step % checkpoint_steps_ == 0 && sim.state().step < plan[ph].end_step &&
-        sim.state().step == target)
+    if (checkpoint_steps_ && sim.state().step % checkpoint_steps_ == 0 &&
+        sim.state().step < plan[ph].end_step && sim.state().step == target)
       checkpoint("periodic");
   }
   progress.finish();
@@ -377,8 +412,9 @@ RunResult Run::execute() {
     // The state is bad: no checkpoint of it; the last good one stays the newest.
     result.end = RunEnd::unstable;
     const Instability& u = *unstable;
-    result.instability = u.cause + " at step " + std::to_string(u.step) + ", disk " + std::to_string(u.disk) +
-                         " (value " + std::to_string(u.value) + ", limit " + std::to_string(u.limit) + ")";
+    result.instability = u.cause + " at step " + std::to_string(u.step) + ", disk " +
+                         std::to_string(u.disk) + " (value " + std::to_string(u.value) +
+                         ", limit " + std::to_string(u.limit) + ")";
     event("instability_detected", JsonObject()
                                       .add("cause", u.cause)
                                       .add("disk", static_cast<std::uint64_t>(u.disk))

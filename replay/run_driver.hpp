@@ -22,7 +22,7 @@ struct RunOptions {
   int threads = 1;
   std::ostream* progress = nullptr;  // null: silent
   bool progress_is_terminal = false;
-  bool handle_signals = true;        // SIGINT/SIGTERM: finish the step, checkpoint, stop
+  bool handle_signals = true;  // SIGINT/SIGTERM: finish the step, checkpoint, stop
 };
 
 enum class RunEnd { finished, stopped_by_signal, unstable };
@@ -49,11 +49,12 @@ void require_fresh_run_dir(const std::string& out_dir);
 class Run {
  public:
   // A new run in `dir`; nothing is written before the scenario exists.
-  static std::unique_ptr<Run> create(const Config& config, Scenario scenario, const std::string& dir,
-                                     const RunOptions& options);
+  static std::unique_ptr<Run> create(const Config& config, Scenario scenario,
+                                     const std::string& dir, const RunOptions& options);
   // Continue `dir` from its newest valid checkpoint; until_s > 0 moves the end time.
   // Throws InputError for a directory that is not a run or cannot be resumed.
-  static std::unique_ptr<Run> resume(const std::string& dir, double until_s, const RunOptions& options);
+  static std::unique_ptr<Run> resume(const std::string& dir, double until_s,
+                                     const RunOptions& options);
 
   RunResult execute();
   bool finished() const;  // nothing left to run
@@ -82,6 +83,7 @@ class Run {
 // Step through the plan from the current state to `stop_step`, entering phases as they
 // come (for tools and tests that need no run directory).
 using PhaseEvent = std::function<void(const std::string& type, const std::string& phase)>;
-void run_plan(Simulation& sim, const PhasePlan& plan, std::uint64_t stop_step, const PhaseEvent& on_phase = {});
+void run_plan(Simulation& sim, const PhasePlan& plan, std::uint64_t stop_step,
+              const PhaseEvent& on_phase = {});
 
 }  // namespace shearcell

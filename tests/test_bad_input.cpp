@@ -25,9 +25,11 @@ const BadCase kCases[] = {
     {"more disks than fit the expanded ring",
      "[disks]\nn_small = 2600\nn_large = 420\n[walls]\nprepare_radius = 0.26\n", "could not place"},
     {"dt above the stability limit", "[time]\ndt = 2e-3\n", "stability limit"},
-    {"key of the other scene", "scene = \"particles\"\n[particles]\nfile = \"x.csv\"\n[walls]\nring_radius = 0.3\n",
+    {"key of the other scene",
+     "scene = \"particles\"\n[particles]\nfile = \"x.csv\"\n[walls]\nring_radius = 0.3\n",
      "walls.ring_radius"},
-    {"unreadable particle file", "scene = \"particles\"\n[particles]\nfile = \"missing.csv\"\n", "missing.csv"},
+    {"unreadable particle file", "scene = \"particles\"\n[particles]\nfile = \"missing.csv\"\n",
+     "missing.csv"},
     {"unknown scene", "scene = \"hopper\"\n", "scene"},
     {"TOML syntax", "[contact\nk_n = 1\n", "TOML"},
 };
@@ -88,7 +90,9 @@ TEST_CASE("a missing config, an existing run directory and bad options exit with
 
 TEST_CASE("a particle file with a bad row is refused with its line number", "[input]") {
   test::TempDir dir;
-  test::write_text(dir / "disks.csv", "id,x,y,vx,vy,spin,diameter,mass,fixed\n0,0,0,0,0,0,7.42e-3,2.75e-4,0\n1,0.01,0,0,0,0,abc,2.75e-4,0\n");
+  test::write_text(dir / "disks.csv",
+                   "id,x,y,vx,vy,spin,diameter,mass,fixed\n0,0,0,0,0,0,7.42e-3,2.75e-4,0\n1,0.01,0,"
+                   "0,0,0,abc,2.75e-4,0\n");
   test::write_text(dir / "p.toml", "scene = \"particles\"\n[particles]\nfile = \"disks.csv\"\n");
   const auto r = test::run_cli({"check", dir / "p.toml"});
   CHECK(r.status == 2);
@@ -98,12 +102,13 @@ TEST_CASE("a particle file with a bad row is refused with its line number", "[in
 
 TEST_CASE("the resolved config reads back as the same config", "[input]") {
   test::TempDir dir;
-  const auto r = test::run_cli({"run", test::source_path("configs/quickstart.toml"), "--out", dir / "run",
-                                "--until", "0.01"});
+  const auto r = test::run_cli({"run", test::source_path("configs/quickstart.toml"), "--out",
+                                dir / "run", "--until", "0.01"});
   REQUIRE(r.status == 0);
   const auto again = test::run_cli({"check", dir / "run/config.toml"});
   REQUIRE(again.status == 0);
-  const auto orig = test::run_cli({"check", test::source_path("configs/quickstart.toml"), "--set", "shear.until=0.01"});
+  const auto orig = test::run_cli(
+      {"check", test::source_path("configs/quickstart.toml"), "--set", "shear.until=0.01"});
   for (const char* key : {"packing_fraction", "dt_s", "n_wall_outer", "phases"})
     CHECK(test::output_value(again.out, key) == test::output_value(orig.out, key));
 }

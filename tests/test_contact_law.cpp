@@ -34,7 +34,9 @@ std::vector<Kind> kinds() {
   CollisionSetup sw = ss;
   sw.diameter_b_m = 2.5e-3;
   sw.b_fixed = true;
-  return {{"small-small", ss, 0.275e-3}, {"small-large", sl, 0.490e-3}, {"small-on-fixed-wall-disk", sw, kInf}};
+  return {{"small-small", ss, 0.275e-3},
+          {"small-large", sl, 0.490e-3},
+          {"small-on-fixed-wall-disk", sw, kInf}};
 }
 
 }  // namespace
@@ -99,7 +101,8 @@ TEST_CASE("an oblique collision obeys the Coulomb cap and conserves angular mome
     Model model = paper_model(100, s.mass_a_kg, s.mass_b_kg);
     const CollisionResult r = probe_collision(s, model);
     REQUIRE(r.completed);
-    CHECK(std::fabs(r.tangential_impulse_N_s) <= model.contact.mu * std::fabs(r.normal_impulse_N_s));
+    CHECK(std::fabs(r.tangential_impulse_N_s) <=
+          model.contact.mu * std::fabs(r.normal_impulse_N_s));
     CHECK(std::fabs(r.tangential_impulse_N_s) > 0.0);
     // a's surface slid along +t relative to b's... a moves +x, b sits above the path:
     // the friction on a opposes a's tangential motion, and both disks spin the same way.

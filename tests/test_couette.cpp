@@ -19,12 +19,11 @@ struct Row {
 };
 
 // Paper Table II, in table order.
-const Row kTable[] = {{"nu0789", 0.789},  {"nu0791", 0.791},  {"nu0793", 0.793},
-                      {"nu0796", 0.796},  {"nu0798", 0.798},  {"nu0800a", 0.800},
-                      {"nu0800b", 0.800}, {"nu0802", 0.802},  {"nu0804", 0.804},
-                      {"nu0805", 0.805},  {"nu0807a", 0.807}, {"nu0807b", 0.807},
-                      {"nu0809", 0.809},  {"nu0810", 0.810},  {"nu0811", 0.811},
-                      {"nu0819", 0.819},  {"nu0828", 0.828}};
+const Row kTable[] = {{"nu0789", 0.789}, {"nu0791", 0.791},  {"nu0793", 0.793},  {"nu0796", 0.796},
+                      {"nu0798", 0.798}, {"nu0800a", 0.800}, {"nu0800b", 0.800}, {"nu0802", 0.802},
+                      {"nu0804", 0.804}, {"nu0805", 0.805},  {"nu0807a", 0.807}, {"nu0807b", 0.807},
+                      {"nu0809", 0.809}, {"nu0810", 0.810},  {"nu0811", 0.811},  {"nu0819", 0.819},
+                      {"nu0828", 0.828}};
 
 }  // namespace
 
@@ -33,10 +32,12 @@ TEST_CASE("every Table II config reproduces the paper's packing fraction", "[cou
   // geometry (configs/README.md) misses 0.807a and 0.819 by 0.00052. Those two rows are
   // held to that proven minimum, all others to +-0.0005.
   for (const Row& row : kTable) {
-    const Config c = load_config(test::source_path(std::string("configs/paper/") + row.file + ".toml"));
+    const Config c =
+        load_config(test::source_path(std::string("configs/paper/") + row.file + ".toml"));
     const CouetteLayout L = couette_layout(c.couette);
     INFO(row.file << ": packing fraction " << L.packing_fraction << ", table " << row.nu);
-    const bool inconsistent_row = std::string(row.file) == "nu0807a" || std::string(row.file) == "nu0819";
+    const bool inconsistent_row =
+        std::string(row.file) == "nu0807a" || std::string(row.file) == "nu0819";
     CHECK(std::fabs(L.packing_fraction - row.nu) <= (inconsistent_row ? 0.000525 : 0.0005));
     // Wall disks add the paper's 0.0047.
     CHECK(L.wall_packing_fraction == Approx(0.0047).margin(0.00005));
@@ -53,11 +54,13 @@ TEST_CASE("check prints what a config implies and writes nothing", "[couette]") 
   CHECK(test::output_value(r.out, "n_large") == "410");
   CHECK(test::output_value(r.out, "n_wall_inner") == "91");
   CHECK(test::output_value(r.out, "n_wall_outer") == "230");
-  CHECK(std::stod(test::output_value(r.out, "contact_duration_s")) == Approx(2.1765e-3).epsilon(1e-4));
+  CHECK(std::stod(test::output_value(r.out, "contact_duration_s")) ==
+        Approx(2.1765e-3).epsilon(1e-4));
   CHECK(std::stod(test::output_value(r.out, "restitution")) == Approx(0.2223).epsilon(1e-3));
   const double dt = std::stod(test::output_value(r.out, "dt_s"));
   CHECK(dt == Approx(2.1765e-3 / 50).epsilon(1e-4));
-  CHECK(std::stod(test::output_value(r.out, "steps_per_rotation")) == Approx(2 * M_PI / (0.1 * dt)).epsilon(1e-6));
+  CHECK(std::stod(test::output_value(r.out, "steps_per_rotation")) ==
+        Approx(2 * M_PI / (0.1 * dt)).epsilon(1e-6));
 }
 
 TEST_CASE("during compression no disk leaves the annulus and overlaps stay small",
@@ -79,10 +82,11 @@ TEST_CASE("during compression no disk leaves the annulus and overlaps stay small
       worst_inner = std::min(worst_inner, r - inner);
       worst_outer = std::max(worst_outer, r - outer);
     }
-    worst_overlap = std::max(worst_overlap, contact_stats(sim.properties(), s, sim.neighbours()).max_overlap_m);
+    worst_overlap =
+        std::max(worst_overlap, contact_stats(sim.properties(), s, sim.neighbours()).max_overlap_m);
   }
-  INFO("largest overlap " << worst_overlap / d << " d; closest to the wheel axis "
-                          << worst_inner << " m beyond R; farthest " << worst_outer << " m beyond R_o(t)");
+  INFO("largest overlap " << worst_overlap / d << " d; closest to the wheel axis " << worst_inner
+                          << " m beyond R; farthest " << worst_outer << " m beyond R_o(t)");
   CHECK(sim.state().walls.ring_radius_m == c.couette.ring_radius_m);
   CHECK(worst_inner > 0.0);  // every free disk centre stays outside the wheel
   CHECK(worst_outer < 0.0);  // and inside the ring
@@ -130,9 +134,9 @@ until = 8.5
   const double wheel_turned = 0.1 * (sim.state().time_s - 0.5);
   INFO("disk turned " << turned << " rad about the axis while the wheel turned " << wheel_turned
                       << "; mean spin " << spin_sum / static_cast<double>(samples) << " rad/s");
-  CHECK(turned > 0.1 * wheel_turned);   // dragged counter-clockwise, with the wheel
-  CHECK(turned < wheel_turned);         // but slower than the wheel's surface
-  CHECK(spin_sum / static_cast<double>(samples) < 0.0);      // rolling backwards between wheel and ring
+  CHECK(turned > 0.1 * wheel_turned);  // dragged counter-clockwise, with the wheel
+  CHECK(turned < wheel_turned);        // but slower than the wheel's surface
+  CHECK(spin_sum / static_cast<double>(samples) < 0.0);  // rolling backwards between wheel and ring
 }
 
 TEST_CASE("every config key is documented once in configs/README.md", "[couette]") {

@@ -21,13 +21,15 @@ std::vector<std::string> event_hashes(const std::string& events_path) {
 
 }  // namespace
 
-TEST_CASE("the same config run twice, on 1 or 2 threads, gives the same bits",
-          "[determinism]") {
+TEST_CASE("the same config run twice, on 1 or 2 threads, gives the same bits", "[determinism]") {
   test::TempDir dir;
   const std::string cfg = test::source_path("configs/quickstart.toml");
-  const auto a = test::run_cli({"run", cfg, "--out", dir / "a", "--until", "2.3", "--threads", "1"});
-  const auto b = test::run_cli({"run", cfg, "--out", dir / "b", "--until", "2.3", "--threads", "1"});
-  const auto c = test::run_cli({"run", cfg, "--out", dir / "c", "--until", "2.3", "--threads", "2"});
+  const auto a =
+      test::run_cli({"run", cfg, "--out", dir / "a", "--until", "2.3", "--threads", "1"});
+  const auto b =
+      test::run_cli({"run", cfg, "--out", dir / "b", "--until", "2.3", "--threads", "1"});
+  const auto c =
+      test::run_cli({"run", cfg, "--out", dir / "c", "--until", "2.3", "--threads", "2"});
   REQUIRE(a.status == 0);
   REQUIRE(b.status == 0);
   REQUIRE(c.status == 0);
@@ -52,7 +54,8 @@ TEST_CASE("a different seed gives a different run", "[determinism]") {
   test::TempDir dir;
   const std::string cfg = test::source_path("configs/quickstart.toml");
   const auto a = test::run_cli({"run", cfg, "--out", dir / "a", "--until", "0.05"});
-  const auto b = test::run_cli({"run", cfg, "--out", dir / "b", "--until", "0.05", "--set", "seed=2"});
+  const auto b =
+      test::run_cli({"run", cfg, "--out", dir / "b", "--until", "0.05", "--set", "seed=2"});
   REQUIRE(a.status == 0);
   REQUIRE(b.status == 0);
   CHECK(test::output_value(a.out, "state_hash") != test::output_value(b.out, "state_hash"));

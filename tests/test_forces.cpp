@@ -1,7 +1,7 @@
 // The fast force kernel against the plain O(N^2) reference loop, bit for bit.
-#include <catch2/catch.hpp>
 #include <omp.h>
 
+#include <catch2/catch.hpp>
 #include <cstring>
 
 #include "config.hpp"
@@ -57,8 +57,9 @@ TEST_CASE("stepping with the fast kernel and with the reference loop gives the s
   for (long long id = 0; id < 150; ++id) {
     const double x = 0.1 * uniform01(rng), y = 0.1 * uniform01(rng);
     const double diameter = id % 3 == 0 ? 8.99e-3 : 7.42e-3;
-    disks.push_back({id, x, y, uniform01(rng) - 0.5, uniform01(rng) - 0.5, 10 * (uniform01(rng) - 0.5),
-                     diameter, id % 3 == 0 ? 0.49e-3 : 0.275e-3, id % 17 == 0});
+    disks.push_back({id, x, y, uniform01(rng) - 0.5, uniform01(rng) - 0.5,
+                     10 * (uniform01(rng) - 0.5), diameter, id % 3 == 0 ? 0.49e-3 : 0.275e-3,
+                     id % 17 == 0});
   }
   Model model;
   model.dt_s = 4e-5;
@@ -74,18 +75,21 @@ TEST_CASE("stepping with the fast kernel and with the reference loop gives the s
 
 TEST_CASE("a term that is off costs nothing and changes nothing: bottom friction with mu_b = 0",
           "[forces]") {
-  const Config c = load_config(test::source_path("tests/data/small_cell.toml"), {"bottom.mu=0", "shear.until=1.2"});
+  const Config c = load_config(test::source_path("tests/data/small_cell.toml"),
+                               {"bottom.mu=0", "shear.until=1.2"});
   Scenario lean = build_scenario(c), full = build_scenario(c);
   full.sim.force_bottom_friction_term();  // the loop with the bottom-friction term, mu_b = 0
   for (Scenario* sc : {&lean, &full}) {
     enter_phase(sc->sim, 0, sc->plan[0]);
     run_plan(sc->sim, sc->plan, steps_for(1.2, c.model.dt_s));
   }
-  CHECK(state_hash(lean.sim.state(), lean.sim.properties()) == state_hash(full.sim.state(), full.sim.properties()));
+  CHECK(state_hash(lean.sim.state(), lean.sim.properties()) ==
+        state_hash(full.sim.state(), full.sim.properties()));
 }
 
 TEST_CASE("1, 2, 3 and 4 threads give the same bits", "[forces]") {
-  const Config c = load_config(test::source_path("tests/data/small_cell.toml"), {"shear.until=1.2"});
+  const Config c =
+      load_config(test::source_path("tests/data/small_cell.toml"), {"shear.until=1.2"});
   std::vector<std::uint64_t> hashes;
   for (const int threads : {1, 2, 3, 4}) {
     omp_set_num_threads(threads);

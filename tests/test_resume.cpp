@@ -88,7 +88,8 @@ TEST_CASE("a run stopped halfway and resumed on another thread count is the run 
           "[resume]") {
   test::TempDir dir;
   REQUIRE(test::run_cli({"run", kCell, "--out", dir / "whole", "--threads", "2"}).status == 0);
-  REQUIRE(test::run_cli({"run", kCell, "--out", dir / "halves", "--until", "1.5", "--threads", "1"}).status == 0);
+  REQUIRE(test::run_cli({"run", kCell, "--out", dir / "halves", "--until", "1.5", "--threads", "1"})
+              .status == 0);
   const auto r = test::run_cli({"resume", dir / "halves", "--until", "3.0", "--threads", "2"});
   REQUIRE(r.status == 0);
   const std::string whole_hash = logged_checkpoints(dir / "whole").rbegin()->second;
@@ -110,7 +111,8 @@ TEST_CASE("a run killed at random moments and resumed each time ends as the unin
   std::uint64_t rng = 2026;
   bool started = false;
   for (int kill_no = 0; kill_no < 5; ++kill_no) {
-    const pid_t pid = started ? spawn({"resume", crashed}) : spawn({"run", kCell, "--out", crashed});
+    const pid_t pid =
+        started ? spawn({"resume", crashed}) : spawn({"run", kCell, "--out", crashed});
     const auto delay = std::chrono::milliseconds(100 + static_cast<int>(400 * uniform01(rng)));
     std::this_thread::sleep_for(delay);
     kill(pid, SIGKILL);
@@ -149,8 +151,10 @@ TEST_CASE("SIGTERM and SIGINT stop a run cleanly with a checkpoint, and resume g
     CHECK_FALSE(fs::exists(run + "/final_state.csv"));
     const auto r = test::run_cli({"resume", run});
     REQUIRE(r.status == 0);
-    CHECK(test::output_value(r.out, "state_hash") == logged_checkpoints(dir / "whole").rbegin()->second);
-    CHECK(test::read_text(run + "/final_state.csv") == test::read_text(dir / "whole/final_state.csv"));
+    CHECK(test::output_value(r.out, "state_hash") ==
+          logged_checkpoints(dir / "whole").rbegin()->second);
+    CHECK(test::read_text(run + "/final_state.csv") ==
+          test::read_text(dir / "whole/final_state.csv"));
   }
 }
 
@@ -177,7 +181,8 @@ TEST_CASE("a damaged newest checkpoint is reported and the previous one is used"
           hsize_t offset[2];
           unsigned mask = 0;
           H5Id space(H5Dget_space(ds.get()), H5Sclose);
-          REQUIRE(H5Dget_chunk_info(ds.get(), space.get(), 0, offset, &mask, &addr, &chunk_bytes) >= 0);
+          REQUIRE(H5Dget_chunk_info(ds.get(), space.get(), 0, offset, &mask, &addr, &chunk_bytes) >=
+                  0);
         }
         std::string bytes = test::read_text(newest);
         const std::size_t at = static_cast<std::size_t>(addr + chunk_bytes / 2);
@@ -190,7 +195,8 @@ TEST_CASE("a damaged newest checkpoint is reported and the previous one is used"
       CHECK(r.err.find("skipping") != std::string::npos);
       CHECK(r.err.find(ckpts.back()) != std::string::npos);
       CHECK(test::output_value(r.out, "state_hash") == final_hash);
-      CHECK(test::read_text(run + "/final_state.csv") == test::read_text(dir / "whole/final_state.csv"));
+      CHECK(test::read_text(run + "/final_state.csv") ==
+            test::read_text(dir / "whole/final_state.csv"));
     }
   }
 }
@@ -205,7 +211,8 @@ TEST_CASE("a crash during a checkpoint write leaves only a temporary file, which
   // and the open frame segment. Final names are only ever whole files.
   const auto ckpts = names_in(run + "/checkpoints");
   const std::string whole_file = test::read_text(run + "/checkpoints/" + ckpts.back());
-  test::write_text(run + "/checkpoints/ckpt_000000040000_p2.h5.tmp", whole_file.substr(0, whole_file.size() / 3));
+  test::write_text(run + "/checkpoints/ckpt_000000040000_p2.h5.tmp",
+                   whole_file.substr(0, whole_file.size() / 3));
   test::write_text(run + "/frames/segment_000000040000.h5.part", "partial");
   const auto r = test::run_cli({"resume", run, "--until", "3.0"});
   REQUIRE(r.status == 0);
@@ -229,7 +236,8 @@ TEST_CASE("an edited event line breaks the hash chain and is reported", "[resume
   CHECK_FALSE(check_event_log(log).error.empty());
 }
 
-TEST_CASE("resume refuses what is not a resumable run with status 2 and changes nothing", "[resume][input]") {
+TEST_CASE("resume refuses what is not a resumable run with status 2 and changes nothing",
+          "[resume][input]") {
   test::TempDir dir;
   SECTION("missing directory") {
     const auto r = test::run_cli({"resume", dir / "nope"});

@@ -13,7 +13,9 @@
 
 namespace shearcell::test {
 
-inline std::string source_path(const std::string& rel) { return std::string(SHEARCELL_SOURCE_DIR) + "/" + rel; }
+inline std::string source_path(const std::string& rel) {
+  return std::string(SHEARCELL_SOURCE_DIR) + "/" + rel;
+}
 
 class TempDir {
  public:

@@ -9,8 +9,9 @@
 using namespace shearcell;
 namespace fs = std::filesystem;
 
-TEST_CASE("a wheel spun far too fast trips the watchdog: exit 3, event logged, last checkpoint kept",
-          "[watchdog]") {
+TEST_CASE(
+    "a wheel spun far too fast trips the watchdog: exit 3, event logged, last checkpoint kept",
+    "[watchdog]") {
   test::TempDir dir;
   const std::string cell = test::source_path("tests/data/small_cell.toml");
   // 300 rad/s: the wheel's surface moves at 30 m/s and flings disks beyond any speed the
@@ -26,7 +27,8 @@ TEST_CASE("a wheel spun far too fast trips the watchdog: exit 3, event logged, l
   CHECK_FALSE(fs::exists(dir / "run/final_state.csv"));
   // The newest checkpoint is the last good state, before the instability.
   std::string newest;
-  for (const auto& e : fs::directory_iterator(dir / "run/checkpoints")) newest = std::max(newest, e.path().string());
+  for (const auto& e : fs::directory_iterator(dir / "run/checkpoints"))
+    newest = std::max(newest, e.path().string());
   const Checkpoint c = read_checkpoint(newest);
   CHECK(c.state.step < events.back().step);
 }
@@ -34,8 +36,9 @@ TEST_CASE("a wheel spun far too fast trips the watchdog: exit 3, event logged, l
 TEST_CASE("the watchdog stays quiet on the paper's scene through compression and shear",
           "[watchdog]") {
   test::TempDir dir;
-  const auto r = test::run_cli({"run", test::source_path("configs/paper/nu0828.toml"), "--out", dir / "run",
-                                "--until", "2.5", "--set", "output.frame_every=0", "--set", "watchdog.every=20"});
+  const auto r = test::run_cli({"run", test::source_path("configs/paper/nu0828.toml"), "--out",
+                                dir / "run", "--until", "2.5", "--set", "output.frame_every=0",
+                                "--set", "watchdog.every=20"});
   CHECK(r.status == 0);
   CHECK(r.err.find("instability") == std::string::npos);
 }

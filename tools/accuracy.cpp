@@ -21,17 +21,19 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const char* name_of(Integrator i) { return i == Integrator::verlet ? "verlet" : "verlet_half"; }
+const char* name_of(Integrator i) {
+  return i == Integrator::verlet ? "verlet" : "verlet_half";
+}
 
 struct ShearRun {
-  std::vector<double> x, y;        // free disks at the horizon
-  std::vector<double> profile;     // <v_theta> / (Omega R) per 1-d bin, over the window
+  std::vector<double> x, y;     // free disks at the horizon
+  std::vector<double> profile;  // <v_theta> / (Omega R) per 1-d bin, over the window
   double wall_per_sim_s = 0.0;
 };
 
 // From `start` (compressed, shearing), step at dt for the window; snapshot at the horizon.
-ShearRun shear_from(const Simulation& start, Model model, const WallGeometry& walls, double horizon_s,
-                    double window_s, double d_small) {
+ShearRun shear_from(const Simulation& start, Model model, const WallGeometry& walls,
+                    double horizon_s, double window_s, double d_small) {
   State st = start.state();
   st.step = 0;
   st.time_s = 0.0;
@@ -61,7 +63,8 @@ ShearRun shear_from(const Simulation& start, Model model, const WallGeometry& wa
         count[bin] += 1.0;
       }
   }
-  out.wall_per_sim_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / window_s;
+  out.wall_per_sim_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / window_s;
   for (int b = 0; b < kBins; ++b) out.profile.push_back(count[b] > 0 ? sum[b] / count[b] : 0.0);
   return out;
 }
@@ -70,7 +73,8 @@ ShearRun shear_from(const Simulation& start, Model model, const WallGeometry& wa
 
 int run_accuracy(const AccuracyOptions& o) {
   const Config config = load_config(o.config_path);
-  if (config.scene != Scene::couette) throw InputError(o.config_path + ": accuracy needs a couette scene");
+  if (config.scene != Scene::couette)
+    throw InputError(o.config_path + ": accuracy needs a couette scene");
   std::error_code ec;
   if (fs::exists(o.out_dir, ec) && !fs::is_empty(o.out_dir, ec))
     throw InputError(o.out_dir + ": --out is not empty");
@@ -89,13 +93,15 @@ int run_accuracy(const AccuracyOptions& o) {
   Model ref_model = config.model;
   ref_model.dt_s = tc / 400.0;
   std::cerr << "accuracy: reference run at t_c/400\n";
-  const ShearRun ref = shear_from(start, ref_model, start.wall_geometry(), o.horizon_s, o.window_s, d);
+  const ShearRun ref =
+      shear_from(start, ref_model, start.wall_geometry(), o.horizon_s, o.window_s, d);
 
   std::ofstream csv(fs::path(o.out_dir) / "accuracy.csv");
-  csv << "integrator,steps_per_contact,dt_s,wall_s_per_sim_s,restitution_error,contact_duration_error,"
+  csv << "integrator,steps_per_contact,dt_s,wall_s_per_sim_s,restitution_error,contact_duration_"
+         "error,"
          "energy_error,position_error_d,profile_error\n";
-  std::printf("%-12s %6s %12s %14s %12s %12s %12s %14s %12s\n", "integrator", "t_c/dt", "dt_s", "wall_s/sim_s",
-              "err_e", "err_t_c", "err_energy", "err_x/d@hor", "err_profile");
+  std::printf("%-12s %6s %12s %14s %12s %12s %12s %14s %12s\n", "integrator", "t_c/dt", "dt_s",
+              "wall_s/sim_s", "err_e", "err_t_c", "err_energy", "err_x/d@hor", "err_profile");
   double recommended = 0.0;
   for (const Integrator integrator : {Integrator::verlet, Integrator::verlet_half}) {
     for (const double spc : {10.0, 20.0, 50.0, 100.0, 200.0}) {
@@ -108,31 +114,38 @@ int run_accuracy(const AccuracyOptions& o) {
       const double err_e = std::fabs(c.restitution / exact.restitution - 1.0);
       const double err_tc = std::fabs(c.contact_duration_s / tc - 1.0);
       const EnergyRun energy = probe_undamped_gas(spc, integrator);
-      const ShearRun run = shear_from(start, model, start.wall_geometry(), o.horizon_s, o.window_s, d);
+      const ShearRun run =
+          shear_from(start, model, start.wall_geometry(), o.horizon_s, o.window_s, d);
       double sq = 0.0;
       for (std::size_t k = 0; k < run.x.size(); ++k)
-        sq += (run.x[k] - ref.x[k]) * (run.x[k] - ref.x[k]) + (run.y[k] - ref.y[k]) * (run.y[k] - ref.y[k]);
+        sq += (run.x[k] - ref.x[k]) * (run.x[k] - ref.x[k]) +
+              (run.y[k] - ref.y[k]) * (run.y[k] - ref.y[k]);
       const double err_x = std::sqrt(sq / static_cast<double>(run.x.size())) / d;
       double err_profile = 0.0;
       for (std::size_t b = 0; b < ref.profile.size(); ++b)
         err_profile = std::max(err_profile, std::fabs(run.profile[b] - ref.profile[b]));
-      std::printf("%-12s %6.0f %12.4e %14.2f %12.3e %12.3e %12.3e %14.3e %12.3e\n", name_of(integrator), spc,
-                  model.dt_s, run.wall_per_sim_s, err_e, err_tc, energy.worst, err_x, err_profile);
+      std::printf("%-12s %6.0f %12.4e %14.2f %12.3e %12.3e %12.3e %14.3e %12.3e\n",
+                  name_of(integrator), spc, model.dt_s, run.wall_per_sim_s, err_e, err_tc,
+                  energy.worst, err_x, err_profile);
       std::fflush(stdout);
-      csv << name_of(integrator) << "," << spc << "," << model.dt_s << "," << run.wall_per_sim_s << "," << err_e
-          << "," << err_tc << "," << energy.worst << "," << err_x << "," << err_profile << "\n";
+      csv << name_of(integrator) << "," << spc << "," << model.dt_s << "," << run.wall_per_sim_s
+          << "," << err_e << "," << err_tc << "," << energy.worst << "," << err_x << ","
+          << err_profile << "\n";
       // Recommended: the largest verlet step with collisions within 0.5 % and energy
       // within 5e-3.
-      if (integrator == Integrator::verlet && err_e < 0.005 && err_tc < 0.005 && energy.worst < 5e-3 &&
-          model.dt_s > recommended)
+      if (integrator == Integrator::verlet && err_e < 0.005 && err_tc < 0.005 &&
+          energy.worst < 5e-3 && model.dt_s > recommended)
         recommended = model.dt_s;
     }
   }
   csv.close();
-  std::printf("recommended dt = %.4e s = t_c/%.0f (verlet: collision errors < 0.5 %%, energy error < 5e-3)\n",
-              recommended, recommended > 0 ? tc / recommended : 0.0);
+  std::printf(
+      "recommended dt = %.4e s = t_c/%.0f (verlet: collision errors < 0.5 %%, energy error < "
+      "5e-3)\n",
+      recommended, recommended > 0 ? tc / recommended : 0.0);
   std::printf("table: %s; plot it with /usr/bin/python3 tools/plot_accuracy.py %s\n",
-              (fs::path(o.out_dir) / "accuracy.csv").c_str(), (fs::path(o.out_dir) / "accuracy.csv").c_str());
+              (fs::path(o.out_dir) / "accuracy.csv").c_str(),
+              (fs::path(o.out_dir) / "accuracy.csv").c_str());
   return 0;
 }
 

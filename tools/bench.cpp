@@ -27,7 +27,8 @@ int run_bench(const BenchOptions& o) {
   std::snprintf(until, sizeof until, "%.17g", o.warmup_s + 1e6);
   std::vector<std::string> sets = o.sets;
   const Config probe = load_config(o.config_path, sets);
-  sets.push_back(std::string(probe.scene == Scene::couette ? "shear.until=" : "particles.until=") + until);
+  sets.push_back(std::string(probe.scene == Scene::couette ? "shear.until=" : "particles.until=") +
+                 until);
   const Config config = load_config(o.config_path, sets);
   Scenario sc = build_scenario(config);
 
@@ -40,10 +41,11 @@ int run_bench(const BenchOptions& o) {
   const std::size_t n = sc.sim.properties().size();
   if (!o.json)
     std::printf("# %s: %zu disks (%zu free), dt = %.6g s, warm-up %.3g s, %llu timed steps\n",
-                o.config_path.c_str(), n, sc.sim.mobile_ids().size(), config.model.dt_s, o.warmup_s, o.steps);
+                o.config_path.c_str(), n, sc.sim.mobile_ids().size(), config.model.dt_s, o.warmup_s,
+                o.steps);
   if (!o.json)
-    std::printf("%8s %12s %16s %16s %10s %10s %10s %18s\n", "threads", "us/step", "particle-steps/s",
-                "s/rotation", "rebuilds", "pairs", "contacts", "state_hash");
+    std::printf("%8s %12s %16s %16s %10s %10s %10s %18s\n", "threads", "us/step",
+                "particle-steps/s", "s/rotation", "rebuilds", "pairs", "contacts", "state_hash");
   double first_us = 0.0;
   for (const int t : o.threads) {
     omp_set_num_threads(t);
@@ -51,12 +53,15 @@ int run_bench(const BenchOptions& o) {
     const std::uint64_t rebuilds0 = sim.neighbours().rebuilds();
     const auto start = std::chrono::steady_clock::now();
     sim.advance(o.steps);
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double us = 1e6 * wall / static_cast<double>(o.steps);
     if (first_us == 0.0) first_us = us;
     const double per_rotation =
-        omega > 0 ? 2 * M_PI / (omega * config.model.dt_s) * wall / static_cast<double>(o.steps) : 0.0;
-    const auto contacts = contact_stats(sim.properties(), sim.state().disks, sim.neighbours()).contacts;
+        omega > 0 ? 2 * M_PI / (omega * config.model.dt_s) * wall / static_cast<double>(o.steps)
+                  : 0.0;
+    const auto contacts =
+        contact_stats(sim.properties(), sim.state().disks, sim.neighbours()).contacts;
     const std::string hash = hash_hex(state_hash(sim.state(), sim.properties()));
     const std::uint64_t rebuilds = sim.neighbours().rebuilds() - rebuilds0;
     if (o.json) {
@@ -69,7 +74,8 @@ int run_bench(const BenchOptions& o) {
                        .add("particle_steps_per_s", static_cast<double>(n) * 1e6 / us)
                        .add("s_per_rotation", per_rotation)
                        .add("neighbour_rebuilds", rebuilds)
-                       .add("listed_pairs", static_cast<std::uint64_t>(sim.neighbours().pair_count()))
+                       .add("listed_pairs",
+                            static_cast<std::uint64_t>(sim.neighbours().pair_count()))
                        .add("contacts", contacts)
                        .add("state_hash", hash)
                        .add("commit", build::commit)
@@ -77,22 +83,23 @@ int run_bench(const BenchOptions& o) {
                 << "\n";
     } else {
       std::printf("%8d %12.2f %16.4g %16.1f %10llu %10zu %10llu %18s\n", t, us,
-                  static_cast<double>(n) * 1e6 / us, per_rotation, static_cast<unsigned long long>(rebuilds),
-                  sim.neighbours().pair_count(), static_cast<unsigned long long>(contacts), hash.c_str());
+                  static_cast<double>(n) * 1e6 / us, per_rotation,
+                  static_cast<unsigned long long>(rebuilds), sim.neighbours().pair_count(),
+                  static_cast<unsigned long long>(contacts), hash.c_str());
     }
     if (!o.csv_path.empty()) {
       std::ofstream csv(o.csv_path, std::ios::app);
       std::string sets_text;
       for (const std::string& set : o.sets) sets_text += (sets_text.empty() ? "" : ";") + set;
-      csv << build::commit << "," << o.config_path << "," << sets_text << "," << o.warmup_s << "," << n << "," << t
-          << "," << o.steps
-          << "," << us
-          << "," << per_rotation << "," << rebuilds << "," << contacts << "," << hash << "\n";
+      csv << build::commit << "," << o.config_path << "," << sets_text << "," << o.warmup_s << ","
+          << n << "," << t << "," << o.steps << "," << us << "," << per_rotation << "," << rebuilds
+          << "," << contacts << "," << hash << "\n";
     }
   }
   if (o.output) {
     // Checkpoint and frame cost on the warmed state, into a scratch directory.
-    const fs::path scratch = fs::temp_directory_path() / ("shearcell-bench-" + std::to_string(::getpid()));
+    const fs::path scratch =
+        fs::temp_directory_path() / ("shearcell-bench-" + std::to_string(::getpid()));
     fs::create_directories(scratch);
     const std::string events = "{}\n";
     const std::string toml = resolved_toml(config);
@@ -116,25 +123,32 @@ int run_bench(const BenchOptions& o) {
     const auto t0 = std::chrono::steady_clock::now();
     {
       FrameSegment seg(scratch.string(), sc.sim.state().step, n);
-      for (int k = 0; k < kFrames; ++k) seg.append(sc.sim.state(), state_hash(sc.sim.state(), sc.sim.properties()));
+      for (int k = 0; k < kFrames; ++k)
+        seg.append(sc.sim.state(), state_hash(sc.sim.state(), sc.sim.properties()));
       seg.close();
     }
-    const double frame_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / kFrames;
+    const double frame_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / kFrames;
     std::uintmax_t frame_bytes = 0;
     for (const auto& e : fs::directory_iterator(scratch))
-      if (e.path().filename().string().rfind("segment_", 0) == 0) frame_bytes = fs::file_size(e.path());
+      if (e.path().filename().string().rfind("segment_", 0) == 0)
+        frame_bytes = fs::file_size(e.path());
     const double per_frame = static_cast<double>(frame_bytes) / kFrames;
     const double rate = config.frame_every_s > 0 ? per_frame / config.frame_every_s / 1e6 : 0.0;
-    std::printf("checkpoint: %ju bytes, write %.2f ms (fsync included), read+verify %.2f ms\n", bytes,
-                1e3 * write_s / kRepeats, 1e3 * read_s / kRepeats);
-    std::printf("frames: %.0f bytes/frame, %.2f ms/frame; at output.frame_every = %g s: %.3f MB per simulated "
-                "second, %.1f MB for 360 s\n",
-                per_frame, 1e3 * frame_s, config.frame_every_s, rate, rate * 360.0);
+    std::printf("checkpoint: %ju bytes, write %.2f ms (fsync included), read+verify %.2f ms\n",
+                bytes, 1e3 * write_s / kRepeats, 1e3 * read_s / kRepeats);
+    std::printf(
+        "frames: %.0f bytes/frame, %.2f ms/frame; at output.frame_every = %g s: %.3f MB per "
+        "simulated "
+        "second, %.1f MB for 360 s\n",
+        per_frame, 1e3 * frame_s, config.frame_every_s, rate, rate * 360.0);
     const double steps_per_s_sim = 1.0 / config.model.dt_s;
-    std::printf("output cost at the defaults: checkpoints %.3f%%, frames %.3f%% of the 1-thread step time\n",
-                100.0 * (write_s / kRepeats) /
-                    (config.checkpoint_every_s * steps_per_s_sim * first_us * 1e-6),
-                100.0 * frame_s / (config.frame_every_s * steps_per_s_sim * first_us * 1e-6));
+    std::printf(
+        "output cost at the defaults: checkpoints %.3f%%, frames %.3f%% of the 1-thread step "
+        "time\n",
+        100.0 * (write_s / kRepeats) /
+            (config.checkpoint_every_s * steps_per_s_sim * first_us * 1e-6),
+        100.0 * frame_s / (config.frame_every_s * steps_per_s_sim * first_us * 1e-6));
     fs::remove_all(scratch);
   }
   return 0;

@@ -10,11 +10,11 @@ struct BenchOptions {
   std::string config_path;
   std::vector<std::string> sets;
   std::vector<int> threads = {1, 2};
-  double warmup_s = 2.5;      // simulated time before timing (through compression)
+  double warmup_s = 2.5;  // simulated time before timing (through compression)
   unsigned long long steps = 20000;
   bool json = false;
-  bool output = false;        // also time checkpoint and frame writes
-  std::string csv_path;       // append rows here when set
+  bool output = false;   // also time checkpoint and frame writes
+  std::string csv_path;  // append rows here when set
 };
 
 int run_bench(const BenchOptions& options);

@@ -4,20 +4,20 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
-#include <cstdio>
 #include <csignal>
+#include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <sstream>
 
 #include "accuracy.hpp"
 #include "bench.hpp"
-#include "stress.hpp"
 #include "config.hpp"
 #include "input_error.hpp"
 #include "run_driver.hpp"
 #include "scene_setup.hpp"
 #include "state_hash.hpp"
+#include "stress.hpp"
 
 namespace shearcell {
 namespace {
@@ -29,7 +29,8 @@ std::vector<std::string> with_until(const Config& probe, std::vector<std::string
   if (until > 0.0) {
     char buf[64];
     std::snprintf(buf, sizeof buf, "%.17g", until);
-    sets.push_back(std::string(probe.scene == Scene::couette ? "shear.until=" : "particles.until=") + buf);
+    sets.push_back(
+        std::string(probe.scene == Scene::couette ? "shear.until=" : "particles.until=") + buf);
   }
   return sets;
 }
@@ -53,15 +54,18 @@ RunOptions run_options(int threads) {
 
 int report(const std::string& dir, const RunResult& r) {
   if (r.end == RunEnd::unstable) {
-    std::cerr << "shearcell: instability: " << r.instability << "; the run stopped, its last good checkpoint is kept ("
-              << dir << "/checkpoints)\n";
+    std::cerr << "shearcell: instability: " << r.instability
+              << "; the run stopped, its last good checkpoint is kept (" << dir
+              << "/checkpoints)\n";
     std::cout << "state_hash = " << hash_hex(r.state_hash) << "\n";
     return 3;
   }
   if (r.end == RunEnd::stopped_by_signal)
-    std::cerr << "stopped by " << (r.signal == SIGINT ? "SIGINT" : "SIGTERM") << " at t = " << r.time_s
-              << " s with a checkpoint; continue with: shearcell resume " << dir << "\n";
-  std::cerr << "results in " << dir << "/: config.toml, events.jsonl, checkpoints/, frames/, final_state.csv\n";
+    std::cerr << "stopped by " << (r.signal == SIGINT ? "SIGINT" : "SIGTERM")
+              << " at t = " << r.time_s << " s with a checkpoint; continue with: shearcell resume "
+              << dir << "\n";
+  std::cerr << "results in " << dir
+            << "/: config.toml, events.jsonl, checkpoints/, frames/, final_state.csv\n";
   std::cout << "run_dir = " << dir << "\n";
   std::cout << "steps = " << r.steps << "\n";
   std::cout << "time_s = " << r.time_s << "\n";
@@ -102,8 +106,9 @@ int cmd_log(const std::string& dir) {
   const LogCheck check = check_event_log(ss.str());
   for (const EventLine& e : check.events) {
     char head[128];
-    std::snprintf(head, sizeof head, "%5llu  step %10llu  t = %11.6f s  %-18s", static_cast<unsigned long long>(e.seq),
-                  static_cast<unsigned long long>(e.step), e.time_s, e.type.c_str());
+    std::snprintf(head, sizeof head, "%5llu  step %10llu  t = %11.6f s  %-18s",
+                  static_cast<unsigned long long>(e.seq), static_cast<unsigned long long>(e.step),
+                  e.time_s, e.type.c_str());
     std::cout << head << " " << e.state_hash << "  " << e.wall_time << "  " << e.payload << "\n";
   }
   if (!check.error.empty()) {
@@ -117,7 +122,8 @@ int cmd_log(const std::string& dir) {
 }  // namespace
 
 int cli_main(const std::vector<std::string>& args) {
-  CLI::App app{"shearcell: a deterministic DEM simulator of the 2D granular Couette shear cell", "shearcell"};
+  CLI::App app{"shearcell: a deterministic DEM simulator of the 2D granular Couette shear cell",
+               "shearcell"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "shearcell 0.1.0");
 
@@ -126,43 +132,55 @@ int cli_main(const std::vector<std::string>& args) {
   double until = 0.0;
   int threads = omp_get_max_threads();
 
-  auto* check = app.add_subcommand("check", "validate a config and print what it implies; writes nothing");
+  auto* check =
+      app.add_subcommand("check", "validate a config and print what it implies; writes nothing");
   check->add_option("CONFIG", config_path, "scene config (TOML)")->required();
   check->add_option("--set", sets, "override a config key, key=value (repeatable)");
 
   auto* run = app.add_subcommand("run", "run a scene into a new run directory");
   run->add_option("CONFIG", config_path, "scene config (TOML)")->required();
-  run->add_option("--out", out_dir, "run directory to create (must not exist or be empty)")->required();
-  run->add_option("--until", until, "simulated time to stop at, s (sets shear.until / particles.until)");
+  run->add_option("--out", out_dir, "run directory to create (must not exist or be empty)")
+      ->required();
+  run->add_option("--until", until,
+                  "simulated time to stop at, s (sets shear.until / particles.until)");
   run->add_option("--threads", threads, "threads of the force loop (results do not depend on it)");
   run->add_option("--set", sets, "override a config key, key=value (repeatable)");
 
   std::string run_dir;
   auto* resume = app.add_subcommand("resume", "continue a run from its newest valid checkpoint");
   resume->add_option("DIR", run_dir, "run directory")->required();
-  resume->add_option("--until", until, "simulated time to stop at, s (later than the run's end: go on)");
-  resume->add_option("--threads", threads, "threads of the force loop (results do not depend on it)");
+  resume->add_option("--until", until,
+                     "simulated time to stop at, s (later than the run's end: go on)");
+  resume->add_option("--threads", threads,
+                     "threads of the force loop (results do not depend on it)");
 
   auto* log = app.add_subcommand("log", "print a run's events and check the hash chain");
   log->add_option("DIR", run_dir, "run directory")->required();
 
   AccuracyOptions acc;
-  auto* accuracy = app.add_subcommand("accuracy", "run time against error for each integrator and time step");
-  accuracy->add_option("--config", acc.config_path, "couette scene to measure the shear-cell errors on");
-  accuracy->add_option("--out", acc.out_dir, "directory for accuracy.csv (must not exist or be empty)");
+  auto* accuracy =
+      app.add_subcommand("accuracy", "run time against error for each integrator and time step");
+  accuracy->add_option("--config", acc.config_path,
+                       "couette scene to measure the shear-cell errors on");
+  accuracy->add_option("--out", acc.out_dir,
+                       "directory for accuracy.csv (must not exist or be empty)");
   accuracy->add_option("--horizon", acc.horizon_s, "time after which positions are compared, s");
-  accuracy->add_option("--window", acc.window_s, "time over which the velocity profile is compared, s");
+  accuracy->add_option("--window", acc.window_s,
+                       "time over which the velocity profile is compared, s");
 
   StressOptions stress_opts;
-  auto* stress = app.add_subcommand("stress", "raise dt, k_n, Omega and density until runs break (run from the source tree)");
-  stress->add_option("--shear", stress_opts.shear_s, "simulated shear per run after compression, s");
+  auto* stress = app.add_subcommand(
+      "stress", "raise dt, k_n, Omega and density until runs break (run from the source tree)");
+  stress->add_option("--shear", stress_opts.shear_s,
+                     "simulated shear per run after compression, s");
 
   auto* keys = app.add_subcommand("keys", "print the reference of every config key (Markdown)");
 
   BenchOptions bench_opts;
   auto* bench = app.add_subcommand("bench", "time a scene: us per step, wall time per rotation");
   bench->add_option("CONFIG", bench_opts.config_path, "scene config (TOML)")->required();
-  bench->add_option("--threads", bench_opts.threads, "thread counts to time, e.g. --threads 1 2")->delimiter(',');
+  bench->add_option("--threads", bench_opts.threads, "thread counts to time, e.g. --threads 1 2")
+      ->delimiter(',');
   bench->add_option("--steps", bench_opts.steps, "timed steps per thread count");
   bench->add_option("--warmup", bench_opts.warmup_s, "simulated time to run before timing, s");
   bench->add_option("--set", bench_opts.sets, "override a config key, key=value (repeatable)");

@@ -55,9 +55,10 @@ Outcome stress_run(Config c, double shear_s) {
 void row(const std::string& what, const Config& c, const Outcome& o) {
   const double m = c.couette.n_small > 0 ? c.couette.small.mass_kg : c.couette.large.mass_kg;
   const PairTiming t = pair_timing(c.model.contact, m, m);
-  std::printf("%-34s %10.3e %8.3f %-22s %9.3f %10.4f %9.3f %11.3e %8llu\n", what.c_str(), c.model.dt_s,
-              t.undamped_omega_rad_s * c.model.dt_s, o.verdict.c_str(), o.time_s, o.max_overlap_d,
-              o.max_speed_m_s, o.kinetic_J, static_cast<unsigned long long>(o.escaped));
+  std::printf("%-34s %10.3e %8.3f %-22s %9.3f %10.4f %9.3f %11.3e %8llu\n", what.c_str(),
+              c.model.dt_s, t.undamped_omega_rad_s * c.model.dt_s, o.verdict.c_str(), o.time_s,
+              o.max_overlap_d, o.max_speed_m_s, o.kinetic_J,
+              static_cast<unsigned long long>(o.escaped));
   std::fflush(stdout);
 }
 
@@ -65,13 +66,17 @@ void row(const std::string& what, const Config& c, const Outcome& o) {
 
 int run_stress(const StressOptions& o) {
   const std::string cell = "tests/data/small_cell.toml";
-  std::printf("# velocity Verlet is stable for omega_0 dt < 2 (omega_0 of the stiffest pair, small-small)\n");
-  std::printf("%-34s %10s %8s %-22s %9s %10s %9s %11s %8s\n", "run", "dt_s", "w0*dt", "outcome", "t_end_s",
-              "max_ovl/d", "max_v", "kinetic_J", "escaped");
+  std::printf(
+      "# velocity Verlet is stable for omega_0 dt < 2 (omega_0 of the stiffest pair, "
+      "small-small)\n");
+  std::printf("%-34s %10s %8s %-22s %9s %10s %9s %11s %8s\n", "run", "dt_s", "w0*dt", "outcome",
+              "t_end_s", "max_ovl/d", "max_v", "kinetic_J", "escaped");
   // Time step, past the limit (set directly: `check` refuses it as input).
   for (const double spc : {50.0, 20.0, 10.0, 5.0, 3.0, 2.0, 1.6, 1.4}) {
     Config c = load_config(cell);
-    c.model.dt_s = pair_timing(c.model.contact, c.couette.small.mass_kg, c.couette.small.mass_kg).contact_duration_s / spc;
+    c.model.dt_s = pair_timing(c.model.contact, c.couette.small.mass_kg, c.couette.small.mass_kg)
+                       .contact_duration_s /
+                   spc;
     row("small cell, dt = t_c/" + std::to_string(static_cast<int>(spc * 10) / 10.0).substr(0, 4), c,
         stress_run(c, o.shear_s));
   }
@@ -79,7 +84,8 @@ int run_stress(const StressOptions& o) {
   for (const double factor : {1.0, 10.0, 100.0, 400.0, 800.0, 1000.0}) {
     Config c = load_config(cell);
     c.model.contact.k_n_N_m *= factor;
-    row("small cell, k_n x " + std::to_string(static_cast<int>(factor)), c, stress_run(c, o.shear_s));
+    row("small cell, k_n x " + std::to_string(static_cast<int>(factor)), c,
+        stress_run(c, o.shear_s));
   }
   // Wheel rate up to 1/s, and beyond.
   for (const char* omega : {"0.1", "0.3", "1.0", "3.0", "10.0"}) {
