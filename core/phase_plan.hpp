@@ -37,7 +37,7 @@ std::uint64_t steps_for(double time_s, double dt_s);
 // prepare (ends at step 0), compress (ring to R_o), shear (open-ended). A run stops at
 // `until`, also when that falls inside compression.
 PhasePlan couette_plan(const CouetteProtocol& protocol, double ring_radius_m, double dt_s);
-PhasePlan particles_plan(double until_s, double dt_s);
+PhasePlan particles_plan();
 
 // Apply a phase's wall settings at its start.
 void enter_phase(Simulation& sim, std::uint32_t index, const PhaseSpec& phase);

@@ -27,7 +27,7 @@ Scenario build_scenario(const Config& c) {
       return {std::move(sim), couette_plan(c.protocol, c.couette.ring_radius_m, c.model.dt_s)};
     }
     Simulation sim = build_particles(read_particles_csv(c.particles_file), c.model);
-    return {std::move(sim), particles_plan(c.particles_until_s, c.model.dt_s)};
+    return {std::move(sim), particles_plan()};
   } catch (const SceneError& e) {
     throw InputError(c.path + ": " + e.what());
   }
@@ -43,7 +43,7 @@ Scenario restore_scenario(const Config& c, const State& state, const DiskPropert
             couette_plan(c.protocol, c.couette.ring_radius_m, c.model.dt_s)};
   }
   return {Simulation(c.model, props, WallGeometry{}, state),
-          particles_plan(c.particles_until_s, c.model.dt_s)};
+          particles_plan()};
 }
 
 std::vector<std::pair<std::string, std::string>> check_report(const Config& c) {
