@@ -22,15 +22,13 @@ bool NeighbourList::needs_rebuild(const DiskState& disks) const {
   return moved;
 }
 
-void NeighbourList::build(const DiskProperties& props, const DiskState& disks) {
+void NeighbourList::begin_build(const DiskProperties& props, const DiskState& disks, std::size_t parts) {
   const std::size_t n = disks.size();
   anchor_x_ = disks.x;
   anchor_y_ = disks.y;
   ++rebuilds_;
-  pair_i_.clear();
-  pair_j_.clear();
-  gather_offset_.assign(n + 1, 0);
-  gather_entry_.clear();
+  part_i_.resize(parts);
+  part_j_.resize(parts);
   if (n == 0) return;
 
   double max_radius = 0.0;
@@ -47,30 +45,37 @@ void NeighbourList::build(const DiskProperties& props, const DiskState& disks) {
   const auto cells_along = [cell](double extent) {
     return static_cast<std::size_t>(std::floor(extent / cell)) + 1;
   };
-  const std::size_t nx = cells_along(xmax - xmin), ny = cells_along(ymax - ymin);
+  nx_ = cells_along(xmax - xmin);
+  ny_ = cells_along(ymax - ymin);
   const auto cell_coord = [cell](double v, double v0, std::size_t count) {
     auto c = static_cast<std::size_t>((v - v0) / cell);
     return std::min(c, count - 1);
   };
 
   // Counting sort of disks into cells; within a cell, ascending id.
-  cell_start_.assign(nx * ny + 1, 0);
+  cell_start_.assign(nx_ * ny_ + 1, 0);
   cell_of_.resize(n);
   for (std::size_t d = 0; d < n; ++d) {
-    const std::size_t c = cell_coord(disks.y[d], ymin, ny) * nx + cell_coord(disks.x[d], xmin, nx);
+    const std::size_t c = cell_coord(disks.y[d], ymin, ny_) * nx_ + cell_coord(disks.x[d], xmin, nx_);
     cell_of_[d] = static_cast<std::uint32_t>(c);
     ++cell_start_[c + 1];
   }
-  for (std::size_t c = 0; c < nx * ny; ++c) cell_start_[c + 1] += cell_start_[c];
+  for (std::size_t c = 0; c < nx_ * ny_; ++c) cell_start_[c + 1] += cell_start_[c];
   cell_disks_.resize(n);
-  {
-    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t d = 0; d < n; ++d)
-      cell_disks_[fill[cell_of_[d]]++] = static_cast<std::uint32_t>(d);
-  }
+  std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::size_t d = 0; d < n; ++d) cell_disks_[fill[cell_of_[d]]++] = static_cast<std::uint32_t>(d);
+}
 
+void NeighbourList::scan(const DiskProperties& props, const DiskState& disks, std::size_t part,
+                         std::size_t parts) {
+  const std::size_t n = disks.size();
+  std::vector<std::uint32_t>& out_i = part_i_[part];
+  std::vector<std::uint32_t>& out_j = part_j_[part];
+  out_i.clear();
+  out_j.clear();
   std::vector<std::uint32_t> partners;
-  for (std::size_t i = 0; i < n; ++i) {
+  const std::size_t nx = nx_, ny = ny_;
+  for (std::size_t i = n * part / parts; i < n * (part + 1) / parts; ++i) {
     partners.clear();
     const bool i_mobile = is_mobile(props.kind[i]);
     const std::size_t cx = cell_of_[i] % nx, cy = cell_of_[i] / nx;
@@ -90,10 +95,22 @@ void NeighbourList::build(const DiskProperties& props, const DiskState& disks) {
     }
     std::sort(partners.begin(), partners.end());  // keys unique: the order is unique
     for (std::uint32_t j : partners) {
-      pair_i_.push_back(static_cast<std::uint32_t>(i));
-      pair_j_.push_back(j);
+      out_i.push_back(static_cast<std::uint32_t>(i));
+      out_j.push_back(j);
     }
   }
+}
+
+void NeighbourList::finish_build() {
+  const std::size_t n = anchor_x_.size();
+  pair_i_.clear();
+  pair_j_.clear();
+  for (std::size_t k = 0; k < part_i_.size(); ++k) {
+    pair_i_.insert(pair_i_.end(), part_i_[k].begin(), part_i_[k].end());
+    pair_j_.insert(pair_j_.end(), part_j_[k].begin(), part_j_[k].end());
+  }
+  gather_offset_.assign(n + 1, 0);
+  gather_entry_.clear();
 
   // Gather lists: walking the pairs in (i, j) order appends to each disk's list in
   // ascending partner id (all partners below it come first, then those above).

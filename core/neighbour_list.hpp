@@ -17,7 +17,18 @@ class NeighbourList {
   explicit NeighbourList(double skin_m = 0.0) : skin_m_(skin_m) {}
 
   // Rebuild from scratch.
-  void build(const DiskProperties& props, const DiskState& disks);
+  void build(const DiskProperties& props, const DiskState& disks) {
+    begin_build(props, disks, 1);
+    scan(props, disks, 0, 1);
+    finish_build();
+  }
+  // The same in three stages, so that the threads of a parallel region can share the
+  // scan: begin (one thread), scan part k of `parts` (each thread its own part: a
+  // contiguous range of disks), finish (one thread). The result does not depend on
+  // `parts`: the parts are joined in disk order.
+  void begin_build(const DiskProperties& props, const DiskState& disks, std::size_t parts);
+  void scan(const DiskProperties& props, const DiskState& disks, std::size_t part, std::size_t parts);
+  void finish_build();
   // True when some disk has moved more than half the skin since the last build.
   bool needs_rebuild(const DiskState& disks) const;
   void update(const DiskProperties& props, const DiskState& disks) {
@@ -54,6 +65,8 @@ class NeighbourList {
   std::vector<std::uint32_t> gather_offset_, gather_entry_;
   // Cell-list scratch, kept to avoid reallocation.
   std::vector<std::uint32_t> cell_start_, cell_disks_, cell_of_;
+  std::size_t nx_ = 0, ny_ = 0;
+  std::vector<std::vector<std::uint32_t>> part_i_, part_j_;  // pairs found by each part
 };
 
 }  // namespace shearcell

@@ -110,9 +110,19 @@ void Simulation::step_fast() {
           stale |= list_.moved_far(d, s.x[d], s.y[d]);
         }
       for (std::size_t t = 0; t < moved_.size(); t += kFlagStride) stale |= moved_[t] != 0;
-      if (stale) list_.build(props_, s);
+      stale_ = stale;
+      if (stale) list_.begin_build(props_, s, threads);
       pair_out_.resize(list_.pair_count());
     }  // implicit barrier
+    if (stale_) {  // the same value for every thread: all or none meet the barrier
+      list_.scan(props_, s, tid, threads);
+#pragma omp barrier
+#pragma omp single
+      {
+        list_.finish_build();
+        pair_out_.resize(list_.pair_count());
+      }
+    }
 
     const std::size_t np = list_.pair_count();
     pair_pass_best<kClampAttraction>(model_.contact, hot, list_.pair_i().data(),
