@@ -113,6 +113,9 @@ TEST_CASE("a run killed at random moments and resumed each time ends as the unin
   for (int kill_no = 0; kill_no < 5; ++kill_no) {
     const pid_t pid =
         started ? spawn({"resume", crashed}) : spawn({"run", kCell, "--out", crashed});
+    if (!started)  // let the first run get as far as its first checkpoint (slow machines)
+      for (int wait = 0; wait < 1000 && !fs::exists(crashed + "/checkpoints/ckpt_000000000000_p1.h5"); ++wait)
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
     const auto delay = std::chrono::milliseconds(100 + static_cast<int>(400 * uniform01(rng)));
     std::this_thread::sleep_for(delay);
     kill(pid, SIGKILL);
