@@ -144,7 +144,10 @@ TEST_CASE("SIGTERM and SIGINT stop a run cleanly with a checkpoint, and resume g
   for (const int sig : {SIGTERM, SIGINT}) {
     const std::string run = dir / (sig == SIGTERM ? "term" : "int");
     const pid_t pid = spawn({"run", kCell, "--out", run, "--set", "output.checkpoint_every=0"});
-    std::this_thread::sleep_for(std::chrono::milliseconds(600));
+    // Mid-run: after its first checkpoint, well before its end (about a second later).
+    for (int wait = 0; wait < 1000 && !fs::exists(run + "/checkpoints/ckpt_000000000000_p1.h5"); ++wait)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
     kill(pid, sig);
     CHECK(wait_exit(pid) == 0);
     const auto events = check_event_log(test::read_text(run + "/events.jsonl")).events;
