@@ -73,7 +73,6 @@ void Simulation::finish_step() {
 
 template <bool kClampAttraction, bool kBottomFriction, bool kPredict>
 void Simulation::step_fast() {
-  const std::size_t n = props_.size();
   DiskState& s = state_.disks;
   const stages::DiskArrays arrays{s.x.data(),
                                   s.y.data(),
@@ -95,7 +94,14 @@ void Simulation::step_fast() {
   {
     const auto threads = static_cast<std::size_t>(omp_get_num_threads());
     const auto tid = static_cast<std::size_t>(omp_get_thread_num());
-    const std::size_t d0 = n * tid / threads, d1 = n * (tid + 1) / threads;
+    // Disk ranges with equal numbers of free disks (the wall disks at the end are placed by
+    // the wall stage, not drifted or gathered).
+    const std::size_t m = mobile_.size();
+    const auto bound = [&](std::size_t t) -> std::size_t {
+      if (m == 0 || t == 0) return 0;
+      return t == threads ? mobile_[m - 1] + 1 : mobile_[m * t / threads];
+    };
+    const std::size_t d0 = bound(tid), d1 = bound(tid + 1);
 
     moved_[tid * kFlagStride] = stages::kick_drift<kPredict>(arrays, hot, list_.anchor_x(),
                                                              list_.anchor_y(), limit2, dt, d0, d1);
