@@ -27,6 +27,11 @@ Simulation::Simulation(Model model, DiskProperties props, WallGeometry walls, St
   select_step(model_.bottom.enabled());
   place_wall_disks(walls_, state_.walls, state_.disks);
   list_.build(props_, state_.disks);
+  pair_out_.resize(list_.pair_count());
+  for (const auto* ids : {&walls_.wheel_ids, &walls_.ring_ids})
+    for (const std::uint32_t d : *ids)
+      if (!mobile_.empty() && d < mobile_.back())
+        throw std::invalid_argument("wall disks must be numbered after every free disk");
   const DiskState& s = state_.disks;
   hot_.resize(props_.size());
   for (std::size_t d = 0; d < props_.size(); ++d)
@@ -103,31 +108,34 @@ void Simulation::step_fast() {
     };
     const std::size_t d0 = bound(tid), d1 = bound(tid + 1);
 
-    moved_[tid * kFlagStride] = stages::kick_drift<kPredict>(arrays, hot, list_.anchor_x(),
-                                                             list_.anchor_y(), limit2, dt, d0, d1);
-#pragma omp barrier
-#pragma omp single
-    {  // walls, then the neighbour list if stale (an OR of flags: order-free)
+    // The last thread also moves the walls: their disks come after every free disk, so no
+    // other thread touches them while it does.
+    bool moved = false;
+    if (tid + 1 == threads) {
       move_walls();
-      bool stale = false;
       for (const auto* ids : {&walls_.wheel_ids, &walls_.ring_ids})
         for (const std::uint32_t d : *ids) {
           hot[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d], props_.radius_m[d], 0.0, 0.0};
-          stale |= list_.moved_far(d, s.x[d], s.y[d]);
+          moved |= list_.moved_far(d, s.x[d], s.y[d]);
         }
-      for (std::size_t t = 0; t < moved_.size(); t += kFlagStride) stale |= moved_[t] != 0;
-      stale_ = stale;
-      if (stale) list_.begin_build(props_, s, threads);
-      pair_out_.resize(list_.pair_count());
-    }  // implicit barrier
-    if (stale_) {  // the same value for every thread: all or none meet the barrier
+    }
+    moved |= stages::kick_drift<kPredict>(arrays, hot, list_.anchor_x(), list_.anchor_y(), limit2,
+                                          dt, d0, d1);
+    moved_[tid * kFlagStride] = moved ? 1 : 0;
+#pragma omp barrier
+    // Every thread reads the same flags, so all take the same branch (an OR: order-free).
+    bool stale = false;
+    for (std::size_t t = 0; t < threads; ++t) stale |= moved_[t * kFlagStride] != 0;
+    if (stale) {
+#pragma omp single
+      list_.begin_build(props_, s, threads);  // implicit barrier
       list_.scan(props_, s, tid, threads);
 #pragma omp barrier
 #pragma omp single
       {
         list_.finish_build();
         pair_out_.resize(list_.pair_count());
-      }
+      }  // implicit barrier
     }
 
     const std::size_t np = list_.pair_count();

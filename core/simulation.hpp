@@ -74,7 +74,6 @@ class Simulation {
   std::vector<PairOut> pair_out_;
   std::vector<std::uint8_t> moved_;  // per-thread flags, one cache line apart
   bool reference_ = false;
-  bool stale_ = false;  // this step rebuilds the neighbour list (shared by the threads)
 };
 
 }  // namespace shearcell
