@@ -68,7 +68,7 @@ const std::vector<KeySpec>& config_schema() {
        "\"verlet_half\": damping sees the half-step velocity, as LAMMPS gran/hooke (1st order)"},
       {"time.steps_per_contact", 'r', "50", "-", "positive", "all",
        "steps per shortest contact duration when time.dt = 0"},
-      {"neighbours.skin", 'r', "1.5e-3", "m", "positive", "all",
+      {"neighbours.skin", 'r', "6e-4", "m", "positive", "all",
        "Verlet-list skin; the list is rebuilt when a disk has moved half of it"},
       {"compress.omega", 'r', "0.1", "1/s", "non-negative", "couette",
        "wheel rate while the ring is compressed"},
