@@ -28,9 +28,10 @@ const Row kTable[] = {{"nu0789", 0.789}, {"nu0791", 0.791},  {"nu0793", 0.793}, 
 }  // namespace
 
 TEST_CASE("every Table II config reproduces the paper's packing fraction", "[couette]") {
-  // Table II's counts are not consistent to +-0.0005 with any one annulus: the best
-  // geometry (configs/README.md) misses 0.807a and 0.819 by 0.00052. Those two rows are
-  // held to that proven minimum, all others to +-0.0005.
+  // Table II's counts are not consistent to +-0.0005 with any one annulus whose wall
+  // disks add the paper's 0.0047: the best geometry (configs/README.md) misses 0.807a and
+  // 0.819 by 0.00052 (the Chebyshev minimum is 0.000523). Those two rows are held to that
+  // minimum, all others to +-0.0005.
   for (const Row& row : kTable) {
     const Config c =
         load_config(test::source_path(std::string("configs/paper/") + row.file + ".toml"));
