@@ -31,7 +31,10 @@ struct BottomFriction {
 //                for the damped collision (the default);
 //   verlet_half  the half-step velocity v(t + dt/2), as LAMMPS's gran/hooke does: first
 //                order (the damping lags half a step).
-enum class Integrator { verlet, verlet_half };
+// and gear5, the 6-value Gear predictor-corrector for second-order equations (Allen &
+// Tildesley; corrector 3/16, 251/360, 1, 11/18, 1/6, 1/60), which the paper's group used;
+// it carries the scaled 2nd..5th derivatives of x, y and the angle in the state.
+enum class Integrator { verlet, verlet_half, gear5 };
 
 struct Model {
   ContactLaw contact;

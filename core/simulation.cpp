@@ -39,6 +39,10 @@ Simulation::Simulation(Model model, DiskProperties props, WallGeometry walls, St
 }
 
 void Simulation::select_step(bool bottom) {
+  if (model_.integrator == Integrator::gear5) {
+    step_fn_ = &Simulation::step_gear;
+    return;
+  }
   const bool clamp = model_.contact.clamp_attraction;
   const bool predict = model_.integrator == Integrator::verlet;
   using Step = void (Simulation::*)();
@@ -56,10 +60,23 @@ void Simulation::force_bottom_friction_term() {
 
 void Simulation::compute_initial_forces() {
   fast_forces(model_, props_, list_, state_.disks);
+  if (model_.integrator != Integrator::gear5) return;
+  // Gear starts from rest in its higher derivatives: dt^2/2 a from the forces, 0 above.
+  DiskState& s = state_.disks;
+  const double h2 = 0.5 * model_.dt_s * model_.dt_s;
+  s.gear.assign(props_.size() * DiskState::kGearValues, 0.0);
+  for (const std::uint32_t d : mobile_) {
+    double* g = s.gear.data() + d * DiskState::kGearValues;
+    g[0] = h2 * s.fx[d] * props_.inv_mass[d];
+    g[4] = h2 * s.fy[d] * props_.inv_mass[d];
+    g[8] = h2 * s.torque[d] * props_.inv_inertia[d];
+  }
 }
 
 void Simulation::step() {
-  if (reference_)
+  if (model_.integrator == Integrator::gear5)
+    step_gear();
+  else if (reference_)
     step_reference();
   else
     (this->*step_fn_)();
@@ -181,6 +198,76 @@ void Simulation::step_reference() {
     s.vx[d] += half * s.fx[d] * props_.inv_mass[d];
     s.vy[d] += half * s.fy[d] * props_.inv_mass[d];
     s.spin[d] += half * s.torque[d] * props_.inv_inertia[d];
+  }
+  finish_step();
+}
+
+// Gear's 6-value predictor-corrector (SPEC.md §6's second integrator), serially: predict
+// every free disk (Pascal's triangle on the scaled derivatives), walls, neighbour list,
+// forces at the predicted positions and velocities, correct with the difference of the
+// predicted and the new acceleration.
+void Simulation::step_gear() {
+  const double dt = model_.dt_s, inv_dt = 1.0 / model_.dt_s, h2 = 0.5 * dt * dt;
+  DiskState& s = state_.disks;
+  if (s.gear.size() != props_.size() * DiskState::kGearValues)
+    throw std::logic_error("gear5 state without its derivatives");
+  double* q[3] = {s.x.data(), s.y.data(), s.angle.data()};
+  double* v[3] = {s.vx.data(), s.vy.data(), s.spin.data()};
+  bool stale = false;
+  for (const std::uint32_t d : mobile_) {
+    double* g = s.gear.data() + d * DiskState::kGearValues;
+    for (int c = 0; c < 3; ++c) {
+      double* r = g + 4 * c;  // r2..r5
+      const double r1 = v[c][d] * dt;
+      q[c][d] = q[c][d] + r1 + r[0] + r[1] + r[2] + r[3];
+      v[c][d] = (r1 + 2.0 * r[0] + 3.0 * r[1] + 4.0 * r[2] + 5.0 * r[3]) * inv_dt;
+      r[0] = r[0] + 3.0 * r[1] + 6.0 * r[2] + 10.0 * r[3];
+      r[1] = r[1] + 4.0 * r[2] + 10.0 * r[3];
+      r[2] = r[2] + 5.0 * r[3];
+    }
+    hot_[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d], props_.radius_m[d], 0.0, 0.0};
+    stale |= list_.moved_far(d, s.x[d], s.y[d]);
+  }
+  move_walls();
+  for (const auto* ids : {&walls_.wheel_ids, &walls_.ring_ids})
+    for (const std::uint32_t d : *ids) {
+      hot_[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d], props_.radius_m[d], 0.0, 0.0};
+      stale |= list_.moved_far(d, s.x[d], s.y[d]);
+    }
+  if (stale) list_.build(props_, s);
+  pair_out_.resize(list_.pair_count());
+  if (model_.contact.clamp_attraction)
+    pair_pass_best<true>(model_.contact, hot_.data(), list_.pair_i().data(), list_.pair_j().data(), 0,
+                         list_.pair_count(), pair_out_.data());
+  else
+    pair_pass_best<false>(model_.contact, hot_.data(), list_.pair_i().data(), list_.pair_j().data(), 0,
+                          list_.pair_count(), pair_out_.data());
+  constexpr double kC0 = 3.0 / 16.0, kC1 = 251.0 / 360.0, kC3 = 11.0 / 18.0, kC4 = 1.0 / 6.0,
+                   kC5 = 1.0 / 60.0;
+  for (const std::uint32_t d : mobile_) {
+    double fx, fy, torque;
+    gather(list_, pair_out_.data(), d, fx, fy, torque);
+    if (model_.bottom.enabled()) {
+      double bx, by;
+      bottom_friction_force(model_.bottom, props_.mass_kg[d], s.vx[d], s.vy[d], bx, by);
+      fx += bx;
+      fy += by;
+    }
+    s.fx[d] = fx;
+    s.fy[d] = fy;
+    s.torque[d] = torque;
+    const double acc[3] = {fx * props_.inv_mass[d], fy * props_.inv_mass[d], torque * props_.inv_inertia[d]};
+    double* g = s.gear.data() + d * DiskState::kGearValues;
+    for (int c = 0; c < 3; ++c) {
+      double* r = g + 4 * c;
+      const double delta = h2 * acc[c] - r[0];
+      q[c][d] += kC0 * delta;
+      v[c][d] = (v[c][d] * dt + kC1 * delta) * inv_dt;
+      r[0] += delta;
+      r[1] += kC3 * delta;
+      r[2] += kC4 * delta;
+      r[3] += kC5 * delta;
+    }
   }
   finish_step();
 }

@@ -59,6 +59,7 @@ class Simulation {
   template <bool kClampAttraction, bool kBottomFriction, bool kPredict>
   void step_fast();
   void step_reference();
+  void step_gear();
   void select_step(bool bottom_friction);
   void move_walls();
   void finish_step();

@@ -29,9 +29,12 @@ struct DiskProperties {
 };
 
 // Per-disk dynamic state. Forces and torques are state: velocity Verlet's first half kick
-// of the next step reads them.
+// of the next step reads them. `gear` (gear5 only, else empty): per disk 12 values, the
+// scaled derivatives dt^k/k! d^k q/dt^k for k = 2..5 of q = x, y, angle, in that order.
 struct DiskState {
   std::vector<double> x, y, vx, vy, angle, spin, fx, fy, torque;
+  std::vector<double> gear;
+  static constexpr std::size_t kGearValues = 12;
   void resize(std::size_t n) {
     for (auto* v : {&x, &y, &vx, &vy, &angle, &spin, &fx, &fy, &torque}) v->assign(n, 0.0);
   }

@@ -44,6 +44,7 @@ std::uint64_t state_hash(const State& st, const DiskProperties& props) {
   const DiskState& d = st.disks;
   for (const auto* v : {&d.x, &d.y, &d.vx, &d.vy, &d.angle, &d.spin, &d.fx, &d.fy, &d.torque})
     h.add_array(*v);
+  if (!d.gear.empty()) h.add_array(d.gear);  // only gear5 states carry it
   h.add_array(props.radius_m);
   h.add_array(props.mass_kg);
   h.add_array(props.kind);

@@ -110,6 +110,11 @@ std::string write_checkpoint(const std::string& path, const State& st, const Dis
     f.write("/state/disks/spin", d.spin);
     f.write("/state/disks/force", interleave(d.fx, d.fy), 2);
     f.write("/state/disks/torque", d.torque);
+    if (!d.gear.empty()) {
+      f.write("/state/disks/gear", d.gear, DiskState::kGearValues);
+      f.attr("/state/disks/gear", "meaning",
+             "gear5 integrator: per disk dt^k/k! d^k q/dt^k for k = 2..5 of q = x, y, angle");
+    }
     f.create_group("/properties");
     f.write("/properties/radius", props.radius_m);
     f.write("/properties/mass", props.mass_kg);
@@ -183,6 +188,8 @@ Checkpoint read_checkpoint(const std::string& path) {
     d.spin = f.read_doubles("/state/disks/spin", n);
     split(f.read_doubles("/state/disks/force", n, 2), d.fx, d.fy);
     d.torque = f.read_doubles("/state/disks/torque", n);
+    if (f.exists("/state/disks/gear"))
+      d.gear = f.read_doubles("/state/disks/gear", n, DiskState::kGearValues);
     c.config_toml = f.read_text("/config");
     c.events = f.read_text("/events");
     const std::string actual = hash_hex(state_hash(st, p));

@@ -65,7 +65,8 @@ const std::vector<KeySpec>& config_schema() {
        "time step; 0 chooses t_c,min / time.steps_per_contact"},
       {"time.integrator", 's', "\"verlet\"", "-", "integrator", "all",
        "\"verlet\": velocity Verlet, damping sees the predicted end-of-step velocity (2nd order); "
-       "\"verlet_half\": damping sees the half-step velocity, as LAMMPS gran/hooke (1st order)"},
+       "\"verlet_half\": damping sees the half-step velocity, as LAMMPS gran/hooke (1st order); "
+       "\"gear5\": 6-value Gear predictor-corrector (serial)"},
       {"time.steps_per_contact", 'r', "50", "-", "positive", "all",
        "steps per shortest contact duration when time.dt = 0"},
       {"neighbours.skin", 'r', "6e-4", "m", "positive", "all",
@@ -304,9 +305,11 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
       c.model.integrator = Integrator::verlet;
     else if (integrator == "verlet_half")
       c.model.integrator = Integrator::verlet_half;
+    else if (integrator == "gear5")
+      c.model.integrator = Integrator::gear5;
     else
       throw InputError(path +
-                       ": key 'time.integrator' must be \"verlet\" or \"verlet_half\", not \"" +
+                       ": key 'time.integrator' must be \"verlet\", \"verlet_half\" or \"gear5\", not \"" +
                        integrator + "\"");
   }
   c.dt_per_contact = real(c, "time.steps_per_contact");

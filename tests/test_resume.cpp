@@ -103,6 +103,23 @@ TEST_CASE("a run stopped halfway and resumed on another thread count is the run 
   CHECK(test::read_text(dir / "halves/events.jsonl") == log_before);
 }
 
+TEST_CASE("a gear5 run stopped halfway and resumed is the run that never stopped", "[resume]") {
+  // The predictor-corrector's higher derivatives are state: the checkpoint must carry them.
+  test::TempDir dir;
+  const std::vector<std::string> gear = {"--set", "time.integrator=gear5", "--set", "shear.until=2.0"};
+  auto args = [&](std::vector<std::string> a) {
+    a.insert(a.end(), gear.begin(), gear.end());
+    return a;
+  };
+  REQUIRE(test::run_cli(args({"run", kCell, "--out", dir / "whole"})).status == 0);
+  REQUIRE(test::run_cli(args({"run", kCell, "--out", dir / "halves", "--until", "1.25"})).status == 0);
+  REQUIRE(test::run_cli({"resume", dir / "halves", "--until", "2.0"}).status == 0);
+  CHECK(logged_checkpoints(dir / "whole") == logged_checkpoints(dir / "halves"));
+  CHECK(test::read_text(dir / "whole/final_state.csv") == test::read_text(dir / "halves/final_state.csv"));
+  const Checkpoint c = read_checkpoint(dir / ("whole/checkpoints/" + names_in(dir / "whole/checkpoints").back()));
+  CHECK(c.state.disks.gear.size() == 12 * c.props.size());
+}
+
 TEST_CASE("a run killed at random moments and resumed each time ends as the uninterrupted run",
           "[resume][crash]") {
   test::TempDir dir;

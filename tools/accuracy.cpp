@@ -22,7 +22,7 @@ namespace fs = std::filesystem;
 namespace {
 
 const char* name_of(Integrator i) {
-  return i == Integrator::verlet ? "verlet" : "verlet_half";
+  return i == Integrator::verlet ? "verlet" : i == Integrator::verlet_half ? "verlet_half" : "gear5";
 }
 
 struct ShearRun {
@@ -103,7 +103,7 @@ int run_accuracy(const AccuracyOptions& o) {
   std::printf("%-12s %6s %12s %14s %12s %12s %12s %14s %12s\n", "integrator", "t_c/dt", "dt_s",
               "wall_s/sim_s", "err_e", "err_t_c", "err_energy", "err_x/d@hor", "err_profile");
   double recommended = 0.0;
-  for (const Integrator integrator : {Integrator::verlet, Integrator::verlet_half}) {
+  for (const Integrator integrator : {Integrator::verlet, Integrator::verlet_half, Integrator::gear5}) {
     for (const double spc : {10.0, 20.0, 50.0, 100.0, 200.0}) {
       Model model = config.model;
       model.integrator = integrator;
