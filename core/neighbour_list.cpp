@@ -41,9 +41,12 @@ void NeighbourList::begin_build(const DiskProperties& props, const DiskState& di
     ymin = std::min(ymin, disks.y[d]);
     ymax = std::max(ymax, disks.y[d]);
   }
-  const double cell = 2.0 * max_radius + skin_m_;
-  const auto cells_along = [cell](double extent) {
-    return static_cast<std::size_t>(std::floor(extent / cell)) + 1;
+  // Cells at least the largest reach; never more than about 4 per disk, so that a disk
+  // flung far away (an unstable run) cannot make the grid huge.
+  const double extent = std::max(xmax - xmin, ymax - ymin);
+  const double cell = std::max(2.0 * max_radius + skin_m_, extent / std::sqrt(4.0 * static_cast<double>(n) + 64.0));
+  const auto cells_along = [cell](double length) {
+    return static_cast<std::size_t>(std::floor(length / cell)) + 1;
   };
   nx_ = cells_along(xmax - xmin);
   ny_ = cells_along(ymax - ymin);

@@ -32,6 +32,7 @@ Simulation::Simulation(Model model, DiskProperties props, WallGeometry walls, St
     for (const std::uint32_t d : *ids)
       if (!mobile_.empty() && d < mobile_.back())
         throw std::invalid_argument("wall disks must be numbered after every free disk");
+  if (model_.integrator == Integrator::gear5 && state_.disks.gear.empty()) start_gear();
   const DiskState& s = state_.disks;
   hot_.resize(props_.size());
   for (std::size_t d = 0; d < props_.size(); ++d)
@@ -60,8 +61,12 @@ void Simulation::force_bottom_friction_term() {
 
 void Simulation::compute_initial_forces() {
   fast_forces(model_, props_, list_, state_.disks);
-  if (model_.integrator != Integrator::gear5) return;
-  // Gear starts from rest in its higher derivatives: dt^2/2 a from the forces, 0 above.
+  if (model_.integrator == Integrator::gear5) start_gear();
+}
+
+// Gear starts from rest in its higher derivatives: dt^2/2 a from the state's forces, 0
+// above (also when a gear5 run starts from a state another integrator made).
+void Simulation::start_gear() {
   DiskState& s = state_.disks;
   const double h2 = 0.5 * model_.dt_s * model_.dt_s;
   s.gear.assign(props_.size() * DiskState::kGearValues, 0.0);

@@ -60,6 +60,7 @@ class Simulation {
   void step_fast();
   void step_reference();
   void step_gear();
+  void start_gear();
   void select_step(bool bottom_friction);
   void move_walls();
   void finish_step();
