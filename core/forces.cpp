@@ -8,20 +8,6 @@
 namespace shearcell {
 namespace {
 
-// Bottom friction last, then store: the same tail for both loops.
-void finish_disk(const Model& model, const DiskProperties& props, std::size_t d, double fx,
-                 double fy, double torque, DiskState& s) {
-  if (model.bottom.enabled()) {
-    double bx, by;
-    bottom_friction_force(model.bottom, props.mass_kg[d], s.vx[d], s.vy[d], bx, by);
-    fx += bx;
-    fy += by;
-  }
-  s.fx[d] = fx;
-  s.fy[d] = fy;
-  s.torque[d] = torque;
-}
-
 DiskKinematics kinematics(const DiskProperties& props, const DiskState& s, std::size_t d) {
   return {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d], props.radius_m[d]};
 }
@@ -52,7 +38,7 @@ void reference_forces_impl(const Model& model, const DiskProperties& props, Disk
         torque += f.torque_j;
       }
     }
-    finish_disk(model, props, i, fx, fy, torque, s);
+    finish_disk_forces(model, props, i, fx, fy, torque, s);
   }
 }
 
@@ -79,7 +65,7 @@ void fast_forces(const Model& model, const DiskProperties& props, const Neighbou
     }
     double fx, fy, torque;
     gather(list, out.data(), static_cast<std::uint32_t>(d), fx, fy, torque);
-    finish_disk(model, props, d, fx, fy, torque, s);
+    finish_disk_forces(model, props, d, fx, fy, torque, s);
   }
 }
 
@@ -88,6 +74,19 @@ void reference_forces(const Model& model, const DiskProperties& props, DiskState
     reference_forces_impl<true>(model, props, disks);
   else
     reference_forces_impl<false>(model, props, disks);
+}
+
+void finish_disk_forces(const Model& model, const DiskProperties& props, std::size_t d, double fx,
+                        double fy, double torque, DiskState& s) {
+  if (model.bottom.enabled()) {
+    double bx, by;
+    bottom_friction_force(model.bottom, props.mass_kg[d], s.vx[d], s.vy[d], bx, by);
+    fx += bx;
+    fy += by;
+  }
+  s.fx[d] = fx;
+  s.fy[d] = fy;
+  s.torque[d] = torque;
 }
 
 ForceStats contact_stats(const DiskProperties& props, const DiskState& s,

@@ -28,6 +28,11 @@ void fast_forces(const Model& model, const DiskProperties& props, const Neighbou
 // Plain O(N^2) loop over all pairs: the test oracle for the fast kernel.
 void reference_forces(const Model& model, const DiskProperties& props, DiskState& disks);
 
+// Disk d's last force term, bottom friction at its velocity in `disks`, added to its
+// contact sums, and the totals stored: the tail every force loop shares.
+void finish_disk_forces(const Model& model, const DiskProperties& props, std::size_t d, double fx,
+                        double fy, double torque, DiskState& disks);
+
 // Contacts and largest overlap in the current state (diagnostics; not on the step path).
 ForceStats contact_stats(const DiskProperties& props, const DiskState& disks,
                          const NeighbourList& list);

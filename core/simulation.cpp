@@ -242,26 +242,19 @@ void Simulation::step_gear() {
   if (stale) list_.build(props_, s);
   pair_out_.resize(list_.pair_count());
   if (model_.contact.clamp_attraction)
-    pair_pass_best<true>(model_.contact, hot_.data(), list_.pair_i().data(), list_.pair_j().data(), 0,
-                         list_.pair_count(), pair_out_.data());
+    pair_pass_best<true>(model_.contact, hot_.data(), list_.pair_i().data(), list_.pair_j().data(),
+                         0, list_.pair_count(), pair_out_.data());
   else
-    pair_pass_best<false>(model_.contact, hot_.data(), list_.pair_i().data(), list_.pair_j().data(), 0,
-                          list_.pair_count(), pair_out_.data());
+    pair_pass_best<false>(model_.contact, hot_.data(), list_.pair_i().data(), list_.pair_j().data(),
+                          0, list_.pair_count(), pair_out_.data());
   constexpr double kC0 = 3.0 / 16.0, kC1 = 251.0 / 360.0, kC3 = 11.0 / 18.0, kC4 = 1.0 / 6.0,
                    kC5 = 1.0 / 60.0;
   for (const std::uint32_t d : mobile_) {
     double fx, fy, torque;
     gather(list_, pair_out_.data(), d, fx, fy, torque);
-    if (model_.bottom.enabled()) {
-      double bx, by;
-      bottom_friction_force(model_.bottom, props_.mass_kg[d], s.vx[d], s.vy[d], bx, by);
-      fx += bx;
-      fy += by;
-    }
-    s.fx[d] = fx;
-    s.fy[d] = fy;
-    s.torque[d] = torque;
-    const double acc[3] = {fx * props_.inv_mass[d], fy * props_.inv_mass[d], torque * props_.inv_inertia[d]};
+    finish_disk_forces(model_, props_, d, fx, fy, torque, s);
+    const double acc[3] = {s.fx[d] * props_.inv_mass[d], s.fy[d] * props_.inv_mass[d],
+                           s.torque[d] * props_.inv_inertia[d]};
     double* g = s.gear.data() + d * DiskState::kGearValues;
     for (int c = 0; c < 3; ++c) {
       double* r = g + 4 * c;

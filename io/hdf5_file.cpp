@@ -62,22 +62,21 @@ Hdf5File Hdf5File::create(const std::string& path) {
   return f;
 }
 
-Hdf5File Hdf5File::open_read(const std::string& path) {
+Hdf5File Hdf5File::open(const std::string& path, unsigned flags, const char* failure) {
   init_hdf5();
   Hdf5File f;
   f.path_ = path;
-  f.file_ = H5Id(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
-  if (!f.file_.valid()) f.fail("not a readable HDF5 file (truncated or corrupt?)");
+  f.file_ = H5Id(H5Fopen(path.c_str(), flags, H5P_DEFAULT), H5Fclose);
+  if (!f.file_.valid()) f.fail(failure);
   return f;
 }
 
+Hdf5File Hdf5File::open_read(const std::string& path) {
+  return open(path, H5F_ACC_RDONLY, "not a readable HDF5 file (truncated or corrupt?)");
+}
+
 Hdf5File Hdf5File::open_write(const std::string& path) {
-  init_hdf5();
-  Hdf5File f;
-  f.path_ = path;
-  f.file_ = H5Id(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
-  if (!f.file_.valid()) f.fail("cannot open HDF5 file for writing");
-  return f;
+  return open(path, H5F_ACC_RDWR, "cannot open HDF5 file for writing");
 }
 
 void Hdf5File::close() {

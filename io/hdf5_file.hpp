@@ -70,6 +70,7 @@ class Hdf5File {
               std::size_t cols);
 
  private:
+  static Hdf5File open(const std::string& path, unsigned flags, const char* failure);
   [[noreturn]] void fail(const std::string& what) const;
   void write_scalar_attr(const std::string& obj, const std::string& name, hid_t file_type,
                          hid_t mem_type, const void* value);
