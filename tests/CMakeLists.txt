@@ -13,15 +13,15 @@ target_link_libraries(shearcell_tests PRIVATE shearcell_cli)
 target_compile_definitions(shearcell_tests PRIVATE SHEARCELL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                            SHEARCELL_BINARY="$<TARGET_FILE:shearcell>")
 add_dependencies(shearcell_tests shearcell)
-include(${CMAKE_CURRENT_SOURCE_DIR}/catch_discover.cmake OPTIONAL)
-add_test(NAME contact COMMAND shearcell_tests "[contact]")
-add_test(NAME energy COMMAND shearcell_tests "[energy]")
-add_test(NAME couette COMMAND shearcell_tests "[couette]")
-add_test(NAME forces COMMAND shearcell_tests "[forces]")
-add_test(NAME determinism COMMAND shearcell_tests "[determinism]")
-add_test(NAME input COMMAND shearcell_tests "[input]")
-add_test(NAME resume COMMAND shearcell_tests "[resume]")
-add_test(NAME watchdog COMMAND shearcell_tests "[watchdog]")
+# One ctest entry per Catch2 tag. `-w NoTests` makes an entry whose tag matches nothing
+# fail (Catch2 2.13 exits 0 on an empty selection otherwise); `harness` checks that and
+# that every test case is selected by some entry.
+set(SHEARCELL_TEST_GROUPS contact energy couette forces determinism input resume watchdog)
+foreach(group IN LISTS SHEARCELL_TEST_GROUPS)
+  add_test(NAME ${group} COMMAND shearcell_tests "[${group}]" -w NoTests)
+endforeach()
+add_test(NAME harness COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_harness.sh
+                              $<TARGET_FILE:shearcell_tests> ${SHEARCELL_TEST_GROUPS})
 add_test(NAME hdf5_readers
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_hdf5_readers.py
                  $<TARGET_FILE:shearcell> ${CMAKE_BINARY_DIR}/plugins
