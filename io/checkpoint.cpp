@@ -133,7 +133,7 @@ std::string write_checkpoint(const std::string& path, const State& st, const Dis
   return hash;
 }
 
-Checkpoint read_checkpoint(const std::string& path) {
+Checkpoint read_checkpoint(const std::string& path, bool verify_hash) {
   try {
     const Hdf5File f = Hdf5File::open_read(path);
     if (f.attr_string("/", "format") != kCheckpointFormat)
@@ -193,7 +193,8 @@ Checkpoint read_checkpoint(const std::string& path) {
     c.config_toml = f.read_text("/config");
     c.events = f.read_text("/events");
     const std::string actual = hash_hex(state_hash(st, p));
-    if (actual != c.state_hash)
+    c.computed_hash = actual;
+    if (verify_hash && actual != c.state_hash)
       throw CheckpointError(path + ": state hash " + actual + " does not match the recorded " +
                             c.state_hash + " (corrupt checkpoint)");
     return c;

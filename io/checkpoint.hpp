@@ -22,7 +22,8 @@ struct Checkpoint {
   DiskProperties props;
   std::string config_toml;
   std::string events;  // events.jsonl as it was when the checkpoint was taken
-  std::string state_hash;
+  std::string state_hash;     // as recorded in the file
+  std::string computed_hash;  // recomputed from the state read
   std::string build_version, build_commit, build_compiler, build_flags;
 };
 
@@ -32,7 +33,9 @@ std::string write_checkpoint(const std::string& path, const State& state,
                              const std::string& events);
 
 // Read and verify (format, version, shapes, state hash). Throws CheckpointError.
-Checkpoint read_checkpoint(const std::string& path);
+// With verify_hash = false a hash that does not match is not an error (replay compares the
+// content field by field to say where it differs); computed_hash tells.
+Checkpoint read_checkpoint(const std::string& path, bool verify_hash = true);
 
 class CheckpointError : public std::runtime_error {
  public:

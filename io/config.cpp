@@ -450,4 +450,8 @@ std::string schema_markdown() {
   return os.str();
 }
 
+std::string config_value_text(const ConfigValue& v) {
+  return value_text(v);
+}
+
 }  // namespace shearcell

@@ -58,6 +58,9 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
 // The resolved config as TOML: every key, every default, doubles in round-trip precision.
 std::string resolved_toml(const Config& config);
 
+// A value as TOML text (doubles in round-trip precision).
+std::string config_value_text(const ConfigValue& v);
+
 // Markdown reference of every key.
 std::string schema_markdown();
 

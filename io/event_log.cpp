@@ -61,53 +61,6 @@ std::unique_ptr<EventLog> EventLog::continue_after(const std::string& path,
   return log;
 }
 
-namespace {
-
-// Value of a top-level key in one of our own JSON lines (flat keys, no nesting but
-// payload, which is returned as its raw object text).
-std::string field(const std::string& line, const std::string& key) {
-  const std::string tag = "\"" + key + "\":";
-  const auto at = line.find(tag);
-  if (at == std::string::npos) return {};
-  std::size_t b = at + tag.size();
-  if (line[b] == '"') {
-    std::string out;
-    for (std::size_t k = b + 1; k < line.size(); ++k) {
-      if (line[k] == '\\' && k + 1 < line.size()) {
-        out += line[++k];
-        continue;
-      }
-      if (line[k] == '"') return out;
-      out += line[k];
-    }
-    return {};
-  }
-  if (line[b] == '{') {
-    int depth = 0;
-    bool in_string = false;
-    for (std::size_t k = b; k < line.size(); ++k) {
-      const char c = line[k];
-      if (in_string) {
-        if (c == '\\')
-          ++k;
-        else if (c == '"')
-          in_string = false;
-      } else if (c == '"') {
-        in_string = true;
-      } else if (c == '{') {
-        ++depth;
-      } else if (c == '}' && --depth == 0) {
-        return line.substr(b, k - b + 1);
-      }
-    }
-    return {};
-  }
-  const auto e = line.find_first_of(",}", b);
-  return line.substr(b, e - b);
-}
-
-}  // namespace
-
 LogCheck check_event_log(const std::string& text) {
   LogCheck out;
   std::string prev = "0000000000000000";
@@ -124,18 +77,18 @@ LogCheck check_event_log(const std::string& text) {
     e.text = text.substr(begin, end - begin);
     begin = end + 1;
     try {
-      e.seq = std::stoull(field(e.text, "seq"));
-      e.step = std::stoull(field(e.text, "step"));
-      e.time_s = std::stod(field(e.text, "time"));
+      e.seq = std::stoull(json_field(e.text, "seq"));
+      e.step = std::stoull(json_field(e.text, "step"));
+      e.time_s = std::stod(json_field(e.text, "time"));
     } catch (const std::exception&) {
       out.error = "line " + std::to_string(line_no) + " is not an event";
       return out;
     }
-    e.type = field(e.text, "type");
-    e.state_hash = field(e.text, "state_hash");
-    e.prev = field(e.text, "prev");
-    e.payload = field(e.text, "payload");
-    e.wall_time = field(e.text, "wall_time");
+    e.type = json_field(e.text, "type");
+    e.state_hash = json_field(e.text, "state_hash");
+    e.prev = json_field(e.text, "prev");
+    e.payload = json_field(e.text, "payload");
+    e.wall_time = json_field(e.text, "wall_time");
     if (e.seq != out.events.size()) {
       out.error = "line " + std::to_string(line_no) + " has sequence number " +
                   std::to_string(e.seq) + ", expected " + std::to_string(out.events.size());

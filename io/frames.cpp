@@ -1,5 +1,6 @@
 #include "frames.hpp"
 
+#include <algorithm>
 #include <cinttypes>
 #include <cstdio>
 #include <filesystem>
@@ -51,6 +52,59 @@ void FrameSegment::close() {
   fsync_path(part_);
   fs::rename(part_, final_);
   fsync_dir_of(final_);
+}
+
+std::vector<Frame> read_frames(const std::string& dir, bool with_data) {
+  std::vector<fs::path> files;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return {};
+  for (const auto& e : fs::directory_iterator(dir)) {
+    unsigned long long first = 0;
+    const std::string name = e.path().filename().string();
+    if (e.path().extension() == ".h5" && std::sscanf(name.c_str(), "segment_%llu.h5", &first) == 1)
+      files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  std::vector<Frame> out;
+  for (const fs::path& path : files) {
+    const Hdf5File f = Hdf5File::open_read(path.string());
+    if (f.attr_string("/", "format") != kFramesFormat)
+      throw Hdf5Error(path.string() + ": not a shearcell frame segment");
+    std::size_t n = 0, n_time = 0, n_hash = 0;
+    const auto steps = f.read_series_u64("/step", n);
+    const auto times = f.read_series_doubles("/time_s", 1, 0, n_time);
+    const auto hashes = f.read_series_u64("/state_hash", n_hash);
+    if (n_time != n || n_hash != n) throw Hdf5Error(path.string() + ": frame counts differ");
+    std::vector<double> pos, vel, spin;
+    std::size_t disks = 0;
+    if (with_data && n > 0) {
+      H5Id ds(H5Dopen2(f.id(), "/spin", H5P_DEFAULT), H5Dclose);
+      H5Id space(H5Dget_space(ds.get()), H5Sclose);
+      hsize_t dims[2] = {0, 0};
+      H5Sget_simple_extent_dims(space.get(), dims, nullptr);
+      disks = static_cast<std::size_t>(dims[1]);
+      std::size_t a = 0, b = 0, c = 0;
+      pos = f.read_series_doubles("/position", disks, 2, a);
+      vel = f.read_series_doubles("/velocity", disks, 2, b);
+      spin = f.read_series_doubles("/spin", disks, 0, c);
+      if (a != n || b != n || c != n) throw Hdf5Error(path.string() + ": frame counts differ");
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+      Frame fr;
+      fr.step = steps[k];
+      fr.time_s = times[k];
+      fr.state_hash = hashes[k];
+      fr.file = path.filename().string();
+      fr.index = k;
+      if (with_data) {
+        fr.position.assign(pos.begin() + 2 * k * disks, pos.begin() + 2 * (k + 1) * disks);
+        fr.velocity.assign(vel.begin() + 2 * k * disks, vel.begin() + 2 * (k + 1) * disks);
+        fr.spin.assign(spin.begin() + k * disks, spin.begin() + (k + 1) * disks);
+      }
+      out.push_back(std::move(fr));
+    }
+  }
+  return out;
 }
 
 void remove_segments_from(const std::string& dir, std::uint64_t step) {

@@ -31,6 +31,20 @@ class FrameSegment {
   std::vector<double> buf_;
 };
 
+// One recorded frame, as read back.
+struct Frame {
+  std::uint64_t step = 0;
+  double time_s = 0.0;
+  std::uint64_t state_hash = 0;
+  std::string file;   // segment file name
+  std::size_t index = 0;  // frame index in that file
+  std::vector<double> position, velocity, spin;  // N x 2, N x 2, N (empty without data)
+};
+
+// Every frame of the closed segments in `frames_dir`, in step order (open .part segments
+// are past the last checkpoint and are skipped). Throws Hdf5Error naming the file.
+std::vector<Frame> read_frames(const std::string& frames_dir, bool with_data = true);
+
 // Remove frame segments (open or closed) that start at or after `step`: resuming from a
 // checkpoint at `step` writes them again, identically.
 void remove_segments_from(const std::string& frames_dir, std::uint64_t step);

@@ -258,4 +258,46 @@ void Hdf5File::append(const std::string& name, hid_t mem_type, const void* data,
     fail("cannot append to dataset " + name);
 }
 
+namespace {
+
+// Dimensions of a frame dataset [frames, rows(, cols)], checked against rows and cols.
+hsize_t series_frames(hid_t ds, std::size_t rows, std::size_t cols, bool& ok) {
+  H5Id space(H5Dget_space(ds), H5Sclose);
+  const int rank = H5Sget_simple_extent_ndims(space.get());
+  hsize_t dims[3] = {0, 0, 0};
+  if (rank < 2 || rank > 3) {
+    ok = false;
+    return 0;
+  }
+  H5Sget_simple_extent_dims(space.get(), dims, nullptr);
+  ok = rank == (cols == 0 ? 2 : 3) && dims[1] == rows && (cols == 0 || dims[2] == cols);
+  return dims[0];
+}
+
+}  // namespace
+
+template <class T>
+static std::vector<T> read_whole_series(const Hdf5File& f, const std::string& name, hid_t mem_type,
+                                        std::size_t rows, std::size_t cols, std::size_t& frames) {
+  H5Id ds(H5Dopen2(f.id(), name.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!ds.valid()) throw Hdf5Error(f.path() + ": missing dataset " + name);
+  bool ok = false;
+  frames = static_cast<std::size_t>(series_frames(ds.get(), rows, cols, ok));
+  if (!ok) throw Hdf5Error(f.path() + ": dataset " + name + " has the wrong shape");
+  std::vector<T> v(frames * rows * (cols == 0 ? 1 : cols));
+  if (!v.empty() && H5Dread(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
+    throw Hdf5Error(f.path() + ": dataset " + name + " cannot be read (corrupt data?)");
+  return v;
+}
+
+std::vector<double> Hdf5File::read_series_doubles(const std::string& name, std::size_t rows,
+                                                  std::size_t cols, std::size_t& frames) const {
+  return read_whole_series<double>(*this, name, H5T_NATIVE_DOUBLE, rows, cols, frames);
+}
+
+std::vector<std::uint64_t> Hdf5File::read_series_u64(const std::string& name,
+                                                     std::size_t& frames) const {
+  return read_whole_series<std::uint64_t>(*this, name, H5T_NATIVE_UINT64, 1, 0, frames);
+}
+
 }  // namespace shearcell

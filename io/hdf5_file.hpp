@@ -68,6 +68,10 @@ class Hdf5File {
   void create_series(const std::string& name, hid_t type, std::size_t rows, std::size_t cols);
   void append(const std::string& name, hid_t mem_type, const void* data, std::size_t rows,
               std::size_t cols);
+  // A whole frame dataset [frames, rows(, cols)]; `frames` receives the frame count.
+  std::vector<double> read_series_doubles(const std::string& name, std::size_t rows,
+                                          std::size_t cols, std::size_t& frames) const;
+  std::vector<std::uint64_t> read_series_u64(const std::string& name, std::size_t& frames) const;
 
  private:
   static Hdf5File open(const std::string& path, unsigned flags, const char* failure);

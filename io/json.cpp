@@ -70,4 +70,78 @@ JsonObject& JsonObject::add_raw(const std::string& k, const std::string& json) {
   return *this;
 }
 
+// Value of the first "key": in one of our own JSON texts: a string unquoted, an object or
+// array as its raw text, a number as written.
+std::string json_field(const std::string& line, const std::string& key) {
+  const std::string tag = "\"" + key + "\":";
+  const auto at = line.find(tag);
+  if (at == std::string::npos) return {};
+  const std::size_t b = at + tag.size();
+  if (b >= line.size()) return {};
+  if (line[b] == '"') {
+    std::string out;
+    for (std::size_t k = b + 1; k < line.size(); ++k) {
+      if (line[k] == '\\' && k + 1 < line.size()) {
+        out += line[++k];
+        continue;
+      }
+      if (line[k] == '"') return out;
+      out += line[k];
+    }
+    return {};
+  }
+  if (line[b] == '{' || line[b] == '[') {
+    const char open = line[b], close = open == '{' ? '}' : ']';
+    int depth = 0;
+    bool in_string = false;
+    for (std::size_t k = b; k < line.size(); ++k) {
+      const char c = line[k];
+      if (in_string) {
+        if (c == '\\')
+          ++k;
+        else if (c == '"')
+          in_string = false;
+      } else if (c == '"') {
+        in_string = true;
+      } else if (c == open) {
+        ++depth;
+      } else if (c == close && --depth == 0) {
+        return line.substr(b, k - b + 1);
+      }
+    }
+    return {};
+  }
+  const auto e = line.find_first_of(",}", b);
+  return line.substr(b, e - b);
+}
+
+
+std::vector<std::string> json_array_items(const std::string& array) {
+  std::vector<std::string> out;
+  int depth = 0;
+  bool in_string = false;
+  std::size_t begin = 0;
+  for (std::size_t k = 0; k < array.size(); ++k) {
+    const char c = array[k];
+    if (in_string) {
+      if (c == '\\')
+        ++k;
+      else if (c == '"')
+        in_string = false;
+      continue;
+    }
+    if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (depth++ == 0 && c == '[') begin = k + 1;
+    } else if (c == ']' || c == '}') {
+      if (--depth == 0 && c == ']' && k > begin) out.push_back(array.substr(begin, k - begin));
+    } else if (c == ',' && depth == 1) {
+      out.push_back(array.substr(begin, k - begin));
+      begin = k + 1;
+    }
+  }
+  return out;
+}
+
 }  // namespace shearcell

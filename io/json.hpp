@@ -2,6 +2,7 @@
 // A small JSON object writer for event lines and machine-readable output.
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace shearcell {
 
@@ -26,5 +27,11 @@ class JsonObject {
 };
 
 std::string json_quote(const std::string& s);
+
+// Reading back what JsonObject wrote (our own flat lines, not general JSON): the value of
+// the first "key": (a string unquoted, an object or array as raw text, a number as text;
+// "" when absent), and the items of an array's raw text.
+std::string json_field(const std::string& text, const std::string& key);
+std::vector<std::string> json_array_items(const std::string& array);
 
 }  // namespace shearcell

@@ -128,14 +128,24 @@ std::string checkpoint_name(std::uint64_t step, std::uint32_t phase) {
 
 }  // namespace
 
+namespace {
+
+void require_only_lock_in(const std::string& dir) {
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().filename() != ".lock")
+      throw InputError(dir +
+                       ": --out is not empty; choose a new directory (runs are never overwritten)");
+}
+
+}  // namespace
+
 void require_fresh_run_dir(const std::string& out_dir) {
   std::error_code ec;
   if (!fs::exists(out_dir, ec)) return;
   if (!fs::is_directory(out_dir, ec))
     throw InputError(out_dir + ": --out exists and is not a directory");
-  if (!fs::is_empty(out_dir, ec))
-    throw InputError(out_dir +
-                     ": --out is not empty; choose a new directory (runs are never overwritten)");
+  if (fs::exists(fs::path(out_dir) / ".lock")) RunDirLock probe(out_dir);  // held: names the pid
+  require_only_lock_in(out_dir);
 }
 
 void run_plan(Simulation& sim, const PhasePlan& plan, std::uint64_t stop_step,
@@ -167,14 +177,23 @@ Run::Run(Config config, Scenario scenario, std::string dir, RunOptions options)
   checkpoint_steps_ = every(config_.checkpoint_every_s, config_.model.dt_s);
 }
 
-std::unique_ptr<Run> Run::create(const Config& config, Scenario scenario, const std::string& dir,
-                                 const RunOptions& options) {
+std::unique_ptr<Run> Run::open_new(const Config& config, Scenario scenario,
+                                   const std::string& dir, const RunOptions& options) {
   require_fresh_run_dir(dir);
   std::unique_ptr<Run> run(new Run(config, std::move(scenario), dir, options));
+  fs::create_directories(dir);
+  run->lock_ = std::make_unique<RunDirLock>(dir);
+  require_only_lock_in(dir);  // another process may have started in it meanwhile
   fs::create_directories(fs::path(dir) / "checkpoints");
   fs::create_directories(fs::path(dir) / "frames");
   write_file_atomic((fs::path(dir) / "config.toml").string(), run->config_toml_);
   run->log_ = std::make_unique<EventLog>((fs::path(dir) / "events.jsonl").string());
+  return run;
+}
+
+std::unique_ptr<Run> Run::create(const Config& config, Scenario scenario, const std::string& dir,
+                                 const RunOptions& options) {
+  std::unique_ptr<Run> run = open_new(config, std::move(scenario), dir, options);
   Simulation& sim = run->sc_.sim;
   run->event("run_started",
              JsonObject()
@@ -195,6 +214,17 @@ std::unique_ptr<Run> Run::create(const Config& config, Scenario scenario, const 
   return run;
 }
 
+std::unique_ptr<Run> Run::create_branch(const Config& config, Scenario scenario,
+                                        const std::string& dir, const RunOptions& options,
+                                        const JsonObject& branched) {
+  std::unique_ptr<Run> run = open_new(config, std::move(scenario), dir, options);
+  run->event("branched", branched);
+  // The branch point is the first frame and the first checkpoint of the new run.
+  if (run->frame_steps_ > 0) run->frame();
+  run->checkpoint("branch point");
+  return run;
+}
+
 std::unique_ptr<Run> Run::resume(const std::string& dir, double until_s,
                                  const RunOptions& options) {
   const fs::path root(dir);
@@ -202,6 +232,7 @@ std::unique_ptr<Run> Run::resume(const std::string& dir, double until_s,
   for (const char* need : {"config.toml", "events.jsonl", "checkpoints"})
     if (!fs::exists(root / need))
       throw InputError(dir + ": not a shearcell run directory (no " + std::string(need) + ")");
+  auto lock = std::make_unique<RunDirLock>(dir);  // before anything is read or changed
 
   const std::string log_text = read_file(root / "events.jsonl");
   const LogCheck log = check_event_log(log_text);
@@ -276,6 +307,7 @@ std::unique_ptr<Run> Run::resume(const std::string& dir, double until_s,
     }
     Scenario sc = restore_scenario(config, c.state, c.props);
     std::unique_ptr<Run> run(new Run(config, std::move(sc), dir, options));
+    run->lock_ = std::move(lock);
     run->config_toml_ = toml;  // the run's config stays the one it was started with
     std::string kept;
     for (std::size_t k = 0; k < keep; ++k) kept += log.events[k].text + "\n";

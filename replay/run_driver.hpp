@@ -14,6 +14,7 @@
 #include "config.hpp"
 #include "event_log.hpp"
 #include "frames.hpp"
+#include "run_dir.hpp"
 #include "scene_setup.hpp"
 
 namespace shearcell {
@@ -51,6 +52,11 @@ class Run {
   // A new run in `dir`; nothing is written before the scenario exists.
   static std::unique_ptr<Run> create(const Config& config, Scenario scenario,
                                      const std::string& dir, const RunOptions& options);
+  // A new run in `dir` seeded from another run's state (replay/branch.cpp builds the
+  // scenario and the `branched` payload); its first checkpoint is that state.
+  static std::unique_ptr<Run> create_branch(const Config& config, Scenario scenario,
+                                            const std::string& dir, const RunOptions& options,
+                                            const JsonObject& branched);
   // Continue `dir` from its newest valid checkpoint; until_s > 0 moves the end time.
   // Throws InputError for a directory that is not a run or cannot be resumed.
   static std::unique_ptr<Run> resume(const std::string& dir, double until_s,
@@ -63,6 +69,9 @@ class Run {
 
  private:
   Run(Config config, Scenario scenario, std::string dir, RunOptions options);
+  // Create `dir`, lock it, write config.toml and open a new event log.
+  static std::unique_ptr<Run> open_new(const Config& config, Scenario scenario,
+                                       const std::string& dir, const RunOptions& options);
   void event(const std::string& type, const JsonObject& payload = {});
   void checkpoint(const std::string& why);
   void frame();
@@ -74,6 +83,7 @@ class Run {
   Scenario sc_;
   std::string dir_;
   RunOptions options_;
+  std::unique_ptr<RunDirLock> lock_;  // held while this process writes the directory
   std::unique_ptr<EventLog> log_;
   std::unique_ptr<FrameSegment> segment_;
   std::uint64_t frame_steps_ = 0, checkpoint_steps_ = 0;
