@@ -6,6 +6,7 @@ add_library(shearcell_core
   neighbour_list.cpp
   pair_pass_avx.cpp
   particles_scene.cpp
+  perturb.cpp
   phase_plan.cpp
   simulation.cpp
   state_hash.cpp

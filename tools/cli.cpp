@@ -12,12 +12,14 @@
 
 #include "accuracy.hpp"
 #include "bench.hpp"
+#include "branch.hpp"
 #include "config.hpp"
 #include "input_error.hpp"
 #include "run_driver.hpp"
 #include "scene_setup.hpp"
 #include "state_hash.hpp"
 #include "stress.hpp"
+#include "verify.hpp"
 
 namespace shearcell {
 namespace {
@@ -97,6 +99,44 @@ int cmd_resume(const std::string& dir, double until, int threads) {
   return report(dir, run->execute());
 }
 
+int cmd_branch(const BranchRequest& request, int threads) {
+  const RunOptions options = run_options(threads);
+  std::string notes;
+  auto run = branch_run(request, options, notes);
+  std::cerr << notes;
+  return report(request.out_dir, run->execute());
+}
+
+int cmd_replay(const std::string& dir, const ReplayOptions& options) {
+  if (options.threads < 1) throw InputError("--threads must be at least 1");
+  if (options.jobs < 0) throw InputError("--jobs must be at least 1 (0: one per core)");
+  const ReplayReport r = replay_run(dir, options);
+  for (const std::string& w : r.warnings) std::cerr << "warning: " << w << "\n";
+  for (const ReplayFinding& f : r.findings)
+    std::cerr << "mismatch at step " << f.step << " (t = " << f.time_s << " s): " << f.item
+              << ": " << f.what << "\n";
+  std::cout << "run_dir = " << dir << "\n";
+  std::cout << "segments = " << r.segments << "\n";
+  std::cout << "jobs = " << r.jobs << "\n";
+  std::cout << "steps = " << r.steps << "\n";
+  std::cout << "checkpoints = " << r.checkpoints << "\n";
+  std::cout << "frames = " << r.frames << "\n";
+  std::cout << "events = " << r.events << "\n";
+  std::cout << "other_build = " << (r.warnings.empty() ? "no" : "yes") << "\n";
+  std::cout << "mismatches = " << r.findings.size() << "\n";
+  if (!r.identical()) {
+    const ReplayFinding& f = r.findings.front();
+    std::cout << "first_mismatch_step = " << f.step << "\n";
+    std::cout << "first_mismatch_time_s = " << f.time_s << "\n";
+    std::cout << "first_mismatch_item = " << f.item << "\n";
+    std::cout << "first_mismatch = " << f.what << "\n";
+  }
+  std::cout << "result = " << (r.identical() ? "bit-identical" : "mismatch") << "\n";
+  std::cout << "wall_s = " << r.wall_s << "\n";
+  std::cout << "original_wall_s = " << r.original_wall_s << "\n";
+  return r.identical() ? 0 : 1;
+}
+
 int cmd_log(const std::string& dir) {
   const std::string path = dir + "/events.jsonl";
   std::ifstream in(path, std::ios::binary);
@@ -153,6 +193,34 @@ int cli_main(const std::vector<std::string>& args) {
                      "simulated time to stop at, s (later than the run's end: go on)");
   resume->add_option("--threads", threads,
                      "threads of the force loop (results do not depend on it)");
+
+  BranchRequest branch_rq;
+  auto* branch = app.add_subcommand(
+      "branch", "start a new run from a run's checkpoint, with changed keys or a perturbation");
+  branch->add_option("DIR", branch_rq.parent_dir, "the parent run directory")->required();
+  branch->add_option("--at", branch_rq.at,
+                     "simulated time, s: the newest checkpoint at or before it ('end': the newest)")
+      ->required();
+  branch->add_option("--out", branch_rq.out_dir, "run directory to create (must not exist or be empty)")
+      ->required();
+  branch->add_option("--set", branch_rq.sets,
+                     "change a key, key=value (shear.omega, shear.until, contact.mu, bottom.mu, "
+                     "output.*, watchdog.*, neighbours.skin)");
+  branch->add_option("--until", branch_rq.until_s, "simulated time to stop at, s");
+  branch->add_option("--perturb", branch_rq.perturb_d,
+                     "displace every free disk by this many small diameters d, in random directions");
+  branch->add_option("--perturb-seed", branch_rq.perturb_seed, "seed of the perturbation's directions");
+  branch->add_option("--threads", threads, "threads of the force loop (results do not depend on it)");
+
+  ReplayOptions replay_opts;
+  auto* replay = app.add_subcommand(
+      "replay", "re-execute a run from its checkpoints and verify every recorded state hash");
+  replay->add_option("DIR", run_dir, "run directory")->required();
+  replay->add_option("--from", replay_opts.from_s, "verify from this simulated time, s");
+  replay->add_option("--to", replay_opts.to_s, "verify up to this simulated time, s");
+  replay->add_option("--threads", replay_opts.threads, "threads per job (default 1)");
+  replay->add_option("--jobs", replay_opts.jobs,
+                     "segments replayed at once, each from its own checkpoint (default: one per core)");
 
   auto* log = app.add_subcommand("log", "print a run's events and check the hash chain");
   log->add_option("DIR", run_dir, "run directory")->required();
@@ -216,6 +284,11 @@ int cli_main(const std::vector<std::string>& args) {
       return cmd_resume(run_dir, until, threads);
     }
     if (log->parsed()) return cmd_log(run_dir);
+    if (replay->parsed()) return cmd_replay(run_dir, replay_opts);
+    if (branch->parsed()) {
+      if (branch_rq.until_s < 0.0) throw InputError("--until must not be negative");
+      return cmd_branch(branch_rq, threads);
+    }
     if (keys->parsed()) {
       std::cout << schema_markdown();
       return 0;
