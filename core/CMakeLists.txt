@@ -5,6 +5,7 @@ add_library(shearcell_core
   forces.cpp
   neighbour_list.cpp
   pair_pass_avx.cpp
+  separation_growth.cpp
   particles_scene.cpp
   perturb.cpp
   phase_plan.cpp

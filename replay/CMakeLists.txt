@@ -3,6 +3,7 @@ add_library(shearcell_replay
   run_dir.cpp
   branch.cpp
   verify.cpp
+  diff.cpp
 )
 target_include_directories(shearcell_replay PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shearcell_replay PUBLIC shearcell_io)

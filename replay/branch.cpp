@@ -38,9 +38,9 @@ std::string why_fixed(const std::string& key) {
          "the friction coefficients contact.mu and bottom.mu may change";
 }
 
-std::string num(double v) {
+std::string num(double v) {  // for messages; exact values go through config_value_text
   char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
+  std::snprintf(buf, sizeof buf, "%.10g", v);
   return buf;
 }
 
@@ -114,7 +114,7 @@ std::unique_ptr<Run> branch_run(const BranchRequest& rq, const RunOptions& optio
   if (rq.until_s > 0.0)
     sets.push_back(std::string(parent_config.scene == Scene::couette ? "shear.until="
                                                                      : "particles.until=") +
-                   num(rq.until_s));
+                   config_value_text(rq.until_s));
   const Config child = load_config(rq.parent_dir + "/config.toml", sets);
   const std::vector<ConfigChange> changes = branch_changes(parent_config, child);
 

@@ -1,6 +1,8 @@
 #include "cli.hpp"
 
 #include <omp.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -12,14 +14,19 @@
 
 #include "accuracy.hpp"
 #include "bench.hpp"
+#include "diff.hpp"
 #include "branch.hpp"
 #include "config.hpp"
 #include "input_error.hpp"
+#include "json.hpp"
+#include "run_dir.hpp"
 #include "run_driver.hpp"
 #include "scene_setup.hpp"
 #include "state_hash.hpp"
 #include "stress.hpp"
 #include "verify.hpp"
+
+extern char** environ;
 
 namespace shearcell {
 namespace {
@@ -137,13 +144,104 @@ int cmd_replay(const std::string& dir, const ReplayOptions& options) {
   return r.identical() ? 0 : 1;
 }
 
-int cmd_log(const std::string& dir) {
+// Run a plot script of tools/ with /usr/bin/python3 (Debian's numpy and matplotlib).
+int run_plot_script(const std::string& script, const std::vector<std::string>& args) {
+  std::vector<std::string> argv_s = {"/usr/bin/python3", std::string(SHEARCELL_TOOLS_DIR) + "/" + script};
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : argv_s) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+int cmd_diff(const std::string& a, const std::string& b, const std::string& csv,
+             const std::string& plot) {
+  const DiffReport r = diff_runs(a, b);
+  const std::string table = csv.empty() ? "diff.csv" : csv;
+  write_diff_csv(r, table);
+  std::cout << "ancestry = " << r.ancestry << "\n";
+  std::cout << "units = position " << r.length_unit << " (" << r.length_m << " m), velocity "
+            << r.velocity_unit << " (" << r.velocity_m_s << " m/s), spin " << r.rate_unit << "\n";
+  std::printf("%10s %12s %5s %12s %12s %12s %12s %12s %8s\n", "step", "time_s", "same",
+              "max_pos", "rms_pos", "max_vel", "rms_vel", "rms_spin", "farthest");
+  const std::size_t n = r.rows.size(), every = n > 40 ? (n + 39) / 40 : 1;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (k % every != 0 && k + 1 != n) continue;
+    const DiffRow& x = r.rows[k];
+    std::printf("%10llu %12.6f %5s %12.4e %12.4e %12.4e %12.4e %12.4e %8llu\n",
+                static_cast<unsigned long long>(x.step), x.time_s, x.same_state ? "yes" : "no",
+                x.max_position, x.rms_position, x.max_velocity, x.rms_velocity, x.rms_spin,
+                static_cast<unsigned long long>(x.farthest_disk));
+  }
+  std::fflush(stdout);
+  if (r.growth.fitted)
+    std::cout << "growth_fit = ln(rms_pos) linear in t from " << r.growth.t_begin_s << " to "
+              << r.growth.t_end_s << " s (" << r.growth.points << " frames, r2 = " << r.growth.r2
+              << ")\n";
+  std::cout << "identical = " << (r.identical ? "true" : "false") << "\n";
+  std::cout << "common_frames = " << r.common_frames << "\n";
+  std::cout << "common_checkpoints = " << r.common_checkpoints << "\n";
+  std::cout << "first_difference_step = " << (r.differs ? std::to_string(r.first_difference_step) : "") << "\n";
+  char t[64] = "";
+  if (r.differs) std::snprintf(t, sizeof t, "%.10g", r.first_difference_time_s);
+  std::cout << "first_difference_time_s = " << t << "\n";
+  std::cout << "first_difference_item = " << r.first_difference_item << "\n";
+  std::snprintf(t, sizeof t, "%.6g", r.growth.rate_per_s);
+  std::cout << "growth_rate_per_s = " << (r.growth.fitted ? t : "") << "\n";
+  std::snprintf(t, sizeof t, "%.6g", r.growth.saturation_time_s);
+  std::cout << "saturation_time_s = " << (r.growth.saturated ? t : "") << "\n";
+  std::cout << "csv = " << table << "\n";
+  if (!plot.empty()) {
+    if (run_plot_script("plot_diff.py", {table, plot}) != 0)
+      throw InputError("tools/plot_diff.py could not draw " + plot);
+    std::cout << "plot = " << plot << "\n";
+  }
+  return r.identical ? 0 : 1;
+}
+
+void print_lineage(const std::vector<EventLine>& events) {
+  if (events.empty()) return;
+  const EventLine& first = events.front();
+  const std::string id = line_hash(first.text);
+  std::cout << "lineage:\n";
+  if (first.type == "branched") {
+    std::vector<Ancestor> line = ancestry_from_json(json_field(first.payload, "ancestry"));
+    Ancestor parent;
+    parent.run_id = json_field(first.payload, "parent_run_id");
+    parent.dir = json_field(first.payload, "parent_dir");
+    parent.checkpoint = json_field(first.payload, "parent_checkpoint");
+    parent.step = std::strtoull(json_field(first.payload, "parent_step").c_str(), nullptr, 10);
+    parent.time_s = std::strtod(json_field(first.payload, "parent_time").c_str(), nullptr);
+    parent.state_hash = json_field(first.payload, "parent_state_hash");
+    parent.changes = json_field(first.payload, "summary");
+    line.push_back(parent);
+    for (const Ancestor& a : line) {
+      std::cout << "  run " << a.run_id << "  " << a.dir << "\n";
+      std::cout << "    branched at step " << a.step << " (t = " << a.time_s << " s) from "
+                << a.checkpoint << " [" << a.state_hash << "]: " << a.changes << "\n";
+    }
+  }
+  std::cout << "  run " << id << "  this run" << (first.type == "branched" ? "" : " (not a branch)")
+            << "\n\n";
+}
+
+int cmd_log(const std::string& dir, bool json) {
   const std::string path = dir + "/events.jsonl";
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(dir + ": not a shearcell run directory (no events.jsonl)");
   std::stringstream ss;
   ss << in.rdbuf();
   const LogCheck check = check_event_log(ss.str());
+  if (json) {
+    for (const EventLine& e : check.events) std::cout << e.text << "\n";
+    if (!check.error.empty()) std::cerr << "event log broken: " << check.error << "\n";
+    return check.error.empty() ? 0 : 1;
+  }
+  print_lineage(check.events);
   for (const EventLine& e : check.events) {
     char head[128];
     std::snprintf(head, sizeof head, "%5llu  step %10llu  t = %11.6f s  %-18s",
@@ -222,8 +320,17 @@ int cli_main(const std::vector<std::string>& args) {
   replay->add_option("--jobs", replay_opts.jobs,
                      "segments replayed at once, each from its own checkpoint (default: one per core)");
 
-  auto* log = app.add_subcommand("log", "print a run's events and check the hash chain");
+  std::string diff_b, diff_csv, diff_plot;
+  auto* diff = app.add_subcommand("diff", "compare two runs of the same scene frame by frame");
+  diff->add_option("DIR_A", run_dir, "first run directory")->required();
+  diff->add_option("DIR_B", diff_b, "second run directory")->required();
+  diff->add_option("--csv", diff_csv, "the table of one row per common frame (default diff.csv)");
+  diff->add_option("--plot", diff_plot, "draw the separation against time (PNG)");
+
+  auto* log = app.add_subcommand("log", "print a run's lineage and events, check the hash chain");
   log->add_option("DIR", run_dir, "run directory")->required();
+  bool log_json = false;
+  log->add_flag("--json", log_json, "the events as JSON lines, for scripts");
 
   AccuracyOptions acc;
   auto* accuracy =
@@ -283,8 +390,9 @@ int cli_main(const std::vector<std::string>& args) {
       if (until < 0.0) throw InputError("--until must not be negative");
       return cmd_resume(run_dir, until, threads);
     }
-    if (log->parsed()) return cmd_log(run_dir);
+    if (log->parsed()) return cmd_log(run_dir, log_json);
     if (replay->parsed()) return cmd_replay(run_dir, replay_opts);
+    if (diff->parsed()) return cmd_diff(run_dir, diff_b, diff_csv, diff_plot);
     if (branch->parsed()) {
       if (branch_rq.until_s < 0.0) throw InputError("--until must not be negative");
       return cmd_branch(branch_rq, threads);

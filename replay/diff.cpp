@@ -1,0 +1,180 @@
+#include "diff.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+
+#include "checkpoint.hpp"
+#include "config.hpp"
+#include "frames.hpp"
+#include "input_error.hpp"
+#include "run_dir.hpp"
+
+namespace shearcell {
+
+namespace {
+
+std::string g(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+// How run b relates to run a, from the run ids of their lines of descent.
+std::string relation(const RunRecord& a, const RunRecord& b) {
+  if (a.run_id == b.run_id) return "the same run id " + a.run_id + " (one is a copy of the other)";
+  const auto line_of = [](const RunRecord& r) {
+    std::vector<std::string> ids;
+    for (const Ancestor& x : r.ancestry) ids.push_back(x.run_id);
+    ids.push_back(r.run_id);
+    return ids;
+  };
+  const auto la = line_of(a), lb = line_of(b);
+  const auto point = [](const RunRecord& r, std::size_t k) {  // where r's line left ancestor k
+    const Ancestor& x = r.ancestry[k];
+    return "step " + std::to_string(x.step) + " (t = " + g(x.time_s) + " s, " + x.checkpoint +
+           "; " + x.changes + ")";
+  };
+  for (std::size_t k = lb.size(); k-- > 0;)
+    if (k < la.size() && la[k] == lb[k]) {
+      if (k + 1 == la.size())
+        return "B descends from A (run " + a.run_id + "): branched at " + point(b, k);
+      if (k + 1 == lb.size())
+        return "A descends from B (run " + b.run_id + "): branched at " + point(a, k);
+      return "common ancestor run " + la[k] + ": A branched at " + point(a, k) + ", B at " +
+             point(b, k);
+    }
+  return "no common ancestry (runs " + a.run_id + " and " + b.run_id + ")";
+}
+
+DiskProperties first_properties(const RunRecord& r) {
+  for (const LoggedCheckpoint& c : r.checkpoints) {
+    try {
+      return read_checkpoint(r.dir + "/" + c.file).props;
+    } catch (const CheckpointError&) {
+    }
+  }
+  throw InputError(r.dir + ": no readable checkpoint to take the disks' properties from");
+}
+
+}  // namespace
+
+DiffReport diff_runs(const std::string& dir_a, const std::string& dir_b) {
+  DiffReport rep;
+  rep.dir_a = dir_a;
+  rep.dir_b = dir_b;
+  const RunRecord a = read_run_record(dir_a), b = read_run_record(dir_b);
+  const DiskProperties pa = first_properties(a), pb = first_properties(b);
+  if (pa.size() != pb.size())
+    throw InputError("diff: " + dir_a + " has " + std::to_string(pa.size()) + " disks, " +
+                     dir_b + " has " + std::to_string(pb.size()) + ": not the same scene");
+  if (pa.radius_m != pb.radius_m || pa.mass_kg != pb.mass_kg || pa.kind != pb.kind)
+    throw InputError("diff: " + dir_a + " and " + dir_b +
+                     " have disks of other sizes, masses or kinds: not the same scene");
+  const Config config = load_config(dir_a + "/config.toml");
+  rep.length_m = length_unit_m(config, pa);
+  if (config.scene == Scene::couette && config.protocol.shear_omega_rad_s > 0.0) {
+    rep.rate_1_s = config.protocol.shear_omega_rad_s;
+    rep.velocity_m_s = rep.rate_1_s * config.couette.wheel_radius_m;
+  } else {
+    rep.velocity_unit = "m/s";
+    rep.rate_unit = "rad/s";
+  }
+  if (config.scene != Scene::couette) rep.length_unit = "smallest free diameter";
+  rep.ancestry = relation(a, b);
+
+  // First recorded state that differs: checkpoints and frames both runs have at a step.
+  std::map<std::uint64_t, std::pair<std::string, std::string>> ck;  // step -> file, hash of a
+  for (const LoggedCheckpoint& c : a.checkpoints) ck.emplace(c.step, std::make_pair(c.file, c.state_hash));
+  const auto note = [&](std::uint64_t step, double t, const std::string& item) {
+    if (rep.differs && rep.first_difference_step <= step) return;
+    rep.differs = true;
+    rep.first_difference_step = step;
+    rep.first_difference_time_s = t;
+    rep.first_difference_item = item;
+  };
+  for (const LoggedCheckpoint& c : b.checkpoints) {
+    const auto it = ck.find(c.step);
+    if (it == ck.end()) continue;
+    ++rep.common_checkpoints;
+    if (it->second.second != c.state_hash)
+      note(c.step, c.time_s, "checkpoint at step " + std::to_string(c.step) + " (A " +
+                                 it->second.first + ", B " + c.file + ")");
+  }
+  const std::vector<Frame> fa = read_frames(dir_a + "/frames"), fb = read_frames(dir_b + "/frames");
+  std::map<std::uint64_t, const Frame*> by_step;
+  for (const Frame& f : fa) by_step.emplace(f.step, &f);
+  std::vector<double> t_after, s_after;
+  for (const Frame& f : fb) {
+    const auto it = by_step.find(f.step);
+    if (it == by_step.end()) continue;
+    const Frame& e = *it->second;
+    DiffRow row;
+    row.step = f.step;
+    row.time_s = f.time_s;
+    row.same_state = e.state_hash == f.state_hash;
+    if (!row.same_state) note(f.step, f.time_s, "frame at step " + std::to_string(f.step));
+    double sp = 0, sv = 0, sw = 0;
+    std::size_t n_free = 0;
+    for (std::size_t k = 0; k < pa.size(); ++k) {
+      if (pa.kind[k] != DiskKind::free) continue;
+      ++n_free;
+      const double dx = (e.position[2 * k] - f.position[2 * k]) / rep.length_m;
+      const double dy = (e.position[2 * k + 1] - f.position[2 * k + 1]) / rep.length_m;
+      const double ux = (e.velocity[2 * k] - f.velocity[2 * k]) / rep.velocity_m_s;
+      const double uy = (e.velocity[2 * k + 1] - f.velocity[2 * k + 1]) / rep.velocity_m_s;
+      const double w = (e.spin[k] - f.spin[k]) / rep.rate_1_s;
+      const double p2 = dx * dx + dy * dy, v2 = ux * ux + uy * uy;
+      if (p2 > row.max_position * row.max_position) {
+        row.max_position = std::sqrt(p2);
+        row.farthest_disk = k;
+      }
+      row.max_velocity = std::max(row.max_velocity, std::sqrt(v2));
+      row.max_spin = std::max(row.max_spin, std::fabs(w));
+      sp += p2, sv += v2, sw += w * w;
+    }
+    if (n_free > 0) {
+      const double nf = static_cast<double>(n_free);
+      row.rms_position = std::sqrt(sp / nf);
+      row.rms_velocity = std::sqrt(sv / nf);
+      row.rms_spin = std::sqrt(sw / nf);
+    }
+    if (rep.differs && f.step >= rep.first_difference_step) {
+      t_after.push_back(row.time_s);
+      s_after.push_back(row.rms_position);
+    }
+    rep.rows.push_back(row);
+  }
+  rep.common_frames = rep.rows.size();
+  rep.identical = !rep.differs;
+  rep.growth = fit_separation_growth(t_after, s_after);
+  return rep;
+}
+
+void write_diff_csv(const DiffReport& r, const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw InputError(path + ": cannot write the diff table");
+  out << "# shearcell diff: A = " << r.dir_a << ", B = " << r.dir_b << "\n";
+  out << "# ancestry: " << r.ancestry << "\n";
+  out << "# units: position in " << r.length_unit << " = " << g(r.length_m) << " m; velocity in "
+      << r.velocity_unit << " = " << g(r.velocity_m_s) << " m/s; spin in " << r.rate_unit
+      << " = " << g(r.rate_1_s) << " 1/s; over the free disks\n";
+  if (r.growth.fitted)
+    out << "# growth_rate_per_s = " << g(r.growth.rate_per_s) << ", fit " << g(r.growth.t_begin_s)
+        << " to " << g(r.growth.t_end_s) << " s, r2 = " << g(r.growth.r2) << "\n";
+  if (r.growth.saturated) out << "# saturation_time_s = " << g(r.growth.saturation_time_s) << "\n";
+  out << "step,time_s,same_state,max_position_sep,rms_position_sep,max_velocity_sep,"
+         "rms_velocity_sep,max_spin_sep,rms_spin_sep,farthest_disk\n";
+  char buf[512];
+  for (const DiffRow& x : r.rows) {
+    std::snprintf(buf, sizeof buf, "%llu,%.10g,%d,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%llu\n",
+                  static_cast<unsigned long long>(x.step), x.time_s, x.same_state ? 1 : 0,
+                  x.max_position, x.rms_position, x.max_velocity, x.rms_velocity, x.max_spin,
+                  x.rms_spin, static_cast<unsigned long long>(x.farthest_disk));
+    out << buf;
+  }
+}
+
+}  // namespace shearcell
