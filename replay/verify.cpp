@@ -107,6 +107,7 @@ struct Loaded {
   const RunRecord* rec = nullptr;
   const Config* config = nullptr;
   std::vector<std::optional<Checkpoint>> checkpoints;  // aligned with rec->checkpoints
+  std::vector<bool> can_start;  // content is what the log recorded
 };
 
 SegmentResult replay_segment(const Loaded& L, const Segment& seg, int threads) {
@@ -241,9 +242,10 @@ ReplayReport replay_run(const std::string& dir, const ReplayOptions& opt) {
   const Config config = load_config(config_path);
   const std::string config_toml = read_text_file(config_path);
   const auto& events = rec.log.events;
+  std::vector<ReplayFinding> file_findings;  // listed after the replay's own at a step
   const auto finding = [&](std::uint64_t step, double t, const std::string& item,
                            const std::string& what) {
-    report.findings.push_back({step, t, item, what});
+    file_findings.push_back({step, t, item, what});
   };
   if (!rec.log.error.empty())
     finding(events.back().step, events.back().time_s, "events.jsonl",
@@ -277,8 +279,9 @@ ReplayReport replay_run(const std::string& dir, const ReplayOptions& opt) {
       if (std::find(report.warnings.begin(), report.warnings.end(), w) == report.warnings.end())
         report.warnings.push_back(w);
     }
-    // A segment starts only from a checkpoint whose content is what was logged.
-    if (c && (c->computed_hash != c->state_hash || c->state_hash != lc.state_hash)) c.reset();
+    // A segment starts only from a checkpoint whose content is what was logged; a damaged
+    // one is still compared field by field with the replayed state, to say where.
+    L.can_start.push_back(c && c->computed_hash == c->state_hash && c->state_hash == lc.state_hash);
     L.checkpoints.push_back(std::move(c));
   }
   std::vector<Frame> frames;
@@ -311,7 +314,7 @@ ReplayReport replay_run(const std::string& dir, const ReplayOptions& opt) {
     s.first_event = rec.checkpoints[k].event + 1;
     s.last_event = k + 1 < n_ck ? rec.checkpoints[k + 1].event : events.size() - 1;
     s.end_checkpoint = k + 1 < n_ck ? static_cast<int>(k + 1) : -1;
-    if (!L.checkpoints[k]) {
+    if (!L.can_start[k]) {
       finding(rec.checkpoints[k].step, rec.checkpoints[k].time_s, rec.checkpoints[k].file,
               "cannot start a replay from it; the segment after it is not verified");
       continue;
@@ -416,6 +419,7 @@ ReplayReport replay_run(const std::string& dir, const ReplayOptions& opt) {
     report.findings.insert(report.findings.end(), r.findings.begin(), r.findings.end());
   }
   report.segments = segs.size();
+  report.findings.insert(report.findings.end(), file_findings.begin(), file_findings.end());
   std::stable_sort(report.findings.begin(), report.findings.end(),
                    [](const ReplayFinding& a, const ReplayFinding& b) { return a.step < b.step; });
   std::vector<std::string> walls, types;
