@@ -113,8 +113,9 @@ void remove_segments_from(const std::string& dir, std::uint64_t step) {
   for (const auto& e : fs::directory_iterator(dir)) {
     const std::string name = e.path().filename().string();
     unsigned long long first = 0;
-    if (std::sscanf(name.c_str(), "segment_%llu.h5", &first) == 1 && first >= step)
-      fs::remove(e.path());
+    if (std::sscanf(name.c_str(), "segment_%llu.h5", &first) != 1) continue;
+    const bool open = e.path().extension() == ".part";
+    if (open || first > step) fs::remove(e.path());
   }
 }
 

@@ -45,8 +45,10 @@ struct Frame {
 // are past the last checkpoint and are skipped). Throws Hdf5Error naming the file.
 std::vector<Frame> read_frames(const std::string& frames_dir, bool with_data = true);
 
-// Remove frame segments (open or closed) that start at or after `step`: resuming from a
-// checkpoint at `step` writes them again, identically.
+// Remove the frame segments that resuming from a checkpoint at `step` writes again,
+// identically: closed ones that start after `step`, and every open (.part) one. A segment
+// that starts at `step` itself holds only the frame written just before that checkpoint
+// (a new run's first frame, a branch point), which resume does not write again.
 void remove_segments_from(const std::string& frames_dir, std::uint64_t step);
 
 }  // namespace shearcell

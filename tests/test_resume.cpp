@@ -291,3 +291,33 @@ TEST_CASE("resume refuses what is not a resumable run with status 2 and changes 
     CHECK(test::read_text(dir / "run/events.jsonl") == log_before);
   }
 }
+
+TEST_CASE("a run that crashed right after its first checkpoint keeps its first frame on resume",
+          "[resume]") {
+  test::TempDir dir;
+  REQUIRE(test::run_cli({"run", kCell, "--out", dir / "whole", "--until", "1.0"}).status == 0);
+  // The directory as a crash just after the step-0 checkpoint leaves it: the log up to that
+  // checkpoint's event, no later checkpoint, the open segment a .part file.
+  const std::string crashed = dir / "crashed";
+  REQUIRE(test::run_cli({"run", kCell, "--out", crashed, "--until", "1.0"}).status == 0);
+  const auto events = check_event_log(test::read_text(crashed + "/events.jsonl")).events;
+  std::string kept;
+  for (const EventLine& e : events) {
+    kept += e.text + "\n";
+    if (e.type == "checkpoint_written") break;
+  }
+  test::write_text(crashed + "/events.jsonl", kept);
+  for (const auto& name : names_in(crashed + "/checkpoints"))
+    if (name != "ckpt_000000000000_p1.h5") fs::remove(crashed + "/checkpoints/" + name);
+  const auto segments = names_in(crashed + "/frames");
+  REQUIRE(segments.size() > 2);
+  REQUIRE(segments[0] == "segment_000000000000.h5");
+  fs::rename(crashed + "/frames/" + segments[1], crashed + "/frames/" + segments[1] + ".part");
+  for (std::size_t k = 2; k < segments.size(); ++k) fs::remove(crashed + "/frames/" + segments[k]);
+  fs::remove(crashed + "/final_state.csv");
+  REQUIRE(test::run_cli({"resume", crashed}).status == 0);
+  CHECK(names_in(crashed + "/frames") == names_in(dir / "whole/frames"));
+  CHECK(test::read_text(crashed + "/frames/segment_000000000000.h5") ==
+        test::read_text(dir / "whole/frames/segment_000000000000.h5"));
+  CHECK(logged_checkpoints(crashed) == logged_checkpoints(dir / "whole"));
+}
