@@ -21,7 +21,7 @@ struct Checkpoint {
   State state;
   DiskProperties props;
   std::string config_toml;
-  std::string events;  // events.jsonl as it was when the checkpoint was taken
+  std::string events;         // events.jsonl as it was when the checkpoint was taken
   std::string state_hash;     // as recorded in the file
   std::string computed_hash;  // recomputed from the state read
   std::string build_version, build_commit, build_compiler, build_flags;

@@ -4,8 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <set>
@@ -313,9 +313,10 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
     else if (integrator == "gear5")
       c.model.integrator = Integrator::gear5;
     else
-      throw InputError(path +
-                       ": key 'time.integrator' must be \"verlet\", \"verlet_half\" or \"gear5\", not \"" +
-                       integrator + "\"");
+      throw InputError(
+          path +
+          ": key 'time.integrator' must be \"verlet\", \"verlet_half\" or \"gear5\", not \"" +
+          integrator + "\"");
   }
   c.dt_per_contact = real(c, "time.steps_per_contact");
   c.progress_every_s = real(c, "output.progress_every");

@@ -36,8 +36,8 @@ struct Frame {
   std::uint64_t step = 0;
   double time_s = 0.0;
   std::uint64_t state_hash = 0;
-  std::string file;   // segment file name
-  std::size_t index = 0;  // frame index in that file
+  std::string file;                              // segment file name
+  std::size_t index = 0;                         // frame index in that file
   std::vector<double> position, velocity, spin;  // N x 2, N x 2, N (empty without data)
 };
 

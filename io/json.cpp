@@ -115,7 +115,6 @@ std::string json_field(const std::string& line, const std::string& key) {
   return line.substr(b, e - b);
 }
 
-
 std::vector<std::string> json_array_items(const std::string& array) {
   std::vector<std::string> out;
   int depth = 0;

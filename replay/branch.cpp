@@ -24,8 +24,8 @@ std::string why_fixed(const std::string& key) {
       key == "contact.mu" || key == "bottom.mu" || key == "neighbours.skin" ||
       starts_with(key, "output.") || starts_with(key, "watchdog."))
     return "";
-  if (starts_with(key, "disks.") || starts_with(key, "walls.") || key == "seed" ||
-      key == "scene" || key == "particles.file")
+  if (starts_with(key, "disks.") || starts_with(key, "walls.") || key == "seed" || key == "scene" ||
+      key == "particles.file")
     return "the disks, walls and initial placement of a branch are the parent's checkpoint; "
            "another value describes another scene (start a new run instead)";
   if (starts_with(key, "compress."))
@@ -66,8 +66,7 @@ std::vector<ConfigChange> branch_changes(const Config& parent, const Config& chi
     if (it != parent.values.end() && it->second == value) continue;
     const std::string from = it == parent.values.end() ? "" : config_value_text(it->second);
     const std::string why = why_fixed(key);
-    if (!why.empty())
-      throw InputError("--set " + key + ": may not change on a branch: " + why);
+    if (!why.empty()) throw InputError("--set " + key + ": may not change on a branch: " + why);
     out.push_back({key, from, config_value_text(value)});
   }
   return out;
@@ -104,17 +103,17 @@ std::unique_ptr<Run> branch_run(const BranchRequest& rq, const RunOptions& optio
   const LoggedCheckpoint& last = parent.checkpoints.back();
   const double slack = 1e-9 * std::max(1.0, at);
   if (!at_end && at < first.time_s - slack)
-    throw InputError("--at " + rq.at + " s is before the run's first checkpoint (t = " +
-                     num(first.time_s) + " s)");
+    throw InputError("--at " + rq.at +
+                     " s is before the run's first checkpoint (t = " + num(first.time_s) + " s)");
   if (!at_end && at > last.time_s + slack)
     throw InputError("--at " + rq.at + " s is after the run's newest checkpoint (t = " +
                      num(last.time_s) + " s): the run has no state there");
   const Config parent_config = load_config(rq.parent_dir + "/config.toml");
   std::vector<std::string> sets = rq.sets;
   if (rq.until_s > 0.0)
-    sets.push_back(std::string(parent_config.scene == Scene::couette ? "shear.until="
-                                                                     : "particles.until=") +
-                   config_value_text(rq.until_s));
+    sets.push_back(
+        std::string(parent_config.scene == Scene::couette ? "shear.until=" : "particles.until=") +
+        config_value_text(rq.until_s));
   const Config child = load_config(rq.parent_dir + "/config.toml", sets);
   const std::vector<ConfigChange> changes = branch_changes(parent_config, child);
 

@@ -68,8 +68,8 @@ DiffReport diff_runs(const std::string& dir_a, const std::string& dir_b) {
   const RunRecord a = read_run_record(dir_a), b = read_run_record(dir_b);
   const DiskProperties pa = first_properties(a), pb = first_properties(b);
   if (pa.size() != pb.size())
-    throw InputError("diff: " + dir_a + " has " + std::to_string(pa.size()) + " disks, " +
-                     dir_b + " has " + std::to_string(pb.size()) + ": not the same scene");
+    throw InputError("diff: " + dir_a + " has " + std::to_string(pa.size()) + " disks, " + dir_b +
+                     " has " + std::to_string(pb.size()) + ": not the same scene");
   if (pa.radius_m != pb.radius_m || pa.mass_kg != pb.mass_kg || pa.kind != pb.kind)
     throw InputError("diff: " + dir_a + " and " + dir_b +
                      " have disks of other sizes, masses or kinds: not the same scene");
@@ -87,7 +87,8 @@ DiffReport diff_runs(const std::string& dir_a, const std::string& dir_b) {
 
   // First recorded state that differs: checkpoints and frames both runs have at a step.
   std::map<std::uint64_t, std::pair<std::string, std::string>> ck;  // step -> file, hash of a
-  for (const LoggedCheckpoint& c : a.checkpoints) ck.emplace(c.step, std::make_pair(c.file, c.state_hash));
+  for (const LoggedCheckpoint& c : a.checkpoints)
+    ck.emplace(c.step, std::make_pair(c.file, c.state_hash));
   const auto note = [&](std::uint64_t step, double t, const std::string& item) {
     if (rep.differs && rep.first_difference_step <= step) return;
     rep.differs = true;
@@ -100,8 +101,9 @@ DiffReport diff_runs(const std::string& dir_a, const std::string& dir_b) {
     if (it == ck.end()) continue;
     ++rep.common_checkpoints;
     if (it->second.second != c.state_hash)
-      note(c.step, c.time_s, "checkpoint at step " + std::to_string(c.step) + " (A " +
-                                 it->second.first + ", B " + c.file + ")");
+      note(c.step, c.time_s,
+           "checkpoint at step " + std::to_string(c.step) + " (A " + it->second.first + ", B " +
+               c.file + ")");
   }
   const std::vector<Frame> fa = read_frames(dir_a + "/frames"), fb = read_frames(dir_b + "/frames");
   std::map<std::uint64_t, const Frame*> by_step;
@@ -159,8 +161,8 @@ void write_diff_csv(const DiffReport& r, const std::string& path) {
   out << "# shearcell diff: A = " << r.dir_a << ", B = " << r.dir_b << "\n";
   out << "# ancestry: " << r.ancestry << "\n";
   out << "# units: position in " << r.length_unit << " = " << g(r.length_m) << " m; velocity in "
-      << r.velocity_unit << " = " << g(r.velocity_m_s) << " m/s; spin in " << r.rate_unit
-      << " = " << g(r.rate_1_s) << " 1/s; over the free disks\n";
+      << r.velocity_unit << " = " << g(r.velocity_m_s) << " m/s; spin in " << r.rate_unit << " = "
+      << g(r.rate_1_s) << " 1/s; over the free disks\n";
   if (r.growth.fitted)
     out << "# growth_rate_per_s = " << g(r.growth.rate_per_s) << ", fit " << g(r.growth.t_begin_s)
         << " to " << g(r.growth.t_end_s) << " s, r2 = " << g(r.growth.r2) << "\n";

@@ -57,6 +57,21 @@ std::vector<Ancestor> ancestry_from_json(const std::string& array) {
   return out;
 }
 
+std::vector<Ancestor> ancestry_of(const EventLine& first) {
+  if (first.type != "branched") return {};
+  std::vector<Ancestor> line = ancestry_from_json(json_field(first.payload, "ancestry"));
+  Ancestor parent;
+  parent.run_id = json_field(first.payload, "parent_run_id");
+  parent.dir = json_field(first.payload, "parent_dir");
+  parent.checkpoint = json_field(first.payload, "parent_checkpoint");
+  parent.step = std::strtoull(json_field(first.payload, "parent_step").c_str(), nullptr, 10);
+  parent.time_s = std::strtod(json_field(first.payload, "parent_time").c_str(), nullptr);
+  parent.state_hash = json_field(first.payload, "parent_state_hash");
+  parent.changes = json_field(first.payload, "summary");
+  line.push_back(std::move(parent));
+  return line;
+}
+
 RunRecord read_run_record(const std::string& dir) {
   const fs::path root(dir);
   if (!fs::is_directory(root)) throw InputError(dir + ": no such run directory");
@@ -72,18 +87,7 @@ RunRecord read_run_record(const std::string& dir) {
                      (r.log.error.empty() ? "" : " (" + r.log.error + ")"));
   const EventLine& first = r.log.events.front();
   r.run_id = line_hash(first.text);
-  if (first.type == "branched") {
-    r.ancestry = ancestry_from_json(json_field(first.payload, "ancestry"));
-    Ancestor parent;
-    parent.run_id = json_field(first.payload, "parent_run_id");
-    parent.dir = json_field(first.payload, "parent_dir");
-    parent.checkpoint = json_field(first.payload, "parent_checkpoint");
-    parent.step = std::strtoull(json_field(first.payload, "parent_step").c_str(), nullptr, 10);
-    parent.time_s = std::strtod(json_field(first.payload, "parent_time").c_str(), nullptr);
-    parent.state_hash = json_field(first.payload, "parent_state_hash");
-    parent.changes = json_field(first.payload, "summary");
-    r.ancestry.push_back(std::move(parent));
-  }
+  r.ancestry = ancestry_of(first);
   for (std::size_t k = 0; k < r.log.events.size(); ++k) {
     const EventLine& e = r.log.events[k];
     if (e.type != "checkpoint_written") continue;

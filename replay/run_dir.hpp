@@ -36,10 +36,13 @@ struct RunRecord {
   std::string dir;
   std::string log_text;
   LogCheck log;
-  std::string run_id;               // hash of the run's first event line
-  std::vector<Ancestor> ancestry;   // oldest first; empty for a run that was not branched
+  std::string run_id;                         // hash of the run's first event line
+  std::vector<Ancestor> ancestry;             // oldest first; empty for a run that was not branched
   std::vector<LoggedCheckpoint> checkpoints;  // in log order
 };
+
+// The ancestry a run's first event records (empty unless it is `branched`).
+std::vector<Ancestor> ancestry_of(const EventLine& first);
 
 // Throws InputError when `dir` is not a run directory or its log has no first event.
 RunRecord read_run_record(const std::string& dir);

@@ -177,8 +177,8 @@ Run::Run(Config config, Scenario scenario, std::string dir, RunOptions options)
   checkpoint_steps_ = every(config_.checkpoint_every_s, config_.model.dt_s);
 }
 
-std::unique_ptr<Run> Run::open_new(const Config& config, Scenario scenario,
-                                   const std::string& dir, const RunOptions& options) {
+std::unique_ptr<Run> Run::open_new(const Config& config, Scenario scenario, const std::string& dir,
+                                   const RunOptions& options) {
   require_fresh_run_dir(dir);
   std::unique_ptr<Run> run(new Run(config, std::move(scenario), dir, options));
   fs::create_directories(dir);

@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <cstring>
 #include <cstdio>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <optional>
@@ -56,10 +56,10 @@ std::string first_difference(const State& rec, const State& rep) {
   const DiskState &p = rec.disks, &q = rep.disks;
   if (p.size() != q.size()) return "disk count differs";
   const std::pair<const char*, std::pair<const std::vector<double>*, const std::vector<double>*>>
-      fields[] = {{"position.x", {&p.x, &q.x}},    {"position.y", {&p.y, &q.y}},
-                  {"velocity.x", {&p.vx, &q.vx}},  {"velocity.y", {&p.vy, &q.vy}},
-                  {"angle", {&p.angle, &q.angle}}, {"spin", {&p.spin, &q.spin}},
-                  {"force.x", {&p.fx, &q.fx}},     {"force.y", {&p.fy, &q.fy}},
+      fields[] = {{"position.x", {&p.x, &q.x}},      {"position.y", {&p.y, &q.y}},
+                  {"velocity.x", {&p.vx, &q.vx}},    {"velocity.y", {&p.vy, &q.vy}},
+                  {"angle", {&p.angle, &q.angle}},   {"spin", {&p.spin, &q.spin}},
+                  {"force.x", {&p.fx, &q.fx}},       {"force.y", {&p.fy, &q.fy}},
                   {"torque", {&p.torque, &q.torque}}};
   for (std::size_t k = 0; k < p.size(); ++k)
     for (const auto& [name, v] : fields)
@@ -107,7 +107,7 @@ struct Loaded {
   const RunRecord* rec = nullptr;
   const Config* config = nullptr;
   std::vector<std::optional<Checkpoint>> checkpoints;  // aligned with rec->checkpoints
-  std::vector<bool> can_start;  // content is what the log recorded
+  std::vector<bool> can_start;                         // content is what the log recorded
 };
 
 SegmentResult replay_segment(const Loaded& L, const Segment& seg, int threads) {
@@ -326,7 +326,9 @@ ReplayReport replay_run(const std::string& dir, const ReplayOptions& opt) {
   for (const Frame& f : frames) {
     for (Segment& s : segs) {
       const std::uint64_t begin =
-          s.start_checkpoint >= 0 ? rec.checkpoints[static_cast<std::size_t>(s.start_checkpoint)].step : 0;
+          s.start_checkpoint >= 0
+              ? rec.checkpoints[static_cast<std::size_t>(s.start_checkpoint)].step
+              : 0;
       const std::uint64_t end = events[std::min(s.last_event, events.size() - 1)].step;
       const bool first = s.start_checkpoint < 0;
       if ((first ? f.step >= begin : f.step > begin) && f.step <= end) {
@@ -354,10 +356,11 @@ ReplayReport replay_run(const std::string& dir, const ReplayOptions& opt) {
       const Checkpoint parent = read_checkpoint(parent_path);
       std::vector<ConfigChange> changes;
       for (const std::string& item : json_array_items(json_field(b.payload, "changes")))
-        changes.push_back({json_field(item, "key"), json_field(item, "from"), json_field(item, "to")});
-      Scenario sc = branch_scenario(config, parent, changes,
-                                    std::strtod(json_field(b.payload, "perturb_d").c_str(), nullptr),
-                                    std::strtoull(json_field(b.payload, "perturb_seed").c_str(), nullptr, 10));
+        changes.push_back(
+            {json_field(item, "key"), json_field(item, "from"), json_field(item, "to")});
+      Scenario sc = branch_scenario(
+          config, parent, changes, std::strtod(json_field(b.payload, "perturb_d").c_str(), nullptr),
+          std::strtoull(json_field(b.payload, "perturb_seed").c_str(), nullptr, 10));
       derived = hash_hex(state_hash(sc.sim.state(), sc.sim.properties()));
       if (c0) {
         const std::string d = first_difference(c0->state, sc.sim.state());
@@ -375,23 +378,25 @@ ReplayReport replay_run(const std::string& dir, const ReplayOptions& opt) {
     for (std::size_t e = segs[k].first_event; e <= segs[k].last_event; ++e) {
       ++r.events;
       if (!derived.empty() && events[e].state_hash != derived)
-        r.findings.push_back({events[e].step, events[e].time_s,
-                              "event " + std::to_string(e) + " (" + events[e].type + ")",
-                              "state hash recorded " + events[e].state_hash + ", branch point " + derived});
+        r.findings.push_back(
+            {events[e].step, events[e].time_s,
+             "event " + std::to_string(e) + " (" + events[e].type + ")",
+             "state hash recorded " + events[e].state_hash + ", branch point " + derived});
     }
     ++r.checkpoints;
     for (const Frame* f : segs[k].frames) {
       ++r.frames;
       if (c0 && (f->state_hash != std::stoull(c0->state_hash, nullptr, 16) ||
                  !frame_difference(*f, c0->state).empty()))
-        r.findings.push_back({f->step, f->time_s, "frame " + std::to_string(f->index) + " of frames/" + f->file,
+        r.findings.push_back({f->step, f->time_s,
+                              "frame " + std::to_string(f->index) + " of frames/" + f->file,
                               "differs from the branch point: " + frame_difference(*f, c0->state)});
     }
   }
 
   // The other segments, `jobs` at a time, each from its own checkpoint.
-  const int jobs = std::max(1, opt.jobs > 0 ? opt.jobs
-                                            : static_cast<int>(std::thread::hardware_concurrency()));
+  const int jobs =
+      std::max(1, opt.jobs > 0 ? opt.jobs : static_cast<int>(std::thread::hardware_concurrency()));
   report.jobs = std::min<int>(jobs, std::max<int>(1, static_cast<int>(todo.size())));
   std::atomic<std::size_t> next{0};  // hands out work only; results do not depend on it
   std::vector<std::string> errors(segs.size());

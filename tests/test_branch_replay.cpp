@@ -154,8 +154,8 @@ TEST_CASE("a branch of a branch knows its whole ancestry", "[branch]") {
   REQUIRE(test::run_cli({"branch", parent_run(), "--at", "1.75", "--out", b, "--set",
                          "shear.omega=0.2", "--until", "2.2"})
               .status == 0);
-  REQUIRE(test::run_cli({"branch", b, "--at", "end", "--out", c, "--set", "contact.mu=0.3",
-                         "--until", "2.4"})
+  REQUIRE(test::run_cli(
+              {"branch", b, "--at", "end", "--out", c, "--set", "contact.mu=0.3", "--until", "2.4"})
               .status == 0);
   const RunRecord ra = read_run_record(parent_run()), rb = read_run_record(b),
                   rc = read_run_record(c);
@@ -250,16 +250,15 @@ TEST_CASE("replay finds a changed value, a deleted or edited event, and names it
   }
 }
 
-TEST_CASE("branch, replay and diff refuse bad input with status 2 and write nothing",
-          "[branch]") {
+TEST_CASE("branch, replay and diff refuse bad input with status 2 and write nothing", "[branch]") {
   const std::string out = shared_dir() / "refused";
   const std::string late = shared_dir() / "late";
   REQUIRE(test::run_cli({"branch", parent_run(), "--at", "1.5", "--out", late, "--until", "1.8"})
               .status == 0);
   const std::string other = shared_dir() / "other-scene";
-  REQUIRE(test::run_cli({"run", kCell, "--out", other, "--until", "0.01", "--set",
-                         "disks.n_small=400"})
-              .status == 0);
+  REQUIRE(
+      test::run_cli({"run", kCell, "--out", other, "--until", "0.01", "--set", "disks.n_small=400"})
+          .status == 0);
   fs::create_directories(shared_dir() / "full");
   test::write_text(shared_dir() / "full/x", "x");
   struct Case {

@@ -106,17 +106,21 @@ TEST_CASE("a run stopped halfway and resumed on another thread count is the run 
 TEST_CASE("a gear5 run stopped halfway and resumed is the run that never stopped", "[resume]") {
   // The predictor-corrector's higher derivatives are state: the checkpoint must carry them.
   test::TempDir dir;
-  const std::vector<std::string> gear = {"--set", "time.integrator=gear5", "--set", "shear.until=2.0"};
+  const std::vector<std::string> gear = {"--set", "time.integrator=gear5", "--set",
+                                         "shear.until=2.0"};
   auto args = [&](std::vector<std::string> a) {
     a.insert(a.end(), gear.begin(), gear.end());
     return a;
   };
   REQUIRE(test::run_cli(args({"run", kCell, "--out", dir / "whole"})).status == 0);
-  REQUIRE(test::run_cli(args({"run", kCell, "--out", dir / "halves", "--until", "1.25"})).status == 0);
+  REQUIRE(test::run_cli(args({"run", kCell, "--out", dir / "halves", "--until", "1.25"})).status ==
+          0);
   REQUIRE(test::run_cli({"resume", dir / "halves", "--until", "2.0"}).status == 0);
   CHECK(logged_checkpoints(dir / "whole") == logged_checkpoints(dir / "halves"));
-  CHECK(test::read_text(dir / "whole/final_state.csv") == test::read_text(dir / "halves/final_state.csv"));
-  const Checkpoint c = read_checkpoint(dir / ("whole/checkpoints/" + names_in(dir / "whole/checkpoints").back()));
+  CHECK(test::read_text(dir / "whole/final_state.csv") ==
+        test::read_text(dir / "halves/final_state.csv"));
+  const Checkpoint c =
+      read_checkpoint(dir / ("whole/checkpoints/" + names_in(dir / "whole/checkpoints").back()));
   CHECK(c.state.disks.gear.size() == 12 * c.props.size());
 }
 
@@ -131,7 +135,8 @@ TEST_CASE("a run killed at random moments and resumed each time ends as the unin
     const pid_t pid =
         started ? spawn({"resume", crashed}) : spawn({"run", kCell, "--out", crashed});
     if (!started)  // let the first run get as far as its first checkpoint (slow machines)
-      for (int wait = 0; wait < 1000 && !fs::exists(crashed + "/checkpoints/ckpt_000000000000_p1.h5"); ++wait)
+      for (int wait = 0;
+           wait < 1000 && !fs::exists(crashed + "/checkpoints/ckpt_000000000000_p1.h5"); ++wait)
         std::this_thread::sleep_for(std::chrono::milliseconds(10));
     const auto delay = std::chrono::milliseconds(100 + static_cast<int>(400 * uniform01(rng)));
     std::this_thread::sleep_for(delay);
@@ -162,7 +167,8 @@ TEST_CASE("SIGTERM and SIGINT stop a run cleanly with a checkpoint, and resume g
     const std::string run = dir / (sig == SIGTERM ? "term" : "int");
     const pid_t pid = spawn({"run", kCell, "--out", run, "--set", "output.checkpoint_every=0"});
     // Mid-run: after its first checkpoint, well before its end (about a second later).
-    for (int wait = 0; wait < 1000 && !fs::exists(run + "/checkpoints/ckpt_000000000000_p1.h5"); ++wait)
+    for (int wait = 0; wait < 1000 && !fs::exists(run + "/checkpoints/ckpt_000000000000_p1.h5");
+         ++wait)
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
     kill(pid, sig);

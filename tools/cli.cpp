@@ -14,9 +14,9 @@
 
 #include "accuracy.hpp"
 #include "bench.hpp"
-#include "diff.hpp"
 #include "branch.hpp"
 #include "config.hpp"
+#include "diff.hpp"
 #include "input_error.hpp"
 #include "json.hpp"
 #include "run_dir.hpp"
@@ -120,8 +120,8 @@ int cmd_replay(const std::string& dir, const ReplayOptions& options) {
   const ReplayReport r = replay_run(dir, options);
   for (const std::string& w : r.warnings) std::cerr << "warning: " << w << "\n";
   for (const ReplayFinding& f : r.findings)
-    std::cerr << "mismatch at step " << f.step << " (t = " << f.time_s << " s): " << f.item
-              << ": " << f.what << "\n";
+    std::cerr << "mismatch at step " << f.step << " (t = " << f.time_s << " s): " << f.item << ": "
+              << f.what << "\n";
   std::cout << "run_dir = " << dir << "\n";
   std::cout << "segments = " << r.segments << "\n";
   std::cout << "jobs = " << r.jobs << "\n";
@@ -146,7 +146,8 @@ int cmd_replay(const std::string& dir, const ReplayOptions& options) {
 
 // Run a plot script of tools/ with /usr/bin/python3 (Debian's numpy and matplotlib).
 int run_plot_script(const std::string& script, const std::vector<std::string>& args) {
-  std::vector<std::string> argv_s = {"/usr/bin/python3", std::string(SHEARCELL_TOOLS_DIR) + "/" + script};
+  std::vector<std::string> argv_s = {"/usr/bin/python3",
+                                     std::string(SHEARCELL_TOOLS_DIR) + "/" + script};
   argv_s.insert(argv_s.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (auto& a : argv_s) argv.push_back(a.data());
@@ -166,8 +167,8 @@ int cmd_diff(const std::string& a, const std::string& b, const std::string& csv,
   std::cout << "ancestry = " << r.ancestry << "\n";
   std::cout << "units = position " << r.length_unit << " (" << r.length_m << " m), velocity "
             << r.velocity_unit << " (" << r.velocity_m_s << " m/s), spin " << r.rate_unit << "\n";
-  std::printf("%10s %12s %5s %12s %12s %12s %12s %12s %8s\n", "step", "time_s", "same",
-              "max_pos", "rms_pos", "max_vel", "rms_vel", "rms_spin", "farthest");
+  std::printf("%10s %12s %5s %12s %12s %12s %12s %12s %8s\n", "step", "time_s", "same", "max_pos",
+              "rms_pos", "max_vel", "rms_vel", "rms_spin", "farthest");
   const std::size_t n = r.rows.size(), every = n > 40 ? (n + 39) / 40 : 1;
   for (std::size_t k = 0; k < n; ++k) {
     if (k % every != 0 && k + 1 != n) continue;
@@ -185,7 +186,8 @@ int cmd_diff(const std::string& a, const std::string& b, const std::string& csv,
   std::cout << "identical = " << (r.identical ? "true" : "false") << "\n";
   std::cout << "common_frames = " << r.common_frames << "\n";
   std::cout << "common_checkpoints = " << r.common_checkpoints << "\n";
-  std::cout << "first_difference_step = " << (r.differs ? std::to_string(r.first_difference_step) : "") << "\n";
+  std::cout << "first_difference_step = "
+            << (r.differs ? std::to_string(r.first_difference_step) : "") << "\n";
   char t[64] = "";
   if (r.differs) std::snprintf(t, sizeof t, "%.10g", r.first_difference_time_s);
   std::cout << "first_difference_time_s = " << t << "\n";
@@ -208,22 +210,10 @@ void print_lineage(const std::vector<EventLine>& events) {
   const EventLine& first = events.front();
   const std::string id = line_hash(first.text);
   std::cout << "lineage:\n";
-  if (first.type == "branched") {
-    std::vector<Ancestor> line = ancestry_from_json(json_field(first.payload, "ancestry"));
-    Ancestor parent;
-    parent.run_id = json_field(first.payload, "parent_run_id");
-    parent.dir = json_field(first.payload, "parent_dir");
-    parent.checkpoint = json_field(first.payload, "parent_checkpoint");
-    parent.step = std::strtoull(json_field(first.payload, "parent_step").c_str(), nullptr, 10);
-    parent.time_s = std::strtod(json_field(first.payload, "parent_time").c_str(), nullptr);
-    parent.state_hash = json_field(first.payload, "parent_state_hash");
-    parent.changes = json_field(first.payload, "summary");
-    line.push_back(parent);
-    for (const Ancestor& a : line) {
-      std::cout << "  run " << a.run_id << "  " << a.dir << "\n";
-      std::cout << "    branched at step " << a.step << " (t = " << a.time_s << " s) from "
-                << a.checkpoint << " [" << a.state_hash << "]: " << a.changes << "\n";
-    }
+  for (const Ancestor& a : ancestry_of(first)) {
+    std::cout << "  run " << a.run_id << "  " << a.dir << "\n";
+    std::cout << "    branched at step " << a.step << " (t = " << a.time_s << " s) from "
+              << a.checkpoint << " [" << a.state_hash << "]: " << a.changes << "\n";
   }
   std::cout << "  run " << id << "  this run" << (first.type == "branched" ? "" : " (not a branch)")
             << "\n\n";
@@ -296,19 +286,25 @@ int cli_main(const std::vector<std::string>& args) {
   auto* branch = app.add_subcommand(
       "branch", "start a new run from a run's checkpoint, with changed keys or a perturbation");
   branch->add_option("DIR", branch_rq.parent_dir, "the parent run directory")->required();
-  branch->add_option("--at", branch_rq.at,
-                     "simulated time, s: the newest checkpoint at or before it ('end': the newest)")
+  branch
+      ->add_option("--at", branch_rq.at,
+                   "simulated time, s: the newest checkpoint at or before it ('end': the newest)")
       ->required();
-  branch->add_option("--out", branch_rq.out_dir, "run directory to create (must not exist or be empty)")
+  branch
+      ->add_option("--out", branch_rq.out_dir,
+                   "run directory to create (must not exist or be empty)")
       ->required();
   branch->add_option("--set", branch_rq.sets,
                      "change a key, key=value (shear.omega, shear.until, contact.mu, bottom.mu, "
                      "output.*, watchdog.*, neighbours.skin)");
   branch->add_option("--until", branch_rq.until_s, "simulated time to stop at, s");
-  branch->add_option("--perturb", branch_rq.perturb_d,
-                     "displace every free disk by this many small diameters d, in random directions");
-  branch->add_option("--perturb-seed", branch_rq.perturb_seed, "seed of the perturbation's directions");
-  branch->add_option("--threads", threads, "threads of the force loop (results do not depend on it)");
+  branch->add_option(
+      "--perturb", branch_rq.perturb_d,
+      "displace every free disk by this many small diameters d, in random directions");
+  branch->add_option("--perturb-seed", branch_rq.perturb_seed,
+                     "seed of the perturbation's directions");
+  branch->add_option("--threads", threads,
+                     "threads of the force loop (results do not depend on it)");
 
   ReplayOptions replay_opts;
   auto* replay = app.add_subcommand(
@@ -317,8 +313,9 @@ int cli_main(const std::vector<std::string>& args) {
   replay->add_option("--from", replay_opts.from_s, "verify from this simulated time, s");
   replay->add_option("--to", replay_opts.to_s, "verify up to this simulated time, s");
   replay->add_option("--threads", replay_opts.threads, "threads per job (default 1)");
-  replay->add_option("--jobs", replay_opts.jobs,
-                     "segments replayed at once, each from its own checkpoint (default: one per core)");
+  replay->add_option(
+      "--jobs", replay_opts.jobs,
+      "segments replayed at once, each from its own checkpoint (default: one per core)");
 
   std::string diff_b, diff_csv, diff_plot;
   auto* diff = app.add_subcommand("diff", "compare two runs of the same scene frame by frame");
