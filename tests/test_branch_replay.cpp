@@ -259,6 +259,8 @@ TEST_CASE("branch, replay and diff refuse bad input with status 2 and write noth
   REQUIRE(
       test::run_cli({"run", kCell, "--out", other, "--until", "0.01", "--set", "disks.n_small=400"})
           .status == 0);
+  const std::string garbled = copy_run(parent_run(), "garbled");
+  test::write_text(garbled + "/frames/segment_000000000000.h5", "not HDF5");
   fs::create_directories(shared_dir() / "full");
   test::write_text(shared_dir() / "full/x", "x");
   struct Case {
@@ -281,6 +283,7 @@ TEST_CASE("branch, replay and diff refuse bad input with status 2 and write noth
       {{"branch", shared_dir() / "full", "--at", "1", "--out", out}, "not a shearcell run"},
       {{"replay", shared_dir() / "full"}, "not a shearcell run"},
       {{"diff", parent_run(), other}, "not the same scene"},
+      {{"diff", parent_run(), garbled}, "segment_000000000000.h5: not a readable HDF5 file"},
   };
   for (const Case& c : cases) {
     std::string line;

@@ -401,6 +401,11 @@ int cli_main(const std::vector<std::string>& args) {
   } catch (const InputError& e) {
     std::cerr << "shearcell: error: " << e.what() << "\n";
     return kBadInput;
+  } catch (const std::exception& e) {
+    // Unreadable files, a full disk, a failed HDF5 call: a message and a status, never an
+    // abort.
+    std::cerr << "shearcell: error: " << e.what() << "\n";
+    return kBadInput;
   }
   return kBadInput;
 }
