@@ -52,24 +52,6 @@ std::map<std::uint64_t, std::string> checkpoint_hashes(const std::string& dir) {
   return out;
 }
 
-// Change one double of a dataset in place; HDF5 recomputes the chunk's checksums, so only
-// shearcell's own state hash can find it.
-void rewrite_double(const std::string& file, const std::string& dataset, std::size_t index,
-                    double factor) {
-  Hdf5File f = Hdf5File::open_write(file);
-  const hid_t ds = H5Dopen2(f.id(), dataset.c_str(), H5P_DEFAULT);
-  REQUIRE(ds >= 0);
-  const hid_t space = H5Dget_space(ds);
-  std::vector<double> v(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space)));
-  REQUIRE(H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) >= 0);
-  REQUIRE(index < v.size());
-  v[index] = v[index] * factor + 1e-9;
-  REQUIRE(H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) >= 0);
-  H5Sclose(space);
-  H5Dclose(ds);
-  f.close();
-}
-
 std::string copy_run(const std::string& from, const std::string& name) {
   const std::string to = shared_dir() / name;
   fs::remove_all(to);
@@ -204,13 +186,13 @@ TEST_CASE("replay finds a changed value, a deleted or edited event, and names it
            segments.push_back(e.path().string());
          std::sort(segments.begin(), segments.end());
          REQUIRE(segments.size() > 3);
-         rewrite_double(segments[2], "/velocity", 2 * 17, 1.0 + 1e-6);
+         test::rewrite_double(segments[2], "/velocity", 2 * 17, 1.0 + 1e-6);
        },
        "disk 17 velocity.x"},
       {"checkpoint velocity",
        [](const std::string& d) {
-         rewrite_double(d + "/checkpoints/ckpt_000000028715_p2.h5", "/state/disks/velocity",
-                        2 * 123 + 1, 1.0 + 1e-6);
+         test::rewrite_double(d + "/checkpoints/ckpt_000000028715_p2.h5", "/state/disks/velocity",
+                              2 * 123 + 1, 1.0 + 1e-6);
        },
        "disk 123 velocity.y"},
       {"event deleted",

@@ -191,7 +191,7 @@ TEST_CASE("a damaged newest checkpoint is reported and the previous one is used"
   test::TempDir dir;
   REQUIRE(test::run_cli({"run", kCell, "--out", dir / "whole"}).status == 0);
   const std::string final_hash = logged_checkpoints(dir / "whole").rbegin()->second;
-  for (const char* damage : {"truncated", "one byte flipped"}) {
+  for (const char* damage : {"truncated", "one byte flipped", "one value changed"}) {
     SECTION(damage) {
       const std::string run = dir / "damaged";
       REQUIRE(test::run_cli({"run", kCell, "--out", run, "--until", "2.0"}).status == 0);
@@ -200,6 +200,10 @@ TEST_CASE("a damaged newest checkpoint is reported and the previous one is used"
       const auto size = fs::file_size(newest);
       if (std::string(damage) == "truncated") {
         fs::resize_file(newest, size / 2);
+      } else if (std::string(damage) == "one value changed") {
+        // Rewritten with valid HDF5 checksums: only the state hash recomputed on read sees it.
+        test::rewrite_double(newest, "/state/disks/velocity", 101, 1.0 + 1e-9);
+        CHECK_THROWS_WITH(read_checkpoint(newest), Catch::Contains("does not match the recorded"));
       } else {
         // One bit in the middle of the stored (compressed) positions.
         haddr_t addr = 0;
@@ -220,9 +224,11 @@ TEST_CASE("a damaged newest checkpoint is reported and the previous one is used"
       }
       CHECK_THROWS_AS(read_checkpoint(newest), CheckpointError);
       const auto r = test::run_cli({"resume", run, "--until", "3.0"});
+      INFO(r.err);
       REQUIRE(r.status == 0);
       CHECK(r.err.find("skipping") != std::string::npos);
       CHECK(r.err.find(ckpts.back()) != std::string::npos);
+      CHECK(fs::exists(newest + ".bad"));  // set aside, not used again
       CHECK(test::output_value(r.out, "state_hash") == final_hash);
       CHECK(test::read_text(run + "/final_state.csv") ==
             test::read_text(dir / "whole/final_state.csv"));
@@ -281,6 +287,20 @@ TEST_CASE("resume refuses what is not a resumable run with status 2 and changes 
     CHECK(r.status == 2);
     CHECK(r.err.find("not a shearcell run directory") != std::string::npos);
     CHECK(names_in(dir / "other") == std::vector<std::string>{"notes.txt"});
+  }
+  SECTION("a changed config.toml, or an --until before the newest checkpoint") {
+    REQUIRE(test::run_cli({"run", kCell, "--out", dir / "run", "--until", "0.5"}).status == 0);
+    const std::string log_before = test::read_text(dir / "run/events.jsonl");
+    const auto early = test::run_cli({"resume", dir / "run", "--until", "0.3"});
+    CHECK(early.status == 2);
+    CHECK(early.err.find("is before the newest checkpoint") != std::string::npos);
+    const std::string toml = test::read_text(dir / "run/config.toml");
+    test::write_text(dir / "run/config.toml", toml + "\n# an edit\n");
+    const auto edited = test::run_cli({"resume", dir / "run", "--until", "1.0"});
+    CHECK(edited.status == 2);
+    CHECK(edited.err.find("differs from the config the run was started with") != std::string::npos);
+    CHECK(test::read_text(dir / "run/events.jsonl") == log_before);
+    CHECK(names_in(dir / "run/checkpoints").back().find(".bad") == std::string::npos);
   }
   SECTION("a checkpoint of an incompatible format version") {
     REQUIRE(test::run_cli({"run", kCell, "--out", dir / "run", "--until", "0.5"}).status == 0);

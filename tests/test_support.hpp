@@ -2,6 +2,7 @@
 // Shared helpers for the tests: temporary directories, files, captured output.
 #include <stdlib.h>
 
+#include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "hdf5_file.hpp"
 
 namespace shearcell::test {
 
@@ -71,6 +73,24 @@ inline std::string output_value(const std::string& out, const std::string& key) 
   while (std::getline(in, line))
     if (line.rfind(key + " = ", 0) == 0) found = line.substr(key.size() + 3);
   return found;
+}
+
+// Change one double of a dataset in place; HDF5 recomputes the chunk's checksums, so only
+// shearcell's own state hash can find it.
+inline void rewrite_double(const std::string& file, const std::string& dataset, std::size_t index,
+                           double factor) {
+  Hdf5File f = Hdf5File::open_write(file);
+  const hid_t ds = H5Dopen2(f.id(), dataset.c_str(), H5P_DEFAULT);
+  REQUIRE(ds >= 0);
+  const hid_t space = H5Dget_space(ds);
+  std::vector<double> v(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space)));
+  REQUIRE(H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) >= 0);
+  REQUIRE(index < v.size());
+  v[index] = v[index] * factor + 1e-9;
+  REQUIRE(H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) >= 0);
+  H5Sclose(space);
+  H5Dclose(ds);
+  f.close();
 }
 
 }  // namespace shearcell::test
