@@ -60,3 +60,56 @@ TEST_CASE("a different seed gives a different run", "[determinism]") {
   REQUIRE(b.status == 0);
   CHECK(test::output_value(a.out, "state_hash") != test::output_value(b.out, "state_hash"));
 }
+
+TEST_CASE(
+    "verlet_half, the attraction clamp and a particles scene give the same bits on 1 and "
+    "2 threads",
+    "[determinism]") {
+  test::TempDir dir;
+  const std::string cell = test::source_path("tests/data/small_cell.toml");
+  const auto hash_of = [&](const std::vector<std::string>& args) {
+    const auto r = test::run_cli(args);
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    return test::output_value(r.out, "state_hash");
+  };
+  std::vector<std::string> hashes;
+  for (const char* set : {"time.integrator=\"verlet_half\"", "contact.clamp_attraction=true"}) {
+    std::string h[2];
+    for (int t = 0; t < 2; ++t)
+      h[t] =
+          hash_of({"run", cell, "--out", dir / (std::string(set).substr(0, 6) + std::to_string(t)),
+                   "--until", "1.1", "--threads", t == 0 ? "1" : "2", "--set", set});
+    INFO(set);
+    CHECK(h[0] == h[1]);
+    hashes.push_back(h[0]);
+  }
+  CHECK(hashes[0] != hashes[1]);
+  // A particles scene seeded by a Couette run's final_state.csv (wall disks fixed).
+  const std::string seed_csv = dir / "time.i0/final_state.csv";
+  test::write_text(dir / "particles.toml", "scene = \"particles\"\n[particles]\nfile = \"" +
+                                               seed_csv + "\"\nuntil = 0.05\n");
+  const std::string p1 =
+      hash_of({"run", dir / "particles.toml", "--out", dir / "p1", "--threads", "1"});
+  const std::string p2 =
+      hash_of({"run", dir / "particles.toml", "--out", dir / "p2", "--threads", "2"});
+  CHECK(p1 == p2);
+  CHECK(test::read_text(dir / "p1/final_state.csv") == test::read_text(dir / "p2/final_state.csv"));
+}
+
+TEST_CASE("keys and every --help print what they promise", "[determinism]") {
+  const auto keys = test::run_cli({"keys"});
+  CHECK(keys.status == 0);
+  for (const char* key : {"shear.omega", "contact.k_n", "output.frame_every", "watchdog.every"})
+    CHECK(keys.out.find(key) != std::string::npos);
+  for (const char* cmd : {"check", "run", "resume", "branch", "replay", "diff", "log", "bench",
+                          "accuracy", "stress", "keys"}) {
+    const auto help = test::run_cli({cmd, "--help"});
+    INFO(cmd << ": " << help.out);
+    CHECK(help.status == 0);
+    CHECK(help.out.find("Usage:") != std::string::npos);
+  }
+  const auto top = test::run_cli({"--help"});
+  for (const char* cmd : {"branch", "replay", "diff"})
+    CHECK(top.out.find(cmd) != std::string::npos);
+}
