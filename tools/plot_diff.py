@@ -51,8 +51,8 @@ def main(csv_path, png_path):
     if "saturation_time_s" in meta:
         ts = float(meta["saturation_time_s"])
         ax.axvline(ts, color="grey", lw=1)
-        ax.text(ts, 0.97, f" saturates\n at {ts:.3g} s", color="dimgrey", fontsize=12,
-                transform=ax.get_xaxis_transform(), va="top")
+        ax.text(ts, 0.04, f" saturates\n at {ts:.3g} s", color="dimgrey", fontsize=12,
+                transform=ax.get_xaxis_transform(), va="bottom", ha="right")
     ax.set_xlabel("simulated time $t$ (s)", fontsize=15)
     ax.set_ylabel(f"position separation ({length})", fontsize=15)
     ax.tick_params(labelsize=13)
@@ -61,14 +61,14 @@ def main(csv_path, png_path):
     if ancestry:
         words, lines, line = ancestry.split(), [], ""
         for w in words:
-            if len(line) + len(w) > 140:
+            if len(line) + len(w) > 125:
                 lines.append(line)
                 line = ""
             line += w + " "
         lines.append(line)
         fig.text(0.01, 0.01, "\n".join(lines[:3]), fontsize=8, color="dimgrey")
     ax.grid(True, which="major", alpha=0.3)
-    ax.legend(fontsize=12, loc="lower right")
+    ax.legend(fontsize=12, loc="center right")
     fig.tight_layout(rect=(0, 0.07, 1, 1))
     fig.savefig(png_path)
 
