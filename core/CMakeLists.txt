@@ -3,12 +3,16 @@ add_library(shearcell_core
   couette_scene.cpp
   energy_probe.cpp
   forces.cpp
+  histogram.cpp
   neighbour_list.cpp
   pair_pass_avx.cpp
   separation_growth.cpp
+  shear_band.cpp
   particles_scene.cpp
   perturb.cpp
   phase_plan.cpp
+  profile_stats.cpp
+  ring_profiles.cpp
   simulation.cpp
   state_hash.cpp
   walls.cpp

@@ -1,8 +1,9 @@
-add_library(shearcell_cli accuracy.cpp bench.cpp cli.cpp stress.cpp)
+add_library(shearcell_cli accuracy.cpp analyze.cpp bench.cpp cli.cpp plot_script.cpp stress.cpp)
 target_include_directories(shearcell_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shearcell_cli PUBLIC shearcell_replay)
 
 add_executable(shearcell main.cpp)
 target_link_libraries(shearcell PRIVATE shearcell_cli)
 set_target_properties(shearcell PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-target_compile_definitions(shearcell_cli PRIVATE SHEARCELL_TOOLS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+target_compile_definitions(shearcell_cli PRIVATE SHEARCELL_TOOLS_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+                           SHEARCELL_PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins")

@@ -1,8 +1,6 @@
 #include "cli.hpp"
 
 #include <omp.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -13,20 +11,20 @@
 #include <sstream>
 
 #include "accuracy.hpp"
+#include "analyze.hpp"
 #include "bench.hpp"
 #include "branch.hpp"
 #include "config.hpp"
 #include "diff.hpp"
 #include "input_error.hpp"
 #include "json.hpp"
+#include "plot_script.hpp"
 #include "run_dir.hpp"
 #include "run_driver.hpp"
 #include "scene_setup.hpp"
 #include "state_hash.hpp"
 #include "stress.hpp"
 #include "verify.hpp"
-
-extern char** environ;
 
 namespace shearcell {
 namespace {
@@ -142,21 +140,6 @@ int cmd_replay(const std::string& dir, const ReplayOptions& options) {
   std::cout << "wall_s = " << r.wall_s << "\n";
   std::cout << "original_wall_s = " << r.original_wall_s << "\n";
   return r.identical() ? 0 : 1;
-}
-
-// Run a plot script of tools/ with /usr/bin/python3 (Debian's numpy and matplotlib).
-int run_plot_script(const std::string& script, const std::vector<std::string>& args) {
-  std::vector<std::string> argv_s = {"/usr/bin/python3",
-                                     std::string(SHEARCELL_TOOLS_DIR) + "/" + script};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : argv_s) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = -1;
-  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 int cmd_diff(const std::string& a, const std::string& b, const std::string& csv,
@@ -324,6 +307,19 @@ int cli_main(const std::vector<std::string>& args) {
   diff->add_option("--csv", diff_csv, "the table of one row per common frame (default diff.csv)");
   diff->add_option("--plot", diff_plot, "draw the separation against time (PNG)");
 
+  AnalyzeOptions analyze_opts;
+  auto* analyze = app.add_subcommand(
+      "analyze", "profiles, distributions, shear band and flow regime of runs, with figures");
+  analyze->add_option("DIR", analyze_opts.dirs, "run directories")->required();
+  analyze->add_option("--window", analyze_opts.window,
+                      "T0:T1, simulated s (default 180:360, clipped to the run)");
+  analyze->add_option("--bin", analyze_opts.bin_d, "radial bin width, in small diameters d");
+  analyze->add_option("--threads", analyze_opts.threads, "threads over frames");
+  analyze->add_option("--compare", analyze_opts.compare_out,
+                      "with several runs: OUT/summary.csv and one figure per profile");
+  bool no_plots = false;
+  analyze->add_flag("--no-plots", no_plots, "numbers only, no figures");
+
   auto* log = app.add_subcommand("log", "print a run's lineage and events, check the hash chain");
   log->add_option("DIR", run_dir, "run directory")->required();
   bool log_json = false;
@@ -389,6 +385,10 @@ int cli_main(const std::vector<std::string>& args) {
     }
     if (log->parsed()) return cmd_log(run_dir, log_json);
     if (replay->parsed()) return cmd_replay(run_dir, replay_opts);
+    if (analyze->parsed()) {
+      analyze_opts.plots = !no_plots;
+      return run_analyze(analyze_opts);
+    }
     if (diff->parsed()) return cmd_diff(run_dir, diff_b, diff_csv, diff_plot);
     if (branch->parsed()) {
       if (branch_rq.until_s < 0.0) throw InputError("--until must not be negative");

@@ -1,0 +1,416 @@
+#include "analyze.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include "checkpoint.hpp"
+#include "config.hpp"
+#include "couette_scene.hpp"
+#include "frames.hpp"
+#include "hdf5_file.hpp"
+#include "histogram.hpp"
+#include "input_error.hpp"
+#include "plot_script.hpp"
+#include "profile_stats.hpp"
+#include "ring_profiles.hpp"
+#include "run_dir.hpp"
+#include "shear_band.hpp"
+
+namespace shearcell {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string g(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+// Ranges of the distributions next to the wheel (the paper's Fig. 6 axes).
+constexpr double kVLo = -0.25, kVHi = 1.25, kSLo = -1.0, kSHi = 0.5;
+constexpr std::size_t kHistBins = 60;
+
+struct Result {
+  std::string dir;
+  std::vector<std::pair<std::string, std::string>> summary;  // printed keys, in order
+  double nu_bar = 0, omega = 0;
+};
+
+void parse_window(const std::string& w, double& t0, double& t1) {
+  const auto colon = w.find(':');
+  try {
+    if (colon == std::string::npos) throw std::invalid_argument(w);
+    t0 = std::stod(w.substr(0, colon));
+    t1 = std::stod(w.substr(colon + 1));
+  } catch (const std::exception&) {
+    throw InputError("--window '" + w + "': expected T0:T1 in simulated seconds");
+  }
+  if (!(t1 > t0)) throw InputError("--window '" + w + "': T1 must be after T0");
+}
+
+// Mean fraction of the wheel's wall disks that touch a free disk.
+double wheel_contact_fraction(const Frame& f, const DiskProperties& p, double R, double d) {
+  std::vector<std::size_t> near, wheel;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const double r = std::hypot(f.position[2 * k], f.position[2 * k + 1]);
+    if (p.kind[k] == DiskKind::wheel) wheel.push_back(k);
+    if (p.kind[k] == DiskKind::free && r < R + 2.0 * d) near.push_back(k);
+  }
+  std::size_t touching = 0;
+  for (std::size_t w : wheel)
+    for (std::size_t j : near) {
+      const double dx = f.position[2 * w] - f.position[2 * j];
+      const double dy = f.position[2 * w + 1] - f.position[2 * j + 1];
+      const double reach = p.radius_m[w] + p.radius_m[j];
+      if (dx * dx + dy * dy < reach * reach) {
+        ++touching;
+        break;
+      }
+    }
+  return wheel.empty() ? 0.0 : static_cast<double>(touching) / static_cast<double>(wheel.size());
+}
+
+std::ofstream open_out(const fs::path& p) {
+  std::ofstream out(p);
+  if (!out) throw InputError(p.string() + ": cannot write");
+  return out;
+}
+
+Result analyze_one(const std::string& dir, const AnalyzeOptions& opt) {
+  const auto t_start = std::chrono::steady_clock::now();
+  const RunRecord rec = read_run_record(dir);
+  const Config config = load_config(dir + "/config.toml");
+  if (config.scene != Scene::couette)
+    throw InputError(dir + ": analyze needs a couette run (its profiles are ring averages)");
+  DiskProperties props;
+  bool have_props = false;
+  for (const LoggedCheckpoint& c : rec.checkpoints) {
+    try {
+      props = read_checkpoint(dir + "/" + c.file).props;
+      have_props = true;
+      break;
+    } catch (const CheckpointError&) {
+    }
+  }
+  if (!have_props) throw InputError(dir + ": no readable checkpoint for the disks' properties");
+  double shear_start = 0.0;
+  for (const EventLine& e : rec.log.events)
+    if (e.type == "phase_started" && e.payload.find("\"shear\"") != std::string::npos)
+      shear_start = e.time_s;
+  if (rec.log.events.front().type == "branched") shear_start = rec.log.events.front().time_s;
+  const std::vector<Frame> all = read_frames(dir + "/frames");
+  if (all.empty()) throw InputError(dir + ": the run has no closed frame segment to analyze");
+
+  // The window, clipped to what the run has.
+  double t0 = 0, t1 = 0;
+  parse_window(opt.window, t0, t1);
+  std::string window_note;
+  const double t_last = all.back().time_s;
+  if (t0 > t_last || t1 < all.front().time_s) {
+    t0 = shear_start + 0.5 * (t_last - shear_start);
+    t1 = t_last;
+    window_note =
+        "the run has no frames in " + opt.window + " s; using the second half of its shear";
+  } else if (t1 > t_last + 1e-9 || t0 < all.front().time_s - 1e-9) {
+    window_note = "window clipped to the run's frames";
+  }
+  t1 = std::min(t1, t_last);
+  std::vector<const Frame*> win;
+  for (const Frame& f : all)
+    if (f.time_s >= t0 - 1e-9 && f.time_s <= t1 + 1e-9) win.push_back(&f);
+  if (win.size() < 2)
+    throw InputError(dir + ": fewer than 2 frames in the window " + g(t0) + ":" + g(t1));
+
+  RingBins bins;
+  bins.wheel_radius_m = config.couette.wheel_radius_m;
+  bins.ring_radius_m = config.couette.ring_radius_m;
+  bins.d_m = config.couette.small.diameter_m;
+  bins.bin_d = opt.bin_d;
+  const double omega = config.protocol.shear_omega_rad_s;
+  if (!(omega > 0.0)) throw InputError(dir + ": shear.omega is 0: no profile in units of Omega R");
+  std::vector<std::uint8_t> free_disk(props.size());
+  for (std::size_t k = 0; k < props.size(); ++k) free_disk[k] = props.kind[k] == DiskKind::free;
+  const auto input = [&](const Frame& f) {
+    return FrameInput{f.position.data(),     f.velocity.data(), f.spin.data(),
+                      props.radius_m.data(), free_disk.data(),  props.size()};
+  };
+
+  // Per-frame profiles and wheel contacts (frames are independent; results by index).
+  std::vector<FrameProfile> prof(win.size());
+  std::vector<double> contact(win.size());
+  omp_set_num_threads(opt.threads);
+#pragma omp parallel for schedule(dynamic)
+  for (std::size_t t = 0; t < win.size(); ++t) {
+    prof[t] = frame_profile(bins, input(*win[t]), omega);
+    contact[t] = wheel_contact_fraction(*win[t], props, bins.wheel_radius_m, bins.d_m);
+  }
+  const ProfileStats st = profile_stats(prof, 10);
+  const std::size_t nb = bins.count();
+  std::vector<double> x(nb);
+  for (std::size_t k = 0; k < nb; ++k) x[k] = bins.centre_d(k);
+  const double x_max = (bins.ring_radius_m - bins.wheel_radius_m) / bins.d_m;
+
+  // Distributions for 0 < x < 1 (disk centres within one d of the wheel).
+  Histogram hv(kVLo, kVHi, kHistBins), hs(kSLo, kSHi, kHistBins);
+  Histogram2D joint(kVLo, kVHi, kHistBins, kSLo, kSHi, kHistBins);
+  const double v_unit = omega * bins.wheel_radius_m,
+               s_unit = omega * 2.0 * bins.wheel_radius_m / bins.d_m;
+  for (const Frame* f : win)
+    for (std::size_t k = 0; k < props.size(); ++k) {
+      if (!free_disk[k]) continue;
+      const double px = f->position[2 * k], py = f->position[2 * k + 1];
+      const double xd = (std::hypot(px, py) - bins.wheel_radius_m) / bins.d_m;
+      if (!(xd > 0.0 && xd < 1.0)) continue;
+      const double v =
+          tangential_velocity(px, py, f->velocity[2 * k], f->velocity[2 * k + 1]) / v_unit;
+      const double s = f->spin[k] / s_unit;
+      hv.add(v);
+      hs.add(s);
+      joint.add(v, s);
+    }
+
+  // Shear band, with the spread of its widths over the blocks.
+  const ExpFit fit = fit_exponential_decay(x, st.v, st.v_err);
+  const double v0 = fit.ok ? fit.v0 : (st.v.empty() ? 0.0 : st.v[0]);
+  double plateau = 0.0;
+  const double bw_v = band_width_velocity(x, st.v, st.v_err, v0);
+  const double bw_n = band_width_density(x, st.nu, x_max, 0.02, &plateau);
+  std::vector<double> bw_v_blocks, bw_n_blocks;
+  for (const ProfileStats& b : st.per_block) {
+    bw_v_blocks.push_back(band_width_velocity(x, b.v, st.v_err, v0));
+    bw_n_blocks.push_back(band_width_density(x, b.nu, x_max));
+  }
+  const auto spread = [](const std::vector<double>& v) {
+    double m = 0, ss = 0;
+    std::size_t n = 0;
+    for (double a : v)
+      if (a >= 0) m += a, ++n;
+    if (n < 2) return 0.0;
+    m /= static_cast<double>(n);
+    for (double a : v)
+      if (a >= 0) ss += (a - m) * (a - m);
+    return std::sqrt(ss / (static_cast<double>(n) * static_cast<double>(n - 1)));
+  };
+  double contact_mean = 0, contact_err = 0;
+  block_mean(contact, 10, contact_mean, contact_err);
+  const RegimeVerdict regime =
+      classify_regime({contact_mean, v0, st.v.empty() ? 0.0 : st.v[0], bw_v});
+  double area_sum = 0, nu_area = 0;
+  for (std::size_t k = 0; k < nb; ++k)
+    area_sum += bins.area_m2(k), nu_area += st.nu[k] * bins.area_m2(k);
+  const double nu_mean = nu_area / area_sum;
+  const double nu_check = couette_layout(config.couette).packing_fraction;
+
+  // Density evolution (the paper's Fig. 2): nu(x) at 6 times from the start of shear,
+  // each the mean of the 5 frames nearest to it.
+  std::vector<double> evo_t;
+  std::vector<std::vector<double>> evo_nu;
+  {
+    std::vector<const Frame*> shear;
+    for (const Frame& f : all)
+      if (f.time_s >= shear_start - 1e-9) shear.push_back(&f);
+    const std::size_t n_times = std::min<std::size_t>(6, shear.size());
+    for (std::size_t i = 0; i < n_times; ++i) {
+      const std::size_t c = n_times == 1 ? 0 : i * (shear.size() - 1) / (n_times - 1);
+      const std::size_t a = c >= 2 ? c - 2 : 0, b = std::min(shear.size() - 1, c + 2);
+      std::vector<double> nu(nb, 0.0);
+      for (std::size_t j = a; j <= b; ++j) {
+        const FrameProfile p = frame_profile(bins, input(*shear[j]), omega);
+        for (std::size_t k = 0; k < nb; ++k) nu[k] += p.nu[k] / static_cast<double>(b - a + 1);
+      }
+      evo_t.push_back(shear[c]->time_s);
+      evo_nu.push_back(nu);
+    }
+  }
+
+  // Files.
+  const fs::path out = fs::path(dir) / "analysis";
+  fs::create_directories(out);
+  {
+    auto f = open_out(out / "profiles.csv");
+    f << "# shearcell analyze " << dir << ": ring averages over " << win.size()
+      << " frames, t = " << g(win.front()->time_s) << " .. " << g(win.back()->time_s)
+      << " s; bins of " << g(opt.bin_d) << " d (d = " << g(bins.d_m)
+      << " m); errors: block averages, " << st.blocks << " blocks of " << st.block_frames
+      << " frames\n";
+    f << "# x_d = (r - R)/d at the bin centre; nu: area fraction (each disk's area split between "
+         "the bins it crosses, wall disks included); v_theta_norm = v_theta/(Omega R); "
+         "spin_norm = S d/(Omega D), D = 2R; count: free disks centred in the bin per frame\n";
+    f << "x_d,nu,nu_err,v_theta_norm,v_theta_norm_err,spin_norm,spin_norm_err,count\n";
+    for (std::size_t k = 0; k < nb; ++k)
+      f << g(x[k]) << "," << g(st.nu[k]) << "," << g(st.nu_err[k]) << "," << g(st.v[k]) << ","
+        << g(st.v_err[k]) << "," << g(st.s[k]) << "," << g(st.s_err[k]) << "," << g(st.count[k])
+        << "\n";
+  }
+  {
+    auto f = open_out(out / "distributions.csv");
+    f << "# shearcell analyze " << dir << ": free disks centred at 0 < x < 1, " << win.size()
+      << " frames; probability densities (1/unit, 1/unit^2 for joint); samples " << hv.total
+      << ", outside the range: v " << hv.outside << ", spin " << hs.outside << "\n";
+    f << "quantity,lo,hi,lo2,hi2,density\n";
+    for (std::size_t k = 0; k < kHistBins; ++k)
+      f << "v_theta_norm," << g(hv.edge(k)) << "," << g(hv.edge(k + 1)) << ",,," << g(hv.density(k))
+        << "\n";
+    for (std::size_t k = 0; k < kHistBins; ++k)
+      f << "spin_norm," << g(hs.edge(k)) << "," << g(hs.edge(k + 1)) << ",,," << g(hs.density(k))
+        << "\n";
+    for (std::size_t i = 0; i < kHistBins; ++i)
+      for (std::size_t j = 0; j < kHistBins; ++j)
+        f << "joint," << g(hv.edge(i)) << "," << g(hv.edge(i + 1)) << "," << g(hs.edge(j)) << ","
+          << g(hs.edge(j + 1)) << "," << g(joint.density(i, j)) << "\n";
+  }
+  {
+    auto f = open_out(out / "density_evolution.csv");
+    f << "# nu(x) at times from the start of shear (t = " << g(shear_start)
+      << " s), each the mean of the 5 frames nearest to it\n";
+    f << "time_s,x_d,nu\n";
+    for (std::size_t i = 0; i < evo_t.size(); ++i)
+      for (std::size_t k = 0; k < nb; ++k)
+        f << g(evo_t[i]) << "," << g(x[k]) << "," << g(evo_nu[i][k]) << "\n";
+  }
+  {
+    auto f = open_out(out / "cell.csv");
+    const Frame& last = *win.back();
+    f << "# the last frame of the window, t = " << g(last.time_s)
+      << " s; kind 0 free, 2 wheel, 3 ring\n";
+    f << "x_m,y_m,radius_m,v_theta_norm,kind\n";
+    for (std::size_t k = 0; k < props.size(); ++k) {
+      const double px = last.position[2 * k], py = last.position[2 * k + 1];
+      f << g(px) << "," << g(py) << "," << g(props.radius_m[k]) << ","
+        << g(tangential_velocity(px, py, last.velocity[2 * k], last.velocity[2 * k + 1]) / v_unit)
+        << "," << static_cast<int>(props.kind[k]) << "\n";
+    }
+  }
+  Result r;
+  r.dir = dir;
+  r.nu_bar = nu_check;
+  r.omega = omega;
+  auto& s = r.summary;
+  s.emplace_back("run_dir", dir);
+  s.emplace_back("window_s", g(win.front()->time_s) + ":" + g(win.back()->time_s));
+  if (!window_note.empty()) s.emplace_back("window_note", window_note);
+  s.emplace_back("frames", std::to_string(win.size()));
+  s.emplace_back("blocks",
+                 std::to_string(st.blocks) + " of " + std::to_string(st.block_frames) + " frames");
+  s.emplace_back("omega_rad_s", g(omega));
+  s.emplace_back("nu_mean", g(nu_mean));
+  s.emplace_back("nu_check", g(nu_check));
+  s.emplace_back("v0", fit.ok ? g(fit.v0) : "");
+  s.emplace_back("v0_err", fit.ok ? g(fit.v0_err) : "");
+  s.emplace_back("lambda_d", fit.ok ? g(fit.lambda) : "");
+  s.emplace_back("lambda_d_err", fit.ok ? g(fit.lambda_err) : "");
+  s.emplace_back("fit_range_d", fit.ok ? g(fit.x_begin) + ":" + g(fit.x_end) : "");
+  s.emplace_back("fit_chi2_dof", fit.ok ? g(fit.chi2_dof) : "");
+  s.emplace_back("band_width_velocity_d", bw_v >= 0 ? g(bw_v) : "");
+  s.emplace_back("band_width_velocity_d_err", bw_v >= 0 ? g(spread(bw_v_blocks)) : "");
+  s.emplace_back("band_width_density_d", bw_n >= 0 ? g(bw_n) : "");
+  s.emplace_back("band_width_density_d_err", bw_n >= 0 ? g(spread(bw_n_blocks)) : "");
+  s.emplace_back("nu_plateau", g(plateau));
+  s.emplace_back("wheel_contact_fraction", g(contact_mean));
+  s.emplace_back("wheel_contact_fraction_err", g(contact_err));
+  s.emplace_back("first_bin_v_theta_norm", st.v.empty() ? "" : g(st.v[0]));
+  s.emplace_back("regime", regime.regime);
+  s.emplace_back("regime_reason", regime.reason);
+  {
+    auto f = open_out(out / "summary.toml");
+    f << "# shearcell analyze: the printed keys\n";
+    for (const auto& [k, v] : s) f << k << " = \"" << v << "\"\n";
+  }
+  {
+    Hdf5File h = Hdf5File::create((out / "analysis.h5").string());
+    h.attr("/", "format", "shearcell-analysis");
+    h.attr("/", "format_version", std::uint64_t{1});
+    for (const auto& [k, v] : s) h.attr("/", k, v);
+    h.create_group("/profiles");
+    h.write("/profiles/x_d", x);
+    h.write("/profiles/nu", st.nu);
+    h.write("/profiles/nu_err", st.nu_err);
+    h.write("/profiles/v_theta_norm", st.v);
+    h.write("/profiles/v_theta_norm_err", st.v_err);
+    h.write("/profiles/spin_norm", st.s);
+    h.write("/profiles/spin_norm_err", st.s_err);
+    h.create_group("/distributions");
+    std::vector<double> dv(kHistBins), ds(kHistBins), dj(kHistBins * kHistBins);
+    for (std::size_t k = 0; k < kHistBins; ++k) dv[k] = hv.density(k), ds[k] = hs.density(k);
+    for (std::size_t i = 0; i < kHistBins; ++i)
+      for (std::size_t j = 0; j < kHistBins; ++j) dj[i * kHistBins + j] = joint.density(i, j);
+    h.write("/distributions/v_theta_norm", dv);
+    h.write("/distributions/spin_norm", ds);
+    h.write("/distributions/joint", dj, kHistBins);
+    h.close();
+  }
+  const double analysis_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  s.emplace_back("analysis_wall_s", g(analysis_s));
+  return r;
+}
+
+}  // namespace
+
+int run_analyze(const AnalyzeOptions& opt) {
+  if (opt.dirs.empty()) throw InputError("analyze: give at least one run directory");
+  if (!(opt.bin_d > 0.0)) throw InputError("--bin must be positive (in d)");
+  if (opt.threads < 1) throw InputError("--threads must be at least 1");
+  if (opt.dirs.size() > 1 && opt.compare_out.empty())
+    throw InputError("analyze: several run directories need --compare OUT");
+  if (!opt.compare_out.empty() && fs::exists(opt.compare_out) && !fs::is_empty(opt.compare_out))
+    throw InputError(opt.compare_out + ": --compare is not empty");
+  for (const std::string& d : opt.dirs) read_run_record(d);  // all valid before any writing
+  std::vector<Result> results;
+  for (const std::string& d : opt.dirs) {
+    results.push_back(analyze_one(d, opt));
+    if (opt.plots) {
+      const auto t = std::chrono::steady_clock::now();
+      if (run_plot_script("plot_analysis.py", {d + "/analysis"}) != 0)
+        throw InputError("tools/plot_analysis.py could not draw the figures of " + d);
+      results.back().summary.emplace_back(
+          "figures_wall_s",
+          g(std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count()));
+      results.back().summary.emplace_back("figures", d + "/analysis/*.png");
+    }
+    for (const auto& [k, v] : results.back().summary) std::cout << k << " = " << v << "\n";
+    if (opt.dirs.size() > 1) std::cout << "\n";
+  }
+  if (!opt.compare_out.empty()) {
+    fs::create_directories(opt.compare_out);
+    auto f = open_out(fs::path(opt.compare_out) / "summary.csv");
+    const char* cols[] = {"nu_check",
+                          "omega_rad_s",
+                          "regime",
+                          "v0",
+                          "v0_err",
+                          "lambda_d",
+                          "lambda_d_err",
+                          "band_width_velocity_d",
+                          "band_width_velocity_d_err",
+                          "band_width_density_d",
+                          "band_width_density_d_err"};
+    f << "run";
+    for (const char* c : cols) f << "," << c;
+    f << "\n";
+    std::vector<std::string> args = {opt.compare_out};
+    for (const Result& r : results) {
+      std::map<std::string, std::string> m(r.summary.begin(), r.summary.end());
+      f << r.dir;
+      for (const char* c : cols) f << "," << m[c];
+      f << "\n";
+      args.push_back(r.dir + "/analysis");
+    }
+    if (opt.plots && run_plot_script("plot_compare.py", args) != 0)
+      throw InputError("tools/plot_compare.py could not draw the comparison");
+    std::cout << "compare = " << opt.compare_out << "/summary.csv\n";
+  }
+  return 0;
+}
+
+}  // namespace shearcell

@@ -1,0 +1,24 @@
+#pragma once
+// `shearcell analyze`: the paper's observables from a run's frames (SPEC.md §2): profiles,
+// distributions next to the wheel, shear band, flow regime; numbers in DIR/analysis/,
+// figures through tools/plot_analysis.py. With several runs and --compare, one figure per
+// profile with every run and OUT/summary.csv.
+
+#include <string>
+#include <vector>
+
+namespace shearcell {
+
+struct AnalyzeOptions {
+  std::vector<std::string> dirs;
+  std::string window = "180:360";  // T0:T1, simulated s
+  bool window_given = false;
+  double bin_d = 1.0;
+  int threads = 1;
+  std::string compare_out;  // non-empty: also the comparison of all runs
+  bool plots = true;
+};
+
+int run_analyze(const AnalyzeOptions& options);
+
+}  // namespace shearcell
