@@ -28,3 +28,7 @@ add_test(NAME hdf5_readers
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_hdf5_readers.py
                  $<TARGET_FILE:shearcell> ${CMAKE_BINARY_DIR}/plugins
                  ${CMAKE_CURRENT_SOURCE_DIR}/data/small_cell.toml)
+add_test(NAME vtk_export
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_vtk.py
+                 $<TARGET_FILE:shearcell> ${CMAKE_BINARY_DIR}/plugins
+                 ${CMAKE_CURRENT_SOURCE_DIR}/data/small_cell.toml)

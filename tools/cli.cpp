@@ -16,6 +16,7 @@
 #include "branch.hpp"
 #include "config.hpp"
 #include "diff.hpp"
+#include "export_vtk.hpp"
 #include "input_error.hpp"
 #include "json.hpp"
 #include "plot_script.hpp"
@@ -320,6 +321,13 @@ int cli_main(const std::vector<std::string>& args) {
   bool no_plots = false;
   analyze->add_flag("--no-plots", no_plots, "numbers only, no figures");
 
+  ExportOptions export_opts;
+  auto* exp = app.add_subcommand("export", "frames for ParaView: VTK .vtp files and a .pvd series");
+  exp->add_option("DIR", export_opts.dir, "run directory")->required();
+  exp->add_option("--vtk", export_opts.out_dir, "directory to write (must not exist or be empty)")
+      ->required();
+  exp->add_option("--every", export_opts.every, "export every K-th frame");
+
   auto* log = app.add_subcommand("log", "print a run's lineage and events, check the hash chain");
   log->add_option("DIR", run_dir, "run directory")->required();
   bool log_json = false;
@@ -385,6 +393,7 @@ int cli_main(const std::vector<std::string>& args) {
     }
     if (log->parsed()) return cmd_log(run_dir, log_json);
     if (replay->parsed()) return cmd_replay(run_dir, replay_opts);
+    if (exp->parsed()) return run_export_vtk(export_opts);
     if (analyze->parsed()) {
       analyze_opts.plots = !no_plots;
       return run_analyze(analyze_opts);

@@ -1,0 +1,130 @@
+#include "export_vtk.hpp"
+
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <vector>
+
+#include "checkpoint.hpp"
+#include "frames.hpp"
+#include "input_error.hpp"
+#include "run_dir.hpp"
+
+namespace shearcell {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string base64(const std::vector<unsigned char>& in) {
+  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((in.size() + 2) / 3 * 4);
+  for (std::size_t i = 0; i < in.size(); i += 3) {
+    const unsigned v = (unsigned{in[i]} << 16) |
+                       (i + 1 < in.size() ? unsigned{in[i + 1]} << 8 : 0u) |
+                       (i + 2 < in.size() ? unsigned{in[i + 2]} : 0u);
+    out += t[(v >> 18) & 63];
+    out += t[(v >> 12) & 63];
+    out += i + 1 < in.size() ? t[(v >> 6) & 63] : '=';
+    out += i + 2 < in.size() ? t[v & 63] : '=';
+  }
+  return out;
+}
+
+// A binary DataArray: base64 of a UInt32 byte count followed by the little-endian values.
+template <class T>
+std::string data_array(const char* type, const char* name, int components, const std::vector<T>& v,
+                       bool field = false) {
+  std::vector<unsigned char> bytes(4 + v.size() * sizeof(T));
+  const auto n = static_cast<std::uint32_t>(v.size() * sizeof(T));
+  std::memcpy(bytes.data(), &n, 4);
+  if (!v.empty()) std::memcpy(bytes.data() + 4, v.data(), v.size() * sizeof(T));
+  char head[256];
+  std::snprintf(head, sizeof head,
+                "        <DataArray type=\"%s\" Name=\"%s\" NumberOfComponents=\"%d\"%s "
+                "format=\"binary\">\n          ",
+                type, name, components, field ? " NumberOfTuples=\"1\"" : "");
+  return head + base64(bytes) + "\n        </DataArray>\n";
+}
+
+}  // namespace
+
+int run_export_vtk(const ExportOptions& opt) {
+  if (opt.every < 1) throw InputError("--every must be at least 1");
+  const RunRecord rec = read_run_record(opt.dir);
+  if (fs::exists(opt.out_dir) && !fs::is_empty(opt.out_dir))
+    throw InputError(opt.out_dir + ": --vtk directory is not empty");
+  DiskProperties props;
+  bool have = false;
+  for (const LoggedCheckpoint& c : rec.checkpoints) {
+    try {
+      props = read_checkpoint(opt.dir + "/" + c.file).props;
+      have = true;
+      break;
+    } catch (const CheckpointError&) {
+    }
+  }
+  if (!have) throw InputError(opt.dir + ": no readable checkpoint for the disks' properties");
+  const std::vector<Frame> frames = read_frames(opt.dir + "/frames");
+  if (frames.empty()) throw InputError(opt.dir + ": no closed frame segment to export");
+  fs::create_directories(opt.out_dir);
+  const std::size_t n = props.size();
+  std::vector<double> radius = props.radius_m;
+  std::vector<std::int32_t> kind(n), id(n), conn(n), offs(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    kind[k] = static_cast<std::int32_t>(props.kind[k]);
+    id[k] = conn[k] = static_cast<std::int32_t>(k);
+    offs[k] = static_cast<std::int32_t>(k + 1);
+  }
+  const std::string verts =
+      data_array("Int32", "connectivity", 1, conn) + data_array("Int32", "offsets", 1, offs);
+  std::string pvd =
+      "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"1.0\" "
+      "byte_order=\"LittleEndian\" header_type=\"UInt32\">\n  <Collection>\n";
+  std::size_t written = 0;
+  for (std::size_t f = 0; f < frames.size(); f += static_cast<std::size_t>(opt.every)) {
+    const Frame& fr = frames[f];
+    std::vector<double> pts(3 * n), vel(3 * n);
+    for (std::size_t k = 0; k < n; ++k) {
+      pts[3 * k] = fr.position[2 * k];
+      pts[3 * k + 1] = fr.position[2 * k + 1];
+      vel[3 * k] = fr.velocity[2 * k];
+      vel[3 * k + 1] = fr.velocity[2 * k + 1];
+    }
+    char name[64];
+    std::snprintf(name, sizeof name, "frame_%06zu.vtp", written);
+    std::ofstream out(fs::path(opt.out_dir) / name);
+    if (!out) throw InputError(opt.out_dir + "/" + name + ": cannot write");
+    out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" "
+           "byte_order=\"LittleEndian\" header_type=\"UInt32\">\n  <PolyData>\n"
+        << "    <FieldData>\n"
+        << data_array("Float64", "TIME", 1, std::vector<double>{fr.time_s}, true)
+        << data_array("UInt64", "step", 1, std::vector<std::uint64_t>{fr.step}, true)
+        << "    </FieldData>\n"
+        << "    <Piece NumberOfPoints=\"" << n << "\" NumberOfVerts=\"" << n
+        << "\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n"
+        << "      <Points>\n"
+        << data_array("Float64", "Points", 3, pts) << "      </Points>\n"
+        << "      <PointData Scalars=\"radius\" Vectors=\"velocity\">\n"
+        << data_array("Float64", "radius", 1, radius) << data_array("Float64", "velocity", 3, vel)
+        << data_array("Float64", "spin", 1, fr.spin) << data_array("Int32", "kind", 1, kind)
+        << data_array("Int32", "id", 1, id) << "      </PointData>\n"
+        << "      <Verts>\n"
+        << verts << "      </Verts>\n    </Piece>\n  </PolyData>\n</VTKFile>\n";
+    char line[160];
+    std::snprintf(line, sizeof line, "    <DataSet timestep=\"%.10g\" part=\"0\" file=\"%s\"/>\n",
+                  fr.time_s, name);
+    pvd += line;
+    ++written;
+  }
+  pvd += "  </Collection>\n</VTKFile>\n";
+  std::ofstream(fs::path(opt.out_dir) / "frames.pvd") << pvd;
+  std::cout << "vtk_dir = " << opt.out_dir << "\nfiles = " << written << "\npvd = " << opt.out_dir
+            << "/frames.pvd\n";
+  return 0;
+}
+
+}  // namespace shearcell
