@@ -9,6 +9,7 @@ add_executable(shearcell_tests
   test_resume.cpp
   test_watchdog.cpp
   test_branch_replay.cpp
+  test_analysis.cpp
 )
 target_link_libraries(shearcell_tests PRIVATE shearcell_cli)
 target_compile_definitions(shearcell_tests PRIVATE SHEARCELL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
@@ -18,7 +19,7 @@ add_dependencies(shearcell_tests shearcell)
 # fail (Catch2 2.13 exits 0 on an empty selection otherwise); `harness` checks that and
 # that every test case is selected by some entry.
 set(SHEARCELL_TEST_GROUPS contact energy couette forces determinism input resume watchdog branch
-                          replay)
+                          replay analysis)
 foreach(group IN LISTS SHEARCELL_TEST_GROUPS)
   add_test(NAME ${group} COMMAND shearcell_tests "[${group}]" -w NoTests)
 endforeach()

@@ -1,0 +1,52 @@
+#!/usr/bin/python3
+"""Profiles of several analysed runs in one figure each (the paper's Figs. 4 and 5: several
+nu-bar in one plot), from their analysis/ directories.
+
+usage: /usr/bin/python3 tools/plot_compare.py OUT RUN1/analysis RUN2/analysis ...
+"""
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from plot_analysis import X_LABEL, summary, table  # noqa: E402
+
+plt.rcParams.update({"font.size": 14, "axes.labelsize": 16, "legend.fontsize": 12,
+                     "lines.linewidth": 2})
+
+
+def main(out, dirs):
+    runs = []
+    for d in dirs:
+        s = summary(os.path.join(d, "summary.toml"))
+        runs.append((float(s["nu_check"]), s, table(os.path.join(d, "profiles.csv"))))
+    runs.sort(key=lambda r: r[0])
+    colours = plt.cm.viridis(np.linspace(0, 0.9, len(runs)))
+    for name, col, ylabel, log in (("compare_density.png", "nu", r"packing fraction $\nu$", False),
+                                   ("compare_velocity.png", "v_theta_norm", r"$v_\theta/(\Omega R)$", True),
+                                   ("compare_spin.png", "spin_norm", r"spin $S d/(\Omega D)$", False)):
+        fig, ax = plt.subplots(figsize=(8, 5.5))
+        for (nu, s, p), c in zip(runs, colours):
+            y, e = p[col], p[col + "_err"]
+            ok = y > 0 if log else np.isfinite(y)
+            ax.errorbar(p["x_d"][ok], y[ok], yerr=e[ok], fmt="o-", ms=4, capsize=2, color=c,
+                        label=rf"$\bar\nu$ = {nu:.3f} ({s['regime']})")
+        if log:
+            ax.set_yscale("log")
+        ax.set_xlabel(X_LABEL)
+        ax.set_ylabel(ylabel)
+        ax.legend(loc="best")
+        fig.tight_layout()
+        fig.savefig(os.path.join(out, name), dpi=110)
+        plt.close(fig)
+
+
+if __name__ == "__main__":
+    if len(sys.argv) < 3:
+        sys.exit(__doc__)
+    main(sys.argv[1], sys.argv[2:])
