@@ -54,7 +54,9 @@ def num(s, key):
 
 
 def title(s):
-    return rf"$\bar\nu$ = {float(s['nu_check']):.3f}, $\Omega$ = {s['omega_rad_s']} s$^{{-1}}$, t = {s['window_s']} s"
+    t0, t1 = (float(t) for t in s["window_s"].split(":"))
+    return (rf"$\bar\nu$ = {float(s['nu_check']):.3f}, $\Omega$ = {s['omega_rad_s']} s$^{{-1}}$, "
+            rf"t = {t0:.1f}–{t1:.1f} s")
 
 
 def save(fig, out, name):
