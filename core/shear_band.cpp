@@ -12,7 +12,7 @@ ExpFit fit_exponential_decay(const std::vector<double>& x, const std::vector<dou
   const std::size_t n = std::min({x.size(), v.size(), err.size()});
   if (n == 0 || !(v[0] > 0.0)) return fit;
   std::size_t end = 0;
-  while (end < n && v[end] > 0.0 && v[end] > 2.0 * err[end] && v[end] >= 1e-3 * v[0]) ++end;
+  while (end < n && v[end] > 0.0 && v[end] > 2.0 * err[end] && v[end] >= 1e-2 * v[0]) ++end;
   if (end < 3) return fit;
   // Weighted least squares of y = ln v = a + b x.
   double S = 0, Sx = 0, Sy = 0, Sxx = 0, Sxy = 0;
@@ -89,18 +89,20 @@ double band_width_density(const std::vector<double>& x, const std::vector<double
 }
 
 RegimeVerdict classify_regime(const RegimeInputs& in) {
-  // Thresholds: see README ("Flow regime"). Sub-critical: the grains have lost contact
-  // with the wheel, so the layer next to it hardly moves. Blocked: the wheel drags its
-  // first layer but the shear does not reach into the packing (band under 2 d).
-  constexpr double kMinContact = 0.15, kMinFirstBin = 0.05, kMinBandWidth = 2.0;
+  // Thresholds: see README ("Flow regime"). Sub-critical: shear has stopped next to the
+  // wheel (its first layer moves at under 5 % of the wheel's speed). Blocked: the wheel
+  // drags its first layer but the shear does not reach into the packing (band under 2 d).
+  // The wheel contact fraction is reported but not used: contacts with the wheel are
+  // intermittent (0.5 % of the wheel's disks touch a grain at a time at nu = 0.804, whose
+  // first layer moves at 0.35 Omega R).
+  constexpr double kMinFirstBin = 0.05, kMinBandWidth = 2.0;
   char buf[256];
   std::snprintf(buf, sizeof buf,
-                "wheel_contact_fraction = %.3g (sub-critical below %.2g), first-bin v = %.3g "
-                "(sub-critical below %.2g), band width %.3g d (blocked below %.2g)",
-                in.wheel_contact_fraction, kMinContact, in.first_bin_velocity, kMinFirstBin,
-                in.band_width_d, kMinBandWidth);
-  if (in.wheel_contact_fraction < kMinContact || in.first_bin_velocity < kMinFirstBin)
-    return {"sub-critical", buf};
+                "first-bin v = %.3g (sub-critical below %.2g), band width %.3g d (blocked below "
+                "%.2g), wheel_contact_fraction = %.3g (reported only)",
+                in.first_bin_velocity, kMinFirstBin, in.band_width_d, kMinBandWidth,
+                in.wheel_contact_fraction);
+  if (in.first_bin_velocity < kMinFirstBin) return {"sub-critical", buf};
   if (in.band_width_d >= 0.0 && in.band_width_d < kMinBandWidth) return {"blocked", buf};
   return {"shear flow", buf};
 }

@@ -12,7 +12,7 @@ namespace shearcell {
 // v(x) ~ v0 exp(-x/lambda), fitted as ln v linear in x by weighted least squares
 // (weights from the standard errors, sigma_ln = max(err/v, 1e-6)) over the decaying
 // range: from the bin next to the wheel outwards while v > 0, v > 2 err and
-// v >= 1e-3 v(first bin) (the first bin that fails ends it). Errors from the fit's
+// v >= 1e-2 v(first bin), the band itself (the first bin that fails ends it). Errors from the fit's
 // covariance, scaled up by sqrt(chi2/dof) when that exceeds 1.
 struct ExpFit {
   bool ok = false;

@@ -155,7 +155,7 @@ TEST_CASE(
   CHECK(std::fabs(fit.v0 - v0) < 4 * fit.v0_err);
   CHECK(std::fabs(fit.lambda - lambda) < 4 * fit.lambda_err);
   CHECK(fit.lambda_err < 0.05);
-  CHECK(fit.points >= 8);
+  CHECK(fit.points == 6);  // x = 0.5 .. 5.5: v >= 1e-2 v(first bin) ends it at 5.5
   // Noise-free: the 1 % level of v0 is reached at lambda ln 100, exactly (ln v is linear).
   std::vector<double> clean, none(14, 0.0);
   for (double xi : x) clean.push_back(v0 * std::exp(-xi / lambda));

@@ -37,7 +37,7 @@ std::string g(double v) {
 }
 
 // Ranges of the distributions next to the wheel (the paper's Fig. 6 axes).
-constexpr double kVLo = -0.25, kVHi = 1.25, kSLo = -1.0, kSHi = 0.5;
+constexpr double kVLo = -0.25, kVHi = 1.25, kSLo = -1.0, kSHi = 1.0;
 constexpr std::size_t kHistBins = 60;
 
 struct Result {
