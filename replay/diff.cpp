@@ -6,7 +6,6 @@
 #include <fstream>
 #include <map>
 
-#include "checkpoint.hpp"
 #include "config.hpp"
 #include "frames.hpp"
 #include "input_error.hpp"
@@ -49,16 +48,6 @@ std::string relation(const RunRecord& a, const RunRecord& b) {
   return "no common ancestry (runs " + a.run_id + " and " + b.run_id + ")";
 }
 
-DiskProperties first_properties(const RunRecord& r) {
-  for (const LoggedCheckpoint& c : r.checkpoints) {
-    try {
-      return read_checkpoint(r.dir + "/" + c.file).props;
-    } catch (const CheckpointError&) {
-    }
-  }
-  throw InputError(r.dir + ": no readable checkpoint to take the disks' properties from");
-}
-
 }  // namespace
 
 DiffReport diff_runs(const std::string& dir_a, const std::string& dir_b) {
@@ -66,7 +55,7 @@ DiffReport diff_runs(const std::string& dir_a, const std::string& dir_b) {
   rep.dir_a = dir_a;
   rep.dir_b = dir_b;
   const RunRecord a = read_run_record(dir_a), b = read_run_record(dir_b);
-  const DiskProperties pa = first_properties(a), pb = first_properties(b);
+  const DiskProperties pa = run_properties(a), pb = run_properties(b);
   if (pa.size() != pb.size())
     throw InputError("diff: " + dir_a + " has " + std::to_string(pa.size()) + " disks, " + dir_b +
                      " has " + std::to_string(pb.size()) + ": not the same scene");

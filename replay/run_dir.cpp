@@ -11,6 +11,7 @@
 #include <limits>
 #include <sstream>
 
+#include "checkpoint.hpp"
 #include "input_error.hpp"
 #include "json.hpp"
 
@@ -94,6 +95,16 @@ RunRecord read_run_record(const std::string& dir) {
     r.checkpoints.push_back({json_field(e.payload, "file"), e.step, e.time_s, e.state_hash, k});
   }
   return r;
+}
+
+DiskProperties run_properties(const RunRecord& r) {
+  for (const LoggedCheckpoint& c : r.checkpoints) {
+    try {
+      return read_checkpoint(r.dir + "/" + c.file).props;
+    } catch (const CheckpointError&) {
+    }
+  }
+  throw InputError(r.dir + ": no readable checkpoint to take the disks' properties from");
 }
 
 double length_unit_m(const Config& config, const DiskProperties& props) {

@@ -49,6 +49,10 @@ RunRecord read_run_record(const std::string& dir);
 
 std::string read_text_file(const std::string& path);
 
+// The disks' properties of a run, from its first readable logged checkpoint. Throws
+// InputError when none can be read.
+DiskProperties run_properties(const RunRecord& record);
+
 // The ancestry as JSON text (the `ancestry` of a `branched` event) and back.
 std::string ancestry_json(const std::vector<Ancestor>& ancestry);
 std::vector<Ancestor> ancestry_from_json(const std::string& array);

@@ -12,7 +12,6 @@
 #include <map>
 #include <sstream>
 
-#include "checkpoint.hpp"
 #include "config.hpp"
 #include "couette_scene.hpp"
 #include "frames.hpp"
@@ -92,17 +91,7 @@ Result analyze_one(const std::string& dir, const AnalyzeOptions& opt) {
   const Config config = load_config(dir + "/config.toml");
   if (config.scene != Scene::couette)
     throw InputError(dir + ": analyze needs a couette run (its profiles are ring averages)");
-  DiskProperties props;
-  bool have_props = false;
-  for (const LoggedCheckpoint& c : rec.checkpoints) {
-    try {
-      props = read_checkpoint(dir + "/" + c.file).props;
-      have_props = true;
-      break;
-    } catch (const CheckpointError&) {
-    }
-  }
-  if (!have_props) throw InputError(dir + ": no readable checkpoint for the disks' properties");
+  const DiskProperties props = run_properties(rec);
   double shear_start = 0.0;
   for (const EventLine& e : rec.log.events)
     if (e.type == "phase_started" && e.payload.find("\"shear\"") != std::string::npos)

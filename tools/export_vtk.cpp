@@ -8,7 +8,6 @@
 #include <iostream>
 #include <vector>
 
-#include "checkpoint.hpp"
 #include "frames.hpp"
 #include "input_error.hpp"
 #include "run_dir.hpp"
@@ -57,17 +56,7 @@ int run_export_vtk(const ExportOptions& opt) {
   const RunRecord rec = read_run_record(opt.dir);
   if (fs::exists(opt.out_dir) && !fs::is_empty(opt.out_dir))
     throw InputError(opt.out_dir + ": --vtk directory is not empty");
-  DiskProperties props;
-  bool have = false;
-  for (const LoggedCheckpoint& c : rec.checkpoints) {
-    try {
-      props = read_checkpoint(opt.dir + "/" + c.file).props;
-      have = true;
-      break;
-    } catch (const CheckpointError&) {
-    }
-  }
-  if (!have) throw InputError(opt.dir + ": no readable checkpoint for the disks' properties");
+  const DiskProperties props = run_properties(rec);
   const std::vector<Frame> frames = read_frames(opt.dir + "/frames");
   if (frames.empty()) throw InputError(opt.dir + ": no closed frame segment to export");
   fs::create_directories(opt.out_dir);
