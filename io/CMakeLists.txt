@@ -11,6 +11,7 @@ add_library(shearcell_io
   json.cpp
   particles_csv.cpp
   scene_setup.cpp
+  sweep_file.cpp
   zstd_filter.cpp
 )
 target_include_directories(shearcell_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -4,6 +4,7 @@ add_library(shearcell_replay
   branch.cpp
   verify.cpp
   diff.cpp
+  sweep.cpp
 )
 target_include_directories(shearcell_replay PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shearcell_replay PUBLIC shearcell_io)

@@ -10,6 +10,7 @@ add_executable(shearcell_tests
   test_watchdog.cpp
   test_branch_replay.cpp
   test_analysis.cpp
+  test_sweep.cpp
 )
 target_link_libraries(shearcell_tests PRIVATE shearcell_cli)
 target_compile_definitions(shearcell_tests PRIVATE SHEARCELL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
@@ -19,7 +20,7 @@ add_dependencies(shearcell_tests shearcell)
 # fail (Catch2 2.13 exits 0 on an empty selection otherwise); `harness` checks that and
 # that every test case is selected by some entry.
 set(SHEARCELL_TEST_GROUPS contact energy couette forces determinism input resume watchdog branch
-                          replay analysis)
+                          replay analysis sweep)
 foreach(group IN LISTS SHEARCELL_TEST_GROUPS)
   add_test(NAME ${group} COMMAND shearcell_tests "[${group}]" -w NoTests)
 endforeach()

@@ -1,4 +1,4 @@
-add_library(shearcell_cli accuracy.cpp analyze.cpp bench.cpp cli.cpp export_vtk.cpp plot_script.cpp stress.cpp)
+add_library(shearcell_cli accuracy.cpp analyze.cpp bench.cpp cli.cpp export_vtk.cpp plot_script.cpp stress.cpp sweep_cmd.cpp)
 target_include_directories(shearcell_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shearcell_cli PUBLIC shearcell_replay)
 
@@ -6,4 +6,5 @@ add_executable(shearcell main.cpp)
 target_link_libraries(shearcell PRIVATE shearcell_cli)
 set_target_properties(shearcell PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_compile_definitions(shearcell_cli PRIVATE SHEARCELL_TOOLS_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
-                           SHEARCELL_PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins")
+                           SHEARCELL_PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins"
+                           SHEARCELL_BINARY_DEFAULT="${CMAKE_BINARY_DIR}/shearcell")

@@ -346,6 +346,11 @@ Result analyze_one(const std::string& dir, const AnalyzeOptions& opt) {
 
 }  // namespace
 
+std::vector<std::pair<std::string, std::string>> analyze_run(const std::string& dir,
+                                                             const AnalyzeOptions& opt) {
+  return analyze_one(dir, opt).summary;
+}
+
 int run_analyze(const AnalyzeOptions& opt) {
   if (opt.dirs.empty()) throw InputError("analyze: give at least one run directory");
   if (!(opt.bin_d > 0.0)) throw InputError("--bin must be positive (in d)");

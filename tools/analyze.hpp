@@ -5,6 +5,7 @@
 // profile with every run and OUT/summary.csv.
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace shearcell {
@@ -20,5 +21,9 @@ struct AnalyzeOptions {
 };
 
 int run_analyze(const AnalyzeOptions& options);
+
+// Analyze one run into DIR/analysis/ (no figures); the printed keys, in order.
+std::vector<std::pair<std::string, std::string>> analyze_run(const std::string& dir,
+                                                             const AnalyzeOptions& options);
 
 }  // namespace shearcell

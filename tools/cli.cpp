@@ -25,6 +25,7 @@
 #include "scene_setup.hpp"
 #include "state_hash.hpp"
 #include "stress.hpp"
+#include "sweep_cmd.hpp"
 #include "verify.hpp"
 
 namespace shearcell {
@@ -151,18 +152,20 @@ int cmd_diff(const std::string& a, const std::string& b, const std::string& csv,
   std::cout << "ancestry = " << r.ancestry << "\n";
   std::cout << "units = position " << r.length_unit << " (" << r.length_m << " m), velocity "
             << r.velocity_unit << " (" << r.velocity_m_s << " m/s), spin " << r.rate_unit << "\n";
-  std::printf("%10s %12s %5s %12s %12s %12s %12s %12s %8s\n", "step", "time_s", "same", "max_pos",
-              "rms_pos", "max_vel", "rms_vel", "rms_spin", "farthest");
+  char line[256];
+  std::snprintf(line, sizeof line, "%10s %12s %5s %12s %12s %12s %12s %12s %8s\n", "step", "time_s",
+                "same", "max_pos", "rms_pos", "max_vel", "rms_vel", "rms_spin", "farthest");
+  std::cout << line;
   const std::size_t n = r.rows.size(), every = n > 40 ? (n + 39) / 40 : 1;
   for (std::size_t k = 0; k < n; ++k) {
     if (k % every != 0 && k + 1 != n) continue;
     const DiffRow& x = r.rows[k];
-    std::printf("%10llu %12.6f %5s %12.4e %12.4e %12.4e %12.4e %12.4e %8llu\n",
-                static_cast<unsigned long long>(x.step), x.time_s, x.same_state ? "yes" : "no",
-                x.max_position, x.rms_position, x.max_velocity, x.rms_velocity, x.rms_spin,
-                static_cast<unsigned long long>(x.farthest_disk));
+    std::snprintf(line, sizeof line, "%10llu %12.6f %5s %12.4e %12.4e %12.4e %12.4e %12.4e %8llu\n",
+                  static_cast<unsigned long long>(x.step), x.time_s, x.same_state ? "yes" : "no",
+                  x.max_position, x.rms_position, x.max_velocity, x.rms_velocity, x.rms_spin,
+                  static_cast<unsigned long long>(x.farthest_disk));
+    std::cout << line;
   }
-  std::fflush(stdout);
   if (r.growth.fitted)
     std::cout << "growth_fit = ln(rms_pos) linear in t from " << r.growth.t_begin_s << " to "
               << r.growth.t_end_s << " s (" << r.growth.points << " frames, r2 = " << r.growth.r2
@@ -328,6 +331,30 @@ int cli_main(const std::vector<std::string>& args) {
       ->required();
   exp->add_option("--every", export_opts.every, "export every K-th frame");
 
+  SweepCommand sweep_cmd;
+  auto* sweep = app.add_subcommand(
+      "sweep", "many runs (Table II, Omega scans): locally J at a time or as a Slurm job array");
+  sweep
+      ->add_option("TARGET", sweep_cmd.target, "SWEEP.toml, or a sweep DIR with --status/--summary")
+      ->required();
+  sweep->add_option("--out", sweep_cmd.out_dir, "the sweep's directory");
+  sweep->add_option("--jobs", sweep_cmd.jobs,
+                    "members at a time (default: cores / threads per job)");
+  sweep->add_option("--threads-per-job", sweep_cmd.threads_per_job, "threads of each member");
+  sweep->add_flag("--retry-failed", sweep_cmd.retry_failed, "run failed members again");
+  sweep->add_flag("--status", sweep_cmd.status, "one line per member, from its event log");
+  sweep->add_flag("--summary", sweep_cmd.summary, "analyze finished members: summary.csv, figures");
+  sweep->add_option("--member", sweep_cmd.member, "run or resume this member (a Slurm task)");
+  bool sweep_check = false;
+  sweep->add_flag("--check", sweep_check, "with --member: exit 0 when it has nothing left to do");
+  sweep->add_flag("--slurm", sweep_cmd.slurm, "write DIR/sweep.sbatch and submit it with sbatch");
+  sweep->add_flag("--dry-run", sweep_cmd.dry_run, "with --slurm: write the script, do not submit");
+  sweep->add_option("--partition", sweep_cmd.partition, "Slurm partition");
+  sweep->add_option("--time", sweep_cmd.time_limit, "Slurm time limit per task, HH:MM:SS");
+  sweep->add_option("--signal-before", sweep_cmd.signal_before_s,
+                    "seconds before the limit at which a task checkpoints and requeues");
+  sweep->add_option("--sbatch-arg", sweep_cmd.sbatch_args, "extra #SBATCH line (repeatable)");
+
   auto* log = app.add_subcommand("log", "print a run's lineage and events, check the hash chain");
   log->add_option("DIR", run_dir, "run directory")->required();
   bool log_json = false;
@@ -394,6 +421,10 @@ int cli_main(const std::vector<std::string>& args) {
     if (log->parsed()) return cmd_log(run_dir, log_json);
     if (replay->parsed()) return cmd_replay(run_dir, replay_opts);
     if (exp->parsed()) return run_export_vtk(export_opts);
+    if (sweep->parsed()) {
+      if (sweep_check) sweep_cmd.threads_per_job = -1;
+      return run_sweep_command(sweep_cmd);
+    }
     if (analyze->parsed()) {
       analyze_opts.plots = !no_plots;
       return run_analyze(analyze_opts);

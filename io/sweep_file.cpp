@@ -1,0 +1,148 @@
+#include "sweep_file.hpp"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <set>
+
+#include "input_error.hpp"
+
+namespace shearcell {
+namespace fs = std::filesystem;
+
+namespace {
+
+bool glob_match(const char* pat, const char* s) {
+  if (*pat == '\0') return *s == '\0';
+  if (*pat == '*') return glob_match(pat + 1, s) || (*s != '\0' && glob_match(pat, s + 1));
+  if (*s == '\0') return false;
+  return (*pat == '?' || *pat == *s) && glob_match(pat + 1, s + 1);
+}
+
+// Paths or globs (in the file name only), relative to `base`, sorted.
+std::vector<std::string> expand(const std::string& where, const fs::path& base,
+                                const std::string& pattern) {
+  fs::path p = fs::path(pattern).is_absolute() ? fs::path(pattern) : base / pattern;
+  p = p.lexically_normal();
+  const std::string name = p.filename().string();
+  std::vector<std::string> out;
+  if (name.find_first_of("*?") == std::string::npos) {
+    if (!fs::is_regular_file(p)) throw InputError(where + ": no config file " + p.string());
+    out.push_back(fs::absolute(p).string());
+    return out;
+  }
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(p.parent_path(), ec))
+    if (e.is_regular_file() && glob_match(name.c_str(), e.path().filename().string().c_str()))
+      out.push_back(fs::absolute(e.path()).string());
+  std::sort(out.begin(), out.end());
+  if (out.empty()) throw InputError(where + ": '" + pattern + "' matches no config file");
+  return out;
+}
+
+std::string num(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+}  // namespace
+
+SweepFile load_sweep(const std::string& path) {
+  if (!fs::is_regular_file(path)) throw InputError(path + ": cannot read the sweep file");
+  toml::table t;
+  try {
+    t = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    throw InputError(path + ":" + std::to_string(e.source().begin.line) +
+                     ": TOML syntax error: " + std::string(e.description()));
+  }
+  const std::set<std::string> known = {"sweep.configs", "sweep.set",       "sweep.threads_per_job",
+                                       "branch.at",     "branch.key",      "branch.values",
+                                       "branch.until",  "analysis.window", "analysis.every"};
+  for (const auto& [section, node] : t) {
+    const toml::table* sub = node.as_table();
+    if (!sub)
+      throw InputError(path + ":" + std::to_string(node.source().begin.line) + ": unknown key '" +
+                       std::string(section.str()) + "' (sections: sweep, branch, analysis)");
+    for (const auto& [key, value] : *sub) {
+      const std::string full = std::string(section.str()) + "." + std::string(key.str());
+      if (!known.count(full))
+        throw InputError(path + ":" + std::to_string(value.source().begin.line) +
+                         ": unknown key '" + full + "' (see configs/README.md, sweep files)");
+    }
+  }
+  const auto where = [&](const char* key) { return path + ": key '" + std::string(key) + "'"; };
+  SweepFile s;
+  s.path = path;
+  const toml::array* configs = t.at_path("sweep.configs").as_array();
+  if (!configs || configs->empty())
+    throw InputError(where("sweep.configs") + " must be a non-empty array of paths or globs");
+  std::vector<std::string> sets;
+  if (const toml::node_view v = t.at_path("sweep.set"); v) {
+    const toml::array* a = v.as_array();
+    if (!a) throw InputError(where("sweep.set") + " must be an array of \"key=value\" strings");
+    for (const auto& e : *a) {
+      if (!e.is_string()) throw InputError(where("sweep.set") + " must hold strings");
+      sets.push_back(*e.value<std::string>());
+    }
+  }
+  if (const toml::node_view v = t.at_path("sweep.threads_per_job"); v) {
+    if (!v.is_integer() || *v.value<std::int64_t>() < 1)
+      throw InputError(where("sweep.threads_per_job") + " must be an integer >= 1");
+    s.threads_per_job = static_cast<int>(*v.value<std::int64_t>());
+  }
+  const fs::path base = fs::absolute(path).parent_path();
+  std::set<std::string> names;
+  for (const auto& e : *configs) {
+    if (!e.is_string()) throw InputError(where("sweep.configs") + " must hold strings");
+    for (const std::string& file : expand(where("sweep.configs"), base, *e.value<std::string>())) {
+      SweepMember m;
+      m.name = fs::path(file).stem().string();
+      if (!names.insert(m.name).second)
+        throw InputError(where("sweep.configs") + ": two configs named " + m.name);
+      m.config = file;
+      m.sets = sets;
+      s.members.push_back(m);
+    }
+  }
+  if (t.contains("branch")) {
+    const auto at = t.at_path("branch.at").value<double>();
+    const auto until = t.at_path("branch.until").value<double>();
+    const auto key = t.at_path("branch.key").value<std::string>();
+    const toml::array* values = t.at_path("branch.values").as_array();
+    if (!at || *at < 0) throw InputError(where("branch.at") + " must be a time >= 0 in s");
+    if (!until || *until <= *at)
+      throw InputError(where("branch.until") + " must be after branch.at");
+    if (!key) throw InputError(where("branch.key") + " must be a config key (a string)");
+    if (!values || values->empty())
+      throw InputError(where("branch.values") + " must be a non-empty array of numbers");
+    const std::size_t runs = s.members.size();
+    for (std::size_t r = 0; r < runs; ++r)
+      for (const auto& v : *values) {
+        const auto x = v.value<double>();
+        if (!x) throw InputError(where("branch.values") + " must hold numbers");
+        SweepMember b;
+        b.base = s.members[r].name;
+        b.name = b.base + "-" + *key + "-" + num(*x);
+        b.branch_at_s = *at;
+        b.branch_until_s = *until;
+        b.branch_set = *key + "=" + num(*x);
+        s.members.push_back(b);
+      }
+  }
+  if (const toml::node_view v = t.at_path("analysis.window"); v) {
+    if (!v.is_string()) throw InputError(where("analysis.window") + " must be \"T0:T1\"");
+    s.window = *v.value<std::string>();
+  }
+  if (const toml::node_view v = t.at_path("analysis.every"); v) {
+    const auto e = v.value<double>();
+    if (!e || *e < 0) throw InputError(where("analysis.every") + " must be a time >= 0 in s");
+    s.window_every_s = *e;
+  }
+  return s;
+}
+
+}  // namespace shearcell

@@ -1,0 +1,168 @@
+// Sweeps (issue 9): a sweep killed mid-way and run again ends as the uninterrupted sweep,
+// --status reads each member's own log, a bad member fails alone, a bad sweep file is
+// refused with status 2 and nothing written.
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <filesystem>
+#include <map>
+#include <thread>
+
+#include "event_log.hpp"
+#include "test_support.hpp"
+
+extern char** environ;
+
+using namespace shearcell;
+namespace fs = std::filesystem;
+
+namespace {
+
+// A sweep file over the three small cells of tests/data/sweep/, sheared until `until`.
+std::string sweep_file(const test::TempDir& dir, const std::string& name, const std::string& extra,
+                       const std::string& configs = "") {
+  const std::string cells = test::source_path("tests/data/sweep/cell_*.toml");
+  test::write_text(dir / name, "[sweep]\nconfigs = [\"" + cells + "\"" + configs +
+                                   "]\nset = [\"shear.until=2.5\"]\n" + extra);
+  return dir / name;
+}
+
+// member -> (checkpoint step -> state hash), and the member's final state hash under "end".
+std::map<std::string, std::map<std::string, std::string>> member_hashes(const std::string& dir) {
+  std::map<std::string, std::map<std::string, std::string>> out;
+  for (const char* m : {"cell_a", "cell_b", "cell_c"})
+    for (const EventLine& e :
+         check_event_log(test::read_text(dir + "/" + m + "/events.jsonl")).events) {
+      if (e.type == "checkpoint_written") out[m][std::to_string(e.step)] = e.state_hash;
+      if (e.type == "run_finished") out[m]["end"] = e.state_hash;
+    }
+  return out;
+}
+
+// Every checkpoint of the uninterrupted sweep is in the other with the same hash, and the
+// final states are equal (a stopped run has extra checkpoints where it stopped).
+void require_same_results(const std::string& whole, const std::string& other) {
+  const auto a = member_hashes(whole), b = member_hashes(other);
+  REQUIRE(a.size() == 3);
+  for (const auto& [member, hashes] : a) {
+    REQUIRE(b.count(member) == 1);
+    REQUIRE(hashes.count("end") == 1);
+    for (const auto& [step, hash] : hashes) {
+      INFO(member << " at " << step);
+      REQUIRE(b.at(member).count(step) == 1);
+      CHECK(b.at(member).at(step) == hash);
+    }
+  }
+}
+
+}  // namespace
+
+TEST_CASE("a sweep killed mid-way and run again ends with the hashes of an uninterrupted one",
+          "[sweep]") {
+  test::TempDir dir;
+  const std::string file = sweep_file(dir, "three.toml", "");
+  const auto whole = test::run_cli({"sweep", file, "--out", dir / "whole", "--jobs", "2"});
+  INFO(whole.err);
+  REQUIRE(whole.status == 0);
+  CHECK(whole.err.find("2 jobs x 1 thread(s)") != std::string::npos);
+
+  // The same sweep as a process of its own, SIGKILLed once a member has a checkpoint past
+  // compression (timed by the run's progress, not by a delay).
+  const std::string killed = dir / "killed";
+  std::vector<std::string> args = {SHEARCELL_BINARY, "sweep", file, "--out", killed, "--jobs", "2"};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+  pid_t pid = -1;
+  REQUIRE(posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ) == 0);
+  posix_spawn_file_actions_destroy(&fa);
+  const auto has_progress = [&] {
+    for (const char* m : {"cell_a", "cell_b"})
+      if (fs::exists(killed + "/" + m + "/checkpoints/ckpt_000000028715_p2.h5")) return true;
+    return false;
+  };
+  for (int wait = 0; wait < 3000 && !has_progress(); ++wait)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  REQUIRE(has_progress());
+  REQUIRE(kill(pid, SIGKILL) == 0);  // the sweep was alive: its kill took effect
+  int status = 0;
+  waitpid(pid, &status, 0);
+  CHECK(WIFSIGNALED(status));
+  // Its members got SIGTERM with it and stop at a checkpoint; wait until none is locked.
+  const auto st = [&] { return test::run_cli({"sweep", killed, "--status"}).out; };
+  for (int wait = 0; wait < 2000 && st().find("running") != std::string::npos; ++wait)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  const std::string mid = st();
+  INFO(mid);
+  CHECK(mid.find("finished = 3") == std::string::npos);  // it was stopped before the end
+  const auto rerun = test::run_cli({"sweep", file, "--out", killed, "--jobs", "2"});
+  INFO(rerun.err);
+  REQUIRE(rerun.status == 0);
+  require_same_results(dir / "whole", killed);
+  CHECK(test::run_cli({"sweep", killed, "--status"}).out.find("finished = 3") != std::string::npos);
+  CHECK(test::read_text(killed + "/summary.csv").find("cell_b,0.699562") != std::string::npos);
+  // A rerun of a finished sweep has nothing to do.
+  CHECK(test::run_cli({"sweep", file, "--out", killed}).status == 0);
+  require_same_results(dir / "whole", killed);
+}
+
+TEST_CASE("a member with a bad config fails alone; bad sweep files are refused", "[sweep]") {
+  test::TempDir dir;
+  test::write_text(dir / "bad.toml", "scene = \"couette\"\n[disks]\nn_small = -3\n");
+  const std::string file = sweep_file(dir, "mixed.toml", "", ", \"" + (dir / "bad.toml") + "\"");
+  const auto r = test::run_cli({"sweep", file, "--out", dir / "mixed", "--jobs", "2"});
+  CHECK(r.status == 1);
+  const std::string status = test::run_cli({"sweep", dir / "mixed", "--status"}).out;
+  INFO(status);
+  CHECK(status.find("finished = 3") != std::string::npos);
+  CHECK(status.find("failed = 1") != std::string::npos);
+  CHECK(test::read_text(dir / "mixed/logs/bad.failed").find("n_small") != std::string::npos);
+
+  struct Case {
+    std::string text, message;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"[sweep]\nconfigs = []\n", "sweep.configs' must be a non-empty array"},
+           {"[sweep]\nconfigz = [\"x.toml\"]\n", "unknown key 'sweep.configz'"},
+           {"[sweep]\nconfigs = [\"nothing-*.toml\"]\n", "matches no config file"},
+           {"[sweep]\nconfigs = [\"" + test::source_path("tests/data/sweep/cell_a.toml") +
+                "\"]\n[branch]\nat = 5\nkey = \"shear.omega\"\nvalues = [0.1]\nuntil = 1\n",
+            "branch.until' must be after branch.at"}}) {
+    test::write_text(dir / "s.toml", c.text);
+    const auto b = test::run_cli({"sweep", dir / "s.toml", "--out", dir / "never"});
+    INFO(c.text);
+    CHECK(b.status == 2);
+    CHECK(b.err.find(c.message) != std::string::npos);
+    CHECK(!fs::exists(dir / "never"));
+  }
+}
+
+TEST_CASE("a Slurm sweep script asks for a warning signal and requeues itself", "[sweep]") {
+  test::TempDir dir;
+  const std::string file = sweep_file(dir, "three.toml", "");
+  const auto r = test::run_cli({"sweep", file, "--out", dir / "s", "--slurm", "--dry-run", "--time",
+                                "00:10:00", "--partition", "debug"});
+  REQUIRE(r.status == 0);
+  const std::string script = test::read_text(dir / "s/sweep.sbatch");
+  CHECK(script.find("#SBATCH --array=0-2") != std::string::npos);
+  CHECK(script.find("#SBATCH --signal=B:TERM@120") != std::string::npos);
+  CHECK(script.find("#SBATCH --requeue") != std::string::npos);
+  CHECK(script.find("#SBATCH --partition=debug") != std::string::npos);
+  CHECK(script.find("scontrol requeue") != std::string::npos);
+  CHECK(script.find("--member \"$SLURM_ARRAY_TASK_ID\"") != std::string::npos);
+  // A task runs one member, as the array would, and --check says when it is done.
+  CHECK(test::run_cli({"sweep", dir / "s", "--member", "1", "--check"}).status == 1);
+  CHECK(test::run_cli({"sweep", dir / "s", "--member", "1", "--threads-per-job", "1"}).status == 0);
+  CHECK(test::run_cli({"sweep", dir / "s", "--member", "1", "--check"}).status == 0);
+  CHECK(test::run_cli({"sweep", dir / "s", "--status"})
+            .out.find("cell_b                       finished") != std::string::npos);
+}

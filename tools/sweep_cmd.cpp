@@ -1,0 +1,178 @@
+#include "sweep_cmd.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+
+#include "analyze.hpp"
+#include "input_error.hpp"
+#include "plot_script.hpp"
+#include "run_dir.hpp"
+#include "sweep.hpp"
+
+namespace shearcell {
+namespace fs = std::filesystem;
+
+namespace {
+
+// The shearcell executable members run in: this one when it is shearcell, else the build's.
+std::string shearcell_binary() {
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec && self.filename() == "shearcell") return self.string();
+  return SHEARCELL_BINARY_DEFAULT;
+}
+
+int print_status(const std::string& dir) {
+  const auto members = read_members(dir);
+  char line[512];
+  std::snprintf(line, sizeof line, "%-28s %-12s %12s %10s %10s  %s\n", "member", "state", "t_s",
+                "rotations", "wall_s", "last_event");
+  std::cout << line;
+  std::map<std::string, int> counts;
+  for (const SweepMember& m : members) {
+    const MemberStatus s = member_status(dir, m);
+    ++counts[s.state];
+    std::snprintf(line, sizeof line, "%-28s %-12s %12.3f %10.3f %10.1f  %s\n", s.name.c_str(),
+                  s.state.c_str(), s.time_s, s.rotations, s.wall_s, s.last_event.c_str());
+    std::cout << line;
+  }
+  for (const auto& [state, n] : counts) std::cout << state << " = " << n << "\n";
+  return 0;
+}
+
+int write_summary(const std::string& dir) {
+  const auto members = read_members(dir);
+  std::string window = "180:360";
+  {
+    // The sweep file's analysis window, as copied into DIR.
+    std::ifstream in(fs::path(dir) / "sweep.toml");
+    for (std::string l; std::getline(in, l);)
+      if (l.rfind("window", 0) == 0 && l.find('"') != std::string::npos)
+        window = l.substr(l.find('"') + 1, l.rfind('"') - l.find('"') - 1);
+  }
+  std::ofstream out(fs::path(dir) / "summary.csv");
+  out << "member,nu_check,omega_rad_s,regime,v0,v0_err,lambda_d,lambda_d_err,"
+         "band_width_velocity_d,band_width_velocity_d_err,band_width_density_d,"
+         "band_width_density_d_err,window_s,state,final_state_hash\n";
+  std::size_t done = 0;
+  for (const SweepMember& m : members) {
+    const MemberStatus st = member_status(dir, m);
+    std::map<std::string, std::string> k;
+    if (st.state == "finished") {
+      AnalyzeOptions opt;
+      opt.window = window;
+      opt.plots = false;
+      try {
+        for (const auto& [key, v] : analyze_run((fs::path(dir) / m.name).string(), opt)) k[key] = v;
+        ++done;
+      } catch (const InputError& e) {
+        std::cerr << m.name << ": not analyzed: " << e.what() << "\n";
+      }
+    }
+    out << m.name;
+    for (const char* c : {"nu_check", "omega_rad_s", "regime", "v0", "v0_err", "lambda_d",
+                          "lambda_d_err", "band_width_velocity_d", "band_width_velocity_d_err",
+                          "band_width_density_d", "band_width_density_d_err", "window_s"})
+      out << "," << k[c];
+    out << "," << st.state << "," << st.state_hash << "\n";
+  }
+  out.close();
+  std::cout << "summary = " << dir << "/summary.csv\nanalyzed = " << done << "\n";
+  if (done > 0 && run_plot_script("plot_sweep.py", {dir + "/summary.csv", dir}) != 0)
+    throw InputError("tools/plot_sweep.py could not draw the sweep's figures");
+  return 0;
+}
+
+std::string sbatch_script(const SweepCommand& c, const std::string& dir, std::size_t members,
+                          int threads, const std::string& bin) {
+  const std::string adir = fs::absolute(dir).string();
+  std::string s = "#!/bin/bash\n# shearcell sweep as a Slurm job array: one task per member.\n";
+  s += "#SBATCH --job-name=shearcell-sweep\n";
+  s += "#SBATCH --array=0-" + std::to_string(members - 1) + "\n";
+  s += "#SBATCH --cpus-per-task=" + std::to_string(threads) + "\n#SBATCH --ntasks=1\n";
+  s += "#SBATCH --time=" + c.time_limit + "\n";
+  // SIGTERM to this script before the limit: the member checkpoints, the task requeues.
+  s += "#SBATCH --signal=B:TERM@" + std::to_string(c.signal_before_s) + "\n";
+  s += "#SBATCH --requeue\n#SBATCH --open-mode=append\n";
+  s += "#SBATCH --output=" + adir + "/logs/slurm-%A_%a.out\n";
+  if (!c.partition.empty()) s += "#SBATCH --partition=" + c.partition + "\n";
+  for (const std::string& a : c.sbatch_args) s += "#SBATCH " + a + "\n";
+  s += "set -u\nbin='" + bin + "'\ndir='" + adir + "'\n";
+  s += "\"$bin\" sweep \"$dir\" --member \"$SLURM_ARRAY_TASK_ID\" --threads-per-job " +
+       std::to_string(threads) + " &\nchild=$!\n";
+  s += "trap 'kill -TERM $child 2>/dev/null' TERM\n";
+  s += "wait $child; status=$?\n";
+  s += "while kill -0 $child 2>/dev/null; do wait $child; status=$?; done\n";
+  s += "if \"$bin\" sweep \"$dir\" --member \"$SLURM_ARRAY_TASK_ID\" --check; then exit 0; fi\n";
+  s += "echo \"member $SLURM_ARRAY_TASK_ID stopped (status $status); requeueing\"\n";
+  s += "scontrol requeue \"${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID}\"\n";
+  return s;
+}
+
+}  // namespace
+
+int run_sweep_command(const SweepCommand& c) {
+  const std::string bin = shearcell_binary();
+  if (c.status) return print_status(c.target);
+  if (c.summary) return write_summary(c.target);
+  if (c.member >= 0) {
+    const auto members = read_members(c.target);
+    const auto k = static_cast<std::size_t>(c.member);
+    if (c.threads_per_job < 0) {  // --check: is there nothing left to do for this member?
+      if (k >= members.size()) throw InputError("no member " + std::to_string(k));
+      const std::string s = member_status(c.target, members[k]).state;
+      return s == "finished" || s == "unstable" || s == "failed" ? 0 : 1;
+    }
+    return run_member(c.target, k, c.threads_per_job > 0 ? c.threads_per_job : 1, bin);
+  }
+  if (c.out_dir.empty()) throw InputError("sweep: --out DIR is required to run a sweep");
+  const SweepFile sweep = load_sweep(c.target);
+  if (c.slurm) {
+    for (const SweepMember& m : sweep.members)
+      if (!m.base.empty())
+        throw InputError(c.target +
+                         ": branch scans are not yet submitted to Slurm; run them "
+                         "locally (shearcell sweep without --slurm)");
+    prepare_sweep_dir(sweep, c.out_dir);
+    const int threads = c.threads_per_job > 0
+                            ? c.threads_per_job
+                            : (sweep.threads_per_job > 0 ? sweep.threads_per_job : 1);
+    const std::string script = (fs::path(c.out_dir) / "sweep.sbatch").string();
+    std::ofstream(script) << sbatch_script(c, c.out_dir, sweep.members.size(), threads, bin);
+    std::cout << "sbatch_script = " << script << "\n";
+    if (c.dry_run) return 0;
+    const std::string cmd = "sbatch --parsable '" + script + "'";
+    FILE* p = popen(cmd.c_str(), "r");
+    if (!p) throw InputError("sbatch: cannot run");
+    char buf[256] = "";
+    const bool got = std::fgets(buf, sizeof buf, p) != nullptr;
+    const int rc = pclose(p);
+    if (!got || rc != 0) throw InputError("sbatch failed to submit " + script);
+    std::string id = buf;
+    while (!id.empty() && (id.back() == '\n' || id.back() == '\r')) id.pop_back();
+    std::cout << "slurm_job_id = " << id << "\n";
+    return 0;
+  }
+  SweepOptions o;
+  o.out_dir = c.out_dir;
+  o.jobs = c.jobs;
+  o.threads_per_job = c.threads_per_job;
+  o.retry_failed = c.retry_failed;
+  o.binary = bin;
+  o.progress = &std::cerr;
+  const int rc = run_sweep(sweep, o);
+  print_status(c.out_dir);
+  if (rc == 130) {
+    std::cerr << "sweep stopped; every member checkpointed. Run the same command to go on.\n";
+    return 0;
+  }
+  write_summary(c.out_dir);
+  return rc;
+}
+
+}  // namespace shearcell

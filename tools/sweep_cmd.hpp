@@ -1,0 +1,22 @@
+#pragma once
+// The `shearcell sweep` command: local runs, Slurm job arrays, --status and --summary.
+#include <string>
+#include <vector>
+
+namespace shearcell {
+
+struct SweepCommand {
+  std::string target;  // SWEEP.toml, or DIR for --status, --summary, --member
+  std::string out_dir;
+  int jobs = 0, threads_per_job = 0;
+  bool retry_failed = false, status = false, summary = false;
+  long member = -1;  // a Slurm array task: run or resume this member
+  bool slurm = false, dry_run = false;
+  std::string partition, time_limit = "24:00:00";
+  int signal_before_s = 120;
+  std::vector<std::string> sbatch_args;
+};
+
+int run_sweep_command(const SweepCommand& command);
+
+}  // namespace shearcell
