@@ -237,10 +237,23 @@ int run_member(const std::string& dir, std::size_t index, int threads, const std
           })).state != "finished")
     throw InputError(m.name + ": its base run " + m.base + " has not finished");
   const std::string log = (fs::path(dir) / "logs" / (m.name + ".log")).string();
+  // SIGINT/SIGTERM (a scheduler's warning) go on to the member, which checkpoints; this
+  // process returns only when the member has stopped and released its directory.
+  struct sigaction sa {}, old_int{}, old_term{};
+  sa.sa_handler = on_sweep_signal;
+  sigemptyset(&sa.sa_mask);
+  g_stop = 0;
+  sigaction(SIGINT, &sa, &old_int);
+  sigaction(SIGTERM, &sa, &old_term);
   const pid_t pid = spawn_logged(member_command(dir, m, st, threads, binary), log);
   int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  bool forwarded = false;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) break;
+    if (g_stop && !forwarded) forwarded = kill(pid, SIGTERM) == 0;
   }
+  sigaction(SIGINT, &old_int, nullptr);
+  sigaction(SIGTERM, &old_term, nullptr);
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 

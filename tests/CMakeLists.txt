@@ -34,3 +34,8 @@ add_test(NAME vtk_export
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_vtk.py
                  $<TARGET_FILE:shearcell> ${CMAKE_BINARY_DIR}/plugins
                  ${CMAKE_CURRENT_SOURCE_DIR}/data/small_cell.toml)
+# A real single-node Slurm cluster (its own munged, slurmctld, slurmd): about 1.5 min.
+add_test(NAME slurm_sweep
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_slurm_sweep.sh
+                 $<TARGET_FILE:shearcell> ${CMAKE_SOURCE_DIR})
+set_tests_properties(slurm_sweep PROPERTIES TIMEOUT 600)

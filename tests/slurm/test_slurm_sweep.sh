@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# A real Slurm in the tests (issue 9): starts a single-node cluster (cluster.sh), submits a
+# 3-member sweep of small cells as a job array whose time limit stops the long member, so
+# its task checkpoints on Slurm's warning signal and requeues itself, and checks that every
+# member ends with the state hashes of the same sweep run locally. Stops its daemons and
+# removes its files whether it passes or fails.
+#   usage: test_slurm_sweep.sh SHEARCELL SOURCE_DIR
+set -u
+bin=$1
+src=$2
+work=$(mktemp -d /tmp/shearcell-slurm-XXXXXX)
+cleanup() {
+  [ -n "${jobid:-}" ] && scancel "$jobid" 2>/dev/null
+  bash "$src/tests/slurm/cluster.sh" stop "$work/cluster"
+  rm -rf "$work"
+}
+trap cleanup EXIT
+failed=0
+passed=0
+check() {  # check DESCRIPTION COMMAND...
+  local what=$1
+  shift
+  if "$@"; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL: $what"; fi
+}
+
+bash "$src/tests/slurm/cluster.sh" start "$work/cluster" || exit 1
+export SLURM_CONF=$work/cluster/slurm.conf
+cd "$work"
+for k in a b; do sed 's/^until = .*/until = 2.0/' "$src/tests/data/sweep/cell_$k.toml" > "cell_$k.toml"; done
+# About 50 s of computing on one core: longer than the time Slurm grants before its signal
+# (the limit is 1 min, the warning 50 s before it; Slurm checks limits every 30 s or so).
+sed 's/^until = .*/until = 100.0/' "$src/tests/data/sweep/cell_c.toml" > cell_long.toml
+printf '[sweep]\nconfigs = ["cell_*.toml"]\n' > sweep.toml
+
+start=$SECONDS
+"$bin" sweep sweep.toml --out on-slurm --slurm --time 00:01:00 --signal-before 50 > submit.out 2>&1
+jobid=$(sed -n 's/^slurm_job_id = //p' submit.out)
+check "sbatch accepted the sweep" test -n "$jobid"
+# Wait for the array; a requeued task would wait 2 min for its BeginTime (Slurm's default
+# after a requeue): release it at once.
+while [ -n "$jobid" ] && squeue -h -j "$jobid" 2>/dev/null | grep -q .; do
+  squeue -h -j "$jobid" -t PD -o "%i %r" | awk '$2 == "BeginTime" {print $1}' |
+    while read -r task; do scontrol update JobId="$task" StartTime=now; done
+  if [ $((SECONDS - start)) -gt 400 ]; then echo "FAIL: the array did not finish in 400 s"; squeue; break; fi
+  sleep 2
+done
+echo "slurm sweep: $((SECONDS - start)) s"
+"$bin" sweep on-slurm --status
+"$bin" sweep sweep.toml --out local --jobs 2 > local.out 2>&1
+check "the local sweep finished" grep -q "finished = 3" local.out
+
+hashes() {  # hashes RUN: "step hash" of every checkpoint, and "end hash"
+  sed -n 's/.*"type":"checkpoint_written","step":\([0-9]*\),.*"state_hash":"\([0-9a-f]*\)".*/\1 \2/p' "$1/events.jsonl" | sort -u
+  sed -n 's/.*"type":"run_finished",.*"state_hash":"\([0-9a-f]*\)".*/end \1/p' "$1/events.jsonl"
+}
+for m in cell_a cell_b cell_long; do
+  check "$m finished on Slurm" grep -q '"type":"run_finished"' "on-slurm/$m/events.jsonl"
+  check "$m: every checkpoint and the end as in the local sweep" \
+    test -z "$(comm -23 <(hashes "local/$m" | sort) <(hashes "on-slurm/$m" | sort))"
+done
+check "the long member was stopped by Slurm's signal and requeued" \
+  grep -q "requeueing" on-slurm/logs/slurm-*_2.out
+check "it checkpointed when stopped" grep -q '"type":"stopped"' on-slurm/cell_long/events.jsonl
+check "and resumed" grep -q '"type":"resumed"' on-slurm/cell_long/events.jsonl
+echo "slurm: $passed passed, $failed failed"
+[ "$failed" -eq 0 ] && [ "$passed" -ge 10 ]
