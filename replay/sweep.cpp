@@ -140,6 +140,10 @@ void prepare_sweep_dir(const SweepFile& sweep, const std::string& dir) {
     std::ofstream(fs::path(dir) / "sweep.toml") << read_text_file(sweep.path);
   }
   fs::create_directories(fs::path(dir) / "logs");
+  char every[64];
+  std::snprintf(every, sizeof every, "%.17g", sweep.window_every_s);
+  write_file_atomic((fs::path(dir) / "analysis.txt").string(),
+                    "window = " + sweep.window + "\nevery = " + every + "\n");
 }
 
 std::vector<SweepMember> read_members(const std::string& dir) {
@@ -239,7 +243,8 @@ int run_member(const std::string& dir, std::size_t index, int threads, const std
   const std::string log = (fs::path(dir) / "logs" / (m.name + ".log")).string();
   // SIGINT/SIGTERM (a scheduler's warning) go on to the member, which checkpoints; this
   // process returns only when the member has stopped and released its directory.
-  struct sigaction sa {}, old_int{}, old_term{};
+  struct sigaction sa {
+  }, old_int{}, old_term{};
   sa.sa_handler = on_sweep_signal;
   sigemptyset(&sa.sa_mask);
   g_stop = 0;

@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <filesystem>
@@ -65,7 +66,8 @@ void require_same_results(const std::string& whole, const std::string& other) {
 TEST_CASE("a sweep killed mid-way and run again ends with the hashes of an uninterrupted one",
           "[sweep]") {
   test::TempDir dir;
-  const std::string file = sweep_file(dir, "three.toml", "");
+  const std::string file =
+      sweep_file(dir, "three.toml", "[analysis]\nwindow = \"1.5:2.5\"\nevery = 0.5\n");
   const auto whole = test::run_cli({"sweep", file, "--out", dir / "whole", "--jobs", "2"});
   INFO(whole.err);
   REQUIRE(whole.status == 0);
@@ -110,6 +112,10 @@ TEST_CASE("a sweep killed mid-way and run again ends with the hashes of an unint
   require_same_results(dir / "whole", killed);
   CHECK(test::run_cli({"sweep", killed, "--status"}).out.find("finished = 3") != std::string::npos);
   CHECK(test::read_text(killed + "/summary.csv").find("cell_b,0.699562") != std::string::npos);
+  // Relaxation windows of 0.5 s from the end of compression (1 s) to 2.5 s: 3 per member.
+  const std::string rel = test::read_text(killed + "/relaxation.csv");
+  CHECK(std::count(rel.begin(), rel.end(), '\n') == 1 + 3 * 3);
+  CHECK(rel.find("cell_c,2,2.5,") != std::string::npos);
   // A rerun of a finished sweep has nothing to do.
   CHECK(test::run_cli({"sweep", file, "--out", killed}).status == 0);
   require_same_results(dir / "whole", killed);

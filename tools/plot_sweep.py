@@ -21,6 +21,14 @@ NU_C, NU_B = 0.793, 0.810
 MARKERS = {"sub-critical": "v", "shear flow": "o", "blocked": "s"}
 
 
+def eb(ax, x, y, e, **kw):
+    """errorbar over the finite points only (a window may have no band width)."""
+    x, y, e = (np.asarray(v, dtype=float) for v in (x, y, e))
+    ok = np.isfinite(x) & np.isfinite(y)
+    if ok.any():
+        ax.errorbar(x[ok], y[ok], yerr=np.where(np.isfinite(e[ok]), e[ok], 0.0), **kw)
+
+
 def paper_regime(nu):
     return "sub-critical" if nu < NU_C else ("blocked" if nu >= NU_B else "shear flow")
 
@@ -43,8 +51,8 @@ def main(path, out):
         for regime, marker in MARKERS.items():
             sel = [r for r in rows if r["regime"] == regime]
             if sel:
-                ax.errorbar([f(r["nu_check"]) for r in sel], [f(r[key]) for r in sel],
-                            yerr=[f(r[key + "_err"]) for r in sel], fmt=marker, ms=8, capsize=3,
+                eb(ax, [f(r["nu_check"]) for r in sel], [f(r[key]) for r in sel],
+                            [f(r[key + "_err"]) for r in sel], fmt=marker, ms=8, capsize=3,
                             label=f"measured: {regime}")
         ax.axvspan(min(nus + [NU_C]) - 0.002, NU_C, color="tab:blue", alpha=0.08)
         ax.axvspan(NU_B, max(nus + [NU_B]) + 0.002, color="tab:red", alpha=0.08)
@@ -72,8 +80,8 @@ def main(path, out):
             for nu in nus:
                 sel = sorted([r for r in rows if round(f(r["nu_check"]), 4) == nu],
                              key=lambda r: f(r["omega_rad_s"]))
-                ax.errorbar([f(r["omega_rad_s"]) for r in sel], [f(r[key]) for r in sel],
-                            yerr=[f(r[key + "_err"]) for r in sel], fmt="o-", capsize=3,
+                eb(ax, [f(r["omega_rad_s"]) for r in sel], [f(r[key]) for r in sel],
+                            [f(r[key + "_err"]) for r in sel], fmt="o-", capsize=3,
                             label=rf"$\bar\nu$ = {nu:.3f}")
             ax.set_xscale("log")
             ax.set_ylabel(label)
@@ -85,7 +93,39 @@ def main(path, out):
         plt.close(fig)
 
 
+def relaxation(out):
+    path = os.path.join(out, "relaxation.csv")
+    if not os.path.exists(path):
+        return
+    rows = list(csv.DictReader(open(path)))
+    if not rows:
+        return
+    fig, axes = plt.subplots(2, 1, figsize=(8.5, 8), sharex=True)
+    for i, member in enumerate(sorted({r["member"] for r in rows})):
+        colour = f"C{i % 10}"
+        sel = [r for r in rows if r["member"] == member]
+        rot = [f(r["rotations"]) for r in sel]
+        eb(axes[0], rot, [f(r["band_width_velocity_d"]) for r in sel],
+                         [f(r["band_width_velocity_d_err"]) for r in sel], fmt="o-",
+                         capsize=3, color=colour, label=f"{member}: from the velocity")
+        eb(axes[0], rot, [f(r["band_width_density_d"]) for r in sel],
+                         [f(r["band_width_density_d_err"]) for r in sel], fmt="s--",
+                         capsize=3, color=colour, label=f"{member}: from the density")
+        eb(axes[1], rot, [f(r["v0"]) for r in sel], [f(r["v0_err"]) for r in sel],
+                         fmt="o-", capsize=3, color=colour, label=member)
+    axes[0].set_ylabel(r"band width ($d$)")
+    axes[1].set_ylabel(r"$v_0$")
+    axes[1].set_xlabel("wheel rotations at the end of the window")
+    axes[0].legend(fontsize=10)
+    axes[1].legend(fontsize=10)
+    fig.suptitle("relaxation of the shear band", fontsize=14)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "sweep_relaxation.png"), dpi=110)
+    plt.close(fig)
+
+
 if __name__ == "__main__":
     if len(sys.argv) != 3:
         sys.exit(__doc__)
     main(sys.argv[1], sys.argv[2])
+    relaxation(sys.argv[2])

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -9,6 +10,7 @@
 #include <map>
 
 #include "analyze.hpp"
+#include "config.hpp"
 #include "input_error.hpp"
 #include "plot_script.hpp"
 #include "run_dir.hpp"
@@ -47,13 +49,15 @@ int print_status(const std::string& dir) {
 
 int write_summary(const std::string& dir) {
   const auto members = read_members(dir);
+  // The sweep file's analysis settings, as prepare_sweep_dir wrote them.
   std::string window = "180:360";
+  double every = 0.0;
   {
-    // The sweep file's analysis window, as copied into DIR.
-    std::ifstream in(fs::path(dir) / "sweep.toml");
-    for (std::string l; std::getline(in, l);)
-      if (l.rfind("window", 0) == 0 && l.find('"') != std::string::npos)
-        window = l.substr(l.find('"') + 1, l.rfind('"') - l.find('"') - 1);
+    std::ifstream in(fs::path(dir) / "analysis.txt");
+    for (std::string l; std::getline(in, l);) {
+      if (l.rfind("window = ", 0) == 0) window = l.substr(9);
+      if (l.rfind("every = ", 0) == 0) every = std::stod(l.substr(8));
+    }
   }
   std::ofstream out(fs::path(dir) / "summary.csv");
   out << "member,nu_check,omega_rad_s,regime,v0,v0_err,lambda_d,lambda_d_err,"
@@ -82,6 +86,37 @@ int write_summary(const std::string& dir) {
     out << "," << st.state << "," << st.state_hash << "\n";
   }
   out.close();
+  if (every > 0.0) {
+    // Relaxation: the shear band in consecutive windows of `every` seconds over each run.
+    std::ofstream rel(fs::path(dir) / "relaxation.csv");
+    rel << "member,window_start_s,window_end_s,rotations,v0,v0_err,lambda_d,band_width_velocity_d,"
+           "band_width_velocity_d_err,band_width_density_d,band_width_density_d_err\n";
+    for (const SweepMember& m : members) {
+      const MemberStatus st = member_status(dir, m);
+      if (st.state != "finished") continue;
+      const std::string run = (fs::path(dir) / m.name).string();
+      const Config c = load_config(run + "/config.toml");
+      for (double t0 = c.protocol.compress_duration_s; t0 + every <= st.time_s + 1e-9;
+           t0 += every) {
+        AnalyzeOptions opt;
+        char w[96];
+        std::snprintf(w, sizeof w, "%.10g:%.10g", t0, t0 + every);
+        opt.window = w;
+        opt.plots = false;
+        std::map<std::string, std::string> k;
+        for (const auto& [key, v] : analyze_run(run, opt)) k[key] = v;
+        rel << m.name << "," << t0 << "," << t0 + every << ","
+            << c.protocol.shear_omega_rad_s * (t0 + every - c.protocol.compress_duration_s) /
+                   (2 * M_PI);
+        for (const char* col :
+             {"v0", "v0_err", "lambda_d", "band_width_velocity_d", "band_width_velocity_d_err",
+              "band_width_density_d", "band_width_density_d_err"})
+          rel << "," << k[col];
+        rel << "\n";
+      }
+    }
+    std::cout << "relaxation = " << dir << "/relaxation.csv\n";
+  }
   std::cout << "summary = " << dir << "/summary.csv\nanalyzed = " << done << "\n";
   if (done > 0 && run_plot_script("plot_sweep.py", {dir + "/summary.csv", dir}) != 0)
     throw InputError("tools/plot_sweep.py could not draw the sweep's figures");
