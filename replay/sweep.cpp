@@ -51,6 +51,29 @@ extern "C" void on_sweep_signal(int) {
   g_stop = 1;
 }
 
+// SIGINT and SIGTERM set g_stop while it lives (then the old handlers come back).
+class StopSignals {
+ public:
+  StopSignals() {
+    struct sigaction sa {};
+    sa.sa_handler = on_sweep_signal;
+    sigemptyset(&sa.sa_mask);
+    g_stop = 0;
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~StopSignals() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  struct sigaction old_int_ {
+  }, old_term_{};
+};
+
 std::vector<std::string> member_command(const std::string& dir, const SweepMember& m,
                                         const MemberStatus& st, int threads,
                                         const std::string& binary) {
@@ -243,13 +266,7 @@ int run_member(const std::string& dir, std::size_t index, int threads, const std
   const std::string log = (fs::path(dir) / "logs" / (m.name + ".log")).string();
   // SIGINT/SIGTERM (a scheduler's warning) go on to the member, which checkpoints; this
   // process returns only when the member has stopped and released its directory.
-  struct sigaction sa {
-  }, old_int{}, old_term{};
-  sa.sa_handler = on_sweep_signal;
-  sigemptyset(&sa.sa_mask);
-  g_stop = 0;
-  sigaction(SIGINT, &sa, &old_int);
-  sigaction(SIGTERM, &sa, &old_term);
+  const StopSignals guard;
   const pid_t pid = spawn_logged(member_command(dir, m, st, threads, binary), log);
   int status = 0;
   bool forwarded = false;
@@ -257,8 +274,6 @@ int run_member(const std::string& dir, std::size_t index, int threads, const std
     if (errno != EINTR) break;
     if (g_stop && !forwarded) forwarded = kill(pid, SIGTERM) == 0;
   }
-  sigaction(SIGINT, &old_int, nullptr);
-  sigaction(SIGTERM, &old_term, nullptr);
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
@@ -273,13 +288,7 @@ int run_sweep(const SweepFile& sweep, const SweepOptions& opt) {
                why);
   if (opt.progress) *opt.progress << "sweep: " << members.size() << " members; " << why << "\n";
 
-  struct sigaction sa {
-  }, old_int{}, old_term{};
-  sa.sa_handler = on_sweep_signal;
-  sigemptyset(&sa.sa_mask);
-  g_stop = 0;
-  sigaction(SIGINT, &sa, &old_int);
-  sigaction(SIGTERM, &sa, &old_term);
+  const StopSignals guard;
 
   std::map<std::string, std::string> state;  // name -> state at the start or as it ended
   for (const SweepMember& m : members) {
@@ -333,8 +342,6 @@ int run_sweep(const SweepFile& sweep, const SweepOptions& opt) {
     if (opt.progress)
       *opt.progress << "sweep: " << m.name << " " << s << " (exit " << code << ")\n";
   }
-  sigaction(SIGINT, &old_int, nullptr);
-  sigaction(SIGTERM, &old_term, nullptr);
   if (g_stop) return 130;
   for (const auto& [name, s] : state) any_failed = any_failed || s == "failed";
   return any_failed ? 1 : 0;
