@@ -165,6 +165,20 @@ TEST_CASE("a Slurm sweep script asks for a warning signal and requeues itself", 
   CHECK(script.find("#SBATCH --partition=debug") != std::string::npos);
   CHECK(script.find("scontrol requeue") != std::string::npos);
   CHECK(script.find("--member \"$SLURM_ARRAY_TASK_ID\"") != std::string::npos);
+  CHECK(!fs::exists(dir / "s/sweep_branches.sbatch"));
+  // A branch scan: its members in a second array, after the first.
+  const std::string scan =
+      sweep_file(dir, "scan.toml",
+                 "[branch]\nat = 1.5\nkey = \"shear.omega\"\nvalues = [0.05, 0.2]\n"
+                 "until = 2.0\n");
+  REQUIRE(test::run_cli({"sweep", scan, "--out", dir / "scan", "--slurm", "--dry-run"}).status ==
+          0);
+  CHECK(test::read_text(dir / "scan/sweep.sbatch").find("#SBATCH --array=0-2") !=
+        std::string::npos);
+  CHECK(test::read_text(dir / "scan/sweep_branches.sbatch").find("#SBATCH --array=3-8") !=
+        std::string::npos);
+  CHECK(test::read_text(dir / "scan/members.tsv").find("cell_b-shear.omega-0.2\tbranch") !=
+        std::string::npos);
   // A task runs one member, as the array would, and --check says when it is done.
   CHECK(test::run_cli({"sweep", dir / "s", "--member", "1", "--check"}).status == 1);
   CHECK(test::run_cli({"sweep", dir / "s", "--member", "1", "--threads-per-job", "1"}).status == 0);

@@ -25,7 +25,7 @@ def main(out, dirs):
     for d in dirs:
         s = summary(os.path.join(d, "summary.toml"))
         runs.append((float(s["nu_check"]), s, table(os.path.join(d, "profiles.csv"))))
-    runs.sort(key=lambda r: r[0])
+    runs.sort(key=lambda r: (r[0], float(r[1]["omega_rad_s"])))
     colours = plt.cm.viridis(np.linspace(0, 0.9, len(runs)))
     for name, col, ylabel, log in (("compare_density.png", "nu", r"packing fraction $\nu$", False),
                                    ("compare_velocity.png", "v_theta_norm", r"$v_\theta/(\Omega R)$", True),
@@ -35,7 +35,7 @@ def main(out, dirs):
             y, e = p[col], p[col + "_err"]
             ok = y > 0 if log else np.isfinite(y)
             ax.errorbar(p["x_d"][ok], y[ok], yerr=e[ok], fmt="o-", ms=4, capsize=2, color=c,
-                        label=rf"$\bar\nu$ = {nu:.3f} ({s['regime']})")
+                        label=rf"$\bar\nu$ = {nu:.3f}, $\Omega$ = {s['omega_rad_s']} ({s['regime']})")
         if log:
             ax.set_yscale("log")
         ax.set_xlabel(X_LABEL)

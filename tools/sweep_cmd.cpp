@@ -120,15 +120,24 @@ int write_summary(const std::string& dir) {
   std::cout << "summary = " << dir << "/summary.csv\nanalyzed = " << done << "\n";
   if (done > 0 && run_plot_script("plot_sweep.py", {dir + "/summary.csv", dir}) != 0)
     throw InputError("tools/plot_sweep.py could not draw the sweep's figures");
+  // Every analysed member's profiles in one plot each (the paper's Figs. 4 and 5; for an
+  // Omega scan, rate (in)dependence).
+  std::vector<std::string> args = {dir};
+  for (const SweepMember& m : members)
+    if (fs::exists(fs::path(dir) / m.name / "analysis" / "summary.toml"))
+      args.push_back((fs::path(dir) / m.name / "analysis").string());
+  if (args.size() > 2 && run_plot_script("plot_compare.py", args) != 0)
+    throw InputError("tools/plot_compare.py could not draw the sweep's profiles");
   return 0;
 }
 
-std::string sbatch_script(const SweepCommand& c, const std::string& dir, std::size_t members,
-                          int threads, const std::string& bin) {
+// A job array over members [first, last] (their indices in members.tsv).
+std::string sbatch_script(const SweepCommand& c, const std::string& dir, std::size_t first,
+                          std::size_t last, int threads, const std::string& bin) {
   const std::string adir = fs::absolute(dir).string();
   std::string s = "#!/bin/bash\n# shearcell sweep as a Slurm job array: one task per member.\n";
   s += "#SBATCH --job-name=shearcell-sweep\n";
-  s += "#SBATCH --array=0-" + std::to_string(members - 1) + "\n";
+  s += "#SBATCH --array=" + std::to_string(first) + "-" + std::to_string(last) + "\n";
   s += "#SBATCH --cpus-per-task=" + std::to_string(threads) + "\n#SBATCH --ntasks=1\n";
   s += "#SBATCH --time=" + c.time_limit + "\n";
   // SIGTERM to this script before the limit: the member checkpoints, the task requeues.
@@ -168,29 +177,41 @@ int run_sweep_command(const SweepCommand& c) {
   if (c.out_dir.empty()) throw InputError("sweep: --out DIR is required to run a sweep");
   const SweepFile sweep = load_sweep(c.target);
   if (c.slurm) {
-    for (const SweepMember& m : sweep.members)
-      if (!m.base.empty())
-        throw InputError(c.target +
-                         ": branch scans are not yet submitted to Slurm; run them "
-                         "locally (shearcell sweep without --slurm)");
     prepare_sweep_dir(sweep, c.out_dir);
     const int threads = c.threads_per_job > 0
                             ? c.threads_per_job
                             : (sweep.threads_per_job > 0 ? sweep.threads_per_job : 1);
+    // Run members first; branch members (if any) in a second array that starts when every
+    // task of the first has completed successfully.
+    std::size_t runs = 0;
+    while (runs < sweep.members.size() && sweep.members[runs].base.empty()) ++runs;
     const std::string script = (fs::path(c.out_dir) / "sweep.sbatch").string();
-    std::ofstream(script) << sbatch_script(c, c.out_dir, sweep.members.size(), threads, bin);
+    const std::string branches = (fs::path(c.out_dir) / "sweep_branches.sbatch").string();
+    std::ofstream(script) << sbatch_script(c, c.out_dir, 0, runs - 1, threads, bin);
     std::cout << "sbatch_script = " << script << "\n";
+    if (runs < sweep.members.size()) {
+      std::ofstream(branches) << sbatch_script(c, c.out_dir, runs, sweep.members.size() - 1,
+                                               threads, bin);
+      std::cout << "sbatch_branches_script = " << branches << "\n";
+    }
     if (c.dry_run) return 0;
-    const std::string cmd = "sbatch --parsable '" + script + "'";
-    FILE* p = popen(cmd.c_str(), "r");
-    if (!p) throw InputError("sbatch: cannot run");
-    char buf[256] = "";
-    const bool got = std::fgets(buf, sizeof buf, p) != nullptr;
-    const int rc = pclose(p);
-    if (!got || rc != 0) throw InputError("sbatch failed to submit " + script);
-    std::string id = buf;
-    while (!id.empty() && (id.back() == '\n' || id.back() == '\r')) id.pop_back();
+    const auto submit = [&](const std::string& extra, const std::string& file) {
+      const std::string cmd = "sbatch --parsable " + extra + " '" + file + "'";
+      FILE* p = popen(cmd.c_str(), "r");
+      if (!p) throw InputError("sbatch: cannot run");
+      char buf[256] = "";
+      const bool got = std::fgets(buf, sizeof buf, p) != nullptr;
+      const int rc = pclose(p);
+      if (!got || rc != 0) throw InputError("sbatch failed to submit " + file);
+      std::string id = buf;
+      while (!id.empty() && (id.back() == '\n' || id.back() == '\r')) id.pop_back();
+      return id.substr(0, id.find(';'));
+    };
+    const std::string id = submit("", script);
     std::cout << "slurm_job_id = " << id << "\n";
+    if (runs < sweep.members.size())
+      std::cout << "slurm_branches_job_id = " << submit("--dependency=afterok:" + id, branches)
+                << "\n";
     return 0;
   }
   SweepOptions o;
