@@ -13,6 +13,10 @@ namespace shearcell {
 namespace fs = std::filesystem;
 
 namespace {
+constexpr const char* kKindMeaning = "0 free, 1 fixed, 2 wheel wall disk, 3 ring wall disk";
+}
+
+namespace {
 
 std::vector<double> interleave(const std::vector<double>& a, const std::vector<double>& b) {
   std::vector<double> v(2 * a.size());
@@ -83,10 +87,7 @@ std::string write_checkpoint(const std::string& path, const State& st, const Dis
     f.attr("/", "build_commit", build::commit);
     f.attr("/", "build_compiler", build::compiler);
     f.attr("/", "build_flags", build::flags);
-    f.attr("/", "contents",
-           "/state: what the step changes (the next step reads all of it); "
-           "/properties: per-disk constants of the scene; /config: the resolved config; "
-           "/events: the event log when this checkpoint was taken");
+    f.attr("/", "contents", kCheckpointContents);
     f.create_group("/state");
     f.attr("/state", "step", st.step);
     f.attr("/state", "time_s", st.time_s);
@@ -122,7 +123,7 @@ std::string write_checkpoint(const std::string& path, const State& st, const Dis
     for (std::size_t k = 0; k < kind.size(); ++k)
       kind[k] = static_cast<std::uint8_t>(props.kind[k]);
     f.write("/properties/kind", kind);
-    f.attr("/properties/kind", "meaning", "0 free, 1 fixed, 2 wheel wall disk, 3 ring wall disk");
+    f.attr("/properties/kind", "meaning", kKindMeaning);
     f.write_text("/config", config_toml);
     f.write_text("/events", events);
     f.close();
@@ -140,6 +141,8 @@ Checkpoint read_checkpoint(const std::string& path, bool verify_hash) {
       throw CheckpointError(path + ": not a shearcell checkpoint (format '" +
                             f.attr_string("/", "format") + "')");
     const std::uint64_t version = f.attr_u64("/", "format_version");
+    if (version == kCheckpointVersion && f.attr_string("/", "contents") != kCheckpointContents)
+      throw CheckpointError(path + ": its contents attribute is not this format's (damaged)");
     if (version != kCheckpointVersion)
       throw CheckpointError(path + ": checkpoint format version " + std::to_string(version) +
                             " is not supported by this build (it reads version " +
@@ -165,6 +168,8 @@ Checkpoint read_checkpoint(const std::string& path, bool verify_hash) {
     w.ramp_start_step = f.attr_u64("/state/walls", "ramp_start_step");
     w.ramp_steps = f.attr_u64("/state/walls", "ramp_steps");
     const auto kind = f.read_bytes("/properties/kind");
+    if (f.attr_string("/properties/kind", "meaning") != kKindMeaning)
+      throw CheckpointError(path + ": /properties/kind@meaning is not this format's (damaged)");
     const std::size_t n = kind.size();
     DiskProperties& p = c.props;
     p.radius_m = f.read_doubles("/properties/radius", n);

@@ -16,6 +16,10 @@ namespace shearcell {
 
 inline constexpr const char* kCheckpointFormat = "shearcell-checkpoint";
 inline constexpr std::uint64_t kCheckpointVersion = 1;
+inline constexpr const char* kCheckpointContents =
+    "/state: what the step changes (the next step reads all of it); "
+    "/properties: per-disk constants of the scene; /config: the resolved config; "
+    "/events: the event log when this checkpoint was taken";
 
 struct Checkpoint {
   State state;

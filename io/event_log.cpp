@@ -9,7 +9,10 @@
 #include <cstdio>
 #include <cstring>
 #include <ctime>
+#include <filesystem>
 #include <stdexcept>
+
+#include "checkpoint.hpp"
 
 namespace shearcell {
 namespace {
@@ -58,6 +61,7 @@ std::unique_ptr<EventLog> EventLog::continue_after(const std::string& path,
     throw std::runtime_error(path + ": cannot open the event log: " + std::strerror(errno));
   log->seq_ = check.events.size();
   if (!check.events.empty()) log->prev_ = line_hash(check.events.back().text);
+  log->write_head();
   return log;
 }
 
@@ -129,6 +133,41 @@ void EventLog::append(const std::string& type, std::uint64_t step, double time_s
   ::fsync(fd_);
   prev_ = line_hash(line);
   ++seq_;
+  write_head();
+}
+
+std::string event_head_path(const std::string& log_path) {
+  return (std::filesystem::path(log_path).parent_path() / "events.head").string();
+}
+
+void EventLog::write_head() const {
+  const std::string head = event_head_path(path_);
+  if (seq_ == 0) {
+    std::error_code ec;
+    std::filesystem::remove(head, ec);
+    return;
+  }
+  write_file_atomic(head,
+                    "{\"seq\":" + std::to_string(seq_ - 1) + ",\"hash\":\"" + prev_ + "\"}\n");
+}
+
+std::string check_event_head(const LogCheck& log, const std::string& head_text) {
+  if (head_text.empty() || !log.error.empty()) return "";
+  std::uint64_t seq = 0;
+  try {
+    seq = std::stoull(json_field(head_text, "seq"));
+  } catch (const std::exception&) {
+    return "events.head is not readable";
+  }
+  const std::string hash = json_field(head_text, "hash");
+  const std::size_t n = log.events.size();
+  if (seq + 1 == n && line_hash(log.events.back().text) == hash) return "";
+  if (seq + 2 == n && log.events.back().prev == hash) return "";  // crash between the writes
+  if (seq + 1 > n)
+    return "the log ends at line " + std::to_string(n) + " but events.head says it had " +
+           std::to_string(seq + 1) + " lines: lines were removed from its end";
+  return "line " + std::to_string(seq + 1) +
+         " differs from events.head: the last lines were edited or added";
 }
 
 }  // namespace shearcell

@@ -27,6 +27,7 @@ class EventLog {
   void append(const std::string& type, std::uint64_t step, double time_s,
               const std::string& state_hash, const JsonObject& payload = {});
   std::uint64_t next_seq() const { return seq_; }
+  void write_head() const;
 
  private:
   int fd_ = -1;
@@ -52,5 +53,14 @@ struct LogCheck {
 
 // Parse events.jsonl text and verify sequence numbers and the hash chain.
 LogCheck check_event_log(const std::string& text);
+
+// The chain protects every line but the last; DIR/events.head (written after each append:
+// the last line's sequence number and hash) protects the end. Empty when `head_text` is
+// empty (no head file) or agrees; a log one line past its head whose line continues the
+// chain is a crash between the two writes, and agrees.
+std::string check_event_head(const LogCheck& log, const std::string& head_text);
+
+// Where the head of the log at `log_path` lives.
+std::string event_head_path(const std::string& log_path);
 
 }  // namespace shearcell

@@ -20,11 +20,7 @@ FrameSegment::FrameSegment(const std::string& dir, std::uint64_t first_step, std
   file_.attr("/", "format", kFramesFormat);
   file_.attr("/", "format_version", kFramesVersion);
   file_.attr("/", "first_step", first_step);
-  file_.attr(
-      "/", "contents",
-      "per frame: position [frame, disk, xy] m, velocity [frame, disk, xy] m/s, spin [frame, disk] "
-      "rad/s counter-clockwise, step, time_s, state_hash (XXH64 of the full state, as printed in "
-      "hex)");
+  file_.attr("/", "contents", kFramesContents);
   file_.create_series("/position", H5T_IEEE_F64LE, disks, 2);
   file_.create_series("/velocity", H5T_IEEE_F64LE, disks, 2);
   file_.create_series("/spin", H5T_IEEE_F64LE, disks, 0);
@@ -70,8 +66,17 @@ std::vector<Frame> read_frames(const std::string& dir, bool with_data) {
     const Hdf5File f = Hdf5File::open_read(path.string());
     if (f.attr_string("/", "format") != kFramesFormat)
       throw Hdf5Error(path.string() + ": not a shearcell frame segment");
+    if (f.attr_u64("/", "format_version") != kFramesVersion ||
+        f.attr_string("/", "contents") != kFramesContents)
+      throw Hdf5Error(path.string() +
+                      ": its format version or contents attribute is not this "
+                      "build's (damaged or foreign frame segment)");
     std::size_t n = 0, n_time = 0, n_hash = 0;
     const auto steps = f.read_series_u64("/step", n);
+    unsigned long long named = 0;
+    std::sscanf(path.filename().string().c_str(), "segment_%llu.h5", &named);
+    if (f.attr_u64("/", "first_step") != named || (n > 0 && steps[0] != named))
+      throw Hdf5Error(path.string() + ": its first_step, file name and first frame disagree");
     const auto times = f.read_series_doubles("/time_s", 1, 0, n_time);
     const auto hashes = f.read_series_u64("/state_hash", n_hash);
     if (n_time != n || n_hash != n) throw Hdf5Error(path.string() + ": frame counts differ");

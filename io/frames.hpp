@@ -15,6 +15,10 @@ namespace shearcell {
 
 inline constexpr const char* kFramesFormat = "shearcell-frames";
 inline constexpr std::uint64_t kFramesVersion = 1;
+inline constexpr const char* kFramesContents =
+    "per frame: position [frame, disk, xy] m, velocity [frame, disk, xy] m/s, spin [frame, disk] "
+    "rad/s counter-clockwise, step, time_s, state_hash (XXH64 of the full state, as printed in "
+    "hex)";
 
 class FrameSegment {
  public:

@@ -154,7 +154,12 @@ std::vector<std::uint8_t> Hdf5File::read_bytes(const std::string& name) const {
   std::vector<std::uint8_t> v(static_cast<std::size_t>(n < 0 ? 0 : n));
   if (H5Dread(ds.get(), H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
     fail("dataset " + name + " cannot be read (corrupt data?)");
-  v.resize(std::min<std::size_t>(v.size(), attr_u64(name, "length")));
+  const std::uint64_t length = attr_u64(name, "length");
+  // Written as max(1, length) bytes (an empty text is one 0 byte): anything else is damage.
+  if (length > v.size() || (length < v.size() && !(length == 0 && v.size() == 1)))
+    fail("dataset " + name + " holds " + std::to_string(v.size()) +
+         " bytes but its length attribute says " + std::to_string(length));
+  v.resize(length);
   return v;
 }
 

@@ -42,8 +42,7 @@ Scenario restore_scenario(const Config& c, const State& state, const DiskPropert
     return {Simulation(c.model, props, std::move(walls), state),
             couette_plan(c.protocol, c.couette.ring_radius_m, c.model.dt_s)};
   }
-  return {Simulation(c.model, props, WallGeometry{}, state),
-          particles_plan()};
+  return {Simulation(c.model, props, WallGeometry{}, state), particles_plan()};
 }
 
 std::vector<std::pair<std::string, std::string>> check_report(const Config& c) {

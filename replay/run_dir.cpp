@@ -83,6 +83,9 @@ RunRecord read_run_record(const std::string& dir) {
   r.dir = dir;
   r.log_text = read_text_file((root / "events.jsonl").string());
   r.log = check_event_log(r.log_text);
+  if (r.log.error.empty())
+    r.log.error =
+        check_event_head(r.log, read_text_file(event_head_path((root / "events.jsonl").string())));
   if (r.log.events.empty())
     throw InputError((root / "events.jsonl").string() + ": no readable first event" +
                      (r.log.error.empty() ? "" : " (" + r.log.error + ")"));

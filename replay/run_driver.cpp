@@ -237,11 +237,15 @@ std::unique_ptr<Run> Run::resume(const std::string& dir, double until_s,
   const std::string log_text = read_file(root / "events.jsonl");
   const LogCheck log = check_event_log(log_text);
   std::string notes;
+  const std::string head_error =
+      check_event_head(log, read_file(event_head_path((root / "events.jsonl").string())));
+  if (!head_error.empty()) notes += "warning: events.jsonl: " + head_error + "\n";
   // Newest checkpoint first; a damaged one is reported and the previous one is used.
   std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(root / "checkpoints"))
     if (e.path().extension() == ".h5") files.push_back(e.path());
   std::sort(files.rbegin(), files.rend());
+  bool config_mismatch = false;
   for (const fs::path& file : files) {
     Checkpoint c;
     try {
@@ -277,11 +281,13 @@ std::unique_ptr<Run> Run::resume(const std::string& dir, double until_s,
         ++keep;
     }
     const std::string toml = read_file(root / "config.toml");
-    if (toml != c.config_toml)
-      throw InputError(
-          (root / "config.toml").string() +
-          ": differs from the config the run was started with; a run's config cannot change "
-          "on resume (branch the run instead)");
+    if (toml != c.config_toml) {
+      // Either config.toml was changed (then no checkpoint matches it) or this checkpoint's
+      // copy of the config was damaged (then an older one matches).
+      notes += "warning: skipping " + file.string() + ": its config differs from config.toml\n";
+      config_mismatch = true;
+      continue;
+    }
     Config config = load_config((root / "config.toml").string());
     if (until_s > 0.0) {
       char buf[64];
@@ -311,7 +317,7 @@ std::unique_ptr<Run> Run::resume(const std::string& dir, double until_s,
     run->config_toml_ = toml;  // the run's config stays the one it was started with
     std::string kept;
     for (std::size_t k = 0; k < keep; ++k) kept += log.events[k].text + "\n";
-    const bool crashed = keep < log.events.size() || !log.error.empty();
+    const bool crashed = keep < log.events.size() || !log.error.empty() || !head_error.empty();
     run->log_ = EventLog::continue_after((root / "events.jsonl").string(), kept);
     remove_segments_from((root / "frames").string(), c.state.step);
     for (const auto& e : fs::directory_iterator(root / "checkpoints"))
@@ -330,11 +336,11 @@ std::unique_ptr<Run> Run::resume(const std::string& dir, double until_s,
                    .add("threads", options.threads)
                    .add("checkpoint_build", c.build_commit + " " + c.build_compiler)
                    .add("this_build", std::string(build::commit) + " " + build::compiler));
-    if (c.build_commit != build::commit || c.build_compiler != build::compiler ||
-        c.build_flags != build::flags)
-      notes += "warning: the checkpoint was written by build " + c.build_commit + " (" +
-               c.build_compiler + "); this is " + build::commit + " (" + build::compiler +
-               "): results may differ from the run that never stopped\n";
+    if (c.build_version != build::version || c.build_commit != build::commit ||
+        c.build_compiler != build::compiler || c.build_flags != build::flags)
+      notes += "warning: the checkpoint was written by build " + c.build_version + " " +
+               c.build_commit + " (" + c.build_compiler + "); this is " + build::commit + " (" +
+               build::compiler + "): results may differ from the run that never stopped\n";
     if (until_s > 0.0 && until_s != old_until)
       run->event("parameter_changed",
                  JsonObject().add("key", "until_s").add("from", old_until).add("to", until_s));
@@ -345,6 +351,10 @@ std::unique_ptr<Run> Run::resume(const std::string& dir, double until_s,
     run->notes_ = notes;
     return run;
   }
+  if (config_mismatch)
+    throw InputError((root / "config.toml").string() +
+                     ": differs from the config the run was started with; a run's config "
+                     "cannot change on resume (branch the run instead)");
   throw InputError(notes + dir + ": no valid checkpoint to resume from");
 }
 

@@ -72,6 +72,8 @@ std::string first_difference(const State& rec, const State& rep) {
 std::string frame_difference(const Frame& f, const State& s) {
   const DiskState& d = s.disks;
   if (f.spin.size() != d.size()) return "disk count differs";
+  if (std::memcmp(&f.time_s, &s.time_s, sizeof(double)) != 0)
+    return "time_s: recorded " + g17(f.time_s) + ", replayed " + g17(s.time_s);
   const auto diff = [](std::size_t k, const char* what, double a, double b) {
     return "disk " + std::to_string(k) + " " + what + ": recorded " + g17(a) + ", replayed " +
            g17(b);
@@ -271,11 +273,11 @@ ReplayReport replay_run(const std::string& dir, const ReplayOptions& opt) {
               "recorded hash " + c->state_hash + ", the event log says " + lc.state_hash);
     if (c && c->config_toml != config_toml)
       finding(lc.step, lc.time_s, lc.file, "its config differs from config.toml");
-    if (c && (c->build_commit != build::commit || c->build_compiler != build::compiler ||
-              c->build_flags != build::flags)) {
-      const std::string w = "written by build " + c->build_commit + " (" + c->build_compiler +
-                            ", " + c->build_flags + "); this is " + build::commit + " (" +
-                            build::compiler + ", " + build::flags + ")";
+    if (c && (c->build_version != build::version || c->build_commit != build::commit ||
+              c->build_compiler != build::compiler || c->build_flags != build::flags)) {
+      const std::string w = "written by build " + c->build_version + " " + c->build_commit + " (" +
+                            c->build_compiler + ", " + c->build_flags + "); this is " +
+                            build::commit + " (" + build::compiler + ", " + build::flags + ")";
       if (std::find(report.warnings.begin(), report.warnings.end(), w) == report.warnings.end())
         report.warnings.push_back(w);
     }

@@ -39,3 +39,9 @@ add_test(NAME slurm_sweep
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_slurm_sweep.sh
                  $<TARGET_FILE:shearcell> ${CMAKE_SOURCE_DIR})
 set_tests_properties(slurm_sweep PROPERTIES TIMEOUT 600)
+# Every dataset, attribute and log line damaged in turn (quick mode: a third of them; the
+# full run: /usr/bin/python3 tests/damage.py build/shearcell build/plugins tests/data/small_cell.toml).
+add_test(NAME damage
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/damage.py
+                 $<TARGET_FILE:shearcell> ${CMAKE_BINARY_DIR}/plugins
+                 ${CMAKE_CURRENT_SOURCE_DIR}/data/small_cell.toml --quick)

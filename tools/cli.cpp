@@ -212,7 +212,9 @@ int cmd_log(const std::string& dir, bool json) {
   if (!in) throw InputError(dir + ": not a shearcell run directory (no events.jsonl)");
   std::stringstream ss;
   ss << in.rdbuf();
-  const LogCheck check = check_event_log(ss.str());
+  LogCheck check = check_event_log(ss.str());
+  if (check.error.empty())
+    check.error = check_event_head(check, read_text_file(event_head_path(path)));
   if (json) {
     for (const EventLine& e : check.events) std::cout << e.text << "\n";
     if (!check.error.empty()) std::cerr << "event log broken: " << check.error << "\n";
