@@ -30,17 +30,30 @@ def main(out, dirs):
     for name, col, ylabel, log in (("compare_density.png", "nu", r"packing fraction $\nu$", False),
                                    ("compare_velocity.png", "v_theta_norm", r"$v_\theta/(\Omega R)$", True),
                                    ("compare_spin.png", "spin_norm", r"spin $S d/(\Omega D)$", False)):
-        fig, ax = plt.subplots(figsize=(8, 5.5))
+        many = len(runs) > 6  # then a colour bar of nu-bar instead of a legend
+        fig, ax = plt.subplots(figsize=(9 if many else 8, 5.5))
+        nu_lo, nu_hi = runs[0][0], runs[-1][0]
+        cmap = plt.cm.viridis
         for (nu, s, p), c in zip(runs, colours):
             y, e = p[col], p[col + "_err"]
             ok = y > 0 if log else np.isfinite(y)
-            ax.errorbar(p["x_d"][ok], y[ok], yerr=e[ok], fmt="o-", ms=4, capsize=2, color=c,
-                        label=rf"$\bar\nu$ = {nu:.3f}, $\Omega$ = {s['omega_rad_s']} ({s['regime']})")
+            if many:
+                c = cmap(0.9 * (nu - nu_lo) / max(nu_hi - nu_lo, 1e-12))
+                ax.plot(p["x_d"][ok], y[ok], "o-", ms=3, lw=1.5, color=c)
+            else:
+                ax.errorbar(p["x_d"][ok], y[ok], yerr=e[ok], fmt="o-", ms=4, capsize=2, color=c,
+                            label=rf"$\bar\nu$ = {nu:.3f}, $\Omega$ = {s['omega_rad_s']} ({s['regime']})")
         if log:
             ax.set_yscale("log")
         ax.set_xlabel(X_LABEL)
         ax.set_ylabel(ylabel)
-        ax.legend(loc="best")
+        if many:
+            sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(nu_lo, nu_lo + (nu_hi - nu_lo) / 0.9))
+            fig.colorbar(sm, ax=ax, label=r"global packing fraction $\bar\nu$")
+            ax.set_title(f"{len(runs)} runs, " + rf"$\Omega$ = {runs[0][1]['omega_rad_s']} s$^{{-1}}$, "
+                         f"t = {runs[0][1]['window_s']} s", fontsize=13)
+        else:
+            ax.legend(loc="best")
         fig.tight_layout()
         fig.savefig(os.path.join(out, name), dpi=110)
         plt.close(fig)
