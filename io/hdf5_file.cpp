@@ -22,6 +22,9 @@ H5Id dataset_props(int rank, const hsize_t* chunk) {
 
 void init_hdf5() {
   static const bool done = [] {
+    // No library shutdown at exit: after a failed close (a full disk) HDF5 would close that
+    // file again from its atexit handler and crash; the kernel releases everything anyway.
+    H5dont_atexit();
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     register_zstd_filter();
     return true;
@@ -80,11 +83,10 @@ Hdf5File Hdf5File::open_write(const std::string& path) {
 }
 
 void Hdf5File::close() {
-  if (file_.valid() && H5Fclose(file_.get()) < 0) {
-    file_ = H5Id();
-    fail("closing failed");
-  }
-  file_ = H5Id(-1, nullptr);
+  // A failed H5Fclose (e.g. the disk is full when it flushes) has already released the id:
+  // closing it a second time crashes inside HDF5.
+  const hid_t id = file_.release();
+  if (id >= 0 && H5Fclose(id) < 0) fail("closing failed (disk full or not writable?)");
 }
 
 void Hdf5File::create_group(const std::string& name) {

@@ -26,6 +26,11 @@ class H5Id {
   H5Id& operator=(const H5Id&) = delete;
   ~H5Id() { reset(); }
   void reset();
+  hid_t release() {  // give up ownership without closing
+    const hid_t id = id_;
+    id_ = -1;
+    return id;
+  }
   hid_t get() const { return id_; }
   bool valid() const { return id_ >= 0; }
 

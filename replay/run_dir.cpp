@@ -5,7 +5,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -121,7 +123,9 @@ double length_unit_m(const Config& config, const DiskProperties& props) {
 RunDirLock::RunDirLock(const std::string& dir) {
   const std::string path = (fs::path(dir) / ".lock").string();
   fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw InputError(dir + ": cannot create the run directory's lock file " + path);
+  if (fd_ < 0)
+    throw InputError(dir + ": cannot open the run directory's lock file " + path + " (" +
+                     std::strerror(errno) + "): the directory must be writable");
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     const std::string holder = read_text_file(path);
     ::close(fd_);

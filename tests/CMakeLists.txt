@@ -45,3 +45,6 @@ add_test(NAME damage
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/damage.py
                  $<TARGET_FILE:shearcell> ${CMAKE_BINARY_DIR}/plugins
                  ${CMAKE_CURRENT_SOURCE_DIR}/data/small_cell.toml --quick)
+add_test(NAME disk_full
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_disk_full.sh $<TARGET_FILE:shearcell>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/data/small_cell.toml)

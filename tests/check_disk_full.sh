@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# Disk full and unwritable places (issue 10): a run whose output fills a 3 MB tmpfs stops
+# with one clear message and exit status 2, its checkpoints intact; once space is freed it
+# resumes to the uninterrupted run's final state (and replays bit for bit); a read-only run
+# directory gives one clear message. The test mounts and removes its own tmpfs (root).
+#   usage: check_disk_full.sh SHEARCELL CONFIG
+set -u
+bin=$1
+config=$2
+mnt=$(mktemp -d /tmp/shearcell-full-XXXXXX)
+ref=$(mktemp -d /tmp/shearcell-ref-XXXXXX)
+cleanup() { umount "$mnt" 2>/dev/null; rmdir "$mnt"; rm -rf "$ref"; }
+trap cleanup EXIT
+passed=0
+failed=0
+check() {
+  local what=$1
+  shift
+  if "$@"; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL: $what"; fi
+}
+mount -t tmpfs -o size=3m tmpfs "$mnt" || { echo "FAIL: cannot mount a tmpfs (needs root)"; exit 1; }
+args=(--until 2.0 --threads 2 --set output.frame_every=0.01)
+"$bin" run "$config" --out "$mnt/run" "${args[@]}" > "$ref/full.out" 2> "$ref/full.err"
+status=$?
+check "a full disk stops the run with exit status 2 (got $status)" test "$status" -eq 2
+check "with one message naming the file and the cause" \
+  grep -q "shearcell: error: .*disk full or not writable" "$ref/full.err"
+check "without a crash (no core, no abort)" test "$status" -lt 128
+n=$(ls "$mnt/run/checkpoints"/*.h5 2>/dev/null | wc -l)
+check "checkpoints were written before the disk filled ($n)" test "$n" -ge 2
+mount -o remount,size=200m "$mnt"
+"$bin" resume "$mnt/run" --threads 2 > "$ref/resume.out" 2>&1
+check "once space is freed, resume finishes" test $? -eq 0
+"$bin" run "$config" --out "$ref/whole" "${args[@]}" > "$ref/whole.out" 2>/dev/null
+check "at the uninterrupted run's final state" \
+  test "$(grep state_hash "$ref/resume.out")" = "$(grep state_hash "$ref/whole.out")"
+"$bin" replay "$mnt/run" > "$ref/replay.out" 2>&1
+check "and every recorded state replays bit for bit" grep -q "result = bit-identical" "$ref/replay.out"
+before=$(cat "$mnt/run/events.jsonl" | wc -l)
+mount -o remount,ro "$mnt"
+"$bin" resume "$mnt/run" --until 2.2 > "$ref/ro.out" 2>&1
+status=$?
+check "a read-only run directory: exit status 2 (got $status)" test "$status" -eq 2
+check "with one clear message" grep -q "must be writable" "$ref/ro.out"
+check "and nothing changed" test "$(cat "$mnt/run/events.jsonl" | wc -l)" -eq "$before"
+echo "disk_full: $passed passed, $failed failed"
+[ "$failed" -eq 0 ]
