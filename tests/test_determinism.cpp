@@ -1,5 +1,6 @@
 // Same config, same bits: twice over, and with 1 or 2 threads (SPEC.md §3.1).
 #include <catch2/catch.hpp>
+#include <cstdio>
 
 #include "test_support.hpp"
 
@@ -112,4 +113,35 @@ TEST_CASE("keys and every --help print what they promise", "[determinism]") {
   const auto top = test::run_cli({"--help"});
   for (const char* cmd : {"branch", "replay", "diff"})
     CHECK(top.out.find(cmd) != std::string::npos);
+}
+
+TEST_CASE("bench prints its columns, and 1 and 2 threads end in the same state", "[determinism]") {
+  // bench prints through stdio, so it runs as its own process here.
+  const std::string cmd = std::string(SHEARCELL_BINARY) + " bench '" +
+                          test::source_path("tests/data/small_cell.toml") +
+                          "' --threads 1,2 --steps 300 --warmup 0.05 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  REQUIRE(p != nullptr);
+  test::CliResult r{0, "", ""};
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p)) r.out += buf;
+  r.status = pclose(p);
+  INFO(r.out);
+  REQUIRE(r.status == 0);
+  for (const char* col : {"us/step", "particle-steps/s", "s/rotation", "state_hash"})
+    CHECK(r.out.find(col) != std::string::npos);
+  std::istringstream in(r.out);
+  std::vector<std::string> hashes;
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream row(line);
+    std::string threads;
+    row >> threads;
+    if (threads != "1" && threads != "2") continue;
+    std::string last;
+    for (std::string w; row >> w;) last = w;
+    hashes.push_back(last);
+  }
+  REQUIRE(hashes.size() == 2);
+  CHECK(hashes[0].size() == 16);
+  CHECK(hashes[0] == hashes[1]);
 }
