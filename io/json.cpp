@@ -143,4 +143,10 @@ std::vector<std::string> json_array_items(const std::string& array) {
   return out;
 }
 
+std::string number_text(double v, int digits) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  return buf;
+}
+
 }  // namespace shearcell

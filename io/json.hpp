@@ -28,6 +28,10 @@ class JsonObject {
 
 std::string json_quote(const std::string& s);
 
+// A number as text with `digits` significant digits (%g): 10 for messages, 17 for values
+// that must read back exactly, 6 for tables.
+std::string number_text(double v, int digits = 10);
+
 // Reading back what JsonObject wrote (our own flat lines, not general JSON): the value of
 // the first "key": (a string unquoted, an object or array as raw text, a number as text;
 // "" when absent), and the items of an array's raw text.

@@ -6,20 +6,11 @@
 
 #include "contact_time.hpp"
 #include "input_error.hpp"
+#include "json.hpp"
 #include "particles_csv.hpp"
 #include "scene_error.hpp"
 
 namespace shearcell {
-namespace {
-
-std::string num(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
-
-}  // namespace
-
 Scenario build_scenario(const Config& c) {
   try {
     if (c.scene == Scene::couette) {
@@ -53,27 +44,28 @@ std::vector<std::pair<std::string, std::string>> check_report(const Config& c) {
   if (c.scene == Scene::couette) {
     const CouetteParams& p = c.couette;
     const CouetteLayout L = couette_layout(p);
-    r.emplace_back("packing_fraction", num(L.packing_fraction));
-    r.emplace_back("wall_packing_fraction", num(L.wall_packing_fraction));
+    r.emplace_back("packing_fraction", number_text(L.packing_fraction));
+    r.emplace_back("wall_packing_fraction", number_text(L.wall_packing_fraction));
     r.emplace_back("n_small", std::to_string(p.n_small));
     r.emplace_back("n_large", std::to_string(p.n_large));
     r.emplace_back("n_wall_inner", std::to_string(L.n_wheel));
     r.emplace_back("n_wall_outer", std::to_string(L.n_ring));
-    r.emplace_back("annulus_area_m2", num(L.annulus_area_m2));
+    r.emplace_back("annulus_area_m2", number_text(L.annulus_area_m2));
     // Shortest pair kind: small-small has the smallest reduced mass of the cell.
     const double m_min = p.n_small > 0 ? p.small.mass_kg : p.large.mass_kg;
     const PairTiming shortest = pair_timing(c.model.contact, m_min, m_min);
     r.emplace_back("shortest_pair", p.n_small > 0 ? "small-small" : "large-large");
-    r.emplace_back("contact_duration_s", num(shortest.contact_duration_s));
-    r.emplace_back("restitution", num(shortest.restitution));
+    r.emplace_back("contact_duration_s", number_text(shortest.contact_duration_s));
+    r.emplace_back("restitution", number_text(shortest.restitution));
     const PairTiming wall = pair_timing(c.model.contact, m_min, inf);
-    r.emplace_back("contact_duration_wall_s", num(wall.contact_duration_s));
-    r.emplace_back("restitution_wall", num(wall.restitution));
-    r.emplace_back("dt_s", num(c.model.dt_s));
-    r.emplace_back("dt_limit_s", num(shortest.dt_limit_s()));
+    r.emplace_back("contact_duration_wall_s", number_text(wall.contact_duration_s));
+    r.emplace_back("restitution_wall", number_text(wall.restitution));
+    r.emplace_back("dt_s", number_text(c.model.dt_s));
+    r.emplace_back("dt_limit_s", number_text(shortest.dt_limit_s()));
     const double omega = c.protocol.shear_omega_rad_s;
-    r.emplace_back("steps_per_rotation",
-                   omega > 0 ? num(std::round(2.0 * M_PI / (omega * c.model.dt_s))) : "inf");
+    r.emplace_back(
+        "steps_per_rotation",
+        omega > 0 ? number_text(std::round(2.0 * M_PI / (omega * c.model.dt_s))) : "inf");
     const PhasePlan plan = couette_plan(c.protocol, p.ring_radius_m, c.model.dt_s);
     const std::uint64_t stop = steps_for(c.protocol.until_s, c.model.dt_s);
     std::string phases;
@@ -82,8 +74,8 @@ std::vector<std::pair<std::string, std::string>> check_report(const Config& c) {
       if (begin > stop) break;
       if (!phases.empty()) phases += ", ";
       const std::uint64_t end = std::min(ph.end_step, stop);
-      phases += ph.name + " " + num(static_cast<double>(begin) * c.model.dt_s) + "-" +
-                num(static_cast<double>(end) * c.model.dt_s) + " s";
+      phases += ph.name + " " + number_text(static_cast<double>(begin) * c.model.dt_s) + "-" +
+                number_text(static_cast<double>(end) * c.model.dt_s) + " s";
       begin = ph.end_step;
     }
     r.emplace_back("phases", phases);
@@ -94,7 +86,7 @@ std::vector<std::pair<std::string, std::string>> check_report(const Config& c) {
     for (const auto& d : disks) fixed += d.fixed ? 1 : 0;
     r.emplace_back("n_disks", std::to_string(disks.size()));
     r.emplace_back("n_fixed", std::to_string(fixed));
-    r.emplace_back("dt_s", num(c.model.dt_s));
+    r.emplace_back("dt_s", number_text(c.model.dt_s));
     r.emplace_back("total_steps", std::to_string(steps_for(c.particles_until_s, c.model.dt_s)));
   }
   return r;

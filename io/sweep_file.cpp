@@ -8,6 +8,7 @@
 #include <set>
 
 #include "input_error.hpp"
+#include "json.hpp"
 
 namespace shearcell {
 namespace fs = std::filesystem;
@@ -40,12 +41,6 @@ std::vector<std::string> expand(const std::string& where, const fs::path& base,
   std::sort(out.begin(), out.end());
   if (out.empty()) throw InputError(where + ": '" + pattern + "' matches no config file");
   return out;
-}
-
-std::string num(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
 }
 
 }  // namespace
@@ -126,10 +121,10 @@ SweepFile load_sweep(const std::string& path) {
         if (!x) throw InputError(where("branch.values") + " must hold numbers");
         SweepMember b;
         b.base = s.members[r].name;
-        b.name = b.base + "-" + *key + "-" + num(*x);
+        b.name = b.base + "-" + *key + "-" + number_text(*x);
         b.branch_at_s = *at;
         b.branch_until_s = *until;
-        b.branch_set = *key + "=" + num(*x);
+        b.branch_set = *key + "=" + number_text(*x);
         s.members.push_back(b);
       }
   }

@@ -38,12 +38,6 @@ std::string why_fixed(const std::string& key) {
          "the friction coefficients contact.mu and bottom.mu may change";
 }
 
-std::string num(double v) {  // for messages; exact values go through config_value_text
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
-
 double parse_at(const std::string& at) {
   std::size_t used = 0;
   double t = 0.0;
@@ -103,11 +97,11 @@ std::unique_ptr<Run> branch_run(const BranchRequest& rq, const RunOptions& optio
   const LoggedCheckpoint& last = parent.checkpoints.back();
   const double slack = 1e-9 * std::max(1.0, at);
   if (!at_end && at < first.time_s - slack)
-    throw InputError("--at " + rq.at +
-                     " s is before the run's first checkpoint (t = " + num(first.time_s) + " s)");
+    throw InputError("--at " + rq.at + " s is before the run's first checkpoint (t = " +
+                     number_text(first.time_s) + " s)");
   if (!at_end && at > last.time_s + slack)
     throw InputError("--at " + rq.at + " s is after the run's newest checkpoint (t = " +
-                     num(last.time_s) + " s): the run has no state there");
+                     number_text(last.time_s) + " s): the run has no state there");
   const Config parent_config = load_config(rq.parent_dir + "/config.toml");
   std::vector<std::string> sets = rq.sets;
   if (rq.until_s > 0.0)
@@ -132,8 +126,8 @@ std::unique_ptr<Run> branch_run(const BranchRequest& rq, const RunOptions& optio
       continue;
     }
     if (c.state.step >= steps_for(child.until_s(), child.model.dt_s))
-      throw InputError("the branch would end (t = " + num(child.until_s()) +
-                       " s) at or before its branch point (t = " + num(c.state.time_s) +
+      throw InputError("the branch would end (t = " + number_text(child.until_s()) +
+                       " s) at or before its branch point (t = " + number_text(c.state.time_s) +
                        " s); give a later --until");
     Scenario sc = branch_scenario(child, c, changes, rq.perturb_d, rq.perturb_seed);
 
@@ -145,8 +139,8 @@ std::unique_ptr<Run> branch_run(const BranchRequest& rq, const RunOptions& optio
     }
     changes_json += "]";
     if (rq.perturb_d > 0.0)
-      summary += (summary.empty() ? "" : "; ") + std::string("perturb ") + num(rq.perturb_d) +
-                 " d (seed " + std::to_string(rq.perturb_seed) + ")";
+      summary += (summary.empty() ? "" : "; ") + std::string("perturb ") +
+                 number_text(rq.perturb_d) + " d (seed " + std::to_string(rq.perturb_seed) + ")";
     if (summary.empty()) summary = "no changes";
     const JsonObject payload =
         JsonObject()
@@ -162,7 +156,7 @@ std::unique_ptr<Run> branch_run(const BranchRequest& rq, const RunOptions& optio
             .add_raw("changes", changes_json)
             .add_raw("ancestry", ancestry_json(parent.ancestry));
     notes += "branching from " + path + " (step " + std::to_string(c.state.step) +
-             ", t = " + num(c.state.time_s) + " s): " + summary + "\n";
+             ", t = " + number_text(c.state.time_s) + " s): " + summary + "\n";
     return Run::create_branch(child, std::move(sc), rq.out_dir, options, payload);
   }
   throw InputError(notes + rq.parent_dir + ": no intact checkpoint at or before --at " + rq.at);

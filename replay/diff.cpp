@@ -9,17 +9,12 @@
 #include "config.hpp"
 #include "frames.hpp"
 #include "input_error.hpp"
+#include "json.hpp"
 #include "run_dir.hpp"
 
 namespace shearcell {
 
 namespace {
-
-std::string g(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
 
 // How run b relates to run a, from the run ids of their lines of descent.
 std::string relation(const RunRecord& a, const RunRecord& b) {
@@ -33,8 +28,8 @@ std::string relation(const RunRecord& a, const RunRecord& b) {
   const auto la = line_of(a), lb = line_of(b);
   const auto point = [](const RunRecord& r, std::size_t k) {  // where r's line left ancestor k
     const Ancestor& x = r.ancestry[k];
-    return "step " + std::to_string(x.step) + " (t = " + g(x.time_s) + " s, " + x.checkpoint +
-           "; " + x.changes + ")";
+    return "step " + std::to_string(x.step) + " (t = " + number_text(x.time_s) + " s, " +
+           x.checkpoint + "; " + x.changes + ")";
   };
   for (std::size_t k = lb.size(); k-- > 0;)
     if (k < la.size() && la[k] == lb[k]) {
@@ -149,13 +144,16 @@ void write_diff_csv(const DiffReport& r, const std::string& path) {
   if (!out) throw InputError(path + ": cannot write the diff table");
   out << "# shearcell diff: A = " << r.dir_a << ", B = " << r.dir_b << "\n";
   out << "# ancestry: " << r.ancestry << "\n";
-  out << "# units: position in " << r.length_unit << " = " << g(r.length_m) << " m; velocity in "
-      << r.velocity_unit << " = " << g(r.velocity_m_s) << " m/s; spin in " << r.rate_unit << " = "
-      << g(r.rate_1_s) << " 1/s; over the free disks\n";
+  out << "# units: position in " << r.length_unit << " = " << number_text(r.length_m)
+      << " m; velocity in " << r.velocity_unit << " = " << number_text(r.velocity_m_s)
+      << " m/s; spin in " << r.rate_unit << " = " << number_text(r.rate_1_s)
+      << " 1/s; over the free disks\n";
   if (r.growth.fitted)
-    out << "# growth_rate_per_s = " << g(r.growth.rate_per_s) << ", fit " << g(r.growth.t_begin_s)
-        << " to " << g(r.growth.t_end_s) << " s, r2 = " << g(r.growth.r2) << "\n";
-  if (r.growth.saturated) out << "# saturation_time_s = " << g(r.growth.saturation_time_s) << "\n";
+    out << "# growth_rate_per_s = " << number_text(r.growth.rate_per_s) << ", fit "
+        << number_text(r.growth.t_begin_s) << " to " << number_text(r.growth.t_end_s)
+        << " s, r2 = " << number_text(r.growth.r2) << "\n";
+  if (r.growth.saturated)
+    out << "# saturation_time_s = " << number_text(r.growth.saturation_time_s) << "\n";
   out << "step,time_s,same_state,max_position_sep,rms_position_sep,max_velocity_sep,"
          "rms_velocity_sep,max_spin_sep,rms_spin_sep,farthest_disk\n";
   char buf[512];

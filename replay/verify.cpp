@@ -30,16 +30,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string g17(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
+std::string exact_text(double v) {
+  return number_text(v, 17);
 }
 
 // First field where two states differ, as "disk 17 velocity.x: recorded a, replayed b".
 std::string first_difference(const State& rec, const State& rep) {
   const auto diff = [](const std::string& what, double a, double b) {
-    return what + ": recorded " + g17(a) + ", replayed " + g17(b);
+    return what + ": recorded " + exact_text(a) + ", replayed " + exact_text(b);
   };
   if (rec.step != rep.step)
     return "step: recorded " + std::to_string(rec.step) + ", replayed " + std::to_string(rep.step);
@@ -73,10 +71,10 @@ std::string frame_difference(const Frame& f, const State& s) {
   const DiskState& d = s.disks;
   if (f.spin.size() != d.size()) return "disk count differs";
   if (std::memcmp(&f.time_s, &s.time_s, sizeof(double)) != 0)
-    return "time_s: recorded " + g17(f.time_s) + ", replayed " + g17(s.time_s);
+    return "time_s: recorded " + exact_text(f.time_s) + ", replayed " + exact_text(s.time_s);
   const auto diff = [](std::size_t k, const char* what, double a, double b) {
-    return "disk " + std::to_string(k) + " " + what + ": recorded " + g17(a) + ", replayed " +
-           g17(b);
+    return "disk " + std::to_string(k) + " " + what + ": recorded " + exact_text(a) +
+           ", replayed " + exact_text(b);
   };
   const auto same = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
   for (std::size_t k = 0; k < d.size(); ++k) {

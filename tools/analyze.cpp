@@ -18,6 +18,7 @@
 #include "hdf5_file.hpp"
 #include "histogram.hpp"
 #include "input_error.hpp"
+#include "json.hpp"
 #include "plot_script.hpp"
 #include "profile_stats.hpp"
 #include "ring_profiles.hpp"
@@ -29,10 +30,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string g(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
+std::string short_text(double v) {
+  return number_text(v, 6);
 }
 
 // Ranges of the distributions next to the wheel (the paper's Fig. 6 axes).
@@ -118,7 +117,8 @@ Result analyze_one(const std::string& dir, const AnalyzeOptions& opt) {
   for (const Frame& f : all)
     if (f.time_s >= t0 - 1e-9 && f.time_s <= t1 + 1e-9) win.push_back(&f);
   if (win.size() < 2)
-    throw InputError(dir + ": fewer than 2 frames in the window " + g(t0) + ":" + g(t1));
+    throw InputError(dir + ": fewer than 2 frames in the window " + short_text(t0) + ":" +
+                     short_text(t1));
 
   RingBins bins;
   bins.wheel_radius_m = config.couette.wheel_radius_m;
@@ -228,18 +228,18 @@ Result analyze_one(const std::string& dir, const AnalyzeOptions& opt) {
   {
     auto f = open_out(out / "profiles.csv");
     f << "# shearcell analyze " << dir << ": ring averages over " << win.size()
-      << " frames, t = " << g(win.front()->time_s) << " .. " << g(win.back()->time_s)
-      << " s; bins of " << g(opt.bin_d) << " d (d = " << g(bins.d_m)
-      << " m); errors: block averages, " << st.blocks << " blocks of " << st.block_frames
-      << " frames\n";
+      << " frames, t = " << short_text(win.front()->time_s) << " .. "
+      << short_text(win.back()->time_s) << " s; bins of " << short_text(opt.bin_d)
+      << " d (d = " << short_text(bins.d_m) << " m); errors: block averages, " << st.blocks
+      << " blocks of " << st.block_frames << " frames\n";
     f << "# x_d = (r - R)/d at the bin centre; nu: area fraction (each disk's area split between "
          "the bins it crosses, wall disks included); v_theta_norm = v_theta/(Omega R); "
          "spin_norm = S d/(Omega D), D = 2R; count: free disks centred in the bin per frame\n";
     f << "x_d,nu,nu_err,v_theta_norm,v_theta_norm_err,spin_norm,spin_norm_err,count\n";
     for (std::size_t k = 0; k < nb; ++k)
-      f << g(x[k]) << "," << g(st.nu[k]) << "," << g(st.nu_err[k]) << "," << g(st.v[k]) << ","
-        << g(st.v_err[k]) << "," << g(st.s[k]) << "," << g(st.s_err[k]) << "," << g(st.count[k])
-        << "\n";
+      f << short_text(x[k]) << "," << short_text(st.nu[k]) << "," << short_text(st.nu_err[k]) << ","
+        << short_text(st.v[k]) << "," << short_text(st.v_err[k]) << "," << short_text(st.s[k])
+        << "," << short_text(st.s_err[k]) << "," << short_text(st.count[k]) << "\n";
   }
   {
     auto f = open_out(out / "distributions.csv");
@@ -248,35 +248,38 @@ Result analyze_one(const std::string& dir, const AnalyzeOptions& opt) {
       << ", outside the range: v " << hv.outside << ", spin " << hs.outside << "\n";
     f << "quantity,lo,hi,lo2,hi2,density\n";
     for (std::size_t k = 0; k < kHistBins; ++k)
-      f << "v_theta_norm," << g(hv.edge(k)) << "," << g(hv.edge(k + 1)) << ",,," << g(hv.density(k))
-        << "\n";
+      f << "v_theta_norm," << short_text(hv.edge(k)) << "," << short_text(hv.edge(k + 1)) << ",,,"
+        << short_text(hv.density(k)) << "\n";
     for (std::size_t k = 0; k < kHistBins; ++k)
-      f << "spin_norm," << g(hs.edge(k)) << "," << g(hs.edge(k + 1)) << ",,," << g(hs.density(k))
-        << "\n";
+      f << "spin_norm," << short_text(hs.edge(k)) << "," << short_text(hs.edge(k + 1)) << ",,,"
+        << short_text(hs.density(k)) << "\n";
     for (std::size_t i = 0; i < kHistBins; ++i)
       for (std::size_t j = 0; j < kHistBins; ++j)
-        f << "joint," << g(hv.edge(i)) << "," << g(hv.edge(i + 1)) << "," << g(hs.edge(j)) << ","
-          << g(hs.edge(j + 1)) << "," << g(joint.density(i, j)) << "\n";
+        f << "joint," << short_text(hv.edge(i)) << "," << short_text(hv.edge(i + 1)) << ","
+          << short_text(hs.edge(j)) << "," << short_text(hs.edge(j + 1)) << ","
+          << short_text(joint.density(i, j)) << "\n";
   }
   {
     auto f = open_out(out / "density_evolution.csv");
-    f << "# nu(x) at times from the start of shear (t = " << g(shear_start)
+    f << "# nu(x) at times from the start of shear (t = " << short_text(shear_start)
       << " s), each the mean of the 5 frames nearest to it\n";
     f << "time_s,x_d,nu\n";
     for (std::size_t i = 0; i < evo_t.size(); ++i)
       for (std::size_t k = 0; k < nb; ++k)
-        f << g(evo_t[i]) << "," << g(x[k]) << "," << g(evo_nu[i][k]) << "\n";
+        f << short_text(evo_t[i]) << "," << short_text(x[k]) << "," << short_text(evo_nu[i][k])
+          << "\n";
   }
   {
     auto f = open_out(out / "cell.csv");
     const Frame& last = *win.back();
-    f << "# the last frame of the window, t = " << g(last.time_s)
+    f << "# the last frame of the window, t = " << short_text(last.time_s)
       << " s; kind 0 free, 2 wheel, 3 ring\n";
     f << "x_m,y_m,radius_m,v_theta_norm,kind\n";
     for (std::size_t k = 0; k < props.size(); ++k) {
       const double px = last.position[2 * k], py = last.position[2 * k + 1];
-      f << g(px) << "," << g(py) << "," << g(props.radius_m[k]) << ","
-        << g(tangential_velocity(px, py, last.velocity[2 * k], last.velocity[2 * k + 1]) / v_unit)
+      f << short_text(px) << "," << short_text(py) << "," << short_text(props.radius_m[k]) << ","
+        << short_text(tangential_velocity(px, py, last.velocity[2 * k], last.velocity[2 * k + 1]) /
+                      v_unit)
         << "," << static_cast<int>(props.kind[k]) << "\n";
     }
   }
@@ -286,28 +289,30 @@ Result analyze_one(const std::string& dir, const AnalyzeOptions& opt) {
   r.omega = omega;
   auto& s = r.summary;
   s.emplace_back("run_dir", dir);
-  s.emplace_back("window_s", g(win.front()->time_s) + ":" + g(win.back()->time_s));
+  s.emplace_back("window_s",
+                 short_text(win.front()->time_s) + ":" + short_text(win.back()->time_s));
   if (!window_note.empty()) s.emplace_back("window_note", window_note);
   s.emplace_back("frames", std::to_string(win.size()));
   s.emplace_back("blocks",
                  std::to_string(st.blocks) + " of " + std::to_string(st.block_frames) + " frames");
-  s.emplace_back("omega_rad_s", g(omega));
-  s.emplace_back("nu_mean", g(nu_mean));
-  s.emplace_back("nu_check", g(nu_check));
-  s.emplace_back("v0", fit.ok ? g(fit.v0) : "");
-  s.emplace_back("v0_err", fit.ok ? g(fit.v0_err) : "");
-  s.emplace_back("lambda_d", fit.ok ? g(fit.lambda) : "");
-  s.emplace_back("lambda_d_err", fit.ok ? g(fit.lambda_err) : "");
-  s.emplace_back("fit_range_d", fit.ok ? g(fit.x_begin) + ":" + g(fit.x_end) : "");
-  s.emplace_back("fit_chi2_dof", fit.ok ? g(fit.chi2_dof) : "");
-  s.emplace_back("band_width_velocity_d", bw_v >= 0 ? g(bw_v) : "");
-  s.emplace_back("band_width_velocity_d_err", bw_v >= 0 ? g(spread(bw_v_blocks)) : "");
-  s.emplace_back("band_width_density_d", bw_n >= 0 ? g(bw_n) : "");
-  s.emplace_back("band_width_density_d_err", bw_n >= 0 ? g(spread(bw_n_blocks)) : "");
-  s.emplace_back("nu_plateau", g(plateau));
-  s.emplace_back("wheel_contact_fraction", g(contact_mean));
-  s.emplace_back("wheel_contact_fraction_err", g(contact_err));
-  s.emplace_back("first_bin_v_theta_norm", st.v.empty() ? "" : g(st.v[0]));
+  s.emplace_back("omega_rad_s", short_text(omega));
+  s.emplace_back("nu_mean", short_text(nu_mean));
+  s.emplace_back("nu_check", short_text(nu_check));
+  s.emplace_back("v0", fit.ok ? short_text(fit.v0) : "");
+  s.emplace_back("v0_err", fit.ok ? short_text(fit.v0_err) : "");
+  s.emplace_back("lambda_d", fit.ok ? short_text(fit.lambda) : "");
+  s.emplace_back("lambda_d_err", fit.ok ? short_text(fit.lambda_err) : "");
+  s.emplace_back("fit_range_d",
+                 fit.ok ? short_text(fit.x_begin) + ":" + short_text(fit.x_end) : "");
+  s.emplace_back("fit_chi2_dof", fit.ok ? short_text(fit.chi2_dof) : "");
+  s.emplace_back("band_width_velocity_d", bw_v >= 0 ? short_text(bw_v) : "");
+  s.emplace_back("band_width_velocity_d_err", bw_v >= 0 ? short_text(spread(bw_v_blocks)) : "");
+  s.emplace_back("band_width_density_d", bw_n >= 0 ? short_text(bw_n) : "");
+  s.emplace_back("band_width_density_d_err", bw_n >= 0 ? short_text(spread(bw_n_blocks)) : "");
+  s.emplace_back("nu_plateau", short_text(plateau));
+  s.emplace_back("wheel_contact_fraction", short_text(contact_mean));
+  s.emplace_back("wheel_contact_fraction_err", short_text(contact_err));
+  s.emplace_back("first_bin_v_theta_norm", st.v.empty() ? "" : short_text(st.v[0]));
   s.emplace_back("regime", regime.regime);
   s.emplace_back("regime_reason", regime.reason);
   {
@@ -340,7 +345,7 @@ Result analyze_one(const std::string& dir, const AnalyzeOptions& opt) {
   }
   const double analysis_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  s.emplace_back("analysis_wall_s", g(analysis_s));
+  s.emplace_back("analysis_wall_s", short_text(analysis_s));
   return r;
 }
 
@@ -369,7 +374,7 @@ int run_analyze(const AnalyzeOptions& opt) {
         throw InputError("tools/plot_analysis.py could not draw the figures of " + d);
       results.back().summary.emplace_back(
           "figures_wall_s",
-          g(std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count()));
+          short_text(std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count()));
       results.back().summary.emplace_back("figures", d + "/analysis/*.png");
     }
     for (const auto& [k, v] : results.back().summary) std::cout << k << " = " << v << "\n";

@@ -347,8 +347,8 @@ int cli_main(const std::vector<std::string>& args) {
   sweep->add_flag("--status", sweep_cmd.status, "one line per member, from its event log");
   sweep->add_flag("--summary", sweep_cmd.summary, "analyze finished members: summary.csv, figures");
   sweep->add_option("--member", sweep_cmd.member, "run or resume this member (a Slurm task)");
-  bool sweep_check = false;
-  sweep->add_flag("--check", sweep_check, "with --member: exit 0 when it has nothing left to do");
+  sweep->add_flag("--check", sweep_cmd.check,
+                  "with --member: exit 0 when it has nothing left to do");
   sweep->add_flag("--slurm", sweep_cmd.slurm, "write DIR/sweep.sbatch and submit it with sbatch");
   sweep->add_flag("--dry-run", sweep_cmd.dry_run, "with --slurm: write the script, do not submit");
   sweep->add_option("--partition", sweep_cmd.partition, "Slurm partition");
@@ -424,7 +424,6 @@ int cli_main(const std::vector<std::string>& args) {
     if (replay->parsed()) return cmd_replay(run_dir, replay_opts);
     if (exp->parsed()) return run_export_vtk(export_opts);
     if (sweep->parsed()) {
-      if (sweep_check) sweep_cmd.threads_per_job = -1;
       return run_sweep_command(sweep_cmd);
     }
     if (analyze->parsed()) {

@@ -167,7 +167,7 @@ int run_sweep_command(const SweepCommand& c) {
   if (c.member >= 0) {
     const auto members = read_members(c.target);
     const auto k = static_cast<std::size_t>(c.member);
-    if (c.threads_per_job < 0) {  // --check: is there nothing left to do for this member?
+    if (c.check) {  // is there nothing left to do for this member?
       if (k >= members.size()) throw InputError("no member " + std::to_string(k));
       const std::string s = member_status(c.target, members[k]).state;
       return s == "finished" || s == "unstable" || s == "failed" ? 0 : 1;

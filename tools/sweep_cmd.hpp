@@ -10,7 +10,8 @@ struct SweepCommand {
   std::string out_dir;
   int jobs = 0, threads_per_job = 0;
   bool retry_failed = false, status = false, summary = false;
-  long member = -1;  // a Slurm array task: run or resume this member
+  long member = -1;    // a Slurm array task: run or resume this member
+  bool check = false;  // with member: exit 0 when it has nothing left to do
   bool slurm = false, dry_run = false;
   std::string partition, time_limit = "24:00:00";
   int signal_before_s = 120;
