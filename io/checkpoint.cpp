@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "build_info.hpp"
+#include "fault_point.hpp"
 #include "hdf5_file.hpp"
 #include "state_hash.hpp"
 
@@ -70,6 +71,7 @@ void write_file_atomic(const std::string& path, const std::string& text) {
   }
   ::fsync(fd);
   ::close(fd);
+  fault_point("file.tmp_written");
   fs::rename(tmp, path);
   fsync_dir_of(path);
 }
@@ -116,6 +118,7 @@ std::string write_checkpoint(const std::string& path, const State& st, const Dis
       f.attr("/state/disks/gear", "meaning",
              "gear5 integrator: per disk dt^k/k! d^k q/dt^k for k = 2..5 of q = x, y, angle");
     }
+    fault_point("checkpoint.half_written");
     f.create_group("/properties");
     f.write("/properties/radius", props.radius_m);
     f.write("/properties/mass", props.mass_kg);
@@ -131,6 +134,7 @@ std::string write_checkpoint(const std::string& path, const State& st, const Dis
   fsync_path(tmp);
   fs::rename(tmp, path);
   fsync_dir_of(path);
+  fault_point("checkpoint.unlogged");
   return hash;
 }
 

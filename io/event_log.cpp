@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "checkpoint.hpp"
+#include "fault_point.hpp"
 
 namespace shearcell {
 namespace {
@@ -121,18 +122,22 @@ void EventLog::append(const std::string& type, std::uint64_t step, double time_s
   e.add_raw("payload", payload.str()).add("prev", prev_);
   const std::string line = e.str();
   const std::string out = line + "\n";
+  const std::size_t half = out.size() / 2;
   std::size_t done = 0;
   while (done < out.size()) {
-    const ssize_t w = ::write(fd_, out.data() + done, out.size() - done);
+    const std::size_t upto = done < half ? half : out.size();  // a fault point halfway
+    const ssize_t w = ::write(fd_, out.data() + done, upto - done);
     if (w < 0) {
       if (errno == EINTR) continue;
       throw std::runtime_error(path_ + ": cannot append to the event log: " + std::strerror(errno));
     }
     done += static_cast<std::size_t>(w);
+    if (done == half) fault_point("event.half_written");
   }
   ::fsync(fd_);
   prev_ = line_hash(line);
   ++seq_;
+  fault_point("event.unheaded");
   write_head();
 }
 

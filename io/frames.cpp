@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "checkpoint.hpp"
+#include "fault_point.hpp"
 
 namespace shearcell {
 namespace fs = std::filesystem;
@@ -34,6 +35,7 @@ void FrameSegment::append(const State& st, std::uint64_t state_hash) {
   buf_.resize(2 * disks_);
   for (std::size_t k = 0; k < disks_; ++k) buf_[2 * k] = d.x[k], buf_[2 * k + 1] = d.y[k];
   file_.append("/position", H5T_NATIVE_DOUBLE, buf_.data(), disks_, 2);
+  fault_point("frame.half_appended");
   for (std::size_t k = 0; k < disks_; ++k) buf_[2 * k] = d.vx[k], buf_[2 * k + 1] = d.vy[k];
   file_.append("/velocity", H5T_NATIVE_DOUBLE, buf_.data(), disks_, 2);
   file_.append("/spin", H5T_NATIVE_DOUBLE, d.spin.data(), disks_, 0);
@@ -46,6 +48,7 @@ void FrameSegment::append(const State& st, std::uint64_t state_hash) {
 void FrameSegment::close() {
   file_.close();
   fsync_path(part_);
+  fault_point("segment.closed");
   fs::rename(part_, final_);
   fsync_dir_of(final_);
 }

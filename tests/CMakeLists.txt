@@ -11,11 +11,17 @@ add_executable(shearcell_tests
   test_branch_replay.cpp
   test_analysis.cpp
   test_sweep.cpp
+  ${CMAKE_SOURCE_DIR}/io/fault_point_off.cpp
 )
 target_link_libraries(shearcell_tests PRIVATE shearcell_cli)
 target_compile_definitions(shearcell_tests PRIVATE SHEARCELL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                            SHEARCELL_BINARY="$<TARGET_FILE:shearcell>")
 add_dependencies(shearcell_tests shearcell)
+# The same command line whose write paths can pause at a named moment (SHEARCELL_FAULT=POINT:N),
+# for the crash tests: never installed, never used for results.
+add_executable(shearcell_faults ${CMAKE_SOURCE_DIR}/tools/main.cpp faults/fault_point_pause.cpp)
+target_link_libraries(shearcell_faults PRIVATE shearcell_cli)
+set_target_properties(shearcell_faults PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 # One ctest entry per Catch2 tag. `-w NoTests` makes an entry whose tag matches nothing
 # fail (Catch2 2.13 exits 0 on an empty selection otherwise); `harness` checks that and
 # that every test case is selected by some entry.
@@ -45,6 +51,14 @@ add_test(NAME damage
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/damage.py
                  $<TARGET_FILE:shearcell> ${CMAKE_BINARY_DIR}/plugins
                  ${CMAKE_CURRENT_SOURCE_DIR}/data/small_cell.toml --quick)
+# SIGKILLed at 20 seeded moments (half of them inside writes, paused there by
+# shearcell_faults), resumed each time, compared with the uninterrupted run. The full run
+# (100 kills): /usr/bin/python3 tools/kill_stress.py build/shearcell build/shearcell_faults \
+#   build/plugins tests/data/small_cell.toml --replay
+add_test(NAME kill_stress
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/kill_stress.py $<TARGET_FILE:shearcell>
+                 $<TARGET_FILE:shearcell_faults> ${CMAKE_BINARY_DIR}/plugins
+                 ${CMAKE_CURRENT_SOURCE_DIR}/data/small_cell.toml --kills 20 --until 2.0 --seed 7)
 add_test(NAME disk_full
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_disk_full.sh $<TARGET_FILE:shearcell>
                  ${CMAKE_CURRENT_SOURCE_DIR}/data/small_cell.toml)

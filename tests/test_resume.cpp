@@ -15,7 +15,6 @@
 #include "checkpoint.hpp"
 #include "event_log.hpp"
 #include "hdf5_file.hpp"
-#include "rng.hpp"
 #include "test_support.hpp"
 
 extern char** environ;
@@ -124,40 +123,8 @@ TEST_CASE("a gear5 run stopped halfway and resumed is the run that never stopped
   CHECK(c.state.disks.gear.size() == 12 * c.props.size());
 }
 
-TEST_CASE("a run killed at random moments and resumed each time ends as the uninterrupted run",
-          "[resume][crash]") {
-  test::TempDir dir;
-  REQUIRE(test::run_cli({"run", kCell, "--out", dir / "whole"}).status == 0);
-  const std::string crashed = dir / "crashed";
-  std::uint64_t rng = 2026;
-  bool started = false;
-  for (int kill_no = 0; kill_no < 5; ++kill_no) {
-    const pid_t pid =
-        started ? spawn({"resume", crashed}) : spawn({"run", kCell, "--out", crashed});
-    if (!started)  // let the first run get as far as its first checkpoint (slow machines)
-      for (int wait = 0;
-           wait < 1000 && !fs::exists(crashed + "/checkpoints/ckpt_000000000000_p1.h5"); ++wait)
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    const auto delay = std::chrono::milliseconds(100 + static_cast<int>(400 * uniform01(rng)));
-    std::this_thread::sleep_for(delay);
-    kill(pid, SIGKILL);
-    wait_exit(pid);
-    started = fs::exists(fs::path(crashed) / "checkpoints") &&
-              !names_in(crashed + "/checkpoints").empty();
-    // Whatever the moment, every checkpoint under a final name is whole.
-    if (fs::exists(fs::path(crashed) / "checkpoints"))
-      for (const auto& name : names_in(crashed + "/checkpoints")) {
-        if (fs::path(name).extension() != ".h5") continue;
-        INFO("kill " << kill_no << " after " << delay.count() << " ms: " << name);
-        CHECK_NOTHROW(read_checkpoint(crashed + "/checkpoints/" + name));
-      }
-    if (!started) fs::remove_all(crashed);  // killed before its first checkpoint: start again
-  }
-  REQUIRE(started);
-  const auto r = test::run_cli({"resume", crashed});  // to the end, or "nothing to do"
-  REQUIRE(r.status == 0);
-  require_same_run(dir / "whole", crashed);
-}
+// SIGKILLs at seeded moments timed by the run's progress, inside writes too: ctest
+// kill_stress (tools/kill_stress.py).
 
 TEST_CASE("SIGTERM and SIGINT stop a run cleanly with a checkpoint, and resume goes on identically",
           "[resume][signals]") {

@@ -2,7 +2,8 @@ add_library(shearcell_cli accuracy.cpp analyze.cpp bench.cpp cli.cpp export_vtk.
 target_include_directories(shearcell_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shearcell_cli PUBLIC shearcell_replay)
 
-add_executable(shearcell main.cpp)
+# io/'s fault points do nothing in the shipped binary (tests/faults/ builds one that pauses).
+add_executable(shearcell main.cpp ${CMAKE_SOURCE_DIR}/io/fault_point_off.cpp)
 target_link_libraries(shearcell PRIVATE shearcell_cli)
 set_target_properties(shearcell PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_compile_definitions(shearcell_cli PRIVATE SHEARCELL_TOOLS_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
