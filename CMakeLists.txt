@@ -16,6 +16,14 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 add_compile_options(-ffp-contract=off -fno-fast-math -Wall -Wextra -Wpedantic -Wshadow
                     -Wconversion -Wno-sign-conversion)
 
+# AddressSanitizer + UndefinedBehaviorSanitizer, for the fuzzer (tests/fuzz.py): a build of its
+# own, e.g. cmake -B build-asan -DSHEARCELL_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo.
+option(SHEARCELL_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(SHEARCELL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(tomlplusplus REQUIRED)
 find_package(PkgConfig REQUIRED)

@@ -401,7 +401,8 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
     if (std::isfinite(smallest)) c.watchdog.max_overlap_m = overlap_fraction * smallest;
     free_masses.assign(masses.begin(), masses.end());
     if (free_masses.empty())
-      throw InputError(c.particles_file + ": no free (fixed = 0) disk with a positive mass");
+      throw InputError(c.particles_file +
+                       ": no free disk: every row has column 'fixed' = 1 or column 'mass' <= 0");
   }
 
   const PairTiming shortest = shortest_contact(c, free_masses, has_immovable);

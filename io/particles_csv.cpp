@@ -17,6 +17,7 @@ std::vector<DiskRecord> read_particles_csv(const std::string& path) {
   std::string line;
   std::size_t line_no = 0;
   std::vector<DiskRecord> out;
+  std::vector<std::size_t> lines;  // the line of each record
   const auto fail = [&](const std::string& what) {
     throw InputError(path + ":" + std::to_string(line_no) + ": " + what);
   };
@@ -47,10 +48,27 @@ std::vector<DiskRecord> read_particles_csv(const std::string& path) {
     }
     if (v[0] != std::floor(v[0])) fail("column 'id' must be a whole number");
     if (v[8] != 0.0 && v[8] != 1.0) fail("column 'fixed' must be 0 or 1");
+    if (!(v[6] > 0.0)) fail("column 'diameter' must be positive");
+    if (v[8] == 0.0 && !(v[7] > 0.0)) fail("column 'mass' must be positive for a free disk");
     out.push_back(
         {static_cast<long long>(v[0]), v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8] == 1.0});
+    lines.push_back(line_no);
   }
-  if (line_no == 0) throw InputError(path + ": the particle file is empty");
+  if (line_no == 0) throw InputError(path + ":1: the particle file is empty (no header line)");
+  // Ids are 0..N-1, each once, in any order: say which line breaks that.
+  std::vector<std::size_t> first_line(out.size(), 0);
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    line_no = lines[k];
+    const long long id = out[k].id;
+    if (id < 0 || static_cast<std::size_t>(id) >= out.size())
+      fail("column 'id': disk id " + std::to_string(id) + " is outside 0.." +
+           std::to_string(out.size() - 1) + " (the ids of " + std::to_string(out.size()) +
+           " disks are 0..N-1, each once)");
+    if (first_line[id] != 0)
+      fail("column 'id': disk id " + std::to_string(id) + " is already on line " +
+           std::to_string(first_line[id]));
+    first_line[id] = line_no;
+  }
   return out;
 }
 

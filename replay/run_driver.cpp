@@ -130,6 +130,18 @@ std::string checkpoint_name(std::uint64_t step, std::uint32_t phase) {
 
 namespace {
 
+// "line N: 'now' (was 'then')" for the first line where `now` and `then` differ.
+std::string first_difference(const std::string& now, const std::string& then) {
+  std::size_t line = 1, start = 0;
+  for (std::size_t k = 0; k < std::min(now.size(), then.size()) && now[k] == then[k]; ++k)
+    if (now[k] == '\n') ++line, start = k + 1;
+  const auto line_at = [&](const std::string& t) {
+    std::string l = t.substr(start, t.find('\n', start) - start);
+    return l.size() > 80 ? l.substr(0, 77) + "..." : l;
+  };
+  return "line " + std::to_string(line) + ": '" + line_at(now) + "' (was '" + line_at(then) + "')";
+}
+
 void require_only_lock_in(const std::string& dir) {
   for (const auto& e : fs::directory_iterator(dir))
     if (e.path().filename() != ".lock")
@@ -245,7 +257,7 @@ std::unique_ptr<Run> Run::resume(const std::string& dir, double until_s,
   for (const auto& e : fs::directory_iterator(root / "checkpoints"))
     if (e.path().extension() == ".h5") files.push_back(e.path());
   std::sort(files.rbegin(), files.rend());
-  bool config_mismatch = false;
+  std::string config_mismatch;  // where config.toml differs from the checkpoint's copy
   for (const fs::path& file : files) {
     Checkpoint c;
     try {
@@ -261,7 +273,8 @@ std::unique_ptr<Run> Run::resume(const std::string& dir, double until_s,
     // checkpoint was written, with the same hash.
     if (log_text.compare(0, c.events.size(), c.events) != 0 ||
         check_event_log(c.events).events.size() > log.events.size()) {
-      notes += "warning: skipping " + file.string() + ": the event log does not continue it\n";
+      notes += "warning: skipping " + file.string() + ": events.jsonl does not continue it, " +
+               first_difference(log_text, c.events) + "\n";
       continue;
     }
     std::size_t keep = check_event_log(c.events).events.size();
@@ -285,7 +298,7 @@ std::unique_ptr<Run> Run::resume(const std::string& dir, double until_s,
       // Either config.toml was changed (then no checkpoint matches it) or this checkpoint's
       // copy of the config was damaged (then an older one matches).
       notes += "warning: skipping " + file.string() + ": its config differs from config.toml\n";
-      config_mismatch = true;
+      if (config_mismatch.empty()) config_mismatch = first_difference(toml, c.config_toml);
       continue;
     }
     Config config = load_config((root / "config.toml").string());
@@ -351,11 +364,13 @@ std::unique_ptr<Run> Run::resume(const std::string& dir, double until_s,
     run->notes_ = notes;
     return run;
   }
-  if (config_mismatch)
-    throw InputError((root / "config.toml").string() +
-                     ": differs from the config the run was started with; a run's config "
+  if (!config_mismatch.empty())
+    throw InputError((root / "config.toml").string() + ": " + config_mismatch +
+                     " differs from the config the run was started with; a run's config "
                      "cannot change on resume (branch the run instead)");
-  throw InputError(notes + dir + ": no valid checkpoint to resume from");
+  // The error first, then why each checkpoint was passed over.
+  if (!notes.empty() && notes.back() == '\n') notes.pop_back();
+  throw InputError(dir + ": no valid checkpoint to resume from" + (notes.empty() ? "" : "\n" + notes));
 }
 
 bool Run::finished() const {
