@@ -1,5 +1,6 @@
 // Same config, same bits: twice over, and with 1 or 2 threads (SPEC.md §3.1).
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cstdio>
 
 #include "test_support.hpp"
@@ -144,4 +145,67 @@ TEST_CASE("bench prints its columns, and 1 and 2 threads end in the same state",
   REQUIRE(hashes.size() == 2);
   CHECK(hashes[0].size() == 16);
   CHECK(hashes[0] == hashes[1]);
+}
+
+namespace {
+
+// What a command prints on stdout (its stdio tables), run as a process of its own.
+test::CliResult run_process(const std::string& args) {
+  const std::string cmd = std::string(SHEARCELL_BINARY) + " " + args + " 2>/dev/null";
+  FILE* p = popen(cmd.c_str(), "r");
+  test::CliResult r{-1, "", ""};
+  if (!p) return r;
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p)) r.out += buf;
+  r.status = pclose(p);
+  return r;
+}
+
+// The whitespace-separated fields of the first line of `out` that starts with `start`.
+std::vector<std::string> row_of(const std::string& out, const std::string& start) {
+  std::istringstream in(out);
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind(start, 0) == 0) {
+      std::istringstream fields(line);
+      std::vector<std::string> f;
+      for (std::string x; fields >> x;) f.push_back(x);
+      return f;
+    }
+  return {};
+}
+
+}  // namespace
+
+TEST_CASE("accuracy --quick measures errors that shrink with dt; stress --quick finds the limit",
+          "[determinism]") {
+  test::TempDir dir;
+  const auto acc = run_process("accuracy --quick --out '" + (dir / "acc") + "'");
+  INFO(acc.out);
+  REQUIRE(acc.status == 0);
+  // integrator t_c/dt dt_s wall_s/sim_s err_e err_t_c err_energy err_x/d err_profile
+  const auto coarse = row_of(acc.out, "verlet           20");
+  const auto fine = row_of(acc.out, "verlet           50");
+  REQUIRE(coarse.size() == 9);
+  REQUIRE(fine.size() == 9);
+  for (const int col : {4, 5, 6, 7}) {  // restitution, contact duration, energy, positions
+    INFO("column " << col);
+    CHECK(std::stod(fine[col]) < std::stod(coarse[col]));
+  }
+  CHECK(std::stod(fine[4]) < 0.005);  // restitution within 0.5 % of the exact value at t_c/50
+  CHECK(acc.out.find("recommended dt = 4.35") != std::string::npos);
+  const std::string csv = test::read_text(dir / "acc/accuracy.csv");
+  CHECK(std::count(csv.begin(), csv.end(), '\n') == 3);  // header and two rows
+
+  const auto st = run_process("stress --quick --shear 0.1");
+  INFO(st.out);
+  REQUIRE(st.status == 0);
+  // run (5 words) dt_s w0*dt outcome ...
+  const auto stable = row_of(st.out, "small cell, dt = t_c/50");
+  const auto broken = row_of(st.out, "small cell, dt = t_c/1.4");
+  REQUIRE(stable.size() >= 8);
+  REQUIRE(broken.size() >= 8);
+  CHECK(std::stod(stable[6]) < 2.0);
+  CHECK(stable[7] == "stable");
+  CHECK(std::stod(broken[6]) > 2.0);  // past velocity Verlet's limit omega_0 dt < 2 ...
+  CHECK(broken[7] != "stable");       // ... the watchdog stops it
 }

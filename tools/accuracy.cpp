@@ -103,8 +103,14 @@ int run_accuracy(const AccuracyOptions& o) {
   std::printf("%-12s %6s %12s %14s %12s %12s %12s %14s %12s\n", "integrator", "t_c/dt", "dt_s",
               "wall_s/sim_s", "err_e", "err_t_c", "err_energy", "err_x/d@hor", "err_profile");
   double recommended = 0.0;
-  for (const Integrator integrator : {Integrator::verlet, Integrator::verlet_half, Integrator::gear5}) {
-    for (const double spc : {10.0, 20.0, 50.0, 100.0, 200.0}) {
+  const std::vector<Integrator> integrators =
+      o.quick ? std::vector<Integrator>{Integrator::verlet}
+              : std::vector<Integrator>{Integrator::verlet, Integrator::verlet_half,
+                                        Integrator::gear5};
+  const std::vector<double> steps = o.quick ? std::vector<double>{20.0, 50.0}
+                                            : std::vector<double>{10.0, 20.0, 50.0, 100.0, 200.0};
+  for (const Integrator integrator : integrators) {
+    for (const double spc : steps) {
       Model model = config.model;
       model.integrator = integrator;
       model.dt_s = tc / spc;

@@ -13,6 +13,7 @@ struct AccuracyOptions {
   std::string out_dir = "accuracy";
   double horizon_s = 0.05;
   double window_s = 0.2;
+  bool quick = false;  // velocity Verlet at t_c/20 and t_c/50 only, short horizon and window
 };
 
 int run_accuracy(const AccuracyOptions& options);

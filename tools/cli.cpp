@@ -372,12 +372,17 @@ int cli_main(const std::vector<std::string>& args) {
   accuracy->add_option("--horizon", acc.horizon_s, "time after which positions are compared, s");
   accuracy->add_option("--window", acc.window_s,
                        "time over which the velocity profile is compared, s");
+  accuracy->add_flag("--quick", acc.quick,
+                     "velocity Verlet at t_c/20 and t_c/50 on the small test cell, horizon "
+                     "0.01 s, window 0.02 s (about ten seconds)");
 
   StressOptions stress_opts;
   auto* stress = app.add_subcommand(
       "stress", "raise dt, k_n, Omega and density until runs break (run from the source tree)");
   stress->add_option("--shear", stress_opts.shear_s,
                      "simulated shear per run after compression, s");
+  stress->add_flag("--quick", stress_opts.quick,
+                   "two runs only: dt = t_c/50 (stable) and t_c/1.4 (past the limit)");
 
   auto* keys = app.add_subcommand("keys", "print the reference of every config key (Markdown)");
 
@@ -414,7 +419,15 @@ int cli_main(const std::vector<std::string>& args) {
       return cmd_run(config_path, out_dir, until, threads, sets);
     }
     if (bench->parsed()) return run_bench(bench_opts);
-    if (accuracy->parsed()) return run_accuracy(acc);
+    if (accuracy->parsed()) {
+      if (acc.quick) {
+        if (accuracy->count("--config") == 0)
+          acc.config_path = std::string(SHEARCELL_TOOLS_DIR) + "/../tests/data/small_cell.toml";
+        if (accuracy->count("--horizon") == 0) acc.horizon_s = 0.01;
+        if (accuracy->count("--window") == 0) acc.window_s = 0.02;
+      }
+      return run_accuracy(acc);
+    }
     if (stress->parsed()) return run_stress(stress_opts);
     if (resume->parsed()) {
       if (until < 0.0) throw InputError("--until must not be negative");

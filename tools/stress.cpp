@@ -65,14 +65,18 @@ void row(const std::string& what, const Config& c, const Outcome& o) {
 }  // namespace
 
 int run_stress(const StressOptions& o) {
-  const std::string cell = "tests/data/small_cell.toml";
+  const std::string source = std::string(SHEARCELL_TOOLS_DIR) + "/..";
+  const std::string cell = source + "/tests/data/small_cell.toml";
   std::printf(
       "# velocity Verlet is stable for omega_0 dt < 2 (omega_0 of the stiffest pair, "
       "small-small)\n");
   std::printf("%-34s %10s %8s %-22s %9s %10s %9s %11s %8s\n", "run", "dt_s", "w0*dt", "outcome",
               "t_end_s", "max_ovl/d", "max_v", "kinetic_J", "escaped");
   // Time step, past the limit (set directly: `check` refuses it as input).
-  for (const double spc : {50.0, 20.0, 10.0, 5.0, 3.0, 2.0, 1.6, 1.4}) {
+  const std::vector<double> steps = o.quick ? std::vector<double>{50.0, 1.4}
+                                            : std::vector<double>{50.0, 20.0, 10.0, 5.0, 3.0,
+                                                                  2.0, 1.6, 1.4};
+  for (const double spc : steps) {
     Config c = load_config(cell);
     c.model.dt_s = pair_timing(c.model.contact, c.couette.small.mass_kg, c.couette.small.mass_kg)
                        .contact_duration_s /
@@ -80,6 +84,7 @@ int run_stress(const StressOptions& o) {
     row("small cell, dt = t_c/" + std::to_string(static_cast<int>(spc * 10) / 10.0).substr(0, 4), c,
         stress_run(c, o.shear_s));
   }
+  if (o.quick) return 0;
   // Stiffness at the default dt (the dt of k_n = 352.1 N/m).
   for (const double factor : {1.0, 10.0, 100.0, 400.0, 800.0, 1000.0}) {
     Config c = load_config(cell);
@@ -94,7 +99,7 @@ int run_stress(const StressOptions& o) {
   }
   // Packing fraction, to the blocked 0.828, at Omega = 1/s.
   for (const char* nu : {"nu0804", "nu0819", "nu0828"}) {
-    Config c = load_config(std::string("configs/paper/") + nu + ".toml", {"shear.omega=1.0"});
+    Config c = load_config(source + "/configs/paper/" + nu + ".toml", {"shear.omega=1.0"});
     row(std::string(nu) + ", Omega = 1 1/s", c, stress_run(c, o.shear_s));
   }
   return 0;

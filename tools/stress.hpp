@@ -6,6 +6,7 @@ namespace shearcell {
 
 struct StressOptions {
   double shear_s = 0.5;  // simulated shear after compression, per run
+  bool quick = false;    // two time steps only: t_c/50 (stable) and t_c/1.4 (past the limit)
 };
 
 int run_stress(const StressOptions& options);
