@@ -15,8 +15,9 @@ add_executable(shearcell_tests
 )
 target_link_libraries(shearcell_tests PRIVATE shearcell_cli)
 target_compile_definitions(shearcell_tests PRIVATE SHEARCELL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-                           SHEARCELL_BINARY="$<TARGET_FILE:shearcell>")
-add_dependencies(shearcell_tests shearcell)
+                           SHEARCELL_BINARY="$<TARGET_FILE:shearcell>"
+                           SHEARCELL_FAULTS_BINARY="$<TARGET_FILE:shearcell_faults>")
+add_dependencies(shearcell_tests shearcell shearcell_faults)
 # The same command line whose write paths can pause at a named moment (SHEARCELL_FAULT=POINT:N),
 # for the crash tests: never installed, never used for results.
 add_executable(shearcell_faults ${CMAKE_SOURCE_DIR}/tools/main.cpp faults/fault_point_pause.cpp)

@@ -2,7 +2,10 @@
 #include <catch2/catch.hpp>
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 
+#include "checkpoint.hpp"
+#include "frames.hpp"
 #include "test_support.hpp"
 
 using namespace shearcell;
@@ -97,6 +100,32 @@ TEST_CASE(
       hash_of({"run", dir / "particles.toml", "--out", dir / "p2", "--threads", "2"});
   CHECK(p1 == p2);
   CHECK(test::read_text(dir / "p1/final_state.csv") == test::read_text(dir / "p2/final_state.csv"));
+  // final_state.csv is written at round-trip precision: the particles scene starts from the
+  // Couette run's last state to the bit (positions, velocities, spins).
+  const auto newest = [](const std::string& d, bool oldest) {
+    std::vector<std::string> names;
+    for (const auto& e : std::filesystem::directory_iterator(d)) names.push_back(e.path());
+    std::sort(names.begin(), names.end());
+    return oldest ? names.front() : names.back();
+  };
+  const Checkpoint end = read_checkpoint(newest(dir / "time.i0/checkpoints", false));
+  const std::vector<Frame> frames = read_frames(dir / "p1/frames");
+  REQUIRE_FALSE(frames.empty());
+  const Frame& first = frames.front();  // the particles run's initial state
+  REQUIRE(first.step == 0);
+  REQUIRE(first.spin.size() == end.props.size());
+  const DiskState& a = end.state.disks;
+  std::size_t differ = 0, free_disks = 0;
+  for (std::size_t k = 0; k < end.props.size(); ++k) {
+    if (a.x[k] != first.position[2 * k] || a.y[k] != first.position[2 * k + 1]) ++differ;
+    if (!is_mobile(end.props.kind[k])) continue;  // a wall disk keeps its place, not its motion
+    ++free_disks;
+    if (a.vx[k] != first.velocity[2 * k] || a.vy[k] != first.velocity[2 * k + 1] ||
+        a.spin[k] != first.spin[k])
+      ++differ;
+  }
+  CHECK(free_disks == 580);
+  CHECK(differ == 0);
 }
 
 TEST_CASE("keys and every --help print what they promise", "[determinism]") {

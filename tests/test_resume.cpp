@@ -58,9 +58,8 @@ void require_same_run(const std::string& a, const std::string& b) {
   CHECK(test::read_text(a + "/final_state.csv") == test::read_text(b + "/final_state.csv"));
 }
 
-pid_t spawn(const std::vector<std::string>& args) {
+pid_t spawn(const std::vector<std::string>& args, std::string bin = SHEARCELL_BINARY) {
   std::vector<char*> argv;
-  std::string bin = SHEARCELL_BINARY;
   argv.push_back(bin.data());
   std::vector<std::string> copy = args;
   for (auto& a : copy) argv.push_back(a.data());
@@ -313,4 +312,60 @@ TEST_CASE("a run that crashed right after its first checkpoint keeps its first f
   CHECK(test::read_text(crashed + "/frames/segment_000000000000.h5") ==
         test::read_text(dir / "whole/frames/segment_000000000000.h5"));
   CHECK(logged_checkpoints(crashed) == logged_checkpoints(dir / "whole"));
+}
+
+TEST_CASE("a run killed halfway through an event line: resume cuts the line, logs resumed and "
+          "parameter_changed, and ends as the run that never stopped",
+          "[resume][crash]") {
+  test::TempDir dir;
+  const std::string every = "output.checkpoint_every=0.1";
+  REQUIRE(test::run_cli({"run", kCell, "--out", dir / "whole", "--until", "1.6", "--set", every})
+              .status == 0);
+  const std::string run = dir / "killed";
+  // shearcell_faults pauses inside its 14th event write, half a line written: the event of
+  // the checkpoint at t = 0.9 s, after 4 phase events and 9 checkpoints. The test kills it there.
+  const std::string marker = dir / "paused";
+  setenv("SHEARCELL_FAULT", "event.half_written:14", 1);
+  setenv("SHEARCELL_FAULT_MARKER", marker.c_str(), 1);
+  const pid_t pid = spawn({"run", kCell, "--out", run, "--until", "1.5", "--set", every},
+                          SHEARCELL_FAULTS_BINARY);
+  unsetenv("SHEARCELL_FAULT");
+  unsetenv("SHEARCELL_FAULT_MARKER");
+  for (int wait = 0; wait < 3000 && !fs::exists(marker); ++wait)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  REQUIRE(fs::exists(marker));
+  kill(pid, SIGKILL);
+  CHECK(wait_exit(pid) == -SIGKILL);
+  const std::string cut = test::read_text(run + "/events.jsonl");
+  const LogCheck before = check_event_log(cut);
+  CHECK(before.events.size() == 13);
+  CHECK(before.error.find("incomplete") != std::string::npos);  // the half line
+
+  const auto r = test::run_cli({"resume", run, "--until", "1.6"});
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  CHECK(r.err.find("resumed after an interrupted run") != std::string::npos);
+  const LogCheck after = check_event_log(test::read_text(run + "/events.jsonl"));
+  CHECK(after.error.empty());  // the half line is gone, the chain whole
+  std::size_t resumed = 0;
+  for (std::size_t k = 0; k < after.events.size(); ++k) {
+    if (k < before.events.size() && after.events[k].type != "checkpoint_written")
+      CHECK(after.events[k].text == before.events[k].text);  // what was whole is kept as it was
+    if (after.events[k].type != "resumed") continue;
+    ++resumed;
+    const EventLine& e = after.events[k];
+    CHECK(e.payload.find("\"after_crash\":true") != std::string::npos);
+    REQUIRE(k + 1 < after.events.size());
+    const EventLine& changed = after.events[k + 1];
+    CHECK(changed.type == "parameter_changed");
+    CHECK(changed.payload.find("\"key\":\"until_s\"") != std::string::npos);
+    CHECK(changed.payload.find("\"from\":1.5") != std::string::npos);
+    CHECK(changed.payload.find("\"to\":1.6") != std::string::npos);
+    CHECK(changed.step == e.step);
+  }
+  CHECK(resumed == 1);
+  CHECK(after.events.back().type == "run_finished");
+  CHECK(test::output_value(r.out, "state_hash") ==
+        logged_checkpoints(dir / "whole").rbegin()->second);
+  require_same_run(dir / "whole", run);
 }
