@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "contact_time.hpp"
+#include "elementary.hpp"
 #include "particles_scene.hpp"
 
 namespace shearcell {
@@ -21,7 +22,7 @@ CollisionResult probe_collision(const CollisionSetup& c, const Model& model) {
 
   const auto& s = sim.state().disks;
   const auto& props = sim.properties();
-  const auto overlap = [&] { return ra + rb - std::hypot(s.x[0] - s.x[1], s.y[0] - s.y[1]); };
+  const auto overlap = [&] { return ra + rb - length(s.x[0] - s.x[1], s.y[0] - s.y[1]); };
   const auto angular_momentum = [&] {
     double L = 0.0;
     for (std::size_t d = 0; d < 2; ++d) {

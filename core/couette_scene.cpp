@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "elementary.hpp"
 #include "rng.hpp"
 #include "scene_error.hpp"
 
@@ -63,13 +64,16 @@ class Placer {
 // The compression moves disks mostly radially, which keeps the sectors coherent.
 void number_by_sector(DiskProperties& props, DiskState& disks, std::size_t n_free, double width_m) {
   double r_mid = 0.0;
-  for (std::size_t d = 0; d < n_free; ++d) r_mid += std::hypot(disks.x[d], disks.y[d]);
+  const auto radius = [&](std::size_t d) {
+    return length(disks.x[d], disks.y[d]);
+  };
+  for (std::size_t d = 0; d < n_free; ++d) r_mid += radius(d);
   r_mid /= static_cast<double>(n_free);
   const double sector = 2.0 * width_m / r_mid;
   std::vector<std::pair<std::pair<long, double>, std::uint32_t>> key(n_free);
   for (std::size_t d = 0; d < n_free; ++d) {
-    const double angle = std::atan2(disks.y[d], disks.x[d]) + M_PI;
-    key[d] = {{static_cast<long>(angle / sector), std::hypot(disks.x[d], disks.y[d])},
+    const double angle = atan2_ieee(disks.y[d], disks.x[d]) + M_PI;
+    key[d] = {{static_cast<long>(angle / sector), radius(d)},
               static_cast<std::uint32_t>(d)};
   }
   std::sort(key.begin(), key.end());  // keys are distinct: the order is unique
@@ -110,14 +114,14 @@ WallGeometry couette_walls(const CouetteParams& p, std::size_t n_free) {
   for (std::uint32_t k = 0; k < L.n_wheel; ++k) {
     const double a = 2.0 * M_PI * k / L.n_wheel;
     walls.wheel_ids.push_back(static_cast<std::uint32_t>(n_free + k));
-    walls.wheel_ux.push_back(std::cos(a));
-    walls.wheel_uy.push_back(std::sin(a));
+    walls.wheel_ux.push_back(cos_ieee(a));
+    walls.wheel_uy.push_back(sin_ieee(a));
   }
   for (std::uint32_t k = 0; k < L.n_ring; ++k) {
     const double a = 2.0 * M_PI * k / L.n_ring;
     walls.ring_ids.push_back(static_cast<std::uint32_t>(n_free + L.n_wheel + k));
-    walls.ring_ux.push_back(std::cos(a));
-    walls.ring_uy.push_back(std::sin(a));
+    walls.ring_ux.push_back(cos_ieee(a));
+    walls.ring_uy.push_back(sin_ieee(a));
   }
   return walls;
 }
@@ -162,7 +166,9 @@ Simulation build_couette(const CouetteParams& p, const Model& model) {
     for (int attempt = 0; attempt < kAttempts; ++attempt) {
       const double u = uniform01(state.rng), v = uniform01(state.rng);
       const double rad = std::sqrt(rmin * rmin + u * (rmax * rmax - rmin * rmin));
-      const double x = rad * std::cos(2.0 * M_PI * v), y = rad * std::sin(2.0 * M_PI * v);
+      double sin_a, cos_a;
+      sincos_ieee(2.0 * M_PI * v, sin_a, cos_a);
+      const double x = rad * cos_a, y = rad * sin_a;
       if (placer.fits(x, y, r)) {
         placer.add(x, y, r);
         state.disks.x[d] = x;

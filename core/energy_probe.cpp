@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "contact_time.hpp"
+#include "elementary.hpp"
 #include "particles_scene.hpp"
 #include "rng.hpp"
 
@@ -21,7 +22,7 @@ double total_energy(const Simulation& sim, std::uint64_t* contacts) {
   for (std::size_t k = 0; k < list.pair_count(); ++k) {
     const auto i = list.pair_i()[k], j = list.pair_j()[k];
     const double overlap =
-        p.radius_m[i] + p.radius_m[j] - std::hypot(s.x[i] - s.x[j], s.y[i] - s.y[j]);
+        p.radius_m[i] + p.radius_m[j] - length(s.x[i] - s.x[j], s.y[i] - s.y[j]);
     if (overlap > 0) {
       e += 0.5 * sim.model().contact.k_n_N_m * overlap * overlap;
       ++n;
@@ -47,16 +48,16 @@ EnergyRun probe_undamped_gas(double steps_per_contact, Integrator integrator) {
   long long id = 0;
   while (disks.size() < 30) {  // random non-overlapping disks well inside the ring
     const double x = (2 * uniform01(rng) - 1) * 0.045, y = (2 * uniform01(rng) - 1) * 0.045;
-    if (std::hypot(x, y) > 0.045) continue;
+    if (length(x, y) > 0.045) continue;
     bool clear = true;
-    for (const auto& o : disks) clear &= std::hypot(x - o.x, y - o.y) > d * 1.05;
+    for (const auto& o : disks) clear &= length(x - o.x, y - o.y) > d * 1.05;
     if (!clear) continue;
     const double a = 2 * M_PI * uniform01(rng);
-    disks.push_back({id++, x, y, 0.5 * std::cos(a), 0.5 * std::sin(a), 0.0, d, m, false});
+    disks.push_back({id++, x, y, 0.5 * cos_ieee(a), 0.5 * sin_ieee(a), 0.0, d, m, false});
   }
   for (int k = 0; k < n_wall; ++k) {
     const double a = 2 * M_PI * k / n_wall;
-    disks.push_back({id++, ring_r * std::cos(a), ring_r * std::sin(a), 0, 0, 0, wall_d, 0, true});
+    disks.push_back({id++, ring_r * cos_ieee(a), ring_r * sin_ieee(a), 0, 0, 0, wall_d, 0, true});
   }
   Simulation sim = build_particles(disks, model);
   const double e0 = total_energy(sim);

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "elementary.hpp"
+
 namespace shearcell {
 
 void advance_walls(WallState& w, std::uint64_t next_step, double dt_s) {
@@ -30,8 +32,10 @@ void start_ring_ramp(WallState& w, double to_m, std::uint64_t step, std::uint64_
 }
 
 void place_wall_disks(const WallGeometry& g, const WallState& w, DiskState& s) {
-  // One rotation per step for the whole wheel, not one sin/cos per wall disk.
-  const double c = std::cos(w.wheel_angle_rad), sn = std::sin(w.wheel_angle_rad);
+  // One rotation per step for the whole wheel, not one sin/cos per wall disk; sin and cos
+  // from IEEE operations (elementary.hpp), the same on every machine.
+  double sn, c;
+  sincos_ieee(w.wheel_angle_rad, sn, c);
   const double omega = w.wheel_omega_rad_s;
   for (std::size_t k = 0; k < g.wheel_ids.size(); ++k) {
     const std::uint32_t d = g.wheel_ids[k];

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "elementary.hpp"
+
 namespace shearcell {
 
 std::optional<Instability> check_stability(const Simulation& sim, const WatchdogLimits& lim) {
@@ -17,7 +19,7 @@ std::optional<Instability> check_stability(const Simulation& sim, const Watchdog
     if (lim.max_speed_m_s > 0.0 && v2 > lim.max_speed_m_s * lim.max_speed_m_s)
       return Instability{step, d, "speed", std::sqrt(v2), lim.max_speed_m_s};
     if (lim.annulus) {
-      const double r = std::hypot(s.x[d], s.y[d]);
+      const double r = length(s.x[d], s.y[d]);
       const double outer = sim.state().walls.ring_radius_m + lim.ring_margin_m;
       if (r < lim.inner_radius_m || r > outer)
         return Instability{step, d, "escaped", r,
@@ -32,7 +34,7 @@ std::optional<Instability> check_stability(const Simulation& sim, const Watchdog
       const double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
       if (reach > 0.0 && dx * dx + dy * dy < reach * reach)
         return Instability{step, is_mobile(p.kind[i]) ? i : j, "overlap",
-                           p.radius_m[i] + p.radius_m[j] - std::hypot(dx, dy), lim.max_overlap_m};
+                           p.radius_m[i] + p.radius_m[j] - length(dx, dy), lim.max_overlap_m};
     }
   }
   return std::nullopt;

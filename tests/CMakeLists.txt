@@ -60,6 +60,11 @@ add_test(NAME kill_stress
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/kill_stress.py $<TARGET_FILE:shearcell>
                  $<TARGET_FILE:shearcell_faults> ${CMAKE_BINARY_DIR}/plugins
                  ${CMAKE_CURRENT_SOURCE_DIR}/data/small_cell.toml --kills 20 --until 2.0 --seed 7)
+# 100 seeded cases of mutated configs, particle files and event logs (tests/fuzz.py; the
+# 1,000-case run and the sanitizer build: README, "Damage and crashes").
+add_test(NAME fuzz
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz.py $<TARGET_FILE:shearcell>
+                 ${CMAKE_SOURCE_DIR} --cases 100 --seed 11)
 add_test(NAME disk_full
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_disk_full.sh $<TARGET_FILE:shearcell>
                  ${CMAKE_CURRENT_SOURCE_DIR}/data/small_cell.toml)

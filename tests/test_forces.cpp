@@ -2,9 +2,11 @@
 #include <omp.h>
 
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <cstring>
 
 #include "config.hpp"
+#include "elementary.hpp"
 #include "forces.hpp"
 #include "particles_scene.hpp"
 #include "rng.hpp"
@@ -102,4 +104,47 @@ TEST_CASE("1, 2, 3 and 4 threads give the same bits", "[forces]") {
   CHECK(hashes[1] == hashes[0]);
   CHECK(hashes[2] == hashes[0]);
   CHECK(hashes[3] == hashes[0]);
+}
+
+namespace {
+
+// |a - b| in units of the last place of b.
+double ulps(double a, double b) {
+  const double u = std::nextafter(std::fabs(b), INFINITY) - std::fabs(b);
+  return std::fabs(a - b) / u;
+}
+
+}  // namespace
+
+TEST_CASE("sin, cos and atan2 from IEEE operations agree with the libm to 1-4 ulp", "[forces]") {
+  // The state never sees the libm (its last bit depends on the processor's code path); these
+  // replace it, and must still be the functions they claim to be.
+  std::uint64_t rng = 12;
+  for (const double range : {7.0, 1000.0, 1.6e6}) {
+    double worst_sin = 0.0, worst_cos = 0.0, worst_unit = 0.0;
+    for (int k = 0; k < 200000; ++k) {
+      const double x = range * (2.0 * uniform01(rng) - 1.0);
+      double s, c;
+      sincos_ieee(x, s, c);
+      worst_sin = std::max(worst_sin, ulps(s, std::sin(x)));
+      worst_cos = std::max(worst_cos, ulps(c, std::cos(x)));
+      worst_unit = std::max(worst_unit, std::fabs(s * s + c * c - 1.0));
+    }
+    INFO("|x| <= " << range);
+    CHECK(worst_sin <= (range <= 1000.0 ? 1.0 : 2.0));
+    CHECK(worst_cos <= (range <= 1000.0 ? 1.0 : 2.0));
+    CHECK(worst_unit < 5e-16);
+  }
+  double worst_atan = 0.0;
+  for (int k = 0; k < 200000; ++k) {
+    const double y = 2.0 * uniform01(rng) - 1.0;
+    const double x = (2.0 * uniform01(rng) - 1.0) * (k % 3 == 0 ? 1e-6 : 1.0);
+    worst_atan = std::max(worst_atan, ulps(atan2_ieee(y, x), std::atan2(y, x)));
+  }
+  CHECK(worst_atan <= 4.0);
+  CHECK(atan2_ieee(0.0, 0.0) == 0.0);
+  CHECK(atan2_ieee(0.0, -1.0) == std::atan2(0.0, -1.0));  // pi
+  CHECK(sin_ieee(0.0) == 0.0);
+  CHECK(cos_ieee(0.0) == 1.0);
+  CHECK(std::isnan(sin_ieee(NAN)));
 }
