@@ -65,6 +65,12 @@ add_test(NAME kill_stress
 add_test(NAME fuzz
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz.py $<TARGET_FILE:shearcell>
                  ${CMAKE_SOURCE_DIR} --cases 100 --seed 11)
+# Same bits from the other compiler (GCC/Clang) at -O3 and from -O0, with and without glibc's
+# hwcaps tunables, as tests/data/reference_hashes.txt records (builds under build/same_bits/:
+# about 3 min the first time).
+add_test(NAME same_bits COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_same_bits.sh
+                                ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(same_bits PROPERTIES TIMEOUT 1200)
 add_test(NAME disk_full
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_disk_full.sh $<TARGET_FILE:shearcell>
                  ${CMAKE_CURRENT_SOURCE_DIR}/data/small_cell.toml)

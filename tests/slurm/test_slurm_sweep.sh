@@ -38,8 +38,16 @@ jobid=$(sed -n 's/^slurm_job_id = //p' submit.out)
 check "sbatch accepted the sweep" test -n "$jobid"
 # Wait for the array; a requeued task would wait 2 min for its BeginTime (Slurm's default
 # after a requeue): release it at once.
-while [ -n "$jobid" ] && squeue -h -j "$jobid" 2>/dev/null | grep -q .; do
-  squeue -h -j "$jobid" -t PD -o "%i %r" | awk '$2 == "BeginTime" {print $1}' |
+# The array is done when squeue answers with no job three times in a row: a busy slurmctld
+# may fail to answer, and a task between its end and its requeue may be briefly absent.
+empty=0
+while [ -n "$jobid" ] && [ "$empty" -lt 3 ]; do
+  if queue=$(squeue -h -j "$jobid" 2>/dev/null) && [ -z "$queue" ]; then
+    empty=$((empty + 1))
+  else
+    empty=0
+  fi
+  squeue -h -j "$jobid" -t PD -o "%i %r" 2>/dev/null | awk '$2 == "BeginTime" {print $1}' |
     while read -r task; do scontrol update JobId="$task" StartTime=now; done
   if [ $((SECONDS - start)) -gt 400 ]; then echo "FAIL: the array did not finish in 400 s"; squeue; break; fi
   sleep 2
@@ -63,4 +71,8 @@ check "the long member was stopped by Slurm's signal and requeued" \
 check "it checkpointed when stopped" grep -q '"type":"stopped"' on-slurm/cell_long/events.jsonl
 check "and resumed" grep -q '"type":"resumed"' on-slurm/cell_long/events.jsonl
 echo "slurm: $passed passed, $failed failed"
+if [ "$failed" -ne 0 ]; then  # what the tasks and the controller said
+  tail -n 20 on-slurm/logs/slurm-*.out
+  tail -n 30 "$work"/cluster/*ctld*.log 2>/dev/null
+fi
 [ "$failed" -eq 0 ] && [ "$passed" -ge 10 ]
