@@ -1,4 +1,17 @@
 cmake_minimum_required(VERSION 3.20)
+# Clang when it is installed and no compiler was asked for (CC/CXX, -DCMAKE_CXX_COMPILER): the
+# same sources give the same bits with GCC and Clang (ctest same_bits), and Clang's step is
+# 1.2-1.3x faster on the paper's cell (README, "Speed": GCC spills registers in the pair pass,
+# and libgomp's barriers cost more than libomp's).
+if(NOT DEFINED CMAKE_CXX_COMPILER AND NOT DEFINED ENV{CXX} AND NOT DEFINED ENV{CC})
+  find_program(SHEARCELL_CLANGXX NAMES clang++ clang++-14)
+  find_program(SHEARCELL_CLANG NAMES clang clang-14)
+  file(GLOB SHEARCELL_LIBOMP /usr/lib/llvm-*/lib/libomp.so /usr/lib/x86_64-linux-gnu/libomp.so*)
+  if(SHEARCELL_CLANGXX AND SHEARCELL_CLANG AND SHEARCELL_LIBOMP)
+    set(CMAKE_C_COMPILER ${SHEARCELL_CLANG})
+    set(CMAKE_CXX_COMPILER ${SHEARCELL_CLANGXX})
+  endif()
+endif()
 project(shearcell VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)

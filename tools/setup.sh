@@ -8,7 +8,7 @@ packages=(build-essential cmake ninja-build pkg-config git
           libeigen3-dev libhdf5-dev hdf5-tools libzstd-dev catch2
           libtomlplusplus-dev libcli11-dev libfmt-dev libxxhash-dev
           python3-numpy python3-matplotlib python3-h5py python3-vtk9
-          slurm-wlm munge)
+          slurm-wlm munge clang libomp-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -21,6 +21,13 @@ if ((${#missing[@]})); then
   DEBIAN_FRONTEND=noninteractive "${as_root[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
+# A build directory that an earlier setup configured with GCC is configured afresh, so that
+# it gets Clang now that Clang is installed (unless CXX asks for a compiler).
+if [ -f build/CMakeCache.txt ] && [ -z "${CXX:-}" ] && command -v clang++ > /dev/null &&
+   ! grep -q '^CMAKE_CXX_COMPILER:[A-Z]*=.*clang' build/CMakeCache.txt; then
+  echo "setup: build/ was configured with another compiler; configuring it afresh with Clang"
+  rm -rf build/CMakeCache.txt build/CMakeFiles
+fi
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release > build.log 2>&1 || { cat build.log; exit 1; }
 cmake --build build -j"$(nproc)" >> build.log 2>&1 || { tail -50 build.log; exit 1; }
 echo "setup: built build/shearcell (log: build.log)"
