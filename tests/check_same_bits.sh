@@ -17,10 +17,11 @@ tunables="glibc.cpu.hwcaps=-AVX2,-FMA,-AVX,-FMA4"
 work=$(mktemp -d /tmp/shearcell-bits-XXXXXX)
 trap 'rm -rf "$work"' EXIT
 
-if grep -q "CMAKE_CXX_COMPILER:.*clang" "$main_build/CMakeCache.txt"; then
-  other_cc=gcc other_cxx=g++ other=gcc
+cached() { sed -n "s/^$1:[A-Z]*=//p" "$main_build/CMakeCache.txt"; }
+if [ "$(cached SHEARCELL_COMPILER_ID)" = Clang ]; then
+  other_cc=gcc other_cxx=g++ other=gcc this=clang
 else
-  other_cc=clang other_cxx=clang++ other=clang
+  other_cc=clang other_cxx=clang++ other=clang this=gcc
 fi
 
 build() {  # NAME CC CXX BUILD_TYPE EXTRA_FLAGS
@@ -37,8 +38,7 @@ build() {  # NAME CC CXX BUILD_TYPE EXTRA_FLAGS
 }
 
 build "$other-O3" "$other_cc" "$other_cxx" Release ""
-build "O0" "$(sed -n 's/^CMAKE_C_COMPILER:[A-Z]*=//p' "$main_build/CMakeCache.txt")" \
-  "$(sed -n 's/^CMAKE_CXX_COMPILER:[A-Z]*=//p' "$main_build/CMakeCache.txt")" None "-O0"
+build "$this-O0" "$(cached SHEARCELL_C_COMPILER)" "$(cached SHEARCELL_CXX_COMPILER)" None "-O0"
 
 hash_of() { sed -n 's/^state_hash = //p' "$1" | tail -1; }
 
@@ -63,7 +63,7 @@ scenes() {  # BINARY LABEL [ENV...] -> "label scene hash" lines
 
 results="$work/results"
 : > "$results"
-for build_name in main "$other-O3" O0; do
+for build_name in main "$other-O3" "$this-O0"; do
   if [ "$build_name" = main ]; then bin="$main_build/shearcell"
   else bin="$main_build/same_bits/$build_name/shearcell"; fi
   scenes "$bin" "$build_name" >> "$results"

@@ -24,7 +24,7 @@ fi
 # A build directory that an earlier setup configured with GCC is configured afresh, so that
 # it gets Clang now that Clang is installed (unless CXX asks for a compiler).
 if [ -f build/CMakeCache.txt ] && [ -z "${CXX:-}" ] && command -v clang++ > /dev/null &&
-   ! grep -q '^CMAKE_CXX_COMPILER:[A-Z]*=.*clang' build/CMakeCache.txt; then
+   ! grep -q '^SHEARCELL_COMPILER_ID:INTERNAL=Clang' build/CMakeCache.txt; then
   echo "setup: build/ was configured with another compiler; configuring it afresh with Clang"
   rm -rf build/CMakeCache.txt build/CMakeFiles
 fi
