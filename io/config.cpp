@@ -70,7 +70,7 @@ const std::vector<KeySpec>& config_schema() {
        "\"gear5\": 6-value Gear predictor-corrector (serial)"},
       {"time.steps_per_contact", 'r', "50", "-", "positive", "all",
        "steps per shortest contact duration when time.dt = 0"},
-      {"neighbours.skin", 'r', "2e-4", "m", "positive", "all",
+      {"neighbours.skin", 'r', "6e-4", "m", "positive", "all",
        "Verlet-list skin; the list is rebuilt when a disk has moved half of it"},
       {"compress.omega", 'r', "0.1", "1/s", "non-negative", "couette",
        "wheel rate while the ring is compressed"},
