@@ -37,6 +37,16 @@ def garbage(rng, n):
     return bytes(rng.randrange(256) for _ in range(n))
 
 
+def byte_edit(rng, kind, data):
+    """`garbage`: random bytes inserted somewhere; `truncate`: cut at a random byte."""
+    if kind == "garbage":
+        at = rng.randint(0, len(data))
+        return data[:at] + garbage(rng, rng.randint(1, 64)) + data[at:]
+    if kind == "truncate":
+        return data[:rng.randint(0, len(data))]
+    return data
+
+
 def mutate_toml(rng, text, schema):
     """One to three mutations of a TOML text; returns (bytes, what was done)."""
     lines = text.split("\n")
@@ -79,13 +89,8 @@ def mutate_toml(rng, text, schema):
         elif kind == "empty":
             lines = []
         done.append(kind)
-        data = "\n".join(lines).encode()
-        if kind == "garbage":
-            at = rng.randint(0, len(data))
-            data = data[:at] + garbage(rng, rng.randint(1, 64)) + data[at:]
-            lines = data.decode("utf-8", "replace").split("\n")
-        elif kind == "truncate":
-            data = data[:rng.randint(0, len(data))]
+        if kind in ("garbage", "truncate"):
+            data = byte_edit(rng, kind, "\n".join(lines).encode())
             lines = data.decode("utf-8", "replace").split("\n")
     return "\n".join(lines).encode(), done
 
@@ -122,13 +127,8 @@ def mutate_csv(rng, text):
         elif kind == "empty":
             lines = []
         done.append(kind)
-        data = "\n".join(lines).encode()
-        if kind == "garbage":
-            at = rng.randint(0, len(data))
-            data = data[:at] + garbage(rng, rng.randint(1, 64)) + data[at:]
-            lines = data.decode("latin-1").split("\n")
-        elif kind == "truncate":
-            data = data[:rng.randint(0, len(data))]
+        if kind in ("garbage", "truncate"):
+            data = byte_edit(rng, kind, "\n".join(lines).encode())
             lines = data.decode("latin-1").split("\n")
     return "\n".join(lines).encode("latin-1", "replace"), done
 
@@ -166,13 +166,8 @@ def mutate_log(rng, text):
         elif kind == "empty":
             lines = []
         done.append(kind)
-        data = "".join(l + "\n" for l in lines).encode()
-        if kind == "garbage":
-            at = rng.randint(0, len(data))
-            data = data[:at] + garbage(rng, rng.randint(1, 64)) + data[at:]
-            lines = data.decode("latin-1").split("\n")[:-1]
-        elif kind == "truncate":
-            data = data[:rng.randint(0, len(data))]
+        if kind in ("garbage", "truncate"):
+            data = byte_edit(rng, kind, "".join(l + "\n" for l in lines).encode())
             lines = data.decode("latin-1").split("\n")
             lines = lines[:-1] if data.endswith(b"\n") else lines
     return "".join(l + "\n" for l in lines).encode("latin-1", "replace"), done
