@@ -29,6 +29,7 @@ void NeighbourList::begin_build(const DiskProperties& props, const DiskState& di
   ++rebuilds_;
   part_i_.resize(parts);
   part_j_.resize(parts);
+  part_touch_.resize(parts);
   if (n == 0) return;
 
   double max_radius = 0.0;
@@ -74,8 +75,10 @@ void NeighbourList::scan(const DiskProperties& props, const DiskState& disks, st
   const std::size_t n = disks.size();
   std::vector<std::uint32_t>& out_i = part_i_[part];
   std::vector<std::uint32_t>& out_j = part_j_[part];
+  std::vector<std::uint8_t>& out_touch = part_touch_[part];
   out_i.clear();
   out_j.clear();
+  out_touch.clear();
   std::vector<std::uint32_t> partners;
   const std::size_t nx = nx_, ny = ny_;
   for (std::size_t i = n * part / parts; i < n * (part + 1) / parts; ++i) {
@@ -100,34 +103,59 @@ void NeighbourList::scan(const DiskProperties& props, const DiskState& disks, st
     for (std::uint32_t j : partners) {
       out_i.push_back(static_cast<std::uint32_t>(i));
       out_j.push_back(j);
+      const double dx = disks.x[i] - disks.x[j], dy = disks.y[i] - disks.y[j];
+      const double touch = props.radius_m[i] + props.radius_m[j];
+      out_touch.push_back(dx * dx + dy * dy < touch * touch ? 1 : 0);
     }
   }
 }
 
 void NeighbourList::finish_build() {
   const std::size_t n = anchor_x_.size();
-  pair_i_.clear();
-  pair_j_.clear();
+  std::vector<std::uint32_t> si, sj;  // every pair, in (i, j) order
+  std::vector<std::uint8_t> touch;
   for (std::size_t k = 0; k < part_i_.size(); ++k) {
-    pair_i_.insert(pair_i_.end(), part_i_[k].begin(), part_i_[k].end());
-    pair_j_.insert(pair_j_.end(), part_j_[k].begin(), part_j_[k].end());
+    si.insert(si.end(), part_i_[k].begin(), part_i_[k].end());
+    sj.insert(sj.end(), part_j_[k].begin(), part_j_[k].end());
+    touch.insert(touch.end(), part_touch_[k].begin(), part_touch_[k].end());
+  }
+  // Within each block of kBlock pairs, those touching now come first (stably): the pair
+  // pass computes four pairs at a time and skips a group of four that does not touch, and
+  // touching lasts, so groups are then mostly all-touching or all-apart. The gather lists
+  // below still walk partners in ascending id, so no sum changes order.
+  constexpr std::size_t kBlock = 64;
+  const std::size_t np = si.size();
+  std::vector<std::uint32_t> slot(np);  // new index of pair p of the (i, j) order
+  pair_i_.resize(np);
+  pair_j_.resize(np);
+  for (std::size_t b = 0; b < np; b += kBlock) {
+    const std::size_t e = std::min(b + kBlock, np);
+    std::size_t at = b;
+    for (int pass = 1; pass >= 0; --pass)
+      for (std::size_t p = b; p < e; ++p)
+        if (touch[p] == pass) {
+          slot[p] = static_cast<std::uint32_t>(at);
+          pair_i_[at] = si[p];
+          pair_j_[at] = sj[p];
+          ++at;
+        }
   }
   gather_offset_.assign(n + 1, 0);
   gather_entry_.clear();
 
   // Gather lists: walking the pairs in (i, j) order appends to each disk's list in
   // ascending partner id (all partners below it come first, then those above).
-  for (std::size_t p = 0; p < pair_i_.size(); ++p) {
-    ++gather_offset_[pair_i_[p] + 1];
-    ++gather_offset_[pair_j_[p] + 1];
+  for (std::size_t p = 0; p < np; ++p) {
+    ++gather_offset_[si[p] + 1];
+    ++gather_offset_[sj[p] + 1];
   }
   for (std::size_t d = 0; d < n; ++d) gather_offset_[d + 1] += gather_offset_[d];
   gather_entry_.resize(gather_offset_[n]);
   std::vector<std::uint32_t> fill(gather_offset_.begin(), gather_offset_.end() - 1);
-  for (std::size_t p = 0; p < pair_i_.size(); ++p) {
-    const auto e = static_cast<std::uint32_t>(2 * p);
-    gather_entry_[fill[pair_i_[p]]++] = e;
-    gather_entry_[fill[pair_j_[p]]++] = e + 1;
+  for (std::size_t p = 0; p < np; ++p) {
+    const auto e = 2 * slot[p];
+    gather_entry_[fill[si[p]]++] = e;
+    gather_entry_[fill[sj[p]]++] = e + 1;
   }
 }
 

@@ -49,7 +49,9 @@ class NeighbourList {
   std::uint64_t rebuilds() const { return rebuilds_; }
   std::size_t pair_count() const { return pair_i_.size(); }
 
-  // Pairs (i, j), i < j, sorted by i then j.
+  // Pairs (i, j), i < j: in (i, j) order by blocks of 64, within a block those that
+  // touched at the build first. Nothing may depend on this order (the gather lists fix
+  // every sum's order); what must not, walks the gather lists or picks by (i, j).
   const std::vector<std::uint32_t>& pair_i() const { return pair_i_; }
   const std::vector<std::uint32_t>& pair_j() const { return pair_j_; }
   // For disk d, entries gather_entry[gather_offset[d] .. gather_offset[d+1]) in ascending
@@ -67,6 +69,7 @@ class NeighbourList {
   std::vector<std::uint32_t> cell_start_, cell_disks_, cell_of_;
   std::size_t nx_ = 0, ny_ = 0;
   std::vector<std::vector<std::uint32_t>> part_i_, part_j_;  // pairs found by each part
+  std::vector<std::vector<std::uint8_t>> part_touch_;        // ... and whether they touch
 };
 
 }  // namespace shearcell
