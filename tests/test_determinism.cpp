@@ -133,15 +133,16 @@ TEST_CASE("keys and every --help print what they promise", "[determinism]") {
   CHECK(keys.status == 0);
   for (const char* key : {"shear.omega", "contact.k_n", "output.frame_every", "watchdog.every"})
     CHECK(keys.out.find(key) != std::string::npos);
-  for (const char* cmd : {"check", "run", "resume", "branch", "replay", "diff", "log", "bench",
-                          "accuracy", "stress", "keys"}) {
+  for (const char* cmd : {"check", "run", "resume", "branch", "replay", "diff", "log", "analyze",
+                          "export", "sweep", "bench", "accuracy", "stress", "keys"}) {
     const auto help = test::run_cli({cmd, "--help"});
     INFO(cmd << ": " << help.out);
     CHECK(help.status == 0);
     CHECK(help.out.find("Usage:") != std::string::npos);
   }
   const auto top = test::run_cli({"--help"});
-  for (const char* cmd : {"branch", "replay", "diff"})
+  for (const char* cmd : {"check", "run", "resume", "branch", "replay", "diff", "log", "analyze",
+                          "export", "sweep", "bench", "accuracy", "stress", "keys"})
     CHECK(top.out.find(cmd) != std::string::npos);
 }
 
