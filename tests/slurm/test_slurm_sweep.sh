@@ -27,9 +27,18 @@ bash "$src/tests/slurm/cluster.sh" start "$work/cluster" || exit 1
 export SLURM_CONF=$work/cluster/slurm.conf
 cd "$work"
 for k in a b; do sed 's/^until = .*/until = 2.0/' "$src/tests/data/sweep/cell_$k.toml" > "cell_$k.toml"; done
-# About 50 s of computing on one core: longer than the time Slurm grants before its signal
-# (the limit is 1 min, the warning 50 s before it; Slurm checks limits every 30 s or so).
-sed 's/^until = .*/until = 100.0/' "$src/tests/data/sweep/cell_c.toml" > cell_long.toml
+# The long member must outlast the time Slurm grants before its signal (the limit is 1 min,
+# the warning 50 s before it, and Slurm checks limits every 30 s or so: the signal comes 10 to
+# 40 s in), on any machine: its length is set from this machine's speed, about 75 s of
+# computing on one core.
+sed 's/^until = .*/until = 5.0/' "$src/tests/data/sweep/cell_c.toml" > probe.toml
+t0=$(date +%s%N)
+"$bin" run probe.toml --out probe --threads 1 > /dev/null 2>&1
+t1=$(date +%s%N)
+until_long=$(awk -v ns=$((t1 - t0)) 'BEGIN {u = 75 / (ns / 1e9 / 5); if (u < 100) u = 100; printf "%.0f", u}')
+echo "long member: until = $until_long s (5 s of it took $(((t1 - t0) / 1000000)) ms)"
+sed "s/^until = .*/until = $until_long.0/" "$src/tests/data/sweep/cell_c.toml" > cell_long.toml
+rm -rf probe probe.toml
 printf '[sweep]\nconfigs = ["cell_*.toml"]\n' > sweep.toml
 
 start=$SECONDS
@@ -37,7 +46,7 @@ start=$SECONDS
 jobid=$(sed -n 's/^slurm_job_id = //p' submit.out)
 check "sbatch accepted the sweep" test -n "$jobid"
 # Wait for the array; a requeued task would wait 2 min for its BeginTime (Slurm's default
-# after a requeue): release it at once.
+# after a requeue): release it after a few seconds.
 # The array is done when squeue answers with no job three times in a row: a busy slurmctld
 # may fail to answer, and a task between its end and its requeue may be briefly absent.
 empty=0
@@ -47,8 +56,13 @@ while [ -n "$jobid" ] && [ "$empty" -lt 3 ]; do
   else
     empty=0
   fi
-  squeue -h -j "$jobid" -t PD -o "%i %r" 2>/dev/null | awk '$2 == "BeginTime" {print $1}' |
-    while read -r task; do scontrol update JobId="$task" StartTime=now; done
+  # Released one poll (2 s) after it was first seen held: started within the second of its
+  # requeue, slurmd would refuse it ("Job credential revoked").
+  held_now=$(squeue -h -j "$jobid" -t PD -o "%i %r" 2>/dev/null | awk '$2 == "BeginTime" {print $1}')
+  for task in $held_now; do
+    if grep -qx "$task" <<< "${held_before:-}"; then scontrol update JobId="$task" StartTime=now; fi
+  done
+  held_before=$held_now
   if [ $((SECONDS - start)) -gt 400 ]; then echo "FAIL: the array did not finish in 400 s"; squeue; break; fi
   sleep 2
 done
