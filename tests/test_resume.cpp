@@ -17,7 +17,6 @@
 #include "hdf5_file.hpp"
 #include "test_support.hpp"
 
-extern char** environ;
 
 using namespace shearcell;
 namespace fs = std::filesystem;
@@ -58,21 +57,7 @@ void require_same_run(const std::string& a, const std::string& b) {
   CHECK(test::read_text(a + "/final_state.csv") == test::read_text(b + "/final_state.csv"));
 }
 
-pid_t spawn(const std::vector<std::string>& args, std::string bin = SHEARCELL_BINARY) {
-  std::vector<char*> argv;
-  argv.push_back(bin.data());
-  std::vector<std::string> copy = args;
-  for (auto& a : copy) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
-  pid_t pid = -1;
-  REQUIRE(posix_spawn(&pid, bin.c_str(), &actions, nullptr, argv.data(), environ) == 0);
-  posix_spawn_file_actions_destroy(&actions);
-  return pid;
-}
+using test::spawn;
 
 int wait_exit(pid_t pid) {
   int status = 0;

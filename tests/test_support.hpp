@@ -1,6 +1,9 @@
 #pragma once
 // Shared helpers for the tests: temporary directories, files, captured output.
+#include <fcntl.h>
+#include <spawn.h>
 #include <stdlib.h>
+
 
 #include <catch2/catch.hpp>
 #include <filesystem>
@@ -13,7 +16,26 @@
 #include "cli.hpp"
 #include "hdf5_file.hpp"
 
+extern char** environ;
+
 namespace shearcell::test {
+
+// Start BIN ARGS... as a process of its own, its output to /dev/null; returns its pid.
+inline pid_t spawn(const std::vector<std::string>& args, std::string bin = SHEARCELL_BINARY) {
+  std::vector<char*> argv;
+  argv.push_back(bin.data());
+  std::vector<std::string> copy = args;
+  for (auto& a : copy) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+  pid_t pid = -1;
+  REQUIRE(posix_spawn(&pid, bin.c_str(), &actions, nullptr, argv.data(), environ) == 0);
+  posix_spawn_file_actions_destroy(&actions);
+  return pid;
+}
 
 inline std::string source_path(const std::string& rel) {
   return std::string(SHEARCELL_SOURCE_DIR) + "/" + rel;

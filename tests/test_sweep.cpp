@@ -17,7 +17,6 @@
 #include "event_log.hpp"
 #include "test_support.hpp"
 
-extern char** environ;
 
 using namespace shearcell;
 namespace fs = std::filesystem;
@@ -76,17 +75,7 @@ TEST_CASE("a sweep killed mid-way and run again ends with the hashes of an unint
   // The same sweep as a process of its own, SIGKILLed once a member has a checkpoint past
   // compression (timed by the run's progress, not by a delay).
   const std::string killed = dir / "killed";
-  std::vector<std::string> args = {SHEARCELL_BINARY, "sweep", file, "--out", killed, "--jobs", "2"};
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
-  pid_t pid = -1;
-  REQUIRE(posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ) == 0);
-  posix_spawn_file_actions_destroy(&fa);
+  const pid_t pid = test::spawn({"sweep", file, "--out", killed, "--jobs", "2"});
   const auto has_progress = [&] {
     for (const char* m : {"cell_a", "cell_b"})
       if (fs::exists(killed + "/" + m + "/checkpoints/ckpt_000000028715_p2.h5")) return true;
