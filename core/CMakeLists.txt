@@ -5,6 +5,7 @@ add_library(shearcell_core
   energy_probe.cpp
   forces.cpp
   histogram.cpp
+  disk_order.cpp
   neighbour_list.cpp
   pair_pass_avx.cpp
   separation_growth.cpp

@@ -18,9 +18,7 @@ double total_energy(const Simulation& sim, std::uint64_t* contacts) {
     e += 0.5 * p.mass_kg[d] * (s.vx[d] * s.vx[d] + s.vy[d] * s.vy[d]) +
          0.5 * s.spin[d] * s.spin[d] / p.inv_inertia[d];
   std::uint64_t n = 0;
-  const auto& list = sim.neighbours();
-  for (std::size_t k = 0; k < list.pair_count(); ++k) {
-    const auto i = list.pair_i()[k], j = list.pair_j()[k];
+  for (const auto& [i, j] : sim.listed_pairs()) {
     const double overlap =
         p.radius_m[i] + p.radius_m[j] - length(s.x[i] - s.x[j], s.y[i] - s.y[j]);
     if (overlap > 0) {

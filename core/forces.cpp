@@ -90,10 +90,9 @@ void finish_disk_forces(const Model& model, const DiskProperties& props, std::si
 }
 
 ForceStats contact_stats(const DiskProperties& props, const DiskState& s,
-                         const NeighbourList& list) {
+                         const std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs) {
   ForceStats stats;
-  for (std::size_t p = 0; p < list.pair_count(); ++p) {
-    const std::uint32_t i = list.pair_i()[p], j = list.pair_j()[p];
+  for (const auto& [i, j] : pairs) {
     const double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
     const double reach = props.radius_m[i] + props.radius_m[j];
     const double d2 = dx * dx + dy * dy;

@@ -8,6 +8,8 @@
 // below, which knows nothing of neighbour lists, reproduces them exactly.
 
 #include <cstdint>
+#include <utility>
+#include <vector>
 
 #include "model.hpp"
 #include "neighbour_list.hpp"
@@ -34,7 +36,8 @@ void finish_disk_forces(const Model& model, const DiskProperties& props, std::si
                         double fy, double torque, DiskState& disks);
 
 // Contacts and largest overlap in the current state (diagnostics; not on the step path).
+// `pairs`: ids (Simulation::listed_pairs()).
 ForceStats contact_stats(const DiskProperties& props, const DiskState& disks,
-                         const NeighbourList& list);
+                         const std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs);
 
 }  // namespace shearcell

@@ -22,14 +22,20 @@ bool NeighbourList::needs_rebuild(const DiskState& disks) const {
   return moved;
 }
 
-void NeighbourList::begin_build(const DiskProperties& props, const DiskState& disks, std::size_t parts) {
-  const std::size_t n = disks.size();
+void NeighbourList::begin_build(const DiskProperties& props, const DiskState& disks,
+                                std::size_t parts, const std::uint32_t* id) {
+  id_ = id;
   anchor_x_ = disks.x;
   anchor_y_ = disks.y;
   ++rebuilds_;
   part_i_.resize(parts);
   part_j_.resize(parts);
   part_touch_.resize(parts);
+  sort_into_cells(props, disks);
+}
+
+void NeighbourList::sort_into_cells(const DiskProperties& props, const DiskState& disks) {
+  const std::size_t n = disks.size();
   if (n == 0) return;
 
   double max_radius = 0.0;
@@ -70,6 +76,16 @@ void NeighbourList::begin_build(const DiskProperties& props, const DiskState& di
   for (std::size_t d = 0; d < n; ++d) cell_disks_[fill[cell_of_[d]]++] = static_cast<std::uint32_t>(d);
 }
 
+std::vector<std::uint32_t> NeighbourList::cell_order(const DiskProperties& props,
+                                                     const DiskState& disks, std::size_t prefix) {
+  sort_into_cells(props, disks);
+  std::vector<std::uint32_t> order;
+  order.reserve(prefix);
+  for (const std::uint32_t d : cell_disks_)
+    if (d < prefix) order.push_back(d);
+  return order;
+}
+
 void NeighbourList::scan(const DiskProperties& props, const DiskState& disks, std::size_t part,
                          std::size_t parts) {
   const std::size_t n = disks.size();
@@ -100,9 +116,11 @@ void NeighbourList::scan(const DiskProperties& props, const DiskState& disks, st
       }
     }
     std::sort(partners.begin(), partners.end());  // keys unique: the order is unique
+    const auto slot_i = static_cast<std::uint32_t>(i);
     for (std::uint32_t j : partners) {
-      out_i.push_back(static_cast<std::uint32_t>(i));
-      out_j.push_back(j);
+      const bool i_first = id_ == nullptr || id_[i] < id_[j];
+      out_i.push_back(i_first ? slot_i : j);
+      out_j.push_back(i_first ? j : slot_i);
       const double dx = disks.x[i] - disks.x[j], dy = disks.y[i] - disks.y[j];
       const double touch = props.radius_m[i] + props.radius_m[j];
       out_touch.push_back(dx * dx + dy * dy < touch * touch ? 1 : 0);
@@ -112,7 +130,7 @@ void NeighbourList::scan(const DiskProperties& props, const DiskState& disks, st
 
 void NeighbourList::finish_build() {
   const std::size_t n = anchor_x_.size();
-  std::vector<std::uint32_t> si, sj;  // every pair, in (i, j) order
+  std::vector<std::uint32_t> si, sj;  // every pair, in the scan's order
   std::vector<std::uint8_t> touch;
   for (std::size_t k = 0; k < part_i_.size(); ++k) {
     si.insert(si.end(), part_i_[k].begin(), part_i_[k].end());
@@ -143,8 +161,9 @@ void NeighbourList::finish_build() {
   gather_offset_.assign(n + 1, 0);
   gather_entry_.clear();
 
-  // Gather lists: walking the pairs in (i, j) order appends to each disk's list in
-  // ascending partner id (all partners below it come first, then those above).
+  // Gather lists. With slots in id order, walking the pairs in the scan's order appends
+  // to each disk's list in ascending partner id (all partners below it come first, then
+  // those above); otherwise each list is sorted by partner id afterwards.
   for (std::size_t p = 0; p < np; ++p) {
     ++gather_offset_[si[p] + 1];
     ++gather_offset_[sj[p] + 1];
@@ -157,6 +176,22 @@ void NeighbourList::finish_build() {
     gather_entry_[fill[si[p]]++] = e;
     gather_entry_[fill[sj[p]]++] = e + 1;
   }
+  if (id_ == nullptr) return;
+  const auto partner_id = [&](std::uint32_t e) {
+    return id_[(e & 1u) ? pair_i_[e >> 1] : pair_j_[e >> 1]];
+  };
+  for (std::size_t d = 0; d < n; ++d) {
+    // Insertion sort: a few entries per disk, partner ids unique.
+    std::uint32_t* g = gather_entry_.data() + gather_offset_[d];
+    const std::size_t count = gather_offset_[d + 1] - gather_offset_[d];
+    for (std::size_t a = 1; a < count; ++a) {
+      const std::uint32_t e = g[a], key = partner_id(e);
+      std::size_t b = a;
+      for (; b > 0 && partner_id(g[b - 1]) > key; --b) g[b] = g[b - 1];
+      g[b] = e;
+    }
+  }
+  id_ = nullptr;
 }
 
 }  // namespace shearcell

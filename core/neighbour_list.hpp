@@ -4,6 +4,11 @@
 // more than half the skin since, so every touching pair is always in it. Because forces
 // are then gathered by partner id (forces.hpp), results do not depend on when the list
 // was rebuilt: the list is derived data, not state.
+//
+// Disks are named by their slot in the arrays it is given. The simulation stores them in
+// an order of its own (disk_order.hpp); `id` (slot -> disk id, nullptr: the identity)
+// says which disk each slot holds, so that every pair is oriented with the lower id as
+// its i and every gather list walks partners in ascending id, whatever the slots.
 
 #include <cstdint>
 #include <vector>
@@ -17,18 +22,24 @@ class NeighbourList {
   explicit NeighbourList(double skin_m = 0.0) : skin_m_(skin_m) {}
 
   // Rebuild from scratch.
-  void build(const DiskProperties& props, const DiskState& disks) {
-    begin_build(props, disks, 1);
+  void build(const DiskProperties& props, const DiskState& disks,
+             const std::uint32_t* id = nullptr) {
+    begin_build(props, disks, 1, id);
     scan(props, disks, 0, 1);
     finish_build();
   }
   // The same in three stages, so that the threads of a parallel region can share the
   // scan: begin (one thread), scan part k of `parts` (each thread its own part: a
   // contiguous range of disks), finish (one thread). The result does not depend on
-  // `parts`: the parts are joined in disk order.
-  void begin_build(const DiskProperties& props, const DiskState& disks, std::size_t parts);
+  // `parts`: the parts are joined in slot order. `id` must outlive finish_build().
+  void begin_build(const DiskProperties& props, const DiskState& disks, std::size_t parts,
+                   const std::uint32_t* id = nullptr);
   void scan(const DiskProperties& props, const DiskState& disks, std::size_t part, std::size_t parts);
   void finish_build();
+  // The slots below `prefix` in cell order (rows of cells, ascending slot within a cell):
+  // an order in which neighbours sit close in memory.
+  std::vector<std::uint32_t> cell_order(const DiskProperties& props, const DiskState& disks,
+                                        std::size_t prefix);
   // True when some disk has moved more than half the skin since the last build.
   bool needs_rebuild(const DiskState& disks) const;
   void update(const DiskProperties& props, const DiskState& disks) {
@@ -49,19 +60,23 @@ class NeighbourList {
   std::uint64_t rebuilds() const { return rebuilds_; }
   std::size_t pair_count() const { return pair_i_.size(); }
 
-  // Pairs (i, j), i < j: in (i, j) order by blocks of 64, within a block those that
-  // touched at the build first. Nothing may depend on this order (the gather lists fix
-  // every sum's order); what must not, walks the gather lists or picks by (i, j).
+  // Pairs of slots (i, j), id(i) < id(j): in the scan's order by blocks of 64, within a
+  // block those that touched at the build first. Nothing may depend on this order (the
+  // gather lists fix every sum's order); what must not, walks the gather lists or picks by
+  // ids.
   const std::vector<std::uint32_t>& pair_i() const { return pair_i_; }
   const std::vector<std::uint32_t>& pair_j() const { return pair_j_; }
-  // For disk d, entries gather_entry[gather_offset[d] .. gather_offset[d+1]) in ascending
+  // For slot d, entries gather_entry[gather_offset[d] .. gather_offset[d+1]) in ascending
   // partner id; each is pair_index * 2 + side, side 0 when d is the pair's i.
   const std::vector<std::uint32_t>& gather_offset() const { return gather_offset_; }
   const std::vector<std::uint32_t>& gather_entry() const { return gather_entry_; }
 
  private:
+  void sort_into_cells(const DiskProperties& props, const DiskState& disks);
+
   double skin_m_;
   std::uint64_t rebuilds_ = 0;
+  const std::uint32_t* id_ = nullptr;  // of the build in progress
   std::vector<double> anchor_x_, anchor_y_;
   std::vector<std::uint32_t> pair_i_, pair_j_;
   std::vector<std::uint32_t> gather_offset_, gather_entry_;

@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "integrator_stages.hpp"
@@ -18,25 +19,81 @@ Simulation::Simulation(Model model, DiskProperties props, WallGeometry walls, St
       props_(std::move(props)),
       walls_(std::move(walls)),
       state_(std::move(state)),
+      slot_props_(props_),
       list_(model.skin_m) {
-  if (state_.disks.size() != props_.size())
-    throw std::invalid_argument("state and disk properties differ in size");
-  for (std::size_t d = 0; d < props_.size(); ++d)
+  const std::size_t n = props_.size();
+  if (state_.disks.size() != n) throw std::invalid_argument("state and disk properties differ in size");
+  for (std::size_t d = 0; d < n; ++d)
     if (is_mobile(props_.kind[d])) mobile_.push_back(static_cast<std::uint32_t>(d));
+  mobile_slots_ = mobile_;
+  order_.reset(n);
+  renumbered_ = n;
+  for (const auto* ids : {&walls_.wheel_ids, &walls_.ring_ids})
+    for (const std::uint32_t d : *ids) {
+      if (!mobile_.empty() && d < mobile_.back())
+        throw std::invalid_argument("wall disks must be numbered after every free disk");
+      renumbered_ = std::min<std::size_t>(renumbered_, d);
+    }
   // The kernel is assembled once: a term that is off is not in the loop (SPEC.md §6).
   select_step(model_.bottom.enabled());
   place_wall_disks(walls_, state_.walls, state_.disks);
-  list_.build(props_, state_.disks);
+  list_.build(slot_props_, state_.disks, order_.id.data());
   pair_out_.resize(list_.pair_count());
-  for (const auto* ids : {&walls_.wheel_ids, &walls_.ring_ids})
-    for (const std::uint32_t d : *ids)
-      if (!mobile_.empty() && d < mobile_.back())
-        throw std::invalid_argument("wall disks must be numbered after every free disk");
   if (model_.integrator == Integrator::gear5 && state_.disks.gear.empty()) start_gear();
   const DiskState& s = state_.disks;
-  hot_.resize(props_.size());
-  for (std::size_t d = 0; d < props_.size(); ++d)
-    hot_[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d], props_.radius_m[d], 0.0, 0.0};
+  hot_.resize(n);
+  for (std::size_t d = 0; d < n; ++d)
+    hot_[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d], slot_props_.radius_m[d], 0.0, 0.0};
+}
+
+const State& Simulation::state() const {
+  if (!view_fresh_) {
+    // Every field of State; the disks from slots to ids.
+    view_.step = state_.step;
+    view_.time_s = state_.time_s;
+    view_.phase = state_.phase;
+    view_.rng = state_.rng;
+    view_.walls = state_.walls;
+    disks_by_id(state_.disks, order_, view_.disks);
+    view_fresh_ = true;
+  }
+  return view_;
+}
+
+std::vector<std::pair<std::uint32_t, std::uint32_t>> Simulation::listed_pairs() const {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs(list_.pair_count());
+  for (std::size_t k = 0; k < pairs.size(); ++k)
+    pairs[k] = {order_.id[list_.pair_i()[k]], order_.id[list_.pair_j()[k]]};
+  return pairs;
+}
+
+// Slot k takes what slot from[k] held, in every per-slot array.
+void Simulation::renumber_slots(const std::vector<std::uint32_t>& from) {
+  renumber(state_.disks, from);
+  renumber(slot_props_, from);
+  renumber(hot_, from);
+  order_.renumber(from);
+  mobile_slots_.clear();
+  for (std::size_t k = 0; k < slot_props_.size(); ++k)
+    if (is_mobile(slot_props_.kind[k])) mobile_slots_.push_back(static_cast<std::uint32_t>(k));
+}
+
+// At a rebuild: the slots below every wall disk in cell order.
+void Simulation::renumber_in_space() {
+  renumber_slots(list_.cell_order(slot_props_, state_.disks, renumbered_));
+}
+
+void Simulation::restore_id_order() {
+  if (order_.is_identity()) return;
+  renumber_slots(std::vector<std::uint32_t>(order_.slot.begin(),
+                                            order_.slot.begin() + static_cast<std::ptrdiff_t>(renumbered_)));
+  list_.build(slot_props_, state_.disks, order_.id.data());
+  pair_out_.resize(list_.pair_count());
+}
+
+void Simulation::use_reference_forces(bool on) {
+  if (on) restore_id_order();
+  reference_ = on;
 }
 
 void Simulation::select_step(bool bottom) {
@@ -60,7 +117,8 @@ void Simulation::force_bottom_friction_term() {
 }
 
 void Simulation::compute_initial_forces() {
-  fast_forces(model_, props_, list_, state_.disks);
+  view_fresh_ = false;
+  fast_forces(model_, slot_props_, list_, state_.disks);
   if (model_.integrator == Integrator::gear5) start_gear();
 }
 
@@ -69,12 +127,12 @@ void Simulation::compute_initial_forces() {
 void Simulation::start_gear() {
   DiskState& s = state_.disks;
   const double h2 = 0.5 * model_.dt_s * model_.dt_s;
-  s.gear.assign(props_.size() * DiskState::kGearValues, 0.0);
-  for (const std::uint32_t d : mobile_) {
+  s.gear.assign(slot_props_.size() * DiskState::kGearValues, 0.0);
+  for (const std::uint32_t d : mobile_slots_) {
     double* g = s.gear.data() + d * DiskState::kGearValues;
-    g[0] = h2 * s.fx[d] * props_.inv_mass[d];
-    g[4] = h2 * s.fy[d] * props_.inv_mass[d];
-    g[8] = h2 * s.torque[d] * props_.inv_inertia[d];
+    g[0] = h2 * s.fx[d] * slot_props_.inv_mass[d];
+    g[4] = h2 * s.fy[d] * slot_props_.inv_mass[d];
+    g[8] = h2 * s.torque[d] * slot_props_.inv_inertia[d];
   }
 }
 
@@ -94,6 +152,7 @@ void Simulation::move_walls() {
 }
 
 void Simulation::finish_step() {
+  view_fresh_ = false;
   ++state_.step;
   state_.time_s = static_cast<double>(state_.step) * model_.dt_s;
 }
@@ -110,8 +169,8 @@ void Simulation::step_fast() {
                                   s.fx.data(),
                                   s.fy.data(),
                                   s.torque.data(),
-                                  props_.inv_mass.data(),
-                                  props_.inv_inertia.data()};
+                                  slot_props_.inv_mass.data(),
+                                  slot_props_.inv_inertia.data()};
   const double dt = model_.dt_s;
   const double limit2 = 0.25 * model_.skin_m * model_.skin_m;
   HotDisk* hot = hot_.data();
@@ -123,12 +182,13 @@ void Simulation::step_fast() {
     const auto tid = static_cast<std::size_t>(omp_get_thread_num());
     // Disk ranges with equal numbers of free disks (the wall disks at the end are placed by
     // the wall stage, not drifted or gathered).
-    const std::size_t m = mobile_.size();
+    // (After a rebuild has renumbered the slots, the ranges are taken again.)
     const auto bound = [&](std::size_t t) -> std::size_t {
+      const std::size_t m = mobile_slots_.size();
       if (m == 0 || t == 0) return 0;
-      return t == threads ? mobile_[m - 1] + 1 : mobile_[m * t / threads];
+      return t == threads ? mobile_slots_[m - 1] + 1 : mobile_slots_[m * t / threads];
     };
-    const std::size_t d0 = bound(tid), d1 = bound(tid + 1);
+    std::size_t d0 = bound(tid), d1 = bound(tid + 1);
 
     // The last thread also moves the walls: their disks come after every free disk, so no
     // other thread touches them while it does.
@@ -137,7 +197,7 @@ void Simulation::step_fast() {
       move_walls();
       for (const auto* ids : {&walls_.wheel_ids, &walls_.ring_ids})
         for (const std::uint32_t d : *ids) {
-          hot[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d], props_.radius_m[d], 0.0, 0.0};
+          hot[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d], slot_props_.radius_m[d], 0.0, 0.0};
           moved |= list_.moved_far(d, s.x[d], s.y[d]);
         }
     }
@@ -150,8 +210,13 @@ void Simulation::step_fast() {
     for (std::size_t t = 0; t < threads; ++t) stale |= moved_[t * kFlagStride] != 0;
     if (stale) {
 #pragma omp single
-      list_.begin_build(props_, s, threads);  // implicit barrier
-      list_.scan(props_, s, tid, threads);
+      {
+        if (renumber_) renumber_in_space();  // the arrays keep their addresses
+        list_.begin_build(slot_props_, s, threads, order_.id.data());
+      }  // implicit barrier
+      d0 = bound(tid);
+      d1 = bound(tid + 1);
+      list_.scan(slot_props_, s, tid, threads);
 #pragma omp barrier
 #pragma omp single
       {
@@ -167,7 +232,7 @@ void Simulation::step_fast() {
 #pragma omp barrier
     stages::gather_kick<kBottomFriction>(
         arrays, hot, pair_out_.data(), list_.gather_offset().data(), list_.gather_entry().data(),
-        props_.kind.data(), props_.mass_kg.data(), model_.bottom, dt, d0, d1);
+        slot_props_.kind.data(), slot_props_.mass_kg.data(), model_.bottom, dt, d0, d1);
   }
   finish_step();
 }
@@ -178,31 +243,31 @@ void Simulation::step_reference() {
   const double dt = model_.dt_s, half = 0.5 * model_.dt_s;
   DiskState& s = state_.disks;
   DiskState seen = s;  // positions and the velocities the forces see
-  for (const std::uint32_t d : mobile_) {
-    s.vx[d] += half * s.fx[d] * props_.inv_mass[d];
-    s.vy[d] += half * s.fy[d] * props_.inv_mass[d];
-    s.spin[d] += half * s.torque[d] * props_.inv_inertia[d];
+  for (const std::uint32_t d : mobile_slots_) {
+    s.vx[d] += half * s.fx[d] * slot_props_.inv_mass[d];
+    s.vy[d] += half * s.fy[d] * slot_props_.inv_mass[d];
+    s.spin[d] += half * s.torque[d] * slot_props_.inv_inertia[d];
     s.x[d] += dt * s.vx[d];
     s.y[d] += dt * s.vy[d];
     s.angle[d] += dt * s.spin[d];
   }
   move_walls();
-  list_.update(props_, s);
+  list_.update(slot_props_, s);
   seen = s;
   if (model_.integrator == Integrator::verlet)
-    for (const std::uint32_t d : mobile_) {
-      seen.vx[d] = s.vx[d] + half * s.fx[d] * props_.inv_mass[d];
-      seen.vy[d] = s.vy[d] + half * s.fy[d] * props_.inv_mass[d];
-      seen.spin[d] = s.spin[d] + half * s.torque[d] * props_.inv_inertia[d];
+    for (const std::uint32_t d : mobile_slots_) {
+      seen.vx[d] = s.vx[d] + half * s.fx[d] * slot_props_.inv_mass[d];
+      seen.vy[d] = s.vy[d] + half * s.fy[d] * slot_props_.inv_mass[d];
+      seen.spin[d] = s.spin[d] + half * s.torque[d] * slot_props_.inv_inertia[d];
     }
-  reference_forces(model_, props_, seen);
-  for (const std::uint32_t d : mobile_) {
+  reference_forces(model_, slot_props_, seen);
+  for (const std::uint32_t d : mobile_slots_) {
     s.fx[d] = seen.fx[d];
     s.fy[d] = seen.fy[d];
     s.torque[d] = seen.torque[d];
-    s.vx[d] += half * s.fx[d] * props_.inv_mass[d];
-    s.vy[d] += half * s.fy[d] * props_.inv_mass[d];
-    s.spin[d] += half * s.torque[d] * props_.inv_inertia[d];
+    s.vx[d] += half * s.fx[d] * slot_props_.inv_mass[d];
+    s.vy[d] += half * s.fy[d] * slot_props_.inv_mass[d];
+    s.spin[d] += half * s.torque[d] * slot_props_.inv_inertia[d];
   }
   finish_step();
 }
@@ -214,12 +279,12 @@ void Simulation::step_reference() {
 void Simulation::step_gear() {
   const double dt = model_.dt_s, inv_dt = 1.0 / model_.dt_s, h2 = 0.5 * dt * dt;
   DiskState& s = state_.disks;
-  if (s.gear.size() != props_.size() * DiskState::kGearValues)
+  if (s.gear.size() != slot_props_.size() * DiskState::kGearValues)
     throw std::logic_error("gear5 state without its derivatives");
   double* q[3] = {s.x.data(), s.y.data(), s.angle.data()};
   double* v[3] = {s.vx.data(), s.vy.data(), s.spin.data()};
   bool stale = false;
-  for (const std::uint32_t d : mobile_) {
+  for (const std::uint32_t d : mobile_slots_) {
     double* g = s.gear.data() + d * DiskState::kGearValues;
     for (int c = 0; c < 3; ++c) {
       double* r = g + 4 * c;  // r2..r5
@@ -230,16 +295,16 @@ void Simulation::step_gear() {
       r[1] = r[1] + 4.0 * r[2] + 10.0 * r[3];
       r[2] = r[2] + 5.0 * r[3];
     }
-    hot_[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d], props_.radius_m[d], 0.0, 0.0};
+    hot_[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d], slot_props_.radius_m[d], 0.0, 0.0};
     stale |= list_.moved_far(d, s.x[d], s.y[d]);
   }
   move_walls();
   for (const auto* ids : {&walls_.wheel_ids, &walls_.ring_ids})
     for (const std::uint32_t d : *ids) {
-      hot_[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d], props_.radius_m[d], 0.0, 0.0};
+      hot_[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d], slot_props_.radius_m[d], 0.0, 0.0};
       stale |= list_.moved_far(d, s.x[d], s.y[d]);
     }
-  if (stale) list_.build(props_, s);
+  if (stale) list_.build(slot_props_, s);
   pair_out_.resize(list_.pair_count());
   if (model_.contact.clamp_attraction)
     pair_pass_best<true>(model_.contact, hot_.data(), list_.pair_i().data(), list_.pair_j().data(),
@@ -249,12 +314,12 @@ void Simulation::step_gear() {
                           0, list_.pair_count(), pair_out_.data());
   constexpr double kC0 = 3.0 / 16.0, kC1 = 251.0 / 360.0, kC3 = 11.0 / 18.0, kC4 = 1.0 / 6.0,
                    kC5 = 1.0 / 60.0;
-  for (const std::uint32_t d : mobile_) {
+  for (const std::uint32_t d : mobile_slots_) {
     double fx, fy, torque;
     gather(list_, pair_out_.data(), d, fx, fy, torque);
-    finish_disk_forces(model_, props_, d, fx, fy, torque, s);
-    const double acc[3] = {s.fx[d] * props_.inv_mass[d], s.fy[d] * props_.inv_mass[d],
-                           s.torque[d] * props_.inv_inertia[d]};
+    finish_disk_forces(model_, slot_props_, d, fx, fy, torque, s);
+    const double acc[3] = {s.fx[d] * slot_props_.inv_mass[d], s.fy[d] * slot_props_.inv_mass[d],
+                           s.torque[d] * slot_props_.inv_inertia[d]};
     double* g = s.gear.data() + d * DiskState::kGearValues;
     for (int c = 0; c < 3; ++c) {
       double* r = g + 4 * c;
@@ -271,11 +336,13 @@ void Simulation::step_gear() {
 }
 
 void Simulation::set_wheel_omega(double omega_rad_s) {
+  view_fresh_ = false;
   state_.walls.wheel_omega_rad_s = omega_rad_s;
   place_wall_disks(walls_, state_.walls, state_.disks);
 }
 
 void Simulation::start_ring_ramp(double to_m, std::uint64_t steps) {
+  view_fresh_ = false;
   shearcell::start_ring_ramp(state_.walls, to_m, state_.step, steps, model_.dt_s);
   place_wall_disks(walls_, state_.walls, state_.disks);
 }

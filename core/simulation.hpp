@@ -2,10 +2,16 @@
 // One simulated system: model (what the user chose), properties and walls (what the
 // scene built), state (what the step changes), and derived data (neighbour list and the
 // kernel's scratch arrays, rebuilt from the state at will).
+//
+// The step keeps the disks in slots of its own (disk_order.hpp), renumbered in space at
+// neighbour-list rebuilds; what this class gives out (state(), properties(), ids) is by
+// disk id, as the scene made it.
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
+#include "disk_order.hpp"
 #include "force_kernel.hpp"
 #include "forces.hpp"
 #include "model.hpp"
@@ -40,17 +46,32 @@ class Simulation {
   const Model& model() const { return model_; }
   const DiskProperties& properties() const { return props_; }
   const WallGeometry& wall_geometry() const { return walls_; }
-  const State& state() const { return state_; }
+  // The state, disks by id.
+  const State& state() const;
+  // The neighbour list (counts; its pairs are by slot: listed_pairs() gives them by id).
   const NeighbourList& neighbours() const { return list_; }
+  // The listed pairs as ids (i, j), i < j, in the list's order.
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> listed_pairs() const;
   const std::vector<std::uint32_t>& mobile_ids() const { return mobile_; }
+  // Whether the slots are still the ids (false once a rebuild has renumbered them).
+  bool slots_are_ids() const { return order_.is_identity(); }
 
   // Changes of the prescribed wall motion, made between steps by the phase plan.
   void set_wheel_omega(double omega_rad_s);
   void start_ring_ramp(double to_m, std::uint64_t steps);
-  void set_phase(std::uint32_t phase) { state_.phase = phase; }
+  void set_phase(std::uint32_t phase) {
+    state_.phase = phase;
+    view_fresh_ = false;
+  }
 
-  // Step with the O(N^2) reference loop instead of the fast kernel (tests only).
-  void use_reference_forces(bool on) { reference_ = on; }
+  // Step with the O(N^2) reference loop instead of the fast kernel (tests only); the slots
+  // go back to id order, since that loop sums in slot order.
+  void use_reference_forces(bool on);
+  // Keep the slots in id order at rebuilds (tests: the renumbering must change no bit).
+  void keep_id_order() {
+    restore_id_order();
+    renumber_ = false;
+  }
   // Use the kernel with bottom friction in its loop even when mu_b = 0 (tests: a term that
   // is off must change nothing but the cost).
   void force_bottom_friction_term();
@@ -64,12 +85,22 @@ class Simulation {
   void select_step(bool bottom_friction);
   void move_walls();
   void finish_step();
+  void renumber_in_space();
+  void restore_id_order();
+  void renumber_slots(const std::vector<std::uint32_t>& from);
 
   Model model_;
-  DiskProperties props_;
-  WallGeometry walls_;
-  State state_;
-  std::vector<std::uint32_t> mobile_;
+  DiskProperties props_;      // by id
+  WallGeometry walls_;        // wall disks: their slots are their ids
+  State state_;               // disks by slot
+  DiskOrder order_;
+  DiskProperties slot_props_;  // props_ by slot
+  std::size_t renumbered_ = 0;  // slots [0, renumbered_) may be renumbered: below every wall disk
+  bool renumber_ = true;
+  mutable State view_;  // state_ with disks by id, refreshed when asked for after a change
+  mutable bool view_fresh_ = false;
+  std::vector<std::uint32_t> mobile_;        // ids of the free disks, ascending
+  std::vector<std::uint32_t> mobile_slots_;  // their slots, ascending
   NeighbourList list_;
   void (Simulation::*step_fn_)();  // the fast step for this model's terms, chosen once
   std::vector<HotDisk> hot_;

@@ -29,10 +29,8 @@ std::optional<Instability> check_stability(const Simulation& sim, const Watchdog
   }
   if (lim.max_overlap_m > 0.0) {
     // The first offending pair in (i, j) order, whatever the list's own order.
-    const auto& list = sim.neighbours();
     std::optional<std::pair<std::uint32_t, std::uint32_t>> worst;
-    for (std::size_t k = 0; k < list.pair_count(); ++k) {
-      const std::uint32_t i = list.pair_i()[k], j = list.pair_j()[k];
+    for (const auto& [i, j] : sim.listed_pairs()) {
       const double reach = p.radius_m[i] + p.radius_m[j] - lim.max_overlap_m;
       const double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
       if (reach > 0.0 && dx * dx + dy * dy < reach * reach && (!worst || std::pair(i, j) < *worst))

@@ -84,7 +84,7 @@ TEST_CASE("during compression no disk leaves the annulus and overlaps stay small
       worst_outer = std::max(worst_outer, r - outer);
     }
     worst_overlap =
-        std::max(worst_overlap, contact_stats(sim.properties(), s, sim.neighbours()).max_overlap_m);
+        std::max(worst_overlap, contact_stats(sim.properties(), s, sim.listed_pairs()).max_overlap_m);
   }
   INFO("largest overlap " << worst_overlap / d << " d; closest to the wheel axis " << worst_inner
                           << " m beyond R; farthest " << worst_outer << " m beyond R_o(t)");

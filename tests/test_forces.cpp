@@ -2,6 +2,7 @@
 #include <omp.h>
 
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -29,7 +30,7 @@ void require_kernels_agree(const Simulation& sim) {
   list.build(sim.properties(), fast);
   fast_forces(sim.model(), sim.properties(), list, fast);
   reference_forces(sim.model(), sim.properties(), ref);
-  REQUIRE(contact_stats(sim.properties(), fast, list).contacts > 0);
+  REQUIRE(contact_stats(sim.properties(), fast, sim.listed_pairs()).contacts > 0);
   CHECK(same_bits(fast.fx, ref.fx));
   CHECK(same_bits(fast.fy, ref.fy));
   CHECK(same_bits(fast.torque, ref.torque));
@@ -87,6 +88,40 @@ TEST_CASE("a term that is off costs nothing and changes nothing: bottom friction
   }
   CHECK(state_hash(lean.sim.state(), lean.sim.properties()) ==
         state_hash(full.sim.state(), full.sim.properties()));
+}
+
+TEST_CASE("renumbering the disks' slots in space at rebuilds changes no bit", "[forces]") {
+  const Config c =
+      load_config(test::source_path("tests/data/small_cell.toml"), {"shear.until=1.4"});
+  for (const int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    Scenario spatial = build_scenario(c), by_id = build_scenario(c);
+    by_id.sim.keep_id_order();
+    for (Scenario* sc : {&spatial, &by_id}) {
+      enter_phase(sc->sim, 0, sc->plan[0]);
+      run_plan(sc->sim, sc->plan, steps_for(1.4, c.model.dt_s));
+    }
+    INFO(threads << " threads");
+    CHECK_FALSE(spatial.sim.slots_are_ids());
+    CHECK(by_id.sim.slots_are_ids());
+    CHECK(spatial.sim.neighbours().rebuilds() > 10);
+    CHECK(spatial.sim.neighbours().rebuilds() == by_id.sim.neighbours().rebuilds());
+    CHECK(state_hash(spatial.sim.state(), spatial.sim.properties()) ==
+          state_hash(by_id.sim.state(), by_id.sim.properties()));
+    // The same pairs listed, named by id.
+    auto a = spatial.sim.listed_pairs(), b = by_id.sim.listed_pairs();
+    std::sort(a.begin(), a.end());
+    std::sort(b.begin(), b.end());
+    CHECK(a == b);
+    // Back to id order, the reference loop takes over from the renumbered state.
+    spatial.sim.use_reference_forces(true);
+    CHECK(spatial.sim.slots_are_ids());
+    spatial.sim.advance(20);
+    by_id.sim.advance(20);
+    CHECK(state_hash(spatial.sim.state(), spatial.sim.properties()) ==
+          state_hash(by_id.sim.state(), by_id.sim.properties()));
+  }
+  omp_set_num_threads(2);
 }
 
 TEST_CASE("1, 2, 3 and 4 threads give the same bits", "[forces]") {

@@ -61,7 +61,7 @@ int run_bench(const BenchOptions& o) {
         omega > 0 ? 2 * M_PI / (omega * config.model.dt_s) * wall / static_cast<double>(o.steps)
                   : 0.0;
     const auto contacts =
-        contact_stats(sim.properties(), sim.state().disks, sim.neighbours()).contacts;
+        contact_stats(sim.properties(), sim.state().disks, sim.listed_pairs()).contacts;
     const std::string hash = hash_hex(state_hash(sim.state(), sim.properties()));
     const std::uint64_t rebuilds = sim.neighbours().rebuilds() - rebuilds0;
     if (o.json) {

@@ -32,7 +32,7 @@ Outcome stress_run(Config c, double shear_s) {
   const double d = std::min(c.couette.small.diameter_m, c.couette.large.diameter_m);
   while (sim.state().step < stop) {
     run_plan(sim, sc.plan, std::min(stop, sim.state().step + 20));
-    const auto stats = contact_stats(sim.properties(), sim.state().disks, sim.neighbours());
+    const auto stats = contact_stats(sim.properties(), sim.state().disks, sim.listed_pairs());
     out.max_overlap_d = std::max(out.max_overlap_d, stats.max_overlap_m / d);
     if (auto bad = check_stability(sim, lim)) {
       out.verdict = bad->cause + " (disk " + std::to_string(bad->disk) + ")";
