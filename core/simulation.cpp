@@ -78,9 +78,14 @@ void Simulation::renumber_slots(const std::vector<std::uint32_t>& from) {
     if (is_mobile(slot_props_.kind[k])) mobile_slots_.push_back(static_cast<std::uint32_t>(k));
 }
 
-// At a rebuild: the slots below every wall disk in cell order.
+// At a rebuild, the first and then every kRenumberEvery-th: the slots below every wall disk
+// in cell order. Between rebuilds a disk moves half a skin at most, so the order decays
+// slowly, and renumbering (some twenty arrays moved) costs about a step. The arrays keep
+// their addresses.
 void Simulation::renumber_in_space() {
+  constexpr std::uint64_t kRenumberEvery = 32;
   renumber_slots(list_.cell_order(slot_props_, state_.disks, renumbered_));
+  next_renumber_ = list_.rebuilds() + kRenumberEvery;
 }
 
 void Simulation::restore_id_order() {
@@ -211,7 +216,7 @@ void Simulation::step_fast() {
     if (stale) {
 #pragma omp single
       {
-        if (renumber_) renumber_in_space();  // the arrays keep their addresses
+        if (renumber_ && list_.rebuilds() >= next_renumber_) renumber_in_space();
         list_.begin_build(slot_props_, s, threads, order_.id.data());
       }  // implicit barrier
       d0 = bound(tid);

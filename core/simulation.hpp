@@ -97,6 +97,7 @@ class Simulation {
   DiskProperties slot_props_;  // props_ by slot
   std::size_t renumbered_ = 0;  // slots [0, renumbered_) may be renumbered: below every wall disk
   bool renumber_ = true;
+  std::uint64_t next_renumber_ = 0;  // renumber at the rebuild that brings this count
   mutable State view_;  // state_ with disks by id, refreshed when asked for after a change
   mutable bool view_fresh_ = false;
   std::vector<std::uint32_t> mobile_;        // ids of the free disks, ascending

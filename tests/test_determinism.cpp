@@ -177,6 +177,44 @@ TEST_CASE("bench prints its columns, and 1 and 2 threads end in the same state",
   CHECK(hashes[0] == hashes[1]);
 }
 
+TEST_CASE("bench times a run directory from its newest checkpoint", "[determinism]") {
+  test::TempDir dir;
+  const std::string run = dir / "run";
+  REQUIRE(test::run_cli({"run", test::source_path("tests/data/small_cell.toml"), "--out", run,
+                         "--until", "0.3"})
+              .status == 0);
+  const std::string cmd = std::string(SHEARCELL_BINARY) + " bench '" + run +
+                          "' --threads 1,2 --steps 200 --warmup 0 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  REQUIRE(p != nullptr);
+  std::string out;
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p)) out += buf;
+  INFO(out);
+  REQUIRE(pclose(p) == 0);
+  CHECK(out.find("timed from t = 0.3 s") != std::string::npos);
+  std::istringstream in(out);
+  std::vector<std::string> hashes;
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream row(line);
+    std::string threads;
+    row >> threads;
+    if (threads != "1" && threads != "2") continue;
+    std::string last;
+    for (std::string w; row >> w;) last = w;
+    hashes.push_back(last);
+  }
+  REQUIRE(hashes.size() == 2);
+  CHECK(hashes[0] == hashes[1]);
+  // A directory that is not a run: one message, exit status 2.
+  const auto bad = test::run_cli({"bench", std::string(dir / "nothing_here"), "--steps", "10"});
+  std::filesystem::create_directories(dir / "empty");
+  const auto empty = test::run_cli({"bench", std::string(dir / "empty"), "--steps", "10"});
+  CHECK(empty.status == 2);
+  CHECK(empty.err.find("not a run directory") != std::string::npos);
+  CHECK(bad.status == 2);
+}
+
 namespace {
 
 // What a command prints on stdout (its stdio tables), run as a process of its own.

@@ -104,7 +104,7 @@ TEST_CASE("renumbering the disks' slots in space at rebuilds changes no bit", "[
     INFO(threads << " threads");
     CHECK_FALSE(spatial.sim.slots_are_ids());
     CHECK(by_id.sim.slots_are_ids());
-    CHECK(spatial.sim.neighbours().rebuilds() > 10);
+    CHECK(spatial.sim.neighbours().rebuilds() > 2 * 32);  // renumbered every 32nd rebuild
     CHECK(spatial.sim.neighbours().rebuilds() == by_id.sim.neighbours().rebuilds());
     CHECK(state_hash(spatial.sim.state(), spatial.sim.properties()) ==
           state_hash(by_id.sim.state(), by_id.sim.properties()));

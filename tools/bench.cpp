@@ -3,6 +3,7 @@
 #include <omp.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -14,6 +15,7 @@
 #include "checkpoint.hpp"
 #include "config.hpp"
 #include "frames.hpp"
+#include "input_error.hpp"
 #include "json.hpp"
 #include "run_driver.hpp"
 #include "scene_setup.hpp"
@@ -22,27 +24,55 @@
 namespace shearcell {
 namespace fs = std::filesystem;
 
-int run_bench(const BenchOptions& o) {
+namespace {
+
+std::string until_key(const Config& c) {
+  return c.scene == Scene::couette ? "shear.until=" : "particles.until=";
+}
+
+// A scene config, or a run directory: then its config.toml and its newest checkpoint.
+// Either way `until` is moved past the timing window.
+Scenario bench_scenario(const BenchOptions& o, Config& config) {
   char until[64];
   std::snprintf(until, sizeof until, "%.17g", o.warmup_s + 1e6);
   std::vector<std::string> sets = o.sets;
-  const Config probe = load_config(o.config_path, sets);
-  sets.push_back(std::string(probe.scene == Scene::couette ? "shear.until=" : "particles.until=") +
-                 until);
-  const Config config = load_config(o.config_path, sets);
-  Scenario sc = build_scenario(config);
+  const fs::path dir(o.config_path);
+  if (!fs::is_directory(dir)) {
+    sets.push_back(until_key(load_config(o.config_path, sets)) + until);
+    config = load_config(o.config_path, sets);
+    return build_scenario(config);
+  }
+  const fs::path toml = dir / "config.toml";
+  if (!fs::is_regular_file(toml))
+    throw InputError(o.config_path + ": not a run directory (no config.toml)");
+  sets.push_back(until_key(load_config(toml.string(), sets)) + until);
+  config = load_config(toml.string(), sets);
+  std::vector<fs::path> files;
+  if (fs::is_directory(dir / "checkpoints"))
+    for (const auto& e : fs::directory_iterator(dir / "checkpoints"))
+      if (e.path().extension() == ".h5") files.push_back(e.path());
+  if (files.empty()) throw InputError(o.config_path + ": no checkpoint in checkpoints/");
+  const Checkpoint c = read_checkpoint(std::max_element(files.begin(), files.end())->string());
+  return restore_scenario(config, c.state, c.props);
+}
+
+}  // namespace
+
+int run_bench(const BenchOptions& o) {
+  Config config;
+  Scenario sc = bench_scenario(o, config);
 
   // Warm up through the plan (compression included) to the timing window.
   const std::uint64_t warm_steps = steps_for(o.warmup_s, config.model.dt_s);
-  enter_phase(sc.sim, 0, sc.plan[0]);
-  run_plan(sc.sim, sc.plan, warm_steps);
+  if (sc.sim.state().step == 0) enter_phase(sc.sim, 0, sc.plan[0]);
+  if (warm_steps > sc.sim.state().step) run_plan(sc.sim, sc.plan, warm_steps);
 
   const double omega = sc.sim.state().walls.wheel_omega_rad_s;
   const std::size_t n = sc.sim.properties().size();
   if (!o.json)
-    std::printf("# %s: %zu disks (%zu free), dt = %.6g s, warm-up %.3g s, %llu timed steps\n",
-                o.config_path.c_str(), n, sc.sim.mobile_ids().size(), config.model.dt_s, o.warmup_s,
-                o.steps);
+    std::printf("# %s: %zu disks (%zu free), dt = %.6g s, timed from t = %.3g s, %llu timed steps\n",
+                o.config_path.c_str(), n, sc.sim.mobile_ids().size(), config.model.dt_s,
+                sc.sim.state().time_s, o.steps);
   if (!o.json)
     std::printf("%8s %12s %16s %16s %10s %10s %10s %18s\n", "threads", "us/step",
                 "particle-steps/s", "s/rotation", "rebuilds", "pairs", "contacts", "state_hash");

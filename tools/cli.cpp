@@ -388,11 +388,15 @@ int cli_main(const std::vector<std::string>& args) {
 
   BenchOptions bench_opts;
   auto* bench = app.add_subcommand("bench", "time a scene: us per step, wall time per rotation");
-  bench->add_option("CONFIG", bench_opts.config_path, "scene config (TOML)")->required();
+  bench->add_option("CONFIG", bench_opts.config_path,
+                    "scene config (TOML), or a run directory: timed from its newest checkpoint")
+      ->required();
   bench->add_option("--threads", bench_opts.threads, "thread counts to time, e.g. --threads 1 2")
       ->delimiter(',');
   bench->add_option("--steps", bench_opts.steps, "timed steps per thread count");
-  bench->add_option("--warmup", bench_opts.warmup_s, "simulated time to run before timing, s");
+  bench->add_option("--warmup", bench_opts.warmup_s,
+                    "run to this simulated time before timing, s (from a run directory: "
+                    "nothing when its checkpoint is later)");
   bench->add_option("--set", bench_opts.sets, "override a config key, key=value (repeatable)");
   bench->add_option("--csv", bench_opts.csv_path, "append the results to this CSV file");
   bench->add_flag("--json", bench_opts.json, "one JSON object per thread count");
