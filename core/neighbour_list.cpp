@@ -130,8 +130,13 @@ void NeighbourList::scan(const DiskProperties& props, const DiskState& disks, st
 
 void NeighbourList::finish_build() {
   const std::size_t n = anchor_x_.size();
-  std::vector<std::uint32_t> si, sj;  // every pair, in the scan's order
-  std::vector<std::uint8_t> touch;
+  // Every pair, in the scan's order (buffers kept: a large cell's lists are megabytes).
+  std::vector<std::uint32_t>& si = joined_i_;
+  std::vector<std::uint32_t>& sj = joined_j_;
+  std::vector<std::uint8_t>& touch = joined_touch_;
+  si.clear();
+  sj.clear();
+  touch.clear();
   for (std::size_t k = 0; k < part_i_.size(); ++k) {
     si.insert(si.end(), part_i_[k].begin(), part_i_[k].end());
     sj.insert(sj.end(), part_j_[k].begin(), part_j_[k].end());
@@ -143,7 +148,8 @@ void NeighbourList::finish_build() {
   // below still walk partners in ascending id, so no sum changes order.
   constexpr std::size_t kBlock = 64;
   const std::size_t np = si.size();
-  std::vector<std::uint32_t> slot(np);  // new index of pair p of the (i, j) order
+  std::vector<std::uint32_t>& slot = slot_;  // new index of pair p of the scan's order
+  slot.resize(np);
   pair_i_.resize(np);
   pair_j_.resize(np);
   for (std::size_t b = 0; b < np; b += kBlock) {

@@ -85,6 +85,8 @@ class NeighbourList {
   std::size_t nx_ = 0, ny_ = 0;
   std::vector<std::vector<std::uint32_t>> part_i_, part_j_;  // pairs found by each part
   std::vector<std::vector<std::uint8_t>> part_touch_;        // ... and whether they touch
+  std::vector<std::uint32_t> joined_i_, joined_j_, slot_;    // finish_build's scratch
+  std::vector<std::uint8_t> joined_touch_;
 };
 
 }  // namespace shearcell
