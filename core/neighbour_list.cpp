@@ -73,7 +73,11 @@ void NeighbourList::sort_into_cells(const DiskProperties& props, const DiskState
   for (std::size_t c = 0; c < nx_ * ny_; ++c) cell_start_[c + 1] += cell_start_[c];
   cell_disks_.resize(n);
   std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-  for (std::size_t d = 0; d < n; ++d) cell_disks_[fill[cell_of_[d]]++] = static_cast<std::uint32_t>(d);
+  place_.resize(n);
+  for (std::size_t d = 0; d < n; ++d) {
+    place_[d] = fill[cell_of_[d]]++;
+    cell_disks_[place_[d]] = static_cast<std::uint32_t>(d);
+  }
 }
 
 std::vector<std::uint32_t> NeighbourList::cell_order(const DiskProperties& props,
@@ -86,6 +90,10 @@ std::vector<std::uint32_t> NeighbourList::cell_order(const DiskProperties& props
   return order;
 }
 
+// Each pair once, from the disk that owns it: for two disks in one cell, the one first in
+// the cell's list; otherwise the one whose cell comes first, so that every disk looks at
+// the rest of its own cell and at the four cells after it (east, and the row above),
+// with no test of which of the two saw the pair first.
 void NeighbourList::scan(const DiskProperties& props, const DiskState& disks, std::size_t part,
                          std::size_t parts) {
   const std::size_t n = disks.size();
@@ -97,32 +105,39 @@ void NeighbourList::scan(const DiskProperties& props, const DiskState& disks, st
   out_touch.clear();
   std::vector<std::uint32_t> partners;
   const std::size_t nx = nx_, ny = ny_;
+  const double* __restrict x = disks.x.data();
+  const double* __restrict y = disks.y.data();
+  const double* __restrict radius = props.radius_m.data();
+  const DiskKind* __restrict kind = props.kind.data();
+  const auto look = [&](std::size_t i, bool i_mobile, std::uint32_t from, std::uint32_t to) {
+    for (std::uint32_t k = from; k < to; ++k) {
+      const std::uint32_t j = cell_disks_[k];
+      if (!i_mobile && !is_mobile(kind[j])) continue;  // walls never meet walls
+      const double dx = x[i] - x[j];
+      const double dy = y[i] - y[j];
+      const double reach = radius[i] + radius[j] + skin_m_;
+      if (dx * dx + dy * dy < reach * reach) partners.push_back(j);
+    }
+  };
   for (std::size_t i = n * part / parts; i < n * (part + 1) / parts; ++i) {
     partners.clear();
-    const bool i_mobile = is_mobile(props.kind[i]);
-    const std::size_t cx = cell_of_[i] % nx, cy = cell_of_[i] / nx;
-    for (std::size_t yy = (cy == 0 ? 0 : cy - 1); yy <= std::min(cy + 1, ny - 1); ++yy) {
-      for (std::size_t xx = (cx == 0 ? 0 : cx - 1); xx <= std::min(cx + 1, nx - 1); ++xx) {
-        const std::size_t c = yy * nx + xx;
-        for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
-          const std::uint32_t j = cell_disks_[k];
-          if (j <= i) continue;
-          if (!i_mobile && !is_mobile(props.kind[j])) continue;  // walls never meet walls
-          const double dx = disks.x[i] - disks.x[j];
-          const double dy = disks.y[i] - disks.y[j];
-          const double reach = props.radius_m[i] + props.radius_m[j] + skin_m_;
-          if (dx * dx + dy * dy < reach * reach) partners.push_back(j);
-        }
-      }
+    const bool i_mobile = is_mobile(kind[i]);
+    const std::size_t c = cell_of_[i], cx = c % nx, cy = c / nx;
+    look(i, i_mobile, place_[i] + 1, cell_start_[c + 1]);
+    if (cx + 1 < nx) look(i, i_mobile, cell_start_[c + 1], cell_start_[c + 2]);
+    if (cy + 1 < ny) {
+      const std::size_t above = c + nx;
+      const std::size_t first = cx == 0 ? above : above - 1, last = cx + 1 < nx ? above + 1 : above;
+      look(i, i_mobile, cell_start_[first], cell_start_[last + 1]);  // a run of cells in a row
     }
     std::sort(partners.begin(), partners.end());  // keys unique: the order is unique
     const auto slot_i = static_cast<std::uint32_t>(i);
     for (std::uint32_t j : partners) {
-      const bool i_first = id_ == nullptr || id_[i] < id_[j];
+      const bool i_first = id_ == nullptr ? slot_i < j : id_[i] < id_[j];
       out_i.push_back(i_first ? slot_i : j);
       out_j.push_back(i_first ? j : slot_i);
-      const double dx = disks.x[i] - disks.x[j], dy = disks.y[i] - disks.y[j];
-      const double touch = props.radius_m[i] + props.radius_m[j];
+      const double dx = x[i] - x[j], dy = y[i] - y[j];
+      const double touch = radius[i] + radius[j];
       out_touch.push_back(dx * dx + dy * dy < touch * touch ? 1 : 0);
     }
   }
@@ -167,9 +182,7 @@ void NeighbourList::finish_build() {
   gather_offset_.assign(n + 1, 0);
   gather_entry_.clear();
 
-  // Gather lists. With slots in id order, walking the pairs in the scan's order appends
-  // to each disk's list in ascending partner id (all partners below it come first, then
-  // those above); otherwise each list is sorted by partner id afterwards.
+  // Gather lists: each disk's entries, then sorted by partner id.
   for (std::size_t p = 0; p < np; ++p) {
     ++gather_offset_[si[p] + 1];
     ++gather_offset_[sj[p] + 1];
@@ -182,9 +195,9 @@ void NeighbourList::finish_build() {
     gather_entry_[fill[si[p]]++] = e;
     gather_entry_[fill[sj[p]]++] = e + 1;
   }
-  if (id_ == nullptr) return;
   const auto partner_id = [&](std::uint32_t e) {
-    return id_[(e & 1u) ? pair_i_[e >> 1] : pair_j_[e >> 1]];
+    const std::uint32_t partner = (e & 1u) ? pair_i_[e >> 1] : pair_j_[e >> 1];
+    return id_ == nullptr ? partner : id_[partner];
   };
   for (std::size_t d = 0; d < n; ++d) {
     // Insertion sort: a few entries per disk, partner ids unique.

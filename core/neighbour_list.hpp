@@ -82,6 +82,7 @@ class NeighbourList {
   std::vector<std::uint32_t> gather_offset_, gather_entry_;
   // Cell-list scratch, kept to avoid reallocation.
   std::vector<std::uint32_t> cell_start_, cell_disks_, cell_of_;
+  std::vector<std::uint32_t> place_;  // where each disk is in cell_disks_
   std::size_t nx_ = 0, ny_ = 0;
   std::vector<std::vector<std::uint32_t>> part_i_, part_j_;  // pairs found by each part
   std::vector<std::vector<std::uint8_t>> part_touch_;        // ... and whether they touch
