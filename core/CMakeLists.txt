@@ -7,6 +7,7 @@ add_library(shearcell_core
   histogram.cpp
   disk_order.cpp
   neighbour_list.cpp
+  kick_avx.cpp
   pair_pass_avx.cpp
   separation_growth.cpp
   shear_band.cpp

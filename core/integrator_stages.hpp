@@ -4,6 +4,7 @@
 // code inside the parallel region. Each thread runs a contiguous range; no stage sums
 // across disks, so the split cannot change a bit.
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 
@@ -59,25 +60,21 @@ inline bool kick_drift(const DiskArrays& s, HotDisk* __restrict hot,
   return moved;
 }
 
-// Contact forces per disk in partner-id order, then bottom friction, then the second
-// half kick. Non-free disks keep F = 0.
+// The per-disk end of the step for disks [begin, begin + count), given their contact sums
+// c_fx, c_fy, c_torque (indexed from 0): bottom friction added, F stored, v += dt/2 F/m.
+// Non-free disks keep F and v. Scalar here; four disks at a time with AVX in
+// kick_avx.cpp, each lane the same operations in the same order (no FMA), so the same bits.
 template <bool kBottomFriction>
-inline void gather_kick(const DiskArrays& s, const HotDisk* __restrict hot,
-                        const PairOut* __restrict out, const std::uint32_t* __restrict offset,
-                        const std::uint32_t* __restrict entry, const DiskKind* __restrict kind,
+inline void finish_kick(const DiskArrays& s, const HotDisk* __restrict hot,
+                        const double* __restrict c_fx, const double* __restrict c_fy,
+                        const double* __restrict c_torque, const DiskKind* __restrict kind,
                         const double* __restrict mass, const BottomFriction& bottom, double dt,
-                        std::size_t begin, std::size_t end) {
+                        std::size_t begin, std::size_t count) {
   const double half = 0.5 * dt;
-  for (std::size_t d = begin; d < end; ++d) {
+  for (std::size_t q = 0; q < count; ++q) {
+    const std::size_t d = begin + q;
     if (kind[d] != DiskKind::free) continue;
-    double fx = 0.0, fy = 0.0, torque = 0.0;
-    for (std::uint32_t k = offset[d]; k < offset[d + 1]; ++k) {
-      const PairOut& o = out[entry[k] >> 1];
-      const std::uint32_t side = entry[k] & 1u;
-      fx += kSideSign[side] * o.fx;
-      fy += kSideSign[side] * o.fy;
-      torque += o.torque[side];
-    }
+    double fx = c_fx[q], fy = c_fy[q];
     if constexpr (kBottomFriction) {
       double bx, by;
       bottom_friction_force(bottom, mass[d], hot[d].vx, hot[d].vy, bx, by);
@@ -86,10 +83,53 @@ inline void gather_kick(const DiskArrays& s, const HotDisk* __restrict hot,
     }
     s.fx[d] = fx;
     s.fy[d] = fy;
-    s.torque[d] = torque;
+    s.torque[d] = c_torque[q];
     s.vx[d] += half * fx * s.inv_mass[d];
     s.vy[d] += half * fy * s.inv_mass[d];
-    s.spin[d] += half * torque * s.inv_inertia[d];
+    s.spin[d] += half * c_torque[q] * s.inv_inertia[d];
+  }
+}
+
+template <bool kBottomFriction>
+void finish_kick_avx(const DiskArrays& s, const HotDisk* hot, const double* c_fx,
+                     const double* c_fy, const double* c_torque, const DiskKind* kind,
+                     const double* mass, const BottomFriction& bottom, double dt,
+                     std::size_t begin, std::size_t count);
+
+// Contact forces per disk in partner-id order, then bottom friction, then the second
+// half kick, in blocks of disks: first each block's contact sums (chains of additions
+// in the fixed order), then finish_kick on the block.
+template <bool kBottomFriction>
+inline void gather_kick(const DiskArrays& s, const HotDisk* __restrict hot,
+                        const PairOut* __restrict out, const std::uint32_t* __restrict offset,
+                        const std::uint32_t* __restrict entry, const DiskKind* __restrict kind,
+                        const double* __restrict mass, const BottomFriction& bottom, double dt,
+                        std::size_t begin, std::size_t end) {
+  constexpr std::size_t kBlock = 64;
+  const bool avx = cpu_has_avx();
+  for (std::size_t b = begin; b < end; b += kBlock) {
+    const std::size_t count = std::min(kBlock, end - b);
+    alignas(32) double c_fx[kBlock], c_fy[kBlock], c_torque[kBlock];
+    for (std::size_t q = 0; q < count; ++q) {
+      const std::size_t d = b + q;
+      double fx = 0.0, fy = 0.0, torque = 0.0;
+      for (std::uint32_t k = offset[d]; k < offset[d + 1]; ++k) {
+        const PairOut& o = out[entry[k] >> 1];
+        const std::uint32_t side = entry[k] & 1u;
+        fx += kSideSign[side] * o.fx;
+        fy += kSideSign[side] * o.fy;
+        torque += o.torque[side];
+      }
+      c_fx[q] = fx;
+      c_fy[q] = fy;
+      c_torque[q] = torque;
+    }
+    if (avx)
+      finish_kick_avx<kBottomFriction>(s, hot, c_fx, c_fy, c_torque, kind, mass, bottom, dt, b,
+                                       count);
+    else
+      finish_kick<kBottomFriction>(s, hot, c_fx, c_fy, c_torque, kind, mass, bottom, dt, b,
+                                   count);
   }
 }
 

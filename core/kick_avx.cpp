@@ -1,0 +1,100 @@
+// finish_kick (integrator_stages.hpp) four disks at a time with AVX. Every lane does the
+// scalar loop's operations in the same order — no FMA, IEEE sqrt and division — so the
+// results are bit-identical to it; non-free lanes store back what they read.
+
+#include <immintrin.h>
+
+#include "integrator_stages.hpp"
+
+namespace shearcell::stages {
+namespace {
+
+#define SHEARCELL_AVX __attribute__((target("avx")))
+
+// vx and vy of disks d .. d+3 (the third and fourth doubles of their hot lines).
+SHEARCELL_AVX inline void load_velocities(const HotDisk* hot, std::size_t d, __m256d& vx,
+                                          __m256d& vy) {
+  const __m128d r0 = _mm_load_pd(&hot[d].vx), r1 = _mm_load_pd(&hot[d + 1].vx);
+  const __m128d r2 = _mm_load_pd(&hot[d + 2].vx), r3 = _mm_load_pd(&hot[d + 3].vx);
+  const __m256d a = _mm256_insertf128_pd(_mm256_castpd128_pd256(r0), r2, 1);  // vx0 vy0 vx2 vy2
+  const __m256d b = _mm256_insertf128_pd(_mm256_castpd128_pd256(r1), r3, 1);  // vx1 vy1 vx3 vy3
+  vx = _mm256_unpacklo_pd(a, b);  // vx0 vx1 vx2 vx3
+  vy = _mm256_unpackhi_pd(a, b);
+}
+
+// p[d .. d+3] = v where the lane is free.
+SHEARCELL_AVX inline void store_free(double* p, std::size_t d, __m256d v, __m256d free) {
+  _mm256_storeu_pd(p + d, _mm256_blendv_pd(_mm256_loadu_pd(p + d), v, free));
+}
+
+// v[d .. d+3] += half f inv[d .. d+3] where the lane is free.
+SHEARCELL_AVX inline void kick_free(double* v, const double* inv, std::size_t d, __m256d half,
+                                    __m256d f, __m256d free) {
+  store_free(v, d,
+             _mm256_add_pd(_mm256_loadu_pd(v + d),
+                           _mm256_mul_pd(_mm256_mul_pd(half, f), _mm256_loadu_pd(inv + d))),
+             free);
+}
+
+template <bool kBottomFriction>
+SHEARCELL_AVX void kick4(const DiskArrays& s, const HotDisk* __restrict hot,
+                         const double* __restrict c_fx, const double* __restrict c_fy,
+                         const double* __restrict c_torque, const DiskKind* __restrict kind,
+                         const double* __restrict mass, const BottomFriction& bottom, double dt,
+                         std::size_t begin, std::size_t count) {
+  const __m256d half = _mm256_set1_pd(0.5 * dt), zero = _mm256_setzero_pd();
+  const __m256d mu_b = _mm256_set1_pd(bottom.mu_b), g = _mm256_set1_pd(bottom.g_m_s2);
+  const __m256d v_reg = _mm256_set1_pd(bottom.v_reg_m_s), sign = _mm256_set1_pd(-0.0);
+  std::size_t q = 0;
+  for (; q + 4 <= count; q += 4) {
+    const std::size_t d = begin + q;
+    // DiskKind::free is 0: a lane is free where its kind, as a double, is 0.
+    const __m256d free = _mm256_cmp_pd(
+        _mm256_set_pd(static_cast<double>(kind[d + 3]), static_cast<double>(kind[d + 2]),
+                      static_cast<double>(kind[d + 1]), static_cast<double>(kind[d])),
+        zero, _CMP_EQ_OQ);
+    __m256d fx = _mm256_load_pd(c_fx + q), fy = _mm256_load_pd(c_fy + q);
+    const __m256d torque = _mm256_load_pd(c_torque + q);
+    if constexpr (kBottomFriction) {
+      // bottom_friction_force: speed, scale = mu_b m g / max(speed, v_reg), f = -scale v.
+      __m256d vx, vy;
+      load_velocities(hot, d, vx, vy);
+      const __m256d speed =
+          _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(vx, vx), _mm256_mul_pd(vy, vy)));
+      // std::max(speed, v_reg) is (speed < v_reg) ? v_reg : speed, as is max_pd(v_reg, speed).
+      const __m256d scale =
+          _mm256_div_pd(_mm256_mul_pd(_mm256_mul_pd(mu_b, _mm256_loadu_pd(mass + d)), g),
+                        _mm256_max_pd(v_reg, speed));
+      const __m256d neg_scale = _mm256_xor_pd(scale, sign);
+      fx = _mm256_add_pd(fx, _mm256_mul_pd(neg_scale, vx));
+      fy = _mm256_add_pd(fy, _mm256_mul_pd(neg_scale, vy));
+    }
+    store_free(s.fx, d, fx, free);
+    store_free(s.fy, d, fy, free);
+    store_free(s.torque, d, torque, free);
+    kick_free(s.vx, s.inv_mass, d, half, fx, free);
+    kick_free(s.vy, s.inv_mass, d, half, fy, free);
+    kick_free(s.spin, s.inv_inertia, d, half, torque, free);
+  }
+  finish_kick<kBottomFriction>(s, hot, c_fx + q, c_fy + q, c_torque + q, kind, mass, bottom, dt,
+                               begin + q, count - q);
+}
+
+}  // namespace
+
+template <bool kBottomFriction>
+void finish_kick_avx(const DiskArrays& s, const HotDisk* hot, const double* c_fx,
+                     const double* c_fy, const double* c_torque, const DiskKind* kind,
+                     const double* mass, const BottomFriction& bottom, double dt,
+                     std::size_t begin, std::size_t count) {
+  kick4<kBottomFriction>(s, hot, c_fx, c_fy, c_torque, kind, mass, bottom, dt, begin, count);
+}
+
+template void finish_kick_avx<true>(const DiskArrays&, const HotDisk*, const double*,
+                                    const double*, const double*, const DiskKind*, const double*,
+                                    const BottomFriction&, double, std::size_t, std::size_t);
+template void finish_kick_avx<false>(const DiskArrays&, const HotDisk*, const double*,
+                                     const double*, const double*, const DiskKind*, const double*,
+                                     const BottomFriction&, double, std::size_t, std::size_t);
+
+}  // namespace shearcell::stages
