@@ -46,15 +46,15 @@ find_package(tomlplusplus REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 
-# Build identity recorded in run outputs and (later) checkpoints: SPEC.md §3.6.
-execute_process(COMMAND git rev-parse --short=12 HEAD
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE SHEARCELL_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET)
-if(NOT SHEARCELL_GIT_COMMIT)
-  set(SHEARCELL_GIT_COMMIT "unknown")
-endif()
+# Build identity recorded in run outputs and checkpoints: SPEC.md §3.6. Version, compiler
+# and flags are fixed at configure time; the commit is read at every build.
 configure_file(core/build_info.hpp.in ${CMAKE_BINARY_DIR}/generated/build_info.hpp @ONLY)
+add_custom_target(build_commit
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR}
+          -DOUT=${CMAKE_BINARY_DIR}/generated/build_commit.hpp
+          -P ${CMAKE_SOURCE_DIR}/cmake/build_commit.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/build_commit.hpp
+  COMMENT "Reading the sources' commit")
 
 add_subdirectory(core)
 add_subdirectory(io)

@@ -21,5 +21,6 @@ add_library(shearcell_core
   walls.cpp
   watchdog.cpp
 )
+add_dependencies(shearcell_core build_commit)
 target_include_directories(shearcell_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(shearcell_core PUBLIC OpenMP::OpenMP_CXX PRIVATE PkgConfig::XXHASH)

@@ -23,3 +23,4 @@ add_library(h5zstd MODULE zstd_filter.cpp)
 target_link_libraries(h5zstd PRIVATE PkgConfig::HDF5 PkgConfig::ZSTD)
 set_target_properties(h5zstd PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/plugins
                       CXX_VISIBILITY_PRESET default)
+add_dependencies(shearcell_io build_commit)

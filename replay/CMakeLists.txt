@@ -8,3 +8,4 @@ add_library(shearcell_replay
 )
 target_include_directories(shearcell_replay PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shearcell_replay PUBLIC shearcell_io)
+add_dependencies(shearcell_replay build_commit)

@@ -9,3 +9,4 @@ set_target_properties(shearcell PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINA
 target_compile_definitions(shearcell_cli PRIVATE SHEARCELL_TOOLS_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
                            SHEARCELL_PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins"
                            SHEARCELL_BINARY_DEFAULT="${CMAKE_BINARY_DIR}/shearcell")
+add_dependencies(shearcell_cli build_commit)
