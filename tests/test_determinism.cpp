@@ -146,75 +146,6 @@ TEST_CASE("keys and every --help print what they promise", "[determinism]") {
     CHECK(top.out.find(cmd) != std::string::npos);
 }
 
-TEST_CASE("bench prints its columns, and 1 and 2 threads end in the same state", "[determinism]") {
-  // bench prints through stdio, so it runs as its own process here.
-  const std::string cmd = std::string(SHEARCELL_BINARY) + " bench '" +
-                          test::source_path("tests/data/small_cell.toml") +
-                          "' --threads 1,2 --steps 300 --warmup 0.05 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  REQUIRE(p != nullptr);
-  test::CliResult r{0, "", ""};
-  char buf[512];
-  while (std::fgets(buf, sizeof buf, p)) r.out += buf;
-  r.status = pclose(p);
-  INFO(r.out);
-  REQUIRE(r.status == 0);
-  for (const char* col : {"us/step", "particle-steps/s", "s/rotation", "state_hash"})
-    CHECK(r.out.find(col) != std::string::npos);
-  std::istringstream in(r.out);
-  std::vector<std::string> hashes;
-  for (std::string line; std::getline(in, line);) {
-    std::istringstream row(line);
-    std::string threads;
-    row >> threads;
-    if (threads != "1" && threads != "2") continue;
-    std::string last;
-    for (std::string w; row >> w;) last = w;
-    hashes.push_back(last);
-  }
-  REQUIRE(hashes.size() == 2);
-  CHECK(hashes[0].size() == 16);
-  CHECK(hashes[0] == hashes[1]);
-}
-
-TEST_CASE("bench times a run directory from its newest checkpoint", "[determinism]") {
-  test::TempDir dir;
-  const std::string run = dir / "run";
-  REQUIRE(test::run_cli({"run", test::source_path("tests/data/small_cell.toml"), "--out", run,
-                         "--until", "0.3"})
-              .status == 0);
-  const std::string cmd = std::string(SHEARCELL_BINARY) + " bench '" + run +
-                          "' --threads 1,2 --steps 200 --warmup 0 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  REQUIRE(p != nullptr);
-  std::string out;
-  char buf[512];
-  while (std::fgets(buf, sizeof buf, p)) out += buf;
-  INFO(out);
-  REQUIRE(pclose(p) == 0);
-  CHECK(out.find("timed from t = 0.3 s") != std::string::npos);
-  std::istringstream in(out);
-  std::vector<std::string> hashes;
-  for (std::string line; std::getline(in, line);) {
-    std::istringstream row(line);
-    std::string threads;
-    row >> threads;
-    if (threads != "1" && threads != "2") continue;
-    std::string last;
-    for (std::string w; row >> w;) last = w;
-    hashes.push_back(last);
-  }
-  REQUIRE(hashes.size() == 2);
-  CHECK(hashes[0] == hashes[1]);
-  // A directory that is not a run: one message, exit status 2.
-  const auto bad = test::run_cli({"bench", std::string(dir / "nothing_here"), "--steps", "10"});
-  std::filesystem::create_directories(dir / "empty");
-  const auto empty = test::run_cli({"bench", std::string(dir / "empty"), "--steps", "10"});
-  CHECK(empty.status == 2);
-  CHECK(empty.err.find("not a run directory") != std::string::npos);
-  CHECK(bad.status == 2);
-}
-
 namespace {
 
 // What a command prints on stdout (its stdio tables), run as a process of its own.
@@ -242,7 +173,60 @@ std::vector<std::string> row_of(const std::string& out, const std::string& start
   return {};
 }
 
+// The state_hash column of bench's rows for 1 and 2 threads, in order.
+std::vector<std::string> bench_hashes(const std::string& out) {
+  std::istringstream in(out);
+  std::vector<std::string> hashes;
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream row(line);
+    std::string threads;
+    row >> threads;
+    if (threads != "1" && threads != "2") continue;
+    std::string last;
+    for (std::string w; row >> w;) last = w;
+    hashes.push_back(last);
+  }
+  return hashes;
+}
+
 }  // namespace
+
+TEST_CASE("bench prints its columns, and 1 and 2 threads end in the same state", "[determinism]") {
+  // bench prints through stdio, so it runs as its own process here.
+  const test::CliResult r = run_process("bench '" + test::source_path("tests/data/small_cell.toml") +
+                                        "' --threads 1,2 --steps 300 --warmup 0.05");
+  INFO(r.out);
+  REQUIRE(r.status == 0);
+  for (const char* col : {"us/step", "particle-steps/s", "s/rotation", "state_hash"})
+    CHECK(r.out.find(col) != std::string::npos);
+  const std::vector<std::string> hashes = bench_hashes(r.out);
+  REQUIRE(hashes.size() == 2);
+  CHECK(hashes[0].size() == 16);
+  CHECK(hashes[0] == hashes[1]);
+}
+
+TEST_CASE("bench times a run directory from its newest checkpoint", "[determinism]") {
+  test::TempDir dir;
+  const std::string run = dir / "run";
+  REQUIRE(test::run_cli({"run", test::source_path("tests/data/small_cell.toml"), "--out", run,
+                         "--until", "0.3"})
+              .status == 0);
+  const test::CliResult r = run_process("bench '" + run + "' --threads 1,2 --steps 200 --warmup 0");
+  INFO(r.out);
+  REQUIRE(r.status == 0);
+  CHECK(r.out.find("timed from t = 0.3 s") != std::string::npos);
+  const std::vector<std::string> hashes = bench_hashes(r.out);
+  REQUIRE(hashes.size() == 2);
+  CHECK(hashes[0] == hashes[1]);
+  // A directory that is not a run: one message, exit status 2.
+  const auto bad = test::run_cli({"bench", std::string(dir / "nothing_here"), "--steps", "10"});
+  std::filesystem::create_directories(dir / "empty");
+  const auto empty = test::run_cli({"bench", std::string(dir / "empty"), "--steps", "10"});
+  CHECK(empty.status == 2);
+  CHECK(empty.err.find("not a run directory") != std::string::npos);
+  CHECK(bad.status == 2);
+}
+
 
 TEST_CASE("accuracy --quick measures errors that shrink with dt; stress --quick finds the limit",
           "[determinism]") {
