@@ -3,8 +3,8 @@
 // fast_forces() (forces.cpp), which the tests hold against the reference loop.
 //
 // Layout: the pair pass reads one 64-byte line per disk (HotDisk: position, the
-// velocities the forces see, radius) and writes one 32-byte PairOut per listed pair; the
-// gather walks each disk's pairs in ascending partner id.
+// velocities the forces see, radius) and writes each listed pair's terms into the sum
+// table (sum_table.hpp), where the gather adds each disk's terms in ascending partner id.
 
 #include <cstdint>
 #include <vector>
@@ -12,6 +12,7 @@
 #include "contact_law.hpp"
 #include "neighbour_list.hpp"
 #include "state.hpp"
+#include "sum_table.hpp"
 
 namespace shearcell {
 
@@ -20,66 +21,99 @@ struct alignas(64) HotDisk {
 };
 static_assert(sizeof(HotDisk) == 64);
 
-// What pair p gives: the force on its i (its j receives the exact negation: -1.0 * f is
-// -f, and a + (-f) is a - f, bit for bit) and the torques on i and j. 32 bytes, one store
-// of half a cache line per pair: the pass is bound by its stores as much as by sqrt.
-struct PairOut {
-  double fx, fy;
-  double torque[2];  // on i, on j
-};
-static_assert(sizeof(PairOut) == 32);
+// Pair p's terms: the force on its i at table[at[2p]] (fx), + kSumFy, and its torque at
+// + kSumTorque; for its j at at[2p + 1] the exact negation of the force (-f is -1.0 * f,
+// and a + (-f) is a - f, bit for bit) and its own torque. +0.0 everywhere when the disks
+// do not touch.
+inline void store_terms(double* __restrict table, const std::uint32_t* __restrict at,
+                        std::size_t p, double fx, double fy, double torque_i, double torque_j) {
+  double* ti = table + at[2 * p];
+  double* tj = table + at[2 * p + 1];
+  ti[0] = fx;
+  ti[kSumFy] = fy;
+  ti[kSumTorque] = torque_i;
+  tj[0] = -fx;
+  tj[kSumFy] = -fy;
+  tj[kSumTorque] = torque_j;
+}
 
-// Forces of pairs [begin, end); +0.0 when the disks do not touch (adding +0.0 to a sum
-// that started at +0.0 is the same as skipping it).
+// Forces of pairs [begin, end) into the sum table.
 template <bool kClampAttraction>
 inline void pair_pass(const ContactLaw& law, const HotDisk* __restrict hot,
                       const std::uint32_t* __restrict pi, const std::uint32_t* __restrict pj,
-                      std::size_t begin, std::size_t end, PairOut* __restrict out) {
+                      const std::uint32_t* __restrict at, std::size_t begin, std::size_t end,
+                      double* __restrict table) {
   for (std::size_t p = begin; p < end; ++p) {
     const HotDisk& a = hot[pi[p]];
     const HotDisk& b = hot[pj[p]];
     PairForce f;
     if (contact_force<kClampAttraction>(law, {a.x, a.y, a.vx, a.vy, a.spin, a.radius},
                                         {b.x, b.y, b.vx, b.vy, b.spin, b.radius}, f))
-      out[p] = {f.fx, f.fy, {f.torque_i, f.torque_j}};
+      store_terms(table, at, p, f.fx, f.fy, f.torque_i, f.torque_j);
     else
-      out[p] = {0.0, 0.0, {0.0, 0.0}};
+      store_terms(table, at, p, 0.0, 0.0, 0.0, 0.0);
   }
 }
 
-// +1 for a pair's i, -1 for its j.
-inline constexpr double kSideSign[2] = {1.0, -1.0};
-
 // The same pass four pairs at a time with AVX, bit-identical (pair_pass_avx.cpp).
+// cpu_has_avx() says whether the AVX kernels run: the processor has AVX, and
+// use_scalar_kernels(true) has not turned them off (tests: the scalar loops a processor
+// without AVX runs must give the same bits; call it between steps, from one thread).
 bool cpu_has_avx();
+void use_scalar_kernels(bool on);
 template <bool kClampAttraction>
 void pair_pass_avx(const ContactLaw& law, const HotDisk* hot, const std::uint32_t* pi,
-                   const std::uint32_t* pj, std::size_t begin, std::size_t end, PairOut* out);
+                   const std::uint32_t* pj, const std::uint32_t* at, std::size_t begin,
+                   std::size_t end, double* table);
 
-// The fastest pass this processor runs.
+// The fastest pass this processor runs, over the list's pairs [begin, end).
 template <bool kClampAttraction>
-inline void pair_pass_best(const ContactLaw& law, const HotDisk* hot, const std::uint32_t* pi,
-                           const std::uint32_t* pj, std::size_t begin, std::size_t end,
-                           PairOut* out) {
+inline void pair_pass_best(const ContactLaw& law, const HotDisk* hot, const NeighbourList& list,
+                           std::size_t begin, std::size_t end, double* table) {
+  const std::uint32_t *pi = list.pair_i().data(), *pj = list.pair_j().data();
+  const std::uint32_t* at = list.sum_at().data();
   if (cpu_has_avx())
-    pair_pass_avx<kClampAttraction>(law, hot, pi, pj, begin, end, out);
+    pair_pass_avx<kClampAttraction>(law, hot, pi, pj, at, begin, end, table);
   else
-    pair_pass<kClampAttraction>(law, hot, pi, pj, begin, end, out);
+    pair_pass<kClampAttraction>(law, hot, pi, pj, at, begin, end, table);
+}
+
+// Sums of the disks of groups [g0, g1) from the table, lane by lane: out[4 (g - g0) + lane].
+// Each lane adds its rows in order from +0.0 (the compiler may run the lanes side by side;
+// each lane's chain keeps its order).
+inline void sum_groups(const double* __restrict table, const std::uint32_t* __restrict rows,
+                       std::size_t g0, std::size_t g1, double* __restrict fx,
+                       double* __restrict fy, double* __restrict torque) {
+  for (std::size_t g = g0; g < g1; ++g) {
+    double sx[kSumLanes] = {}, sy[kSumLanes] = {}, st[kSumLanes] = {};
+    for (std::uint32_t r = rows[g]; r < rows[g + 1]; ++r) {
+      const double* row = table + r * kSumRow;
+      for (std::size_t l = 0; l < kSumLanes; ++l) {
+        sx[l] += row[l];
+        sy[l] += row[kSumFy + l];
+        st[l] += row[kSumTorque + l];
+      }
+    }
+    for (std::size_t l = 0; l < kSumLanes; ++l) {
+      fx[(g - g0) * kSumLanes + l] = sx[l];
+      fy[(g - g0) * kSumLanes + l] = sy[l];
+      torque[(g - g0) * kSumLanes + l] = st[l];
+    }
+  }
 }
 
 // Sum of disk d's contact forces, in ascending partner id, from +0.0.
-inline void gather(const NeighbourList& list, const PairOut* out, std::uint32_t d, double& fx,
+inline void gather(const NeighbourList& list, const double* table, std::uint32_t d, double& fx,
                    double& fy, double& torque) {
-  const std::uint32_t* entry = list.gather_entry().data();
+  const std::size_t g = d / kSumLanes, lane = d % kSumLanes;
   fx = 0.0;
   fy = 0.0;
   torque = 0.0;
-  for (std::uint32_t k = list.gather_offset()[d]; k < list.gather_offset()[d + 1]; ++k) {
-    const PairOut& o = out[entry[k] >> 1];
-    const std::uint32_t side = entry[k] & 1u;
-    fx += kSideSign[side] * o.fx;
-    fy += kSideSign[side] * o.fy;
-    torque += o.torque[side];
+  for (std::uint32_t r = list.sum_rows()[g]; r < list.sum_rows()[g + 1]; ++r) {
+    const double* row = table + r * kSumRow + lane;
+    fx += row[0];
+    fy += row[kSumFy];
+    torque += row[kSumTorque];
   }
 }
 

@@ -60,6 +60,20 @@ inline bool kick_drift(const DiskArrays& s, HotDisk* __restrict hot,
   return moved;
 }
 
+// The same four disks at a time with AVX (kick_avx.cpp), bit-identical.
+template <bool kPredict>
+bool kick_drift_avx(const DiskArrays& s, HotDisk* hot, const double* anchor_x,
+                    const double* anchor_y, double limit2, double dt, std::size_t begin,
+                    std::size_t end);
+
+template <bool kPredict>
+inline bool kick_drift_best(const DiskArrays& s, HotDisk* hot, const double* anchor_x,
+                            const double* anchor_y, double limit2, double dt, std::size_t begin,
+                            std::size_t end) {
+  return cpu_has_avx() ? kick_drift_avx<kPredict>(s, hot, anchor_x, anchor_y, limit2, dt, begin, end)
+                       : kick_drift<kPredict>(s, hot, anchor_x, anchor_y, limit2, dt, begin, end);
+}
+
 // The per-disk end of the step for disks [begin, begin + count), given their contact sums
 // c_fx, c_fy, c_torque (indexed from 0): bottom friction added, F stored, v += dt/2 F/m.
 // Non-free disks keep F and v. Scalar here; four disks at a time with AVX in
@@ -96,34 +110,23 @@ void finish_kick_avx(const DiskArrays& s, const HotDisk* hot, const double* c_fx
                      const double* mass, const BottomFriction& bottom, double dt,
                      std::size_t begin, std::size_t count);
 
-// Contact forces per disk in partner-id order, then bottom friction, then the second
-// half kick, in blocks of disks: first each block's contact sums (chains of additions
-// in the fixed order), then finish_kick on the block.
+// Contact forces per disk in partner-id order from the sum table, then bottom friction,
+// then the second half kick, in blocks of disks: first each block's sums, then finish_kick
+// on the block. `begin` is the first slot of a group of the table.
 template <bool kBottomFriction>
 inline void gather_kick(const DiskArrays& s, const HotDisk* __restrict hot,
-                        const PairOut* __restrict out, const std::uint32_t* __restrict offset,
-                        const std::uint32_t* __restrict entry, const DiskKind* __restrict kind,
-                        const double* __restrict mass, const BottomFriction& bottom, double dt,
-                        std::size_t begin, std::size_t end) {
+                        const double* __restrict table, const std::uint32_t* __restrict rows,
+                        const DiskKind* __restrict kind, const double* __restrict mass,
+                        const BottomFriction& bottom, double dt, std::size_t begin,
+                        std::size_t end) {
   constexpr std::size_t kBlock = 64;
+  static_assert(kBlock % kSumLanes == 0);
   const bool avx = cpu_has_avx();
   for (std::size_t b = begin; b < end; b += kBlock) {
     const std::size_t count = std::min(kBlock, end - b);
     alignas(32) double c_fx[kBlock], c_fy[kBlock], c_torque[kBlock];
-    for (std::size_t q = 0; q < count; ++q) {
-      const std::size_t d = b + q;
-      double fx = 0.0, fy = 0.0, torque = 0.0;
-      for (std::uint32_t k = offset[d]; k < offset[d + 1]; ++k) {
-        const PairOut& o = out[entry[k] >> 1];
-        const std::uint32_t side = entry[k] & 1u;
-        fx += kSideSign[side] * o.fx;
-        fy += kSideSign[side] * o.fy;
-        torque += o.torque[side];
-      }
-      c_fx[q] = fx;
-      c_fy[q] = fy;
-      c_torque[q] = torque;
-    }
+    sum_groups(table, rows, b / kSumLanes, (b + count + kSumLanes - 1) / kSumLanes, c_fx, c_fy,
+               c_torque);
     if (avx)
       finish_kick_avx<kBottomFriction>(s, hot, c_fx, c_fy, c_torque, kind, mass, bottom, dt, b,
                                        count);

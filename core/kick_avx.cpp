@@ -80,7 +80,76 @@ SHEARCELL_AVX void kick4(const DiskArrays& s, const HotDisk* __restrict hot,
                                begin + q, count - q);
 }
 
+// kick_drift four disks at a time. The lanes' hot lines get x, y, vx, vy by a 4x4
+// transpose and spin one by one.
+template <bool kPredict>
+SHEARCELL_AVX bool drift4(const DiskArrays& s, HotDisk* __restrict hot,
+                          const double* __restrict anchor_x, const double* __restrict anchor_y,
+                          double limit2, double dt, std::size_t begin, std::size_t end) {
+  const __m256d half = _mm256_set1_pd(0.5 * dt), step = _mm256_set1_pd(dt);
+  const __m256d limit = _mm256_set1_pd(limit2);
+  __m256d far = _mm256_setzero_pd();
+  std::size_t d = begin;
+  for (; d + 4 <= end; d += 4) {
+    const __m256d ax = _mm256_mul_pd(_mm256_mul_pd(half, _mm256_loadu_pd(s.fx + d)),
+                                     _mm256_loadu_pd(s.inv_mass + d));
+    const __m256d ay = _mm256_mul_pd(_mm256_mul_pd(half, _mm256_loadu_pd(s.fy + d)),
+                                     _mm256_loadu_pd(s.inv_mass + d));
+    const __m256d aw = _mm256_mul_pd(_mm256_mul_pd(half, _mm256_loadu_pd(s.torque + d)),
+                                     _mm256_loadu_pd(s.inv_inertia + d));
+    const __m256d vx = _mm256_add_pd(_mm256_loadu_pd(s.vx + d), ax);
+    const __m256d vy = _mm256_add_pd(_mm256_loadu_pd(s.vy + d), ay);
+    const __m256d w = _mm256_add_pd(_mm256_loadu_pd(s.spin + d), aw);
+    const __m256d x = _mm256_add_pd(_mm256_loadu_pd(s.x + d), _mm256_mul_pd(step, vx));
+    const __m256d y = _mm256_add_pd(_mm256_loadu_pd(s.y + d), _mm256_mul_pd(step, vy));
+    _mm256_storeu_pd(s.vx + d, vx);
+    _mm256_storeu_pd(s.vy + d, vy);
+    _mm256_storeu_pd(s.spin + d, w);
+    _mm256_storeu_pd(s.x + d, x);
+    _mm256_storeu_pd(s.y + d, y);
+    _mm256_storeu_pd(s.angle + d,
+                     _mm256_add_pd(_mm256_loadu_pd(s.angle + d), _mm256_mul_pd(step, w)));
+    __m256d r0 = x, r1 = y, r2 = kPredict ? _mm256_add_pd(vx, ax) : vx;
+    __m256d r3 = kPredict ? _mm256_add_pd(vy, ay) : vy;
+    const __m256d ws = kPredict ? _mm256_add_pd(w, aw) : w;
+    // columns (x, y, vx, vy) of four disks in, rows out: the same transpose either way
+    const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
+    const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
+    r0 = _mm256_permute2f128_pd(t0, t2, 0x20);
+    r1 = _mm256_permute2f128_pd(t1, t3, 0x20);
+    r2 = _mm256_permute2f128_pd(t0, t2, 0x31);
+    r3 = _mm256_permute2f128_pd(t1, t3, 0x31);
+    _mm256_store_pd(&hot[d].x, r0);
+    _mm256_store_pd(&hot[d + 1].x, r1);
+    _mm256_store_pd(&hot[d + 2].x, r2);
+    _mm256_store_pd(&hot[d + 3].x, r3);
+    const __m128d w01 = _mm256_castpd256_pd128(ws), w23 = _mm256_extractf128_pd(ws, 1);
+    _mm_storel_pd(&hot[d].spin, w01);
+    _mm_storeh_pd(&hot[d + 1].spin, w01);
+    _mm_storel_pd(&hot[d + 2].spin, w23);
+    _mm_storeh_pd(&hot[d + 3].spin, w23);
+    const __m256d dx = _mm256_sub_pd(x, _mm256_loadu_pd(anchor_x + d));
+    const __m256d dy = _mm256_sub_pd(y, _mm256_loadu_pd(anchor_y + d));
+    far = _mm256_or_pd(far, _mm256_cmp_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)),
+                                          limit, _CMP_GT_OQ));
+  }
+  const bool moved = _mm256_movemask_pd(far) != 0;
+  return kick_drift<kPredict>(s, hot, anchor_x, anchor_y, limit2, dt, d, end) || moved;
+}
+
 }  // namespace
+
+template <bool kPredict>
+bool kick_drift_avx(const DiskArrays& s, HotDisk* hot, const double* anchor_x,
+                    const double* anchor_y, double limit2, double dt, std::size_t begin,
+                    std::size_t end) {
+  return drift4<kPredict>(s, hot, anchor_x, anchor_y, limit2, dt, begin, end);
+}
+
+template bool kick_drift_avx<true>(const DiskArrays&, HotDisk*, const double*, const double*,
+                                   double, double, std::size_t, std::size_t);
+template bool kick_drift_avx<false>(const DiskArrays&, HotDisk*, const double*, const double*,
+                                    double, double, std::size_t, std::size_t);
 
 template <bool kBottomFriction>
 void finish_kick_avx(const DiskArrays& s, const HotDisk* hot, const double* c_fx,

@@ -1,6 +1,8 @@
 #include "neighbour_list.hpp"
 
 #include <algorithm>
+
+#include "sum_table.hpp"
 #include <cmath>
 #include <limits>
 
@@ -179,10 +181,9 @@ void NeighbourList::finish_build() {
           ++at;
         }
   }
+  // Each disk's terms: its pairs' entries (2 p + side, side 0 when it is the pair's i),
+  // sorted by partner id.
   gather_offset_.assign(n + 1, 0);
-  gather_entry_.clear();
-
-  // Gather lists: each disk's entries, then sorted by partner id.
   for (std::size_t p = 0; p < np; ++p) {
     ++gather_offset_[si[p] + 1];
     ++gather_offset_[sj[p] + 1];
@@ -210,7 +211,28 @@ void NeighbourList::finish_build() {
       g[b] = e;
     }
   }
+  // The sum table: as many rows per group as its disk with the most terms; the k-th term
+  // of disk d in row k of its group, in its lane.
+  const std::size_t groups = (n + kSumLanes - 1) / kSumLanes;
+  sum_rows_.assign(groups + 1, 0);
+  for (std::size_t g = 0; g < groups; ++g) {
+    std::uint32_t rows = 0;
+    for (std::size_t d = g * kSumLanes; d < std::min(n, (g + 1) * kSumLanes); ++d)
+      rows = std::max(rows, gather_offset_[d + 1] - gather_offset_[d]);
+    sum_rows_[g + 1] = sum_rows_[g] + rows;
+  }
+  sum_at_.resize(2 * np);
+  for (std::size_t d = 0; d < n; ++d) {
+    const std::size_t g = d / kSumLanes, lane = d % kSumLanes;
+    for (std::uint32_t k = gather_offset_[d]; k < gather_offset_[d + 1]; ++k)
+      sum_at_[gather_entry_[k]] = static_cast<std::uint32_t>(
+          (sum_rows_[g] + (k - gather_offset_[d])) * kSumRow + lane);
+  }
   id_ = nullptr;
+}
+
+std::size_t NeighbourList::sum_table_size() const {
+  return sum_rows_.empty() ? 0 : sum_rows_.back() * kSumRow;
 }
 
 }  // namespace shearcell

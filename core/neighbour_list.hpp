@@ -62,14 +62,17 @@ class NeighbourList {
 
   // Pairs of slots (i, j), id(i) < id(j): in the scan's order by blocks of 64, within a
   // block those that touched at the build first. Nothing may depend on this order (the
-  // gather lists fix every sum's order); what must not, walks the gather lists or picks by
-  // ids.
+  // sum table fixes every sum's order); what must not, picks by ids.
   const std::vector<std::uint32_t>& pair_i() const { return pair_i_; }
   const std::vector<std::uint32_t>& pair_j() const { return pair_j_; }
-  // For slot d, entries gather_entry[gather_offset[d] .. gather_offset[d+1]) in ascending
-  // partner id; each is pair_index * 2 + side, side 0 when d is the pair's i.
-  const std::vector<std::uint32_t>& gather_offset() const { return gather_offset_; }
-  const std::vector<std::uint32_t>& gather_entry() const { return gather_entry_; }
+
+  // The contact sums' table (force_kernel.hpp): the disks in groups of kSumLanes
+  // consecutive slots, group g owning rows sum_rows[g] .. sum_rows[g + 1]; row k of a
+  // group holds the k-th term, in ascending partner id, of each of its disks' sums. Pair p
+  // writes its term for its i at sum_at[2p] and for its j at sum_at[2p + 1].
+  const std::vector<std::uint32_t>& sum_at() const { return sum_at_; }
+  const std::vector<std::uint32_t>& sum_rows() const { return sum_rows_; }
+  std::size_t sum_table_size() const;
 
  private:
   void sort_into_cells(const DiskProperties& props, const DiskState& disks);
@@ -79,7 +82,7 @@ class NeighbourList {
   const std::uint32_t* id_ = nullptr;  // of the build in progress
   std::vector<double> anchor_x_, anchor_y_;
   std::vector<std::uint32_t> pair_i_, pair_j_;
-  std::vector<std::uint32_t> gather_offset_, gather_entry_;
+  std::vector<std::uint32_t> sum_at_, sum_rows_;
   // Cell-list scratch, kept to avoid reallocation.
   std::vector<std::uint32_t> cell_start_, cell_disks_, cell_of_;
   std::vector<std::uint32_t> place_;  // where each disk is in cell_disks_
@@ -87,6 +90,7 @@ class NeighbourList {
   std::vector<std::vector<std::uint32_t>> part_i_, part_j_;  // pairs found by each part
   std::vector<std::vector<std::uint8_t>> part_touch_;        // ... and whether they touch
   std::vector<std::uint32_t> joined_i_, joined_j_, slot_;    // finish_build's scratch
+  std::vector<std::uint32_t> gather_offset_, gather_entry_;
   std::vector<std::uint8_t> joined_touch_;
 };
 

@@ -45,10 +45,35 @@ SHEARCELL_AVX inline Lanes load4(const HotDisk* hot, const std::uint32_t* ids) {
   return l;
 }
 
+// Lane q's fx, fy and torque to table + at[2 q] (+ kSumFy, + kSumTorque).
+SHEARCELL_AVX inline void store_lanes(double* __restrict table, const std::uint32_t* at,
+                                      __m256d fx, __m256d fy, __m256d torque) {
+  const __m128d x01 = _mm256_castpd256_pd128(fx), x23 = _mm256_extractf128_pd(fx, 1);
+  const __m128d y01 = _mm256_castpd256_pd128(fy), y23 = _mm256_extractf128_pd(fy, 1);
+  const __m128d t01 = _mm256_castpd256_pd128(torque), t23 = _mm256_extractf128_pd(torque, 1);
+  double* to0 = table + at[0];
+  double* to1 = table + at[2];
+  double* to2 = table + at[4];
+  double* to3 = table + at[6];
+  _mm_storel_pd(to0, x01);
+  _mm_storel_pd(to0 + kSumFy, y01);
+  _mm_storel_pd(to0 + kSumTorque, t01);
+  _mm_storeh_pd(to1, x01);
+  _mm_storeh_pd(to1 + kSumFy, y01);
+  _mm_storeh_pd(to1 + kSumTorque, t01);
+  _mm_storel_pd(to2, x23);
+  _mm_storel_pd(to2 + kSumFy, y23);
+  _mm_storel_pd(to2 + kSumTorque, t23);
+  _mm_storeh_pd(to3, x23);
+  _mm_storeh_pd(to3 + kSumFy, y23);
+  _mm_storeh_pd(to3 + kSumTorque, t23);
+}
+
 template <bool kClampAttraction>
 SHEARCELL_AVX void pass(const ContactLaw& law, const HotDisk* __restrict hot,
                         const std::uint32_t* __restrict pi, const std::uint32_t* __restrict pj,
-                        std::size_t begin, std::size_t end, PairOut* __restrict out) {
+                        const std::uint32_t* __restrict at, std::size_t begin, std::size_t end,
+                        double* __restrict table) {
   const __m256d k = _mm256_set1_pd(law.k_n_N_m), gn = _mm256_set1_pd(law.gamma_n_kg_s);
   const __m256d neg_gt = _mm256_set1_pd(-law.gamma_t_kg_s), mu = _mm256_set1_pd(law.mu);
   const __m256d half = _mm256_set1_pd(0.5), one = _mm256_set1_pd(1.0), zero = _mm256_setzero_pd();
@@ -61,7 +86,7 @@ SHEARCELL_AVX void pass(const ContactLaw& law, const HotDisk* __restrict hot,
     const __m256d dist2 = _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
     const __m256d touch = _mm256_cmp_pd(dist2, _mm256_mul_pd(reach, reach), _CMP_LT_OQ);
     if (_mm256_movemask_pd(touch) == 0) {
-      for (int q = 0; q < 4; ++q) out[p + q] = {0.0, 0.0, {0.0, 0.0}};
+      for (std::size_t q = 0; q < 4; ++q) store_terms(table, at, p + q, 0.0, 0.0, 0.0, 0.0);
       continue;
     }
     const __m256d dist = _mm256_sqrt_pd(dist2);
@@ -94,32 +119,39 @@ SHEARCELL_AVX void pass(const ContactLaw& law, const HotDisk* __restrict hot,
     fy = _mm256_and_pd(fy, touch);
     ti = _mm256_and_pd(ti, touch);
     tj = _mm256_and_pd(tj, touch);
-    transpose4(fx, fy, ti, tj);  // rows: {fx, fy, torque_i, torque_j} of each pair
-    double* o = &out[p].fx;
-    _mm256_storeu_pd(o + 0, fx);
-    _mm256_storeu_pd(o + 4, fy);
-    _mm256_storeu_pd(o + 8, ti);
-    _mm256_storeu_pd(o + 12, tj);
+    // Each lane's terms to its two places in the table, straight from the registers
+    // (store_terms' values: -f is the sign flipped, as the xor does).
+    store_lanes(table, at + 2 * p, fx, fy, ti);
+    store_lanes(table, at + 2 * p + 1, _mm256_xor_pd(fx, sign), _mm256_xor_pd(fy, sign), tj);
   }
-  pair_pass<kClampAttraction>(law, hot, pi, pj, p, end, out);  // the last 0-3 pairs
+  pair_pass<kClampAttraction>(law, hot, pi, pj, at, p, end, table);  // the last 0-3 pairs
 }
 
 }  // namespace
 
+namespace {
+bool scalar_only = false;
+}  // namespace
+
 bool cpu_has_avx() {
   static const bool avx = __builtin_cpu_supports("avx");
-  return avx;
+  return avx && !scalar_only;
 }
+
+void use_scalar_kernels(bool on) { scalar_only = on; }
 
 template <bool kClampAttraction>
 void pair_pass_avx(const ContactLaw& law, const HotDisk* hot, const std::uint32_t* pi,
-                   const std::uint32_t* pj, std::size_t begin, std::size_t end, PairOut* out) {
-  pass<kClampAttraction>(law, hot, pi, pj, begin, end, out);
+                   const std::uint32_t* pj, const std::uint32_t* at, std::size_t begin,
+                   std::size_t end, double* table) {
+  pass<kClampAttraction>(law, hot, pi, pj, at, begin, end, table);
 }
 
 template void pair_pass_avx<true>(const ContactLaw&, const HotDisk*, const std::uint32_t*,
-                                  const std::uint32_t*, std::size_t, std::size_t, PairOut*);
+                                  const std::uint32_t*, const std::uint32_t*, std::size_t,
+                                  std::size_t, double*);
 template void pair_pass_avx<false>(const ContactLaw&, const HotDisk*, const std::uint32_t*,
-                                   const std::uint32_t*, std::size_t, std::size_t, PairOut*);
+                                   const std::uint32_t*, const std::uint32_t*, std::size_t,
+                                   std::size_t, double*);
 
 }  // namespace shearcell

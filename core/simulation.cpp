@@ -38,7 +38,7 @@ Simulation::Simulation(Model model, DiskProperties props, WallGeometry walls, St
   select_step(model_.bottom.enabled());
   place_wall_disks(walls_, state_.walls, state_.disks);
   list_.build(slot_props_, state_.disks, order_.id.data());
-  pair_out_.resize(list_.pair_count());
+  reset_sums();
   if (model_.integrator == Integrator::gear5 && state_.disks.gear.empty()) start_gear();
   const DiskState& s = state_.disks;
   hot_.resize(n);
@@ -93,8 +93,11 @@ void Simulation::restore_id_order() {
   renumber_slots(std::vector<std::uint32_t>(order_.slot.begin(),
                                             order_.slot.begin() + static_cast<std::ptrdiff_t>(renumbered_)));
   list_.build(slot_props_, state_.disks, order_.id.data());
-  pair_out_.resize(list_.pair_count());
+  reset_sums();
 }
+
+// A table for the list just built: +0.0 in the rows' unused lanes, which no pair writes.
+void Simulation::reset_sums() { sums_.assign(list_.sum_table_size(), 0.0); }
 
 void Simulation::use_reference_forces(bool on) {
   if (on) restore_id_order();
@@ -102,19 +105,16 @@ void Simulation::use_reference_forces(bool on) {
 }
 
 void Simulation::select_step(bool bottom) {
-  if (model_.integrator == Integrator::gear5) {
-    step_fn_ = &Simulation::step_gear;
-    return;
-  }
+  if (model_.integrator == Integrator::gear5) return;  // advance() steps it one by one
   const bool clamp = model_.contact.clamp_attraction;
   const bool predict = model_.integrator == Integrator::verlet;
-  using Step = void (Simulation::*)();
-  static const Step table[2][2][2] = {
-      {{&Simulation::step_fast<false, false, false>, &Simulation::step_fast<false, false, true>},
-       {&Simulation::step_fast<false, true, false>, &Simulation::step_fast<false, true, true>}},
-      {{&Simulation::step_fast<true, false, false>, &Simulation::step_fast<true, false, true>},
-       {&Simulation::step_fast<true, true, false>, &Simulation::step_fast<true, true, true>}}};
-  step_fn_ = table[clamp][bottom][predict];
+  using Run = void (Simulation::*)(std::uint64_t);
+  static const Run table[2][2][2] = {
+      {{&Simulation::run_fast<false, false, false>, &Simulation::run_fast<false, false, true>},
+       {&Simulation::run_fast<false, true, false>, &Simulation::run_fast<false, true, true>}},
+      {{&Simulation::run_fast<true, false, false>, &Simulation::run_fast<true, false, true>},
+       {&Simulation::run_fast<true, true, false>, &Simulation::run_fast<true, true, true>}}};
+  run_fn_ = table[clamp][bottom][predict];
 }
 
 void Simulation::force_bottom_friction_term() {
@@ -141,13 +141,13 @@ void Simulation::start_gear() {
   }
 }
 
-void Simulation::step() {
+void Simulation::advance(std::uint64_t steps) {
   if (model_.integrator == Integrator::gear5)
-    step_gear();
+    for (std::uint64_t k = 0; k < steps; ++k) step_gear();
   else if (reference_)
-    step_reference();
-  else
-    (this->*step_fn_)();
+    for (std::uint64_t k = 0; k < steps; ++k) step_reference();
+  else if (steps > 0)
+    (this->*run_fn_)(steps);
 }
 
 void Simulation::move_walls() {
@@ -156,14 +156,33 @@ void Simulation::move_walls() {
   place_wall_disks(walls_, state_.walls, state_.disks);
 }
 
+// The walls to next_step (the walls' own state counts their angle step by step) and their
+// disks into the hot lines; whether one moved half the skin since the last rebuild.
+bool Simulation::move_wall_disks(std::uint64_t next_step) {
+  if (walls_.empty()) return false;
+  DiskState& s = state_.disks;
+  advance_walls(state_.walls, next_step, model_.dt_s);
+  place_wall_disks(walls_, state_.walls, s);
+  bool moved = false;
+  for (const auto* ids : {&walls_.wheel_ids, &walls_.ring_ids})
+    for (const std::uint32_t d : *ids) {
+      hot_[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d], slot_props_.radius_m[d], 0.0, 0.0};
+      moved |= list_.moved_far(d, s.x[d], s.y[d]);
+    }
+  return moved;
+}
+
 void Simulation::finish_step() {
   view_fresh_ = false;
   ++state_.step;
   state_.time_s = static_cast<double>(state_.step) * model_.dt_s;
 }
 
+// `steps` velocity-Verlet steps in one parallel region. Each thread keeps a range of disks;
+// between the stages that read other threads' disks (the pair pass reads every hot line,
+// the gather every pair) the threads meet at a barrier.
 template <bool kClampAttraction, bool kBottomFriction, bool kPredict>
-void Simulation::step_fast() {
+void Simulation::run_fast(std::uint64_t steps) {
   DiskState& s = state_.disks;
   const stages::DiskArrays arrays{s.x.data(),
                                   s.y.data(),
@@ -178,6 +197,7 @@ void Simulation::step_fast() {
                                   slot_props_.inv_inertia.data()};
   const double dt = model_.dt_s;
   const double limit2 = 0.25 * model_.skin_m * model_.skin_m;
+  const std::uint64_t first = state_.step;
   HotDisk* hot = hot_.data();
   moved_.assign(static_cast<std::size_t>(omp_get_max_threads()) * kFlagStride, 0);
 
@@ -186,59 +206,62 @@ void Simulation::step_fast() {
     const auto threads = static_cast<std::size_t>(omp_get_num_threads());
     const auto tid = static_cast<std::size_t>(omp_get_thread_num());
     // Disk ranges with equal numbers of free disks (the wall disks at the end are placed by
-    // the wall stage, not drifted or gathered).
-    // (After a rebuild has renumbered the slots, the ranges are taken again.)
+    // the wall stage, not drifted or gathered), each starting at a group of the sum table;
+    // taken again after a rebuild renumbered them.
     const auto bound = [&](std::size_t t) -> std::size_t {
       const std::size_t m = mobile_slots_.size();
       if (m == 0 || t == 0) return 0;
-      return t == threads ? mobile_slots_[m - 1] + 1 : mobile_slots_[m * t / threads];
+      if (t == threads) return mobile_slots_[m - 1] + 1;
+      return mobile_slots_[m * t / threads] / kSumLanes * kSumLanes;
     };
     std::size_t d0 = bound(tid), d1 = bound(tid + 1);
+    // The last thread moves the walls: their disks come after every free disk, so no other
+    // thread touches them while it does.
+    const bool walls = tid + 1 == threads;
 
-    // The last thread also moves the walls: their disks come after every free disk, so no
-    // other thread touches them while it does.
-    bool moved = false;
-    if (tid + 1 == threads) {
-      move_walls();
-      for (const auto* ids : {&walls_.wheel_ids, &walls_.ring_ids})
-        for (const std::uint32_t d : *ids) {
-          hot[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d], slot_props_.radius_m[d], 0.0, 0.0};
-          moved |= list_.moved_far(d, s.x[d], s.y[d]);
-        }
-    }
-    moved |= stages::kick_drift<kPredict>(arrays, hot, list_.anchor_x(), list_.anchor_y(), limit2,
-                                          dt, d0, d1);
-    moved_[tid * kFlagStride] = moved ? 1 : 0;
+    // The first step's kick_drift; each later one follows the gather of the step before.
+    bool moved = walls && move_wall_disks(first + 1);
+    moved |= stages::kick_drift_best<kPredict>(arrays, hot, list_.anchor_x(), list_.anchor_y(),
+                                          limit2, dt, d0, d1);
+    for (std::uint64_t k = 0; k < steps; ++k) {
+      moved_[tid * kFlagStride] = moved ? 1 : 0;
 #pragma omp barrier
-    // Every thread reads the same flags, so all take the same branch (an OR: order-free).
-    bool stale = false;
-    for (std::size_t t = 0; t < threads; ++t) stale |= moved_[t * kFlagStride] != 0;
-    if (stale) {
+      // Every thread reads the same flags, so all take the same branch (an OR: order-free).
+      // The flags are written again only after the barrier behind the pair pass.
+      bool stale = false;
+      for (std::size_t t = 0; t < threads; ++t) stale |= moved_[t * kFlagStride] != 0;
+      if (stale) {
 #pragma omp single
-      {
-        if (renumber_ && list_.rebuilds() >= next_renumber_) renumber_in_space();
-        list_.begin_build(slot_props_, s, threads, order_.id.data());
-      }  // implicit barrier
-      d0 = bound(tid);
-      d1 = bound(tid + 1);
-      list_.scan(slot_props_, s, tid, threads);
+        {
+          if (renumber_ && list_.rebuilds() >= next_renumber_) renumber_in_space();
+          list_.begin_build(slot_props_, s, threads, order_.id.data());
+        }  // implicit barrier
+        d0 = bound(tid);
+        d1 = bound(tid + 1);
+        list_.scan(slot_props_, s, tid, threads);
 #pragma omp barrier
 #pragma omp single
-      {
-        list_.finish_build();
-        pair_out_.resize(list_.pair_count());
-      }  // implicit barrier
-    }
+        {
+          list_.finish_build();
+          reset_sums();
+        }  // implicit barrier
+      }
 
-    const std::size_t np = list_.pair_count();
-    pair_pass_best<kClampAttraction>(model_.contact, hot, list_.pair_i().data(),
-                                     list_.pair_j().data(), np * tid / threads,
-                                     np * (tid + 1) / threads, pair_out_.data());
+      const std::size_t np = list_.pair_count();
+      pair_pass_best<kClampAttraction>(model_.contact, hot, list_, np * tid / threads,
+                                       np * (tid + 1) / threads, sums_.data());
 #pragma omp barrier
-    stages::gather_kick<kBottomFriction>(
-        arrays, hot, pair_out_.data(), list_.gather_offset().data(), list_.gather_entry().data(),
-        slot_props_.kind.data(), slot_props_.mass_kg.data(), model_.bottom, dt, d0, d1);
+      stages::gather_kick<kBottomFriction>(arrays, hot, sums_.data(), list_.sum_rows().data(),
+                                           slot_props_.kind.data(), slot_props_.mass_kg.data(),
+                                           model_.bottom, dt, d0, d1);
+      if (k + 1 == steps) break;
+      // The start of step k + 1.
+      moved = walls && move_wall_disks(first + k + 2);
+      moved |= stages::kick_drift_best<kPredict>(arrays, hot, list_.anchor_x(), list_.anchor_y(),
+                                            limit2, dt, d0, d1);
+    }
   }
+  state_.step = first + steps - 1;
   finish_step();
 }
 
@@ -309,19 +332,19 @@ void Simulation::step_gear() {
       hot_[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d], slot_props_.radius_m[d], 0.0, 0.0};
       stale |= list_.moved_far(d, s.x[d], s.y[d]);
     }
-  if (stale) list_.build(slot_props_, s);
-  pair_out_.resize(list_.pair_count());
+  if (stale) {
+    list_.build(slot_props_, s);
+    reset_sums();
+  }
   if (model_.contact.clamp_attraction)
-    pair_pass_best<true>(model_.contact, hot_.data(), list_.pair_i().data(), list_.pair_j().data(),
-                         0, list_.pair_count(), pair_out_.data());
+    pair_pass_best<true>(model_.contact, hot_.data(), list_, 0, list_.pair_count(), sums_.data());
   else
-    pair_pass_best<false>(model_.contact, hot_.data(), list_.pair_i().data(), list_.pair_j().data(),
-                          0, list_.pair_count(), pair_out_.data());
+    pair_pass_best<false>(model_.contact, hot_.data(), list_, 0, list_.pair_count(), sums_.data());
   constexpr double kC0 = 3.0 / 16.0, kC1 = 251.0 / 360.0, kC3 = 11.0 / 18.0, kC4 = 1.0 / 6.0,
                    kC5 = 1.0 / 60.0;
   for (const std::uint32_t d : mobile_slots_) {
     double fx, fy, torque;
-    gather(list_, pair_out_.data(), d, fx, fy, torque);
+    gather(list_, sums_.data(), d, fx, fy, torque);
     finish_disk_forces(model_, slot_props_, d, fx, fy, torque, s);
     const double acc[3] = {s.fx[d] * slot_props_.inv_mass[d], s.fy[d] * slot_props_.inv_mass[d],
                            s.torque[d] * slot_props_.inv_inertia[d]};

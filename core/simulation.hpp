@@ -37,11 +37,11 @@ class Simulation {
   //   gather_kick  sum per disk in partner-id order, bottom friction, v += dt/2 F/m
   // v*, the predicted end-of-step velocity, is what the velocity-dependent forces see
   // (with the half-step velocity, t_c and e would be only first-order accurate).
-  // The fast path runs the stages in one parallel region per step.
-  void step();
-  void advance(std::uint64_t steps) {
-    for (std::uint64_t k = 0; k < steps; ++k) step();
-  }
+  // The fast path runs the steps of one advance() in one parallel region, and each step's
+  // gather_kick with the next step's kick_drift on disks still in cache: the same
+  // operations, so the same bits as steps one at a time.
+  void step() { advance(1); }
+  void advance(std::uint64_t steps);
 
   const Model& model() const { return model_; }
   const DiskProperties& properties() const { return props_; }
@@ -78,16 +78,18 @@ class Simulation {
 
  private:
   template <bool kClampAttraction, bool kBottomFriction, bool kPredict>
-  void step_fast();
+  void run_fast(std::uint64_t steps);
   void step_reference();
   void step_gear();
   void start_gear();
   void select_step(bool bottom_friction);
   void move_walls();
+  bool move_wall_disks(std::uint64_t next_step);
   void finish_step();
   void renumber_in_space();
   void restore_id_order();
   void renumber_slots(const std::vector<std::uint32_t>& from);
+  void reset_sums();
 
   Model model_;
   DiskProperties props_;      // by id
@@ -103,9 +105,9 @@ class Simulation {
   std::vector<std::uint32_t> mobile_;        // ids of the free disks, ascending
   std::vector<std::uint32_t> mobile_slots_;  // their slots, ascending
   NeighbourList list_;
-  void (Simulation::*step_fn_)();  // the fast step for this model's terms, chosen once
+  void (Simulation::*run_fn_)(std::uint64_t) = nullptr;  // the fast steps for this model's terms, chosen once
   std::vector<HotDisk> hot_;
-  std::vector<PairOut> pair_out_;
+  std::vector<double> sums_;  // the sum table of the list (sum_table.hpp)
   std::vector<std::uint8_t> moved_;  // per-thread flags, one cache line apart
   bool reference_ = false;
 };

@@ -76,6 +76,38 @@ TEST_CASE("stepping with the fast kernel and with the reference loop gives the s
   CHECK(state_hash(fast.state(), fast.properties()) == state_hash(ref.state(), ref.properties()));
 }
 
+TEST_CASE("the scalar kernels of a processor without AVX give the AVX kernels' bits",
+          "[forces]") {
+  // The Couette cell (walls, bottom friction) and the particles scene (fixed disks among
+  // free ones): every stage of the step, AVX and scalar, on 2 threads.
+  const Config c =
+      load_config(test::source_path("tests/data/small_cell.toml"), {"shear.until=1.2"});
+  std::vector<DiskRecord> disks;
+  std::uint64_t rng = 11;
+  for (long long id = 0; id < 150; ++id)
+    disks.push_back({id, 0.1 * uniform01(rng), 0.1 * uniform01(rng), uniform01(rng) - 0.5,
+                     uniform01(rng) - 0.5, 10 * (uniform01(rng) - 0.5), id % 3 ? 7.42e-3 : 8.99e-3,
+                     id % 3 ? 0.275e-3 : 0.49e-3, id % 17 == 0});
+  Model model;
+  model.dt_s = 4e-5;
+  model.skin_m = 1e-3;
+  std::uint64_t couette[2], particles[2];
+  for (const bool scalar : {false, true}) {
+    use_scalar_kernels(scalar);
+    CHECK(cpu_has_avx() != scalar);  // this machine has AVX
+    Scenario sc = build_scenario(c);
+    enter_phase(sc.sim, 0, sc.plan[0]);
+    run_plan(sc.sim, sc.plan, steps_for(1.2, c.model.dt_s));
+    couette[scalar] = state_hash(sc.sim.state(), sc.sim.properties());
+    Simulation p = build_particles(disks, model);
+    p.advance(2000);
+    particles[scalar] = state_hash(p.state(), p.properties());
+  }
+  use_scalar_kernels(false);
+  CHECK(couette[0] == couette[1]);
+  CHECK(particles[0] == particles[1]);
+}
+
 TEST_CASE("a term that is off costs nothing and changes nothing: bottom friction with mu_b = 0",
           "[forces]") {
   const Config c = load_config(test::source_path("tests/data/small_cell.toml"),
