@@ -12,19 +12,23 @@ namespace {
 
 #define SHEARCELL_AVX __attribute__((target("avx")))
 
-// Rows r0..r3 in, columns out.
-SHEARCELL_AVX inline void transpose4(__m256d& r0, __m256d& r1, __m256d& r2, __m256d& r3) {
-  const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
-  const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
-  r0 = _mm256_permute2f128_pd(t0, t2, 0x20);
-  r1 = _mm256_permute2f128_pd(t1, t3, 0x20);
-  r2 = _mm256_permute2f128_pd(t0, t2, 0x31);
-  r3 = _mm256_permute2f128_pd(t1, t3, 0x31);
-}
-
 struct Lanes {
   __m256d x, y, vx, vy, spin, radius;
 };
+
+// Two adjacent fields of four disks, one lane each: (a, b) at `field` of each line. Two
+// halves per register straight from memory, then one unpack per field (fewer shuffles
+// than a 4x4 transpose, which this pass is bound by as much as by sqrt).
+SHEARCELL_AVX inline void load_field_pair(const double* d0, const double* d1, const double* d2,
+                                          const double* d3, std::size_t field, __m256d& a,
+                                          __m256d& b) {
+  const __m256d r02 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_load_pd(d0 + field)),
+                                           _mm_load_pd(d2 + field), 1);  // a0 b0 a2 b2
+  const __m256d r13 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_load_pd(d1 + field)),
+                                           _mm_load_pd(d3 + field), 1);  // a1 b1 a3 b3
+  a = _mm256_unpacklo_pd(r02, r13);
+  b = _mm256_unpackhi_pd(r02, r13);
+}
 
 // Fields of four disks, one lane each.
 SHEARCELL_AVX inline Lanes load4(const HotDisk* hot, const std::uint32_t* ids) {
@@ -33,15 +37,9 @@ SHEARCELL_AVX inline Lanes load4(const HotDisk* hot, const std::uint32_t* ids) {
   const double* d2 = &hot[ids[2]].x;
   const double* d3 = &hot[ids[3]].x;
   Lanes l;
-  l.x = _mm256_load_pd(d0);
-  l.y = _mm256_load_pd(d1);
-  l.vx = _mm256_load_pd(d2);
-  l.vy = _mm256_load_pd(d3);
-  transpose4(l.x, l.y, l.vx, l.vy);
-  l.spin = _mm256_load_pd(d0 + 4);
-  l.radius = _mm256_load_pd(d1 + 4);
-  __m256d p2 = _mm256_load_pd(d2 + 4), p3 = _mm256_load_pd(d3 + 4);
-  transpose4(l.spin, l.radius, p2, p3);
+  load_field_pair(d0, d1, d2, d3, 0, l.x, l.y);
+  load_field_pair(d0, d1, d2, d3, 2, l.vx, l.vy);
+  load_field_pair(d0, d1, d2, d3, 4, l.spin, l.radius);
   return l;
 }
 
