@@ -37,21 +37,30 @@ inline void store_terms(double* __restrict table, const std::uint32_t* __restric
   tj[kSumTorque] = torque_j;
 }
 
+// Pair p apart: +0.0 terms, written only if the table may hold others.
+inline void store_apart(SumTerms out, const std::uint32_t* __restrict at, std::size_t p) {
+  if (!out.live[p]) return;
+  store_terms(out.value, at, p, 0.0, 0.0, 0.0, 0.0);
+  out.live[p] = 0;
+}
+
 // Forces of pairs [begin, end) into the sum table.
 template <bool kClampAttraction>
 inline void pair_pass(const ContactLaw& law, const HotDisk* __restrict hot,
                       const std::uint32_t* __restrict pi, const std::uint32_t* __restrict pj,
                       const std::uint32_t* __restrict at, std::size_t begin, std::size_t end,
-                      double* __restrict table) {
+                      SumTerms out) {
   for (std::size_t p = begin; p < end; ++p) {
     const HotDisk& a = hot[pi[p]];
     const HotDisk& b = hot[pj[p]];
     PairForce f;
     if (contact_force<kClampAttraction>(law, {a.x, a.y, a.vx, a.vy, a.spin, a.radius},
-                                        {b.x, b.y, b.vx, b.vy, b.spin, b.radius}, f))
-      store_terms(table, at, p, f.fx, f.fy, f.torque_i, f.torque_j);
-    else
-      store_terms(table, at, p, 0.0, 0.0, 0.0, 0.0);
+                                        {b.x, b.y, b.vx, b.vy, b.spin, b.radius}, f)) {
+      store_terms(out.value, at, p, f.fx, f.fy, f.torque_i, f.torque_j);
+      out.live[p] = 1;
+    } else {
+      store_apart(out, at, p);
+    }
   }
 }
 
@@ -64,18 +73,18 @@ void use_scalar_kernels(bool on);
 template <bool kClampAttraction>
 void pair_pass_avx(const ContactLaw& law, const HotDisk* hot, const std::uint32_t* pi,
                    const std::uint32_t* pj, const std::uint32_t* at, std::size_t begin,
-                   std::size_t end, double* table);
+                   std::size_t end, SumTerms out);
 
 // The fastest pass this processor runs, over the list's pairs [begin, end).
 template <bool kClampAttraction>
 inline void pair_pass_best(const ContactLaw& law, const HotDisk* hot, const NeighbourList& list,
-                           std::size_t begin, std::size_t end, double* table) {
+                           std::size_t begin, std::size_t end, SumTerms out) {
   const std::uint32_t *pi = list.pair_i().data(), *pj = list.pair_j().data();
   const std::uint32_t* at = list.sum_at().data();
   if (cpu_has_avx())
-    pair_pass_avx<kClampAttraction>(law, hot, pi, pj, at, begin, end, table);
+    pair_pass_avx<kClampAttraction>(law, hot, pi, pj, at, begin, end, out);
   else
-    pair_pass<kClampAttraction>(law, hot, pi, pj, at, begin, end, table);
+    pair_pass<kClampAttraction>(law, hot, pi, pj, at, begin, end, out);
 }
 
 // Sums of the disks of groups [g0, g1) from the table, lane by lane: out[4 (g - g0) + lane].

@@ -50,19 +50,20 @@ void fast_forces(const Model& model, const DiskProperties& props, const Neighbou
   std::vector<HotDisk> hot(n);
   for (std::size_t d = 0; d < n; ++d)
     hot[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d], props.radius_m[d], 0.0, 0.0};
-  std::vector<double> sums(list.sum_table_size(), 0.0);
+  SumTable sums;
+  sums.reset(list.sum_table_size(), list.pair_count());
   const std::size_t np = list.pair_count();
   if (model.contact.clamp_attraction)
-    pair_pass_best<true>(model.contact, hot.data(), list, 0, np, sums.data());
+    pair_pass_best<true>(model.contact, hot.data(), list, 0, np, sums.terms());
   else
-    pair_pass_best<false>(model.contact, hot.data(), list, 0, np, sums.data());
+    pair_pass_best<false>(model.contact, hot.data(), list, 0, np, sums.terms());
   for (std::size_t d = 0; d < n; ++d) {
     if (!is_mobile(props.kind[d])) {
       s.fx[d] = s.fy[d] = s.torque[d] = 0.0;
       continue;
     }
     double fx, fy, torque;
-    gather(list, sums.data(), static_cast<std::uint32_t>(d), fx, fy, torque);
+    gather(list, sums.values(), static_cast<std::uint32_t>(d), fx, fy, torque);
     finish_disk_forces(model, props, d, fx, fy, torque, s);
   }
 }

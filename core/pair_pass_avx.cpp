@@ -5,6 +5,8 @@
 
 #include <immintrin.h>
 
+#include <cstring>
+
 #include "force_kernel.hpp"
 
 namespace shearcell {
@@ -71,7 +73,8 @@ template <bool kClampAttraction>
 SHEARCELL_AVX void pass(const ContactLaw& law, const HotDisk* __restrict hot,
                         const std::uint32_t* __restrict pi, const std::uint32_t* __restrict pj,
                         const std::uint32_t* __restrict at, std::size_t begin, std::size_t end,
-                        double* __restrict table) {
+                        SumTerms out) {
+  double* __restrict table = out.value;
   const __m256d k = _mm256_set1_pd(law.k_n_N_m), gn = _mm256_set1_pd(law.gamma_n_kg_s);
   const __m256d neg_gt = _mm256_set1_pd(-law.gamma_t_kg_s), mu = _mm256_set1_pd(law.mu);
   const __m256d half = _mm256_set1_pd(0.5), one = _mm256_set1_pd(1.0), zero = _mm256_setzero_pd();
@@ -83,10 +86,15 @@ SHEARCELL_AVX void pass(const ContactLaw& law, const HotDisk* __restrict hot,
     const __m256d reach = _mm256_add_pd(a.radius, b.radius);
     const __m256d dist2 = _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
     const __m256d touch = _mm256_cmp_pd(dist2, _mm256_mul_pd(reach, reach), _CMP_LT_OQ);
-    if (_mm256_movemask_pd(touch) == 0) {
-      for (std::size_t q = 0; q < 4; ++q) store_terms(table, at, p + q, 0.0, 0.0, 0.0, 0.0);
+    const int touching = _mm256_movemask_pd(touch);
+    if (touching == 0) {
+      std::uint32_t live;  // the four pairs' flags at once
+      std::memcpy(&live, out.live + p, sizeof live);
+      if (live != 0)
+        for (std::size_t q = 0; q < 4; ++q) store_apart(out, at, p + q);
       continue;
     }
+    for (std::size_t q = 0; q < 4; ++q) out.live[p + q] = (touching >> q) & 1;
     const __m256d dist = _mm256_sqrt_pd(dist2);
     const __m256d inv = _mm256_div_pd(one, dist);
     const __m256d nx = _mm256_mul_pd(dx, inv), ny = _mm256_mul_pd(dy, inv);
@@ -122,7 +130,7 @@ SHEARCELL_AVX void pass(const ContactLaw& law, const HotDisk* __restrict hot,
     store_lanes(table, at + 2 * p, fx, fy, ti);
     store_lanes(table, at + 2 * p + 1, _mm256_xor_pd(fx, sign), _mm256_xor_pd(fy, sign), tj);
   }
-  pair_pass<kClampAttraction>(law, hot, pi, pj, at, p, end, table);  // the last 0-3 pairs
+  pair_pass<kClampAttraction>(law, hot, pi, pj, at, p, end, out);  // the last 0-3 pairs
 }
 
 }  // namespace
@@ -141,15 +149,15 @@ void use_scalar_kernels(bool on) { scalar_only = on; }
 template <bool kClampAttraction>
 void pair_pass_avx(const ContactLaw& law, const HotDisk* hot, const std::uint32_t* pi,
                    const std::uint32_t* pj, const std::uint32_t* at, std::size_t begin,
-                   std::size_t end, double* table) {
-  pass<kClampAttraction>(law, hot, pi, pj, at, begin, end, table);
+                   std::size_t end, SumTerms out) {
+  pass<kClampAttraction>(law, hot, pi, pj, at, begin, end, out);
 }
 
 template void pair_pass_avx<true>(const ContactLaw&, const HotDisk*, const std::uint32_t*,
                                   const std::uint32_t*, const std::uint32_t*, std::size_t,
-                                  std::size_t, double*);
+                                  std::size_t, SumTerms);
 template void pair_pass_avx<false>(const ContactLaw&, const HotDisk*, const std::uint32_t*,
                                    const std::uint32_t*, const std::uint32_t*, std::size_t,
-                                   std::size_t, double*);
+                                   std::size_t, SumTerms);
 
 }  // namespace shearcell

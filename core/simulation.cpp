@@ -97,7 +97,7 @@ void Simulation::restore_id_order() {
 }
 
 // A table for the list just built: +0.0 in the rows' unused lanes, which no pair writes.
-void Simulation::reset_sums() { sums_.assign(list_.sum_table_size(), 0.0); }
+void Simulation::reset_sums() { sums_.reset(list_.sum_table_size(), list_.pair_count()); }
 
 void Simulation::use_reference_forces(bool on) {
   if (on) restore_id_order();
@@ -249,9 +249,9 @@ void Simulation::run_fast(std::uint64_t steps) {
 
       const std::size_t np = list_.pair_count();
       pair_pass_best<kClampAttraction>(model_.contact, hot, list_, np * tid / threads,
-                                       np * (tid + 1) / threads, sums_.data());
+                                       np * (tid + 1) / threads, sums_.terms());
 #pragma omp barrier
-      stages::gather_kick<kBottomFriction>(arrays, hot, sums_.data(), list_.sum_rows().data(),
+      stages::gather_kick<kBottomFriction>(arrays, hot, sums_.values(), list_.sum_rows().data(),
                                            slot_props_.kind.data(), slot_props_.mass_kg.data(),
                                            model_.bottom, dt, d0, d1);
       if (k + 1 == steps) break;
@@ -337,14 +337,14 @@ void Simulation::step_gear() {
     reset_sums();
   }
   if (model_.contact.clamp_attraction)
-    pair_pass_best<true>(model_.contact, hot_.data(), list_, 0, list_.pair_count(), sums_.data());
+    pair_pass_best<true>(model_.contact, hot_.data(), list_, 0, list_.pair_count(), sums_.terms());
   else
-    pair_pass_best<false>(model_.contact, hot_.data(), list_, 0, list_.pair_count(), sums_.data());
+    pair_pass_best<false>(model_.contact, hot_.data(), list_, 0, list_.pair_count(), sums_.terms());
   constexpr double kC0 = 3.0 / 16.0, kC1 = 251.0 / 360.0, kC3 = 11.0 / 18.0, kC4 = 1.0 / 6.0,
                    kC5 = 1.0 / 60.0;
   for (const std::uint32_t d : mobile_slots_) {
     double fx, fy, torque;
-    gather(list_, sums_.data(), d, fx, fy, torque);
+    gather(list_, sums_.values(), d, fx, fy, torque);
     finish_disk_forces(model_, slot_props_, d, fx, fy, torque, s);
     const double acc[3] = {s.fx[d] * slot_props_.inv_mass[d], s.fy[d] * slot_props_.inv_mass[d],
                            s.torque[d] * slot_props_.inv_inertia[d]};

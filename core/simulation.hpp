@@ -107,7 +107,7 @@ class Simulation {
   NeighbourList list_;
   void (Simulation::*run_fn_)(std::uint64_t) = nullptr;  // the fast steps for this model's terms, chosen once
   std::vector<HotDisk> hot_;
-  std::vector<double> sums_;  // the sum table of the list (sum_table.hpp)
+  SumTable sums_;  // of the list (sum_table.hpp)
   std::vector<std::uint8_t> moved_;  // per-thread flags, one cache line apart
   bool reference_ = false;
 };

@@ -7,12 +7,41 @@
 // disk with fewer terms (adding +0.0 to a sum that started at +0.0 changes no bit: such a
 // sum is never -0.0).
 
+//
+// A pair apart writes +0.0 terms; the table remembers per pair whether its terms may be
+// nonzero (it touched when it was last computed), so that a pair that stays apart writes
+// nothing: what the table holds is always what writing every pair would leave in it.
+
 #include <cstddef>
+#include <cstdint>
+#include <vector>
 
 namespace shearcell {
 
 inline constexpr std::size_t kSumLanes = 4;
 inline constexpr std::size_t kSumRow = 3 * kSumLanes;  // doubles per row
 inline constexpr std::size_t kSumFy = kSumLanes, kSumTorque = 2 * kSumLanes;  // offsets in a row
+
+// What the pair pass writes: the table, and per pair whether its terms are live (nonzero
+// possible).
+struct SumTerms {
+  double* value;
+  std::uint8_t* live;
+};
+
+class SumTable {
+ public:
+  // All +0.0, no pair live: for a new list of `pairs` pairs and `values` table entries.
+  void reset(std::size_t values, std::size_t pairs) {
+    value_.assign(values, 0.0);
+    live_.assign(pairs, 0);
+  }
+  SumTerms terms() { return {value_.data(), live_.data()}; }
+  const double* values() const { return value_.data(); }
+
+ private:
+  std::vector<double> value_;
+  std::vector<std::uint8_t> live_;
+};
 
 }  // namespace shearcell
