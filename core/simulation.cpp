@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cstring>
 #include <stdexcept>
 
 #include "integrator_stages.hpp"
@@ -158,17 +159,30 @@ void Simulation::move_walls() {
 
 // The walls to next_step (the walls' own state counts their angle step by step) and their
 // disks into the hot lines; whether one moved half the skin since the last rebuild.
+// The ring's disks only when the ring's radius or velocity changed: a still ring's
+// positions and hot lines already hold what placing it again would write, and a ring disk
+// that has not moved cannot have moved far.
 bool Simulation::move_wall_disks(std::uint64_t next_step) {
   if (walls_.empty()) return false;
   DiskState& s = state_.disks;
-  advance_walls(state_.walls, next_step, model_.dt_s);
-  place_wall_disks(walls_, state_.walls, s);
-  bool moved = false;
-  for (const auto* ids : {&walls_.wheel_ids, &walls_.ring_ids})
-    for (const std::uint32_t d : *ids) {
+  const auto refresh = [&](const std::vector<std::uint32_t>& ids) {
+    bool moved = false;
+    for (const std::uint32_t d : ids) {
       hot_[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d], slot_props_.radius_m[d], 0.0, 0.0};
       moved |= list_.moved_far(d, s.x[d], s.y[d]);
     }
+    return moved;
+  };
+  advance_walls(state_.walls, next_step, model_.dt_s);
+  place_wheel_disks(walls_, state_.walls, s);
+  bool moved = refresh(walls_.wheel_ids);
+  const double ring[2] = {state_.walls.ring_radius_m, state_.walls.ring_velocity_m_s};
+  if (!ring_in_hot_ || std::memcmp(ring, ring_hot_, sizeof ring) != 0) {  // bits, also of 0.0
+    place_ring_disks(walls_, state_.walls, s);
+    moved |= refresh(walls_.ring_ids);
+    std::memcpy(ring_hot_, ring, sizeof ring);
+    ring_in_hot_ = true;
+  }
   return moved;
 }
 

@@ -110,6 +110,10 @@ class Simulation {
   SumTable sums_;  // of the list (sum_table.hpp)
   std::vector<std::uint8_t> moved_;  // per-thread flags, one cache line apart
   bool reference_ = false;
+  // The ring (radius, velocity) whose disks the hot lines and positions hold, once placed
+  // by move_wall_disks.
+  bool ring_in_hot_ = false;
+  double ring_hot_[2] = {0.0, 0.0};
 };
 
 }  // namespace shearcell

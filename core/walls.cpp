@@ -31,7 +31,7 @@ void start_ring_ramp(WallState& w, double to_m, std::uint64_t step, std::uint64_
   if (steps == 0) w.ring_radius_m = to_m;
 }
 
-void place_wall_disks(const WallGeometry& g, const WallState& w, DiskState& s) {
+void place_wheel_disks(const WallGeometry& g, const WallState& w, DiskState& s) {
   // One rotation per step for the whole wheel, not one sin/cos per wall disk; sin and cos
   // from IEEE operations (elementary.hpp), the same on every machine.
   double sn, c;
@@ -48,6 +48,9 @@ void place_wall_disks(const WallGeometry& g, const WallState& w, DiskState& s) {
     s.angle[d] = w.wheel_angle_rad;
     s.spin[d] = omega;
   }
+}
+
+void place_ring_disks(const WallGeometry& g, const WallState& w, DiskState& s) {
   for (std::size_t k = 0; k < g.ring_ids.size(); ++k) {
     const std::uint32_t d = g.ring_ids[k];
     s.x[d] = w.ring_radius_m * g.ring_ux[k];
