@@ -104,11 +104,13 @@ inline void finish_kick(const DiskArrays& s, const HotDisk* __restrict hot,
   }
 }
 
+// gather_kick four disks (a group of the table) at a time with AVX (kick_avx.cpp), each
+// lane the scalar stages' operations in the same order, so the same bits.
 template <bool kBottomFriction>
-void finish_kick_avx(const DiskArrays& s, const HotDisk* hot, const double* c_fx,
-                     const double* c_fy, const double* c_torque, const DiskKind* kind,
-                     const double* mass, const BottomFriction& bottom, double dt,
-                     std::size_t begin, std::size_t count);
+void gather_kick_avx(const DiskArrays& s, const HotDisk* hot, const double* table,
+                     const std::uint32_t* rows, const DiskKind* kind, const double* mass,
+                     const BottomFriction& bottom, double dt, std::size_t begin,
+                     std::size_t end);
 
 // Contact forces per disk in partner-id order from the sum table, then bottom friction,
 // then the second half kick, in blocks of disks: first each block's sums, then finish_kick
@@ -119,20 +121,17 @@ inline void gather_kick(const DiskArrays& s, const HotDisk* __restrict hot,
                         const DiskKind* __restrict kind, const double* __restrict mass,
                         const BottomFriction& bottom, double dt, std::size_t begin,
                         std::size_t end) {
+  if (cpu_has_avx())
+    return gather_kick_avx<kBottomFriction>(s, hot, table, rows, kind, mass, bottom, dt, begin,
+                                            end);
   constexpr std::size_t kBlock = 64;
   static_assert(kBlock % kSumLanes == 0);
-  const bool avx = cpu_has_avx();
   for (std::size_t b = begin; b < end; b += kBlock) {
     const std::size_t count = std::min(kBlock, end - b);
     alignas(32) double c_fx[kBlock], c_fy[kBlock], c_torque[kBlock];
     sum_groups(table, rows, b / kSumLanes, (b + count + kSumLanes - 1) / kSumLanes, c_fx, c_fy,
                c_torque);
-    if (avx)
-      finish_kick_avx<kBottomFriction>(s, hot, c_fx, c_fy, c_torque, kind, mass, bottom, dt, b,
-                                       count);
-    else
-      finish_kick<kBottomFriction>(s, hot, c_fx, c_fy, c_torque, kind, mass, bottom, dt, b,
-                                   count);
+    finish_kick<kBottomFriction>(s, hot, c_fx, c_fy, c_torque, kind, mass, bottom, dt, b, count);
   }
 }
 

@@ -1,4 +1,4 @@
-// finish_kick (integrator_stages.hpp) four disks at a time with AVX. Every lane does the
+// gather_kick (integrator_stages.hpp) four disks at a time with AVX. Every lane does the
 // scalar loop's operations in the same order — no FMA, IEEE sqrt and division — so the
 // results are bit-identical to it; non-free lanes store back what they read.
 
@@ -36,12 +36,26 @@ SHEARCELL_AVX inline void kick_free(double* v, const double* inv, std::size_t d,
              free);
 }
 
+// The contact sums of the four disks of group g (sum_table.hpp): each lane adds its rows
+// in order from +0.0, as sum_groups does.
+SHEARCELL_AVX inline void sum_group(const double* __restrict table,
+                                    const std::uint32_t* __restrict rows, std::size_t g,
+                                    __m256d& fx, __m256d& fy, __m256d& torque) {
+  fx = fy = torque = _mm256_setzero_pd();
+  for (std::uint32_t r = rows[g]; r < rows[g + 1]; ++r) {
+    const double* row = table + r * kSumRow;
+    fx = _mm256_add_pd(fx, _mm256_loadu_pd(row));
+    fy = _mm256_add_pd(fy, _mm256_loadu_pd(row + kSumFy));
+    torque = _mm256_add_pd(torque, _mm256_loadu_pd(row + kSumTorque));
+  }
+}
+
 template <bool kBottomFriction>
 SHEARCELL_AVX void kick4(const DiskArrays& s, const HotDisk* __restrict hot,
-                         const double* __restrict c_fx, const double* __restrict c_fy,
-                         const double* __restrict c_torque, const DiskKind* __restrict kind,
-                         const double* __restrict mass, const BottomFriction& bottom, double dt,
-                         std::size_t begin, std::size_t count) {
+                         const double* __restrict table, const std::uint32_t* __restrict rows,
+                         const DiskKind* __restrict kind, const double* __restrict mass,
+                         const BottomFriction& bottom, double dt, std::size_t begin,
+                         std::size_t count) {
   const __m256d half = _mm256_set1_pd(0.5 * dt), zero = _mm256_setzero_pd();
   const __m256d mu_b = _mm256_set1_pd(bottom.mu_b), g = _mm256_set1_pd(bottom.g_m_s2);
   const __m256d v_reg = _mm256_set1_pd(bottom.v_reg_m_s), sign = _mm256_set1_pd(-0.0);
@@ -53,8 +67,8 @@ SHEARCELL_AVX void kick4(const DiskArrays& s, const HotDisk* __restrict hot,
         _mm256_set_pd(static_cast<double>(kind[d + 3]), static_cast<double>(kind[d + 2]),
                       static_cast<double>(kind[d + 1]), static_cast<double>(kind[d])),
         zero, _CMP_EQ_OQ);
-    __m256d fx = _mm256_load_pd(c_fx + q), fy = _mm256_load_pd(c_fy + q);
-    const __m256d torque = _mm256_load_pd(c_torque + q);
+    __m256d fx, fy, torque;
+    sum_group(table, rows, d / kSumLanes, fx, fy, torque);
     if constexpr (kBottomFriction) {
       // bottom_friction_force: speed, scale = mu_b m g / max(speed, v_reg), f = -scale v.
       __m256d vx, vy;
@@ -76,8 +90,13 @@ SHEARCELL_AVX void kick4(const DiskArrays& s, const HotDisk* __restrict hot,
     kick_free(s.vy, s.inv_mass, d, half, fy, free);
     kick_free(s.spin, s.inv_inertia, d, half, torque, free);
   }
-  finish_kick<kBottomFriction>(s, hot, c_fx + q, c_fy + q, c_torque + q, kind, mass, bottom, dt,
-                               begin + q, count - q);
+  if (q == count) return;
+  // The last 1-3 disks, the scalar way (their group's sums, lane by lane).
+  alignas(32) double c_fx[kSumLanes], c_fy[kSumLanes], c_torque[kSumLanes];
+  const std::size_t last = (begin + q) / kSumLanes;
+  sum_groups(table, rows, last, last + 1, c_fx, c_fy, c_torque);
+  finish_kick<kBottomFriction>(s, hot, c_fx, c_fy, c_torque, kind, mass, bottom, dt, begin + q,
+                               count - q);
 }
 
 // kick_drift four disks at a time. The lanes' hot lines get x, y, vx, vy by a 4x4
@@ -152,18 +171,18 @@ template bool kick_drift_avx<false>(const DiskArrays&, HotDisk*, const double*, 
                                     double, double, std::size_t, std::size_t);
 
 template <bool kBottomFriction>
-void finish_kick_avx(const DiskArrays& s, const HotDisk* hot, const double* c_fx,
-                     const double* c_fy, const double* c_torque, const DiskKind* kind,
-                     const double* mass, const BottomFriction& bottom, double dt,
-                     std::size_t begin, std::size_t count) {
-  kick4<kBottomFriction>(s, hot, c_fx, c_fy, c_torque, kind, mass, bottom, dt, begin, count);
+void gather_kick_avx(const DiskArrays& s, const HotDisk* hot, const double* table,
+                     const std::uint32_t* rows, const DiskKind* kind, const double* mass,
+                     const BottomFriction& bottom, double dt, std::size_t begin,
+                     std::size_t end) {
+  kick4<kBottomFriction>(s, hot, table, rows, kind, mass, bottom, dt, begin, end - begin);
 }
 
-template void finish_kick_avx<true>(const DiskArrays&, const HotDisk*, const double*,
-                                    const double*, const double*, const DiskKind*, const double*,
+template void gather_kick_avx<true>(const DiskArrays&, const HotDisk*, const double*,
+                                    const std::uint32_t*, const DiskKind*, const double*,
                                     const BottomFriction&, double, std::size_t, std::size_t);
-template void finish_kick_avx<false>(const DiskArrays&, const HotDisk*, const double*,
-                                     const double*, const double*, const DiskKind*, const double*,
+template void gather_kick_avx<false>(const DiskArrays&, const HotDisk*, const double*,
+                                     const std::uint32_t*, const DiskKind*, const double*,
                                      const BottomFriction&, double, std::size_t, std::size_t);
 
 }  // namespace shearcell::stages
