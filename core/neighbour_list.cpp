@@ -189,26 +189,33 @@ void NeighbourList::finish_build() {
     ++gather_offset_[sj[p] + 1];
   }
   for (std::size_t d = 0; d < n; ++d) gather_offset_[d + 1] += gather_offset_[d];
+  // With each entry its sort key, the partner's id, looked up once.
   gather_entry_.resize(gather_offset_[n]);
+  gather_key_.resize(gather_offset_[n]);
   std::vector<std::uint32_t> fill(gather_offset_.begin(), gather_offset_.end() - 1);
+  const auto id_of = [&](std::uint32_t slot_d) { return id_ == nullptr ? slot_d : id_[slot_d]; };
   for (std::size_t p = 0; p < np; ++p) {
     const auto e = 2 * slot[p];
-    gather_entry_[fill[si[p]]++] = e;
-    gather_entry_[fill[sj[p]]++] = e + 1;
+    const std::uint32_t at_i = fill[si[p]]++, at_j = fill[sj[p]]++;
+    gather_entry_[at_i] = e;
+    gather_key_[at_i] = id_of(sj[p]);
+    gather_entry_[at_j] = e + 1;
+    gather_key_[at_j] = id_of(si[p]);
   }
-  const auto partner_id = [&](std::uint32_t e) {
-    const std::uint32_t partner = (e & 1u) ? pair_i_[e >> 1] : pair_j_[e >> 1];
-    return id_ == nullptr ? partner : id_[partner];
-  };
   for (std::size_t d = 0; d < n; ++d) {
     // Insertion sort: a few entries per disk, partner ids unique.
     std::uint32_t* g = gather_entry_.data() + gather_offset_[d];
+    std::uint32_t* key = gather_key_.data() + gather_offset_[d];
     const std::size_t count = gather_offset_[d + 1] - gather_offset_[d];
     for (std::size_t a = 1; a < count; ++a) {
-      const std::uint32_t e = g[a], key = partner_id(e);
+      const std::uint32_t e = g[a], k = key[a];
       std::size_t b = a;
-      for (; b > 0 && partner_id(g[b - 1]) > key; --b) g[b] = g[b - 1];
+      for (; b > 0 && key[b - 1] > k; --b) {
+        g[b] = g[b - 1];
+        key[b] = key[b - 1];
+      }
       g[b] = e;
+      key[b] = k;
     }
   }
   // The sum table: as many rows per group as its disk with the most terms; the k-th term

@@ -90,7 +90,7 @@ class NeighbourList {
   std::vector<std::vector<std::uint32_t>> part_i_, part_j_;  // pairs found by each part
   std::vector<std::vector<std::uint8_t>> part_touch_;        // ... and whether they touch
   std::vector<std::uint32_t> joined_i_, joined_j_, slot_;    // finish_build's scratch
-  std::vector<std::uint32_t> gather_offset_, gather_entry_;
+  std::vector<std::uint32_t> gather_offset_, gather_entry_, gather_key_;
   std::vector<std::uint8_t> joined_touch_;
 };
 
