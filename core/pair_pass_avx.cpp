@@ -45,28 +45,24 @@ SHEARCELL_AVX inline Lanes load4(const HotDisk* hot, const std::uint32_t* ids) {
   return l;
 }
 
+// The low and the high lane of (fx, fy, torque) to a and to b (+ kSumFy, + kSumTorque).
+SHEARCELL_AVX inline void store_two(double* a, double* b, __m128d fx, __m128d fy,
+                                    __m128d torque) {
+  _mm_storel_pd(a, fx);
+  _mm_storel_pd(a + kSumFy, fy);
+  _mm_storel_pd(a + kSumTorque, torque);
+  _mm_storeh_pd(b, fx);
+  _mm_storeh_pd(b + kSumFy, fy);
+  _mm_storeh_pd(b + kSumTorque, torque);
+}
+
 // Lane q's fx, fy and torque to table + at[2 q] (+ kSumFy, + kSumTorque).
 SHEARCELL_AVX inline void store_lanes(double* __restrict table, const std::uint32_t* at,
                                       __m256d fx, __m256d fy, __m256d torque) {
-  const __m128d x01 = _mm256_castpd256_pd128(fx), x23 = _mm256_extractf128_pd(fx, 1);
-  const __m128d y01 = _mm256_castpd256_pd128(fy), y23 = _mm256_extractf128_pd(fy, 1);
-  const __m128d t01 = _mm256_castpd256_pd128(torque), t23 = _mm256_extractf128_pd(torque, 1);
-  double* to0 = table + at[0];
-  double* to1 = table + at[2];
-  double* to2 = table + at[4];
-  double* to3 = table + at[6];
-  _mm_storel_pd(to0, x01);
-  _mm_storel_pd(to0 + kSumFy, y01);
-  _mm_storel_pd(to0 + kSumTorque, t01);
-  _mm_storeh_pd(to1, x01);
-  _mm_storeh_pd(to1 + kSumFy, y01);
-  _mm_storeh_pd(to1 + kSumTorque, t01);
-  _mm_storel_pd(to2, x23);
-  _mm_storel_pd(to2 + kSumFy, y23);
-  _mm_storel_pd(to2 + kSumTorque, t23);
-  _mm_storeh_pd(to3, x23);
-  _mm_storeh_pd(to3 + kSumFy, y23);
-  _mm_storeh_pd(to3 + kSumTorque, t23);
+  store_two(table + at[0], table + at[2], _mm256_castpd256_pd128(fx),
+            _mm256_castpd256_pd128(fy), _mm256_castpd256_pd128(torque));
+  store_two(table + at[4], table + at[6], _mm256_extractf128_pd(fx, 1),
+            _mm256_extractf128_pd(fy, 1), _mm256_extractf128_pd(torque, 1));
 }
 
 template <bool kClampAttraction>
