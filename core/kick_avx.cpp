@@ -50,15 +50,61 @@ SHEARCELL_AVX inline void sum_group(const double* __restrict table,
   }
 }
 
-}  // namespace
+template <bool kBottomFriction>
+SHEARCELL_AVX void kick4(const DiskArrays& s, const HotDisk* __restrict hot,
+                         const double* __restrict table, const std::uint32_t* __restrict rows,
+                         const DiskKind* __restrict kind, const double* __restrict mass,
+                         const BottomFriction& bottom, double dt, std::size_t begin,
+                         std::size_t count) {
+  const __m256d half = _mm256_set1_pd(0.5 * dt), zero = _mm256_setzero_pd();
+  const __m256d mu_b = _mm256_set1_pd(bottom.mu_b), g = _mm256_set1_pd(bottom.g_m_s2);
+  const __m256d v_reg = _mm256_set1_pd(bottom.v_reg_m_s), sign = _mm256_set1_pd(-0.0);
+  std::size_t q = 0;
+  for (; q + 4 <= count; q += 4) {
+    const std::size_t d = begin + q;
+    // DiskKind::free is 0: a lane is free where its kind, as a double, is 0.
+    const __m256d free = _mm256_cmp_pd(
+        _mm256_set_pd(static_cast<double>(kind[d + 3]), static_cast<double>(kind[d + 2]),
+                      static_cast<double>(kind[d + 1]), static_cast<double>(kind[d])),
+        zero, _CMP_EQ_OQ);
+    __m256d fx, fy, torque;
+    sum_group(table, rows, d / kSumLanes, fx, fy, torque);
+    if constexpr (kBottomFriction) {
+      // bottom_friction_force: speed, scale = mu_b m g / max(speed, v_reg), f = -scale v.
+      __m256d vx, vy;
+      load_velocities(hot, d, vx, vy);
+      const __m256d speed =
+          _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(vx, vx), _mm256_mul_pd(vy, vy)));
+      // std::max(speed, v_reg) is (speed < v_reg) ? v_reg : speed, as is max_pd(v_reg, speed).
+      const __m256d scale =
+          _mm256_div_pd(_mm256_mul_pd(_mm256_mul_pd(mu_b, _mm256_loadu_pd(mass + d)), g),
+                        _mm256_max_pd(v_reg, speed));
+      const __m256d neg_scale = _mm256_xor_pd(scale, sign);
+      fx = _mm256_add_pd(fx, _mm256_mul_pd(neg_scale, vx));
+      fy = _mm256_add_pd(fy, _mm256_mul_pd(neg_scale, vy));
+    }
+    store_free(s.fx, d, fx, free);
+    store_free(s.fy, d, fy, free);
+    store_free(s.torque, d, torque, free);
+    kick_free(s.vx, s.inv_mass, d, half, fx, free);
+    kick_free(s.vy, s.inv_mass, d, half, fy, free);
+    kick_free(s.spin, s.inv_inertia, d, half, torque, free);
+  }
+  if (q == count) return;
+  // The last 1-3 disks, the scalar way (their group's sums, lane by lane).
+  alignas(32) double c_fx[kSumLanes], c_fy[kSumLanes], c_torque[kSumLanes];
+  const std::size_t last = (begin + q) / kSumLanes;
+  sum_groups(table, rows, last, last + 1, c_fx, c_fy, c_torque);
+  finish_kick<kBottomFriction>(s, hot, c_fx, c_fy, c_torque, kind, mass, bottom, dt, begin + q,
+                               count - q);
+}
 
 // kick_drift four disks at a time. The lanes' hot lines get x, y, vx, vy by a 4x4
 // transpose and spin one by one.
 template <bool kPredict>
-SHEARCELL_AVX bool kick_drift_avx(const DiskArrays& s, HotDisk* __restrict hot,
-                                   const double* __restrict anchor_x,
-                                   const double* __restrict anchor_y, double limit2, double dt,
-                                   std::size_t begin, std::size_t end) {
+SHEARCELL_AVX bool drift4(const DiskArrays& s, HotDisk* __restrict hot,
+                          const double* __restrict anchor_x, const double* __restrict anchor_y,
+                          double limit2, double dt, std::size_t begin, std::size_t end) {
   const __m256d half = _mm256_set1_pd(0.5 * dt), step = _mm256_set1_pd(dt);
   const __m256d limit = _mm256_set1_pd(limit2);
   __m256d far = _mm256_setzero_pd();
@@ -110,61 +156,27 @@ SHEARCELL_AVX bool kick_drift_avx(const DiskArrays& s, HotDisk* __restrict hot,
   return kick_drift<kPredict>(s, hot, anchor_x, anchor_y, limit2, dt, d, end) || moved;
 }
 
-template <bool kBottomFriction>
-SHEARCELL_AVX void gather_kick_avx(const DiskArrays& s, const HotDisk* __restrict hot,
-                                   const double* __restrict table,
-                                   const std::uint32_t* __restrict rows,
-                                   const DiskKind* __restrict kind,
-                                   const double* __restrict mass, const BottomFriction& bottom,
-                                   double dt, std::size_t begin, std::size_t end) {
-  const std::size_t count = end - begin;
-  const __m256d half = _mm256_set1_pd(0.5 * dt), zero = _mm256_setzero_pd();
-  const __m256d mu_b = _mm256_set1_pd(bottom.mu_b), g = _mm256_set1_pd(bottom.g_m_s2);
-  const __m256d v_reg = _mm256_set1_pd(bottom.v_reg_m_s), sign = _mm256_set1_pd(-0.0);
-  std::size_t q = 0;
-  for (; q + 4 <= count; q += 4) {
-    const std::size_t d = begin + q;
-    // DiskKind::free is 0: a lane is free where its kind, as a double, is 0.
-    const __m256d free = _mm256_cmp_pd(
-        _mm256_set_pd(static_cast<double>(kind[d + 3]), static_cast<double>(kind[d + 2]),
-                      static_cast<double>(kind[d + 1]), static_cast<double>(kind[d])),
-        zero, _CMP_EQ_OQ);
-    __m256d fx, fy, torque;
-    sum_group(table, rows, d / kSumLanes, fx, fy, torque);
-    if constexpr (kBottomFriction) {
-      // bottom_friction_force: speed, scale = mu_b m g / max(speed, v_reg), f = -scale v.
-      __m256d vx, vy;
-      load_velocities(hot, d, vx, vy);
-      const __m256d speed =
-          _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(vx, vx), _mm256_mul_pd(vy, vy)));
-      // std::max(speed, v_reg) is (speed < v_reg) ? v_reg : speed, as is max_pd(v_reg, speed).
-      const __m256d scale =
-          _mm256_div_pd(_mm256_mul_pd(_mm256_mul_pd(mu_b, _mm256_loadu_pd(mass + d)), g),
-                        _mm256_max_pd(v_reg, speed));
-      const __m256d neg_scale = _mm256_xor_pd(scale, sign);
-      fx = _mm256_add_pd(fx, _mm256_mul_pd(neg_scale, vx));
-      fy = _mm256_add_pd(fy, _mm256_mul_pd(neg_scale, vy));
-    }
-    store_free(s.fx, d, fx, free);
-    store_free(s.fy, d, fy, free);
-    store_free(s.torque, d, torque, free);
-    kick_free(s.vx, s.inv_mass, d, half, fx, free);
-    kick_free(s.vy, s.inv_mass, d, half, fy, free);
-    kick_free(s.spin, s.inv_inertia, d, half, torque, free);
-  }
-  if (q == count) return;
-  // The last 1-3 disks, the scalar way (their group's sums, lane by lane).
-  alignas(32) double c_fx[kSumLanes], c_fy[kSumLanes], c_torque[kSumLanes];
-  const std::size_t last = (begin + q) / kSumLanes;
-  sum_groups(table, rows, last, last + 1, c_fx, c_fy, c_torque);
-  finish_kick<kBottomFriction>(s, hot, c_fx, c_fy, c_torque, kind, mass, bottom, dt, begin + q,
-                               count - q);
+}  // namespace
+
+template <bool kPredict>
+bool kick_drift_avx(const DiskArrays& s, HotDisk* hot, const double* anchor_x,
+                    const double* anchor_y, double limit2, double dt, std::size_t begin,
+                    std::size_t end) {
+  return drift4<kPredict>(s, hot, anchor_x, anchor_y, limit2, dt, begin, end);
 }
 
 template bool kick_drift_avx<true>(const DiskArrays&, HotDisk*, const double*, const double*,
                                    double, double, std::size_t, std::size_t);
 template bool kick_drift_avx<false>(const DiskArrays&, HotDisk*, const double*, const double*,
                                     double, double, std::size_t, std::size_t);
+
+template <bool kBottomFriction>
+void gather_kick_avx(const DiskArrays& s, const HotDisk* hot, const double* table,
+                     const std::uint32_t* rows, const DiskKind* kind, const double* mass,
+                     const BottomFriction& bottom, double dt, std::size_t begin,
+                     std::size_t end) {
+  kick4<kBottomFriction>(s, hot, table, rows, kind, mass, bottom, dt, begin, end - begin);
+}
 
 template void gather_kick_avx<true>(const DiskArrays&, const HotDisk*, const double*,
                                     const std::uint32_t*, const DiskKind*, const double*,
