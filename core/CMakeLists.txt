@@ -17,6 +17,7 @@ add_library(shearcell_core
   profile_stats.cpp
   ring_profiles.cpp
   simulation.cpp
+  stage_timing.cpp
   state_hash.cpp
   walls.cpp
   watchdog.cpp

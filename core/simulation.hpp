@@ -72,6 +72,12 @@ class Simulation {
     restore_id_order();
     renumber_ = false;
   }
+  // Each stage of the fast step timed alone on a copy of this simulation (1 thread), the
+  // fastest of `reps` runs, in µs (stage_timing.cpp; benchmarks only).
+  struct StageTimes {
+    double pair_pass_us = 0, gather_kick_us = 0, kick_drift_us = 0, walls_us = 0;
+  };
+  StageTimes time_stages(int reps) const;
   // Use the kernel with bottom friction in its loop even when mu_b = 0 (tests: a term that
   // is off must change nothing but the cost).
   void force_bottom_friction_term();

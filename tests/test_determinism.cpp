@@ -194,11 +194,17 @@ std::vector<std::string> bench_hashes(const std::string& out) {
 TEST_CASE("bench prints its columns, and 1 and 2 threads end in the same state", "[determinism]") {
   // bench prints through stdio, so it runs as its own process here.
   const test::CliResult r = run_process("bench '" + test::source_path("tests/data/small_cell.toml") +
-                                        "' --threads 1,2 --steps 300 --warmup 0.05");
+                                        "' --threads 1,2 --steps 300 --warmup 0.05 --stages 3");
   INFO(r.out);
   REQUIRE(r.status == 0);
   for (const char* col : {"us/step", "particle-steps/s", "s/rotation", "state_hash"})
     CHECK(r.out.find(col) != std::string::npos);
+  // --stages: each stage of the step timed alone, a figure per stage.
+  const std::size_t st = r.out.find("stages, 1 thread, fastest of 3 runs each (us): pair pass ");
+  REQUIRE(st != std::string::npos);
+  CHECK(std::stod(r.out.substr(st + 57)) > 0.0);
+  for (const char* stage : {"gather+kick ", "kick+drift ", "walls ", "sum "})
+    CHECK(r.out.find(stage, st) != std::string::npos);
   const std::vector<std::string> hashes = bench_hashes(r.out);
   REQUIRE(hashes.size() == 2);
   CHECK(hashes[0].size() == 16);

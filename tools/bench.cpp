@@ -126,6 +126,20 @@ int run_bench(const BenchOptions& o) {
           << "," << contacts << "," << hash << "\n";
     }
   }
+  if (o.stages > 0) {
+    if (config.model.integrator == Integrator::gear5)
+      throw InputError("bench --stages: times the velocity-Verlet step's stages; this scene "
+                       "uses time.integrator = 'gear5'");
+    omp_set_num_threads(1);
+    const Simulation::StageTimes st = sc.sim.time_stages(o.stages);
+    const double sum = st.pair_pass_us + st.gather_kick_us + st.kick_drift_us + st.walls_us;
+    std::printf("stages, 1 thread, fastest of %d runs each (us): pair pass %.2f (%.3f ns/pair), "
+                "gather+kick %.2f, kick+drift %.2f, walls %.2f; sum %.2f\n",
+                o.stages, st.pair_pass_us,
+                1e3 * st.pair_pass_us / static_cast<double>(std::max<std::size_t>(
+                                            sc.sim.neighbours().pair_count(), 1)),
+                st.gather_kick_us, st.kick_drift_us, st.walls_us, sum);
+  }
   if (o.output) {
     // Checkpoint and frame cost on the warmed state, into a scratch directory.
     const fs::path scratch =

@@ -14,6 +14,7 @@ struct BenchOptions {
   unsigned long long steps = 20000;
   bool json = false;
   bool output = false;   // also time checkpoint and frame writes
+  int stages = 0;        // also time each stage alone, the fastest of this many runs
   std::string csv_path;  // append rows here when set
 };
 

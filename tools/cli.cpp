@@ -401,6 +401,9 @@ int cli_main(const std::vector<std::string>& args) {
   bench->add_option("--csv", bench_opts.csv_path, "append the results to this CSV file");
   bench->add_flag("--json", bench_opts.json, "one JSON object per thread count");
   bench->add_flag("--output", bench_opts.output, "also time checkpoint and frame writes");
+  bench->add_option("--stages", bench_opts.stages,
+                    "also time each stage of the step alone (1 thread), the fastest of N runs")
+      ->check(CLI::Range(1, 1000000));
 
   std::vector<std::string> argv_rev(args.rbegin(), args.rend());
   try {

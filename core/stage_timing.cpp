@@ -1,0 +1,74 @@
+// Each stage of the fast step timed alone (benchmarks: `shearcell bench RUN_DIR --stages`).
+// A stage is timed on a copy of the simulation, one thread, again and again on the same
+// data; the fastest run is the figure, since on a shared machine every slower run is the
+// same work plus interference.
+
+#include <algorithm>
+#include <chrono>
+#include <limits>
+
+#include "integrator_stages.hpp"
+#include "simulation.hpp"
+
+namespace shearcell {
+namespace {
+
+template <typename F>
+double fastest_us(int reps, F&& stage) {
+  double best = std::numeric_limits<double>::infinity();
+  for (int r = 0; r < reps; ++r) {
+    const auto start = std::chrono::steady_clock::now();
+    stage();
+    const auto stop = std::chrono::steady_clock::now();
+    best = std::min(best, std::chrono::duration<double, std::micro>(stop - start).count());
+  }
+  return best;
+}
+
+}  // namespace
+
+Simulation::StageTimes Simulation::time_stages(int reps) const {
+  Simulation sim = *this;
+  sim.advance(1);  // the hot lines, the list and the table as a step leaves them
+  DiskState& s = sim.state_.disks;
+  const stages::DiskArrays arrays{s.x.data(),      s.y.data(),      s.vx.data(),
+                                  s.vy.data(),     s.angle.data(),  s.spin.data(),
+                                  s.fx.data(),     s.fy.data(),     s.torque.data(),
+                                  sim.slot_props_.inv_mass.data(),
+                                  sim.slot_props_.inv_inertia.data()};
+  const std::size_t n = sim.mobile_slots_.empty() ? 0 : sim.mobile_slots_.back() + 1;
+  const double dt = model_.dt_s, limit2 = 0.25 * model_.skin_m * model_.skin_m;
+  HotDisk* hot = sim.hot_.data();
+  const NeighbourList& list = sim.list_;
+  StageTimes t;
+  // The pair pass leaves the table as it found it: the same positions give the same terms.
+  t.pair_pass_us = fastest_us(reps, [&] {
+    if (model_.contact.clamp_attraction)
+      pair_pass_best<true>(model_.contact, hot, list, 0, list.pair_count(), sim.sums_.terms());
+    else
+      pair_pass_best<false>(model_.contact, hot, list, 0, list.pair_count(), sim.sums_.terms());
+  });
+  // The next two change velocities and positions by a step's worth each time: the same work.
+  t.gather_kick_us = fastest_us(reps, [&] {
+    if (model_.bottom.enabled())
+      stages::gather_kick<true>(arrays, hot, sim.sums_.values(), list.sum_rows().data(),
+                                sim.slot_props_.kind.data(), sim.slot_props_.mass_kg.data(),
+                                model_.bottom, dt, 0, n);
+    else
+      stages::gather_kick<false>(arrays, hot, sim.sums_.values(), list.sum_rows().data(),
+                                 sim.slot_props_.kind.data(), sim.slot_props_.mass_kg.data(),
+                                 model_.bottom, dt, 0, n);
+  });
+  t.kick_drift_us = fastest_us(reps, [&] {
+    if (model_.integrator == Integrator::verlet)
+      stages::kick_drift_best<true>(arrays, hot, list.anchor_x(), list.anchor_y(), limit2, dt, 0, n);
+    else
+      stages::kick_drift_best<false>(arrays, hot, list.anchor_x(), list.anchor_y(), limit2, dt, 0,
+                                     n);
+  });
+  std::uint64_t step = sim.state_.step;
+  t.walls_us = fastest_us(reps, [&] { sim.move_wall_disks(++step); });
+  return t;
+}
+
+}  // namespace shearcell
