@@ -33,14 +33,20 @@ class SumTable {
  public:
   // All +0.0, no pair live: for a new list of `pairs` pairs and `values` table entries.
   void reset(std::size_t values, std::size_t pairs) {
-    value_.assign(values, 0.0);
+    value_.assign(values / kLineDoubles + 1, Line{});  // never empty
     live_.assign(pairs, 0);
   }
-  SumTerms terms() { return {value_.data(), live_.data()}; }
-  const double* values() const { return value_.data(); }
+  SumTerms terms() { return {value_.front().v, live_.data()}; }
+  const double* values() const { return value_.front().v; }
 
  private:
-  std::vector<double> value_;
+  // The table starts on a cache line, so that no row's four-lane loads straddle two lines
+  // (a row is 96 bytes: it starts at 0 or 32 bytes into a line).
+  static constexpr std::size_t kLineDoubles = 8;
+  struct alignas(64) Line {
+    double v[kLineDoubles] = {};
+  };
+  std::vector<Line> value_{1};
   std::vector<std::uint8_t> live_;
 };
 
