@@ -6,8 +6,8 @@
 namespace shearcell {
 namespace {
 
-template <class T>
-void renumber_array(std::vector<T>& v, const std::vector<std::uint32_t>& from) {
+template <class T, class A>
+void renumber_array(std::vector<T, A>& v, const std::vector<std::uint32_t>& from) {
   if (from.size() > v.size()) throw std::logic_error("renumbering more slots than disks");
   std::vector<T> old(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(from.size()));
   for (std::size_t k = 0; k < from.size(); ++k) v[k] = old[from[k]];
@@ -52,7 +52,7 @@ void disks_by_id(const DiskState& by_slot, const DiskOrder& order, DiskState& by
   if (by_id.size() != n) by_id.resize(n);
   by_id.gear = by_slot.gear;
   const std::uint32_t* id = order.id.data();
-  const std::pair<const std::vector<double>*, std::vector<double>*> arrays[] = {
+  const std::pair<const DiskDoubles*, DiskDoubles*> arrays[] = {
       {&by_slot.x, &by_id.x},         {&by_slot.y, &by_id.y},   {&by_slot.vx, &by_id.vx},
       {&by_slot.vy, &by_id.vy},       {&by_slot.angle, &by_id.angle},
       {&by_slot.spin, &by_id.spin},   {&by_slot.fx, &by_id.fx}, {&by_slot.fy, &by_id.fy},

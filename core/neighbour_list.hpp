@@ -80,7 +80,7 @@ class NeighbourList {
   double skin_m_;
   std::uint64_t rebuilds_ = 0;
   const std::uint32_t* id_ = nullptr;  // of the build in progress
-  std::vector<double> anchor_x_, anchor_y_;
+  DiskDoubles anchor_x_, anchor_y_;
   std::vector<std::uint32_t> pair_i_, pair_j_;
   std::vector<std::uint32_t> sum_at_, sum_rows_;
   // Cell-list scratch, kept to avoid reallocation.

@@ -2,10 +2,30 @@
 // The simulation state: everything the next step reads, and nothing else (STYLE.md §1).
 // Per-disk arrays are indexed by disk id (structure of arrays).
 
+#include <cstddef>
 #include <cstdint>
+#include <new>
 #include <vector>
 
 namespace shearcell {
+
+// An allocator whose arrays start on a cache line: the step's four-disk loads and stores
+// of a per-disk array (at slots 4k) then never straddle two lines.
+template <typename T>
+struct LineAligned {
+  using value_type = T;
+  static constexpr std::align_val_t kAlign{64};
+  LineAligned() = default;
+  template <typename U>
+  LineAligned(const LineAligned<U>&) {}
+  T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), kAlign)); }
+  void deallocate(T* p, std::size_t) { ::operator delete(p, kAlign); }
+  template <typename U>
+  bool operator==(const LineAligned<U>&) const { return true; }
+};
+
+// A per-disk array of doubles (line-aligned).
+using DiskDoubles = std::vector<double, LineAligned<double>>;
 
 enum class DiskKind : std::uint8_t {
   free = 0,   // integrated
@@ -20,10 +40,10 @@ inline bool is_mobile(DiskKind k) {
 
 // Per-disk constants, fixed when the scene is built.
 struct DiskProperties {
-  std::vector<double> radius_m;
-  std::vector<double> mass_kg;      // 0 for wall and fixed disks (infinite mass)
-  std::vector<double> inv_mass;     // 0 for wall and fixed disks
-  std::vector<double> inv_inertia;  // 1 / (m d^2 / 8), 0 for wall and fixed disks
+  DiskDoubles radius_m;
+  DiskDoubles mass_kg;      // 0 for wall and fixed disks (infinite mass)
+  DiskDoubles inv_mass;     // 0 for wall and fixed disks
+  DiskDoubles inv_inertia;  // 1 / (m d^2 / 8), 0 for wall and fixed disks
   std::vector<DiskKind> kind;
   std::size_t size() const { return radius_m.size(); }
 };
@@ -32,7 +52,7 @@ struct DiskProperties {
 // of the next step reads them. `gear` (gear5 only, else empty): per disk 12 values, the
 // scaled derivatives dt^k/k! d^k q/dt^k for k = 2..5 of q = x, y, angle, in that order.
 struct DiskState {
-  std::vector<double> x, y, vx, vy, angle, spin, fx, fy, torque;
+  DiskDoubles x, y, vx, vy, angle, spin, fx, fy, torque;
   std::vector<double> gear;
   static constexpr std::size_t kGearValues = 12;
   void resize(std::size_t n) {

@@ -17,8 +17,8 @@ struct Hasher {
   void add(const T& v) {
     XXH64_update(s, &v, sizeof v);
   }
-  template <class T>
-  void add_array(const std::vector<T>& v) {
+  template <class T, class A>
+  void add_array(const std::vector<T, A>& v) {
     add(static_cast<std::uint64_t>(v.size()));
     XXH64_update(s, v.data(), v.size() * sizeof(T));
   }

@@ -19,7 +19,7 @@ constexpr const char* kKindMeaning = "0 free, 1 fixed, 2 wheel wall disk, 3 ring
 
 namespace {
 
-std::vector<double> interleave(const std::vector<double>& a, const std::vector<double>& b) {
+std::vector<double> interleave(const DiskDoubles& a, const DiskDoubles& b) {
   std::vector<double> v(2 * a.size());
   for (std::size_t k = 0; k < a.size(); ++k) {
     v[2 * k] = a[k];
@@ -28,13 +28,18 @@ std::vector<double> interleave(const std::vector<double>& a, const std::vector<d
   return v;
 }
 
-void split(const std::vector<double>& v, std::vector<double>& a, std::vector<double>& b) {
+void split(const std::vector<double>& v, DiskDoubles& a, DiskDoubles& b) {
   a.resize(v.size() / 2);
   b.resize(v.size() / 2);
   for (std::size_t k = 0; k < a.size(); ++k) {
     a[k] = v[2 * k];
     b[k] = v[2 * k + 1];
   }
+}
+
+template <class To>
+void assign(To& to, const std::vector<double>& from) {
+  to.assign(from.begin(), from.end());
 }
 
 }  // namespace
@@ -176,8 +181,8 @@ Checkpoint read_checkpoint(const std::string& path, bool verify_hash) {
       throw CheckpointError(path + ": /properties/kind@meaning is not this format's (damaged)");
     const std::size_t n = kind.size();
     DiskProperties& p = c.props;
-    p.radius_m = f.read_doubles("/properties/radius", n);
-    p.mass_kg = f.read_doubles("/properties/mass", n);
+    assign(p.radius_m, f.read_doubles("/properties/radius", n));
+    assign(p.mass_kg, f.read_doubles("/properties/mass", n));
     p.kind.resize(n);
     p.inv_mass.assign(n, 0.0);
     p.inv_inertia.assign(n, 0.0);
@@ -193,10 +198,10 @@ Checkpoint read_checkpoint(const std::string& path, bool verify_hash) {
     DiskState& d = st.disks;
     split(f.read_doubles("/state/disks/position", n, 2), d.x, d.y);
     split(f.read_doubles("/state/disks/velocity", n, 2), d.vx, d.vy);
-    d.angle = f.read_doubles("/state/disks/angle", n);
-    d.spin = f.read_doubles("/state/disks/spin", n);
+    assign(d.angle, f.read_doubles("/state/disks/angle", n));
+    assign(d.spin, f.read_doubles("/state/disks/spin", n));
     split(f.read_doubles("/state/disks/force", n, 2), d.fx, d.fy);
-    d.torque = f.read_doubles("/state/disks/torque", n);
+    assign(d.torque, f.read_doubles("/state/disks/torque", n));
     if (f.exists("/state/disks/gear"))
       d.gear = f.read_doubles("/state/disks/gear", n, DiskState::kGearValues);
     c.config_toml = f.read_text("/config");

@@ -100,7 +100,7 @@ bool Hdf5File::exists(const std::string& name) const {
   return H5Lexists(id(), name.c_str(), H5P_DEFAULT) > 0;
 }
 
-void Hdf5File::write(const std::string& name, const std::vector<double>& v, std::size_t cols) {
+void Hdf5File::write(const std::string& name, std::span<const double> v, std::size_t cols) {
   const int rank = cols == 0 ? 1 : 2;
   const hsize_t rows = cols == 0 ? v.size() : v.size() / cols;
   const hsize_t dims[2] = {rows, cols};

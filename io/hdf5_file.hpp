@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <stdexcept>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -53,7 +54,7 @@ class Hdf5File {
 
   // Datasets of N x cols (cols = 0: a 1-D array of N), little-endian, chunked whole,
   // shuffle + zstd.
-  void write(const std::string& name, const std::vector<double>& v, std::size_t cols = 0);
+  void write(const std::string& name, std::span<const double> v, std::size_t cols = 0);
   void write(const std::string& name, const std::vector<std::uint8_t>& v);
   void write_text(const std::string& name, const std::string& text);  // 1-D uint8, compressed
   std::vector<double> read_doubles(const std::string& name, std::size_t expect_rows,

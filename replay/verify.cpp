@@ -53,7 +53,7 @@ std::string first_difference(const State& rec, const State& rep) {
     if (std::memcmp(&v.first, &v.second, sizeof(double)) != 0) return diff(name, v.first, v.second);
   const DiskState &p = rec.disks, &q = rep.disks;
   if (p.size() != q.size()) return "disk count differs";
-  const std::pair<const char*, std::pair<const std::vector<double>*, const std::vector<double>*>>
+  const std::pair<const char*, std::pair<const DiskDoubles*, const DiskDoubles*>>
       fields[] = {{"position.x", {&p.x, &q.x}},      {"position.y", {&p.y, &q.y}},
                   {"velocity.x", {&p.vx, &q.vx}},    {"velocity.y", {&p.vy, &q.vy}},
                   {"angle", {&p.angle, &q.angle}},   {"spin", {&p.spin, &q.spin}},

@@ -61,7 +61,7 @@ int run_export_vtk(const ExportOptions& opt) {
   if (frames.empty()) throw InputError(opt.dir + ": no closed frame segment to export");
   fs::create_directories(opt.out_dir);
   const std::size_t n = props.size();
-  std::vector<double> radius = props.radius_m;
+  std::vector<double> radius(props.radius_m.begin(), props.radius_m.end());
   std::vector<std::int32_t> kind(n), id(n), conn(n), offs(n);
   for (std::size_t k = 0; k < n; ++k) {
     kind[k] = static_cast<std::int32_t>(props.kind[k]);
