@@ -65,6 +65,12 @@ SHEARCELL_AVX inline void store_lanes(double* __restrict table, const std::uint3
             _mm256_extractf128_pd(fy, 1), _mm256_extractf128_pd(torque, 1));
 }
 
+// Byte q is bit q of the index: four pairs' live flags from their touch mask at once.
+constexpr std::uint32_t kLiveBytes[16] = {
+    0x00000000, 0x00000001, 0x00000100, 0x00000101, 0x00010000, 0x00010001, 0x00010100,
+    0x00010101, 0x01000000, 0x01000001, 0x01000100, 0x01000101, 0x01010000, 0x01010001,
+    0x01010100, 0x01010101};
+
 template <bool kClampAttraction>
 SHEARCELL_AVX void pass(const ContactLaw& law, const HotDisk* __restrict hot,
                         const std::uint32_t* __restrict pi, const std::uint32_t* __restrict pj,
@@ -90,7 +96,8 @@ SHEARCELL_AVX void pass(const ContactLaw& law, const HotDisk* __restrict hot,
         for (std::size_t q = 0; q < 4; ++q) store_apart(out, at, p + q);
       continue;
     }
-    for (std::size_t q = 0; q < 4; ++q) out.live[p + q] = (touching >> q) & 1;
+    const std::uint32_t now = kLiveBytes[touching];
+    std::memcpy(out.live + p, &now, sizeof now);
     const __m256d dist = _mm256_sqrt_pd(dist2);
     const __m256d inv = _mm256_div_pd(one, dist);
     const __m256d nx = _mm256_mul_pd(dx, inv), ny = _mm256_mul_pd(dy, inv);
