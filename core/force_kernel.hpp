@@ -65,10 +65,11 @@ inline void pair_pass(const ContactLaw& law, const HotDisk* __restrict hot,
 }
 
 // The same pass four pairs at a time with AVX, bit-identical (pair_pass_avx.cpp).
-// cpu_has_avx() says whether the AVX kernels run: the processor has AVX, and
-// use_scalar_kernels(true) has not turned them off (tests: the scalar loops a processor
-// without AVX runs must give the same bits; call it between steps, from one thread).
-bool cpu_has_avx();
+// cpu_has_avx2() says whether the AVX kernels run: the processor has AVX2 (the gather's
+// de-interleave needs it), and use_scalar_kernels(true) has not turned them off (tests:
+// the scalar loops a processor without AVX2 runs must give the same bits; call it between
+// steps, from one thread).
+bool cpu_has_avx2();
 void use_scalar_kernels(bool on);
 template <bool kClampAttraction>
 void pair_pass_avx(const ContactLaw& law, const HotDisk* hot, const std::uint32_t* pi,
@@ -81,7 +82,7 @@ inline void pair_pass_best(const ContactLaw& law, const HotDisk* hot, const Neig
                            std::size_t begin, std::size_t end, SumTerms out) {
   const std::uint32_t *pi = list.pair_i().data(), *pj = list.pair_j().data();
   const std::uint32_t* at = list.sum_at().data();
-  if (cpu_has_avx())
+  if (cpu_has_avx2())
     pair_pass_avx<kClampAttraction>(law, hot, pi, pj, at, begin, end, out);
   else
     pair_pass<kClampAttraction>(law, hot, pi, pj, at, begin, end, out);
@@ -98,9 +99,9 @@ inline void sum_groups(const double* __restrict table, const std::uint32_t* __re
     for (std::uint32_t r = rows[g]; r < rows[g + 1]; ++r) {
       const double* row = table + r * kSumRow;
       for (std::size_t l = 0; l < kSumLanes; ++l) {
-        sx[l] += row[l];
-        sy[l] += row[kSumFy + l];
-        st[l] += row[kSumTorque + l];
+        sx[l] += row[l * kSumTerm];
+        sy[l] += row[l * kSumTerm + kSumFy];
+        st[l] += row[l * kSumTerm + kSumTorque];
       }
     }
     for (std::size_t l = 0; l < kSumLanes; ++l) {
@@ -119,7 +120,7 @@ inline void gather(const NeighbourList& list, const double* table, std::uint32_t
   fy = 0.0;
   torque = 0.0;
   for (std::uint32_t r = list.sum_rows()[g]; r < list.sum_rows()[g + 1]; ++r) {
-    const double* row = table + r * kSumRow + lane;
+    const double* row = table + r * kSumRow + lane * kSumTerm;
     fx += row[0];
     fy += row[kSumFy];
     torque += row[kSumTorque];

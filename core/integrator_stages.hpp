@@ -70,7 +70,7 @@ template <bool kPredict>
 inline bool kick_drift_best(const DiskArrays& s, HotDisk* hot, const double* anchor_x,
                             const double* anchor_y, double limit2, double dt, std::size_t begin,
                             std::size_t end) {
-  return cpu_has_avx() ? kick_drift_avx<kPredict>(s, hot, anchor_x, anchor_y, limit2, dt, begin, end)
+  return cpu_has_avx2() ? kick_drift_avx<kPredict>(s, hot, anchor_x, anchor_y, limit2, dt, begin, end)
                        : kick_drift<kPredict>(s, hot, anchor_x, anchor_y, limit2, dt, begin, end);
 }
 
@@ -121,7 +121,7 @@ inline void gather_kick(const DiskArrays& s, const HotDisk* __restrict hot,
                         const DiskKind* __restrict kind, const double* __restrict mass,
                         const BottomFriction& bottom, double dt, std::size_t begin,
                         std::size_t end) {
-  if (cpu_has_avx())
+  if (cpu_has_avx2())
     return gather_kick_avx<kBottomFriction>(s, hot, table, rows, kind, mass, bottom, dt, begin,
                                             end);
   constexpr std::size_t kBlock = 64;

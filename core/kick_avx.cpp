@@ -9,7 +9,7 @@
 namespace shearcell::stages {
 namespace {
 
-#define SHEARCELL_AVX __attribute__((target("avx")))
+#define SHEARCELL_AVX __attribute__((target("avx2")))
 
 // vx and vy of disks d .. d+3 (the third and fourth doubles of their hot lines).
 SHEARCELL_AVX inline void load_velocities(const HotDisk* hot, std::size_t d, __m256d& vx,
@@ -37,17 +37,27 @@ SHEARCELL_AVX inline void kick_free(double* v, const double* inv, std::size_t d,
 }
 
 // The contact sums of the four disks of group g (sum_table.hpp): each lane adds its rows
-// in order from +0.0, as sum_groups does.
+// in order from +0.0, as sum_groups does. A row is three registers,
+//   a = fx0 fy0 t0 fx1,  b = fy1 t1 fx2 fy2,  c = t2 fx3 fy3 t3,
+// each summed down the rows; then one de-interleave gives the lanes' fx, fy and torque.
 SHEARCELL_AVX inline void sum_group(const double* __restrict table,
                                     const std::uint32_t* __restrict rows, std::size_t g,
                                     __m256d& fx, __m256d& fy, __m256d& torque) {
-  fx = fy = torque = _mm256_setzero_pd();
+  __m256d a = _mm256_setzero_pd(), b = a, c = a;
   for (std::uint32_t r = rows[g]; r < rows[g + 1]; ++r) {
     const double* row = table + r * kSumRow;
-    fx = _mm256_add_pd(fx, _mm256_loadu_pd(row));
-    fy = _mm256_add_pd(fy, _mm256_loadu_pd(row + kSumFy));
-    torque = _mm256_add_pd(torque, _mm256_loadu_pd(row + kSumTorque));
+    a = _mm256_add_pd(a, _mm256_load_pd(row));
+    b = _mm256_add_pd(b, _mm256_load_pd(row + 4));
+    c = _mm256_add_pd(c, _mm256_load_pd(row + 8));
   }
+  // fx = a0 a3 b2 c1, fy = a1 b0 b3 c2, torque = a2 b1 c0 c3 (blends pick the lanes, a
+  // permute orders them)
+  fx = _mm256_permute4x64_pd(_mm256_blend_pd(_mm256_blend_pd(a, b, 0b0100), c, 0b0010),
+                             _MM_SHUFFLE(1, 2, 3, 0));
+  fy = _mm256_permute4x64_pd(_mm256_blend_pd(_mm256_blend_pd(a, b, 0b1001), c, 0b0100),
+                             _MM_SHUFFLE(2, 3, 0, 1));
+  torque = _mm256_permute4x64_pd(_mm256_blend_pd(_mm256_blend_pd(a, b, 0b0010), c, 0b1001),
+                                 _MM_SHUFFLE(3, 0, 1, 2));
 }
 
 template <bool kBottomFriction>

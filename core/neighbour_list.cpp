@@ -233,7 +233,7 @@ void NeighbourList::finish_build() {
     const std::size_t g = d / kSumLanes, lane = d % kSumLanes;
     for (std::uint32_t k = gather_offset_[d]; k < gather_offset_[d + 1]; ++k)
       sum_at_[gather_entry_[k]] = static_cast<std::uint32_t>(
-          (sum_rows_[g] + (k - gather_offset_[d])) * kSumRow + lane);
+          (sum_rows_[g] + (k - gather_offset_[d])) * kSumRow + lane * kSumTerm);
   }
   id_ = nullptr;
 }

@@ -12,7 +12,7 @@
 namespace shearcell {
 namespace {
 
-#define SHEARCELL_AVX __attribute__((target("avx")))
+#define SHEARCELL_AVX __attribute__((target("avx2")))
 
 struct Lanes {
   __m256d x, y, vx, vy, spin, radius;
@@ -45,24 +45,21 @@ SHEARCELL_AVX inline Lanes load4(const HotDisk* hot, const std::uint32_t* ids) {
   return l;
 }
 
-// The low and the high lane of (fx, fy, torque) to a and to b (+ kSumFy, + kSumTorque).
-SHEARCELL_AVX inline void store_two(double* a, double* b, __m128d fx, __m128d fy,
-                                    __m128d torque) {
-  _mm_storel_pd(a, fx);
-  _mm_storel_pd(a + kSumFy, fy);
-  _mm_storel_pd(a + kSumTorque, torque);
-  _mm_storeh_pd(b, fx);
-  _mm_storeh_pd(b + kSumFy, fy);
-  _mm_storeh_pd(b + kSumTorque, torque);
-}
-
-// Lane q's fx, fy and torque to table + at[2 q] (+ kSumFy, + kSumTorque).
+// Lane q's (fx, fy) and torque to table + at[2 q]: the pair (fx, fy) in one store.
 SHEARCELL_AVX inline void store_lanes(double* __restrict table, const std::uint32_t* at,
                                       __m256d fx, __m256d fy, __m256d torque) {
-  store_two(table + at[0], table + at[2], _mm256_castpd256_pd128(fx),
-            _mm256_castpd256_pd128(fy), _mm256_castpd256_pd128(torque));
-  store_two(table + at[4], table + at[6], _mm256_extractf128_pd(fx, 1),
-            _mm256_extractf128_pd(fy, 1), _mm256_extractf128_pd(torque, 1));
+  const __m256d lo = _mm256_unpacklo_pd(fx, fy);  // fx0 fy0 fx2 fy2
+  const __m256d hi = _mm256_unpackhi_pd(fx, fy);  // fx1 fy1 fx3 fy3
+  double *t0 = table + at[0], *t1 = table + at[2], *t2 = table + at[4], *t3 = table + at[6];
+  _mm_storeu_pd(t0, _mm256_castpd256_pd128(lo));
+  _mm_storeu_pd(t1, _mm256_castpd256_pd128(hi));
+  _mm_storeu_pd(t2, _mm256_extractf128_pd(lo, 1));
+  _mm_storeu_pd(t3, _mm256_extractf128_pd(hi, 1));
+  const __m128d w01 = _mm256_castpd256_pd128(torque), w23 = _mm256_extractf128_pd(torque, 1);
+  _mm_storel_pd(t0 + kSumTorque, w01);
+  _mm_storeh_pd(t1 + kSumTorque, w01);
+  _mm_storel_pd(t2 + kSumTorque, w23);
+  _mm_storeh_pd(t3 + kSumTorque, w23);
 }
 
 // Byte q is bit q of the index: four pairs' live flags from their touch mask at once.
@@ -142,8 +139,8 @@ namespace {
 bool scalar_only = false;
 }  // namespace
 
-bool cpu_has_avx() {
-  static const bool avx = __builtin_cpu_supports("avx");
+bool cpu_has_avx2() {
+  static const bool avx = __builtin_cpu_supports("avx2");
   return avx && !scalar_only;
 }
 

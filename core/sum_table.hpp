@@ -2,7 +2,7 @@
 // The layout of the contact sums' table. The pair pass writes each pair's terms into it,
 // and the gather adds each disk's terms up from it, in a fixed order, with no indirection:
 // the disks are in groups of kSumLanes consecutive slots, a row holds one term of each
-// disk of a group, as kSumLanes values of fx, then of fy, then of the torque; row k of a
+// disk of a group, lane after lane, each lane's (fx, fy, torque) side by side; row k of a
 // group holds its disks' k-th terms in ascending partner id, and +0.0 in the lane of a
 // disk with fewer terms (adding +0.0 to a sum that started at +0.0 changes no bit: such a
 // sum is never -0.0).
@@ -19,8 +19,9 @@
 namespace shearcell {
 
 inline constexpr std::size_t kSumLanes = 4;
-inline constexpr std::size_t kSumRow = 3 * kSumLanes;  // doubles per row
-inline constexpr std::size_t kSumFy = kSumLanes, kSumTorque = 2 * kSumLanes;  // offsets in a row
+inline constexpr std::size_t kSumTerm = 3;                 // doubles per term: fx, fy, torque
+inline constexpr std::size_t kSumRow = kSumTerm * kSumLanes;  // doubles per row
+inline constexpr std::size_t kSumFy = 1, kSumTorque = 2;      // offsets in a term
 
 // What the pair pass writes: the table, and per pair whether its terms are live (nonzero
 // possible).
@@ -40,8 +41,8 @@ class SumTable {
   const double* values() const { return value_.front().v; }
 
  private:
-  // The table starts on a cache line, so that no row's four-lane loads straddle two lines
-  // (a row is 96 bytes: it starts at 0 or 32 bytes into a line).
+  // The table starts on a cache line, so that no row's loads of four doubles straddle two
+  // lines (a row is 96 bytes: it starts at 0 or 32 bytes into a line).
   static constexpr std::size_t kLineDoubles = 8;
   struct alignas(64) Line {
     double v[kLineDoubles] = {};

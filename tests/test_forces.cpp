@@ -76,7 +76,7 @@ TEST_CASE("stepping with the fast kernel and with the reference loop gives the s
   CHECK(state_hash(fast.state(), fast.properties()) == state_hash(ref.state(), ref.properties()));
 }
 
-TEST_CASE("the scalar kernels of a processor without AVX give the AVX kernels' bits",
+TEST_CASE("the scalar kernels of a processor without AVX2 give the AVX kernels' bits",
           "[forces]") {
   // The Couette cell (walls, bottom friction) and the particles scene (fixed disks among
   // free ones): every stage of the step, AVX and scalar, on 2 threads.
@@ -94,7 +94,7 @@ TEST_CASE("the scalar kernels of a processor without AVX give the AVX kernels' b
   std::uint64_t couette[2], particles[2];
   for (const bool scalar : {false, true}) {
     use_scalar_kernels(scalar);
-    CHECK(cpu_has_avx() != scalar);  // this machine has AVX
+    CHECK(cpu_has_avx2() != scalar);  // this machine has AVX2
     Scenario sc = build_scenario(c);
     enter_phase(sc.sim, 0, sc.plan[0]);
     run_plan(sc.sim, sc.plan, steps_for(1.2, c.model.dt_s));
