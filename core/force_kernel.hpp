@@ -16,8 +16,11 @@
 
 namespace shearcell {
 
+// bottom_fx, bottom_fy: the bottom friction at the velocity the forces see, which the AVX
+// kick_drift writes for the AVX gather_kick of the same step (integrator_stages.hpp); the
+// scalar stages compute it where they use it and leave these alone.
 struct alignas(64) HotDisk {
-  double x, y, vx, vy, spin, radius, pad0, pad1;
+  double x, y, vx, vy, spin, radius, bottom_fx, bottom_fy;
 };
 static_assert(sizeof(HotDisk) == 64);
 

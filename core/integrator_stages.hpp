@@ -60,18 +60,23 @@ inline bool kick_drift(const DiskArrays& s, HotDisk* __restrict hot,
   return moved;
 }
 
-// The same four disks at a time with AVX (kick_avx.cpp), bit-identical.
+// The same four disks at a time with AVX (kick_avx.cpp), bit-identical. With `bottom`
+// (the step's gather_kick adds bottom friction) it also writes each disk's bottom friction
+// at the velocity the forces see into its hot line, for the AVX gather_kick to add: the
+// square root and division then run here, where nothing waits for them.
 template <bool kPredict>
 bool kick_drift_avx(const DiskArrays& s, HotDisk* hot, const double* anchor_x,
                     const double* anchor_y, double limit2, double dt, std::size_t begin,
-                    std::size_t end);
+                    std::size_t end, const BottomFriction* bottom, const double* mass);
 
+// `bottom`: null when the step's gather_kick adds no bottom friction; `mass` by slot.
 template <bool kPredict>
 inline bool kick_drift_best(const DiskArrays& s, HotDisk* hot, const double* anchor_x,
                             const double* anchor_y, double limit2, double dt, std::size_t begin,
-                            std::size_t end) {
-  return cpu_has_avx2() ? kick_drift_avx<kPredict>(s, hot, anchor_x, anchor_y, limit2, dt, begin, end)
-                       : kick_drift<kPredict>(s, hot, anchor_x, anchor_y, limit2, dt, begin, end);
+                            std::size_t end, const BottomFriction* bottom, const double* mass) {
+  return cpu_has_avx2() ? kick_drift_avx<kPredict>(s, hot, anchor_x, anchor_y, limit2, dt, begin,
+                                                   end, bottom, mass)
+                        : kick_drift<kPredict>(s, hot, anchor_x, anchor_y, limit2, dt, begin, end);
 }
 
 // The per-disk end of the step for disks [begin, begin + count), given their contact sums
@@ -105,7 +110,8 @@ inline void finish_kick(const DiskArrays& s, const HotDisk* __restrict hot,
 }
 
 // gather_kick four disks (a group of the table) at a time with AVX (kick_avx.cpp), each
-// lane the scalar stages' operations in the same order, so the same bits.
+// lane the scalar stages' operations in the same order, so the same bits. The bottom
+// friction comes from the hot lines, where the AVX kick_drift of the step put it.
 template <bool kBottomFriction>
 void gather_kick_avx(const DiskArrays& s, const HotDisk* hot, const double* table,
                      const std::uint32_t* rows, const DiskKind* kind, const double* mass,

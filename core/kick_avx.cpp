@@ -11,15 +11,15 @@ namespace {
 
 #define SHEARCELL_AVX __attribute__((target("avx2")))
 
-// vx and vy of disks d .. d+3 (the third and fourth doubles of their hot lines).
-SHEARCELL_AVX inline void load_velocities(const HotDisk* hot, std::size_t d, __m256d& vx,
-                                          __m256d& vy) {
-  const __m128d r0 = _mm_load_pd(&hot[d].vx), r1 = _mm_load_pd(&hot[d + 1].vx);
-  const __m128d r2 = _mm_load_pd(&hot[d + 2].vx), r3 = _mm_load_pd(&hot[d + 3].vx);
-  const __m256d a = _mm256_insertf128_pd(_mm256_castpd128_pd256(r0), r2, 1);  // vx0 vy0 vx2 vy2
-  const __m256d b = _mm256_insertf128_pd(_mm256_castpd128_pd256(r1), r3, 1);  // vx1 vy1 vx3 vy3
-  vx = _mm256_unpacklo_pd(a, b);  // vx0 vx1 vx2 vx3
-  vy = _mm256_unpackhi_pd(a, b);
+// Two adjacent fields of disks d .. d+3 (`first` and the one after it), a register each.
+SHEARCELL_AVX inline void load_pairs(const HotDisk* hot, std::size_t d, double HotDisk::*first,
+                                     __m256d& a, __m256d& b) {
+  const __m128d r0 = _mm_load_pd(&(hot[d].*first)), r1 = _mm_load_pd(&(hot[d + 1].*first));
+  const __m128d r2 = _mm_load_pd(&(hot[d + 2].*first)), r3 = _mm_load_pd(&(hot[d + 3].*first));
+  const __m256d lo = _mm256_insertf128_pd(_mm256_castpd128_pd256(r0), r2, 1);  // a0 b0 a2 b2
+  const __m256d hi = _mm256_insertf128_pd(_mm256_castpd128_pd256(r1), r3, 1);  // a1 b1 a3 b3
+  a = _mm256_unpacklo_pd(lo, hi);  // a0 a1 a2 a3
+  b = _mm256_unpackhi_pd(lo, hi);
 }
 
 // p[d .. d+3] = v where the lane is free.
@@ -67,8 +67,6 @@ SHEARCELL_AVX void kick4(const DiskArrays& s, const HotDisk* __restrict hot,
                          const BottomFriction& bottom, double dt, std::size_t begin,
                          std::size_t count) {
   const __m256d half = _mm256_set1_pd(0.5 * dt), zero = _mm256_setzero_pd();
-  const __m256d mu_b = _mm256_set1_pd(bottom.mu_b), g = _mm256_set1_pd(bottom.g_m_s2);
-  const __m256d v_reg = _mm256_set1_pd(bottom.v_reg_m_s), sign = _mm256_set1_pd(-0.0);
   std::size_t q = 0;
   for (; q + 4 <= count; q += 4) {
     const std::size_t d = begin + q;
@@ -79,19 +77,11 @@ SHEARCELL_AVX void kick4(const DiskArrays& s, const HotDisk* __restrict hot,
         zero, _CMP_EQ_OQ);
     __m256d fx, fy, torque;
     sum_group(table, rows, d / kSumLanes, fx, fy, torque);
-    if constexpr (kBottomFriction) {
-      // bottom_friction_force: speed, scale = mu_b m g / max(speed, v_reg), f = -scale v.
-      __m256d vx, vy;
-      load_velocities(hot, d, vx, vy);
-      const __m256d speed =
-          _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(vx, vx), _mm256_mul_pd(vy, vy)));
-      // std::max(speed, v_reg) is (speed < v_reg) ? v_reg : speed, as is max_pd(v_reg, speed).
-      const __m256d scale =
-          _mm256_div_pd(_mm256_mul_pd(_mm256_mul_pd(mu_b, _mm256_loadu_pd(mass + d)), g),
-                        _mm256_max_pd(v_reg, speed));
-      const __m256d neg_scale = _mm256_xor_pd(scale, sign);
-      fx = _mm256_add_pd(fx, _mm256_mul_pd(neg_scale, vx));
-      fy = _mm256_add_pd(fy, _mm256_mul_pd(neg_scale, vy));
+    if constexpr (kBottomFriction) {  // as drift4 left it in the hot lines
+      __m256d bx, by;
+      load_pairs(hot, d, &HotDisk::bottom_fx, bx, by);
+      fx = _mm256_add_pd(fx, bx);
+      fy = _mm256_add_pd(fy, by);
     }
     store_free(s.fx, d, fx, free);
     store_free(s.fy, d, fy, free);
@@ -111,12 +101,15 @@ SHEARCELL_AVX void kick4(const DiskArrays& s, const HotDisk* __restrict hot,
 
 // kick_drift four disks at a time. The lanes' hot lines get x, y, vx, vy by a 4x4
 // transpose and spin one by one.
-template <bool kPredict>
+template <bool kPredict, bool kBottomFriction>
 SHEARCELL_AVX bool drift4(const DiskArrays& s, HotDisk* __restrict hot,
                           const double* __restrict anchor_x, const double* __restrict anchor_y,
-                          double limit2, double dt, std::size_t begin, std::size_t end) {
+                          double limit2, double dt, std::size_t begin, std::size_t end,
+                          const BottomFriction& bottom, const double* __restrict mass) {
   const __m256d half = _mm256_set1_pd(0.5 * dt), step = _mm256_set1_pd(dt);
   const __m256d limit = _mm256_set1_pd(limit2);
+  const __m256d mu_b = _mm256_set1_pd(bottom.mu_b), g = _mm256_set1_pd(bottom.g_m_s2);
+  const __m256d v_reg = _mm256_set1_pd(bottom.v_reg_m_s), sign = _mm256_set1_pd(-0.0);
   __m256d far = _mm256_setzero_pd();
   std::size_t d = begin;
   for (; d + 4 <= end; d += 4) {
@@ -157,13 +150,39 @@ SHEARCELL_AVX bool drift4(const DiskArrays& s, HotDisk* __restrict hot,
     _mm_storeh_pd(&hot[d + 1].spin, w01);
     _mm_storel_pd(&hot[d + 2].spin, w23);
     _mm_storeh_pd(&hot[d + 3].spin, w23);
+    if constexpr (kBottomFriction) {
+      // bottom_friction_force at the velocity the forces see (vx*, vy*): speed,
+      // scale = mu_b m g / max(speed, v_reg), f = -scale v*.
+      const __m256d vsx = kPredict ? _mm256_add_pd(vx, ax) : vx;
+      const __m256d vsy = kPredict ? _mm256_add_pd(vy, ay) : vy;
+      const __m256d speed =
+          _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(vsx, vsx), _mm256_mul_pd(vsy, vsy)));
+      // std::max(speed, v_reg) is (speed < v_reg) ? v_reg : speed, as is max_pd(v_reg, speed).
+      const __m256d scale =
+          _mm256_div_pd(_mm256_mul_pd(_mm256_mul_pd(mu_b, _mm256_loadu_pd(mass + d)), g),
+                        _mm256_max_pd(v_reg, speed));
+      const __m256d neg_scale = _mm256_xor_pd(scale, sign);
+      const __m256d bx = _mm256_mul_pd(neg_scale, vsx), by = _mm256_mul_pd(neg_scale, vsy);
+      const __m256d lo = _mm256_unpacklo_pd(bx, by), hi = _mm256_unpackhi_pd(bx, by);
+      _mm_store_pd(&hot[d].bottom_fx, _mm256_castpd256_pd128(lo));
+      _mm_store_pd(&hot[d + 1].bottom_fx, _mm256_castpd256_pd128(hi));
+      _mm_store_pd(&hot[d + 2].bottom_fx, _mm256_extractf128_pd(lo, 1));
+      _mm_store_pd(&hot[d + 3].bottom_fx, _mm256_extractf128_pd(hi, 1));
+    }
     const __m256d dx = _mm256_sub_pd(x, _mm256_loadu_pd(anchor_x + d));
     const __m256d dy = _mm256_sub_pd(y, _mm256_loadu_pd(anchor_y + d));
     far = _mm256_or_pd(far, _mm256_cmp_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)),
                                           limit, _CMP_GT_OQ));
   }
   const bool moved = _mm256_movemask_pd(far) != 0;
-  return kick_drift<kPredict>(s, hot, anchor_x, anchor_y, limit2, dt, d, end) || moved;
+  const bool tail_moved = kick_drift<kPredict>(s, hot, anchor_x, anchor_y, limit2, dt, d, end);
+  // The last 0-3 disks' bottom friction too: renumbering may move any disk to a slot the
+  // AVX kick reads four at a time. -scale v is (-scale) v, the bits the lanes give.
+  if constexpr (kBottomFriction)
+    for (; d < end; ++d)
+      bottom_friction_force(bottom, mass[d], hot[d].vx, hot[d].vy, hot[d].bottom_fx,
+                            hot[d].bottom_fy);
+  return tail_moved || moved;
 }
 
 }  // namespace
@@ -171,14 +190,20 @@ SHEARCELL_AVX bool drift4(const DiskArrays& s, HotDisk* __restrict hot,
 template <bool kPredict>
 bool kick_drift_avx(const DiskArrays& s, HotDisk* hot, const double* anchor_x,
                     const double* anchor_y, double limit2, double dt, std::size_t begin,
-                    std::size_t end) {
-  return drift4<kPredict>(s, hot, anchor_x, anchor_y, limit2, dt, begin, end);
+                    std::size_t end, const BottomFriction* bottom, const double* mass) {
+  if (bottom == nullptr)
+    return drift4<kPredict, false>(s, hot, anchor_x, anchor_y, limit2, dt, begin, end,
+                                   BottomFriction{}, mass);
+  return drift4<kPredict, true>(s, hot, anchor_x, anchor_y, limit2, dt, begin, end, *bottom,
+                                mass);
 }
 
 template bool kick_drift_avx<true>(const DiskArrays&, HotDisk*, const double*, const double*,
-                                   double, double, std::size_t, std::size_t);
+                                   double, double, std::size_t, std::size_t,
+                                   const BottomFriction*, const double*);
 template bool kick_drift_avx<false>(const DiskArrays&, HotDisk*, const double*, const double*,
-                                    double, double, std::size_t, std::size_t);
+                                    double, double, std::size_t, std::size_t,
+                                    const BottomFriction*, const double*);
 
 template <bool kBottomFriction>
 void gather_kick_avx(const DiskArrays& s, const HotDisk* hot, const double* table,

@@ -213,6 +213,8 @@ void Simulation::run_fast(std::uint64_t steps) {
   const double limit2 = 0.25 * model_.skin_m * model_.skin_m;
   const std::uint64_t first = state_.step;
   HotDisk* hot = hot_.data();
+  const BottomFriction* bottom = kBottomFriction ? &model_.bottom : nullptr;
+  const double* mass = slot_props_.mass_kg.data();
   moved_.assign(static_cast<std::size_t>(omp_get_max_threads()) * kFlagStride, 0);
 
 #pragma omp parallel
@@ -236,7 +238,7 @@ void Simulation::run_fast(std::uint64_t steps) {
     // The first step's kick_drift; each later one follows the gather of the step before.
     bool moved = walls && move_wall_disks(first + 1);
     moved |= stages::kick_drift_best<kPredict>(arrays, hot, list_.anchor_x(), list_.anchor_y(),
-                                          limit2, dt, d0, d1);
+                                               limit2, dt, d0, d1, bottom, mass);
     for (std::uint64_t k = 0; k < steps; ++k) {
       moved_[tid * kFlagStride] = moved ? 1 : 0;
 #pragma omp barrier
@@ -272,7 +274,7 @@ void Simulation::run_fast(std::uint64_t steps) {
       // The start of step k + 1.
       moved = walls && move_wall_disks(first + k + 2);
       moved |= stages::kick_drift_best<kPredict>(arrays, hot, list_.anchor_x(), list_.anchor_y(),
-                                            limit2, dt, d0, d1);
+                                                 limit2, dt, d0, d1, bottom, mass);
     }
   }
   state_.step = first + steps - 1;
