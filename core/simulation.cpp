@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstring>
 #include <stdexcept>
 
@@ -12,6 +13,8 @@ namespace shearcell {
 namespace {
 
 constexpr std::size_t kFlagStride = 64;
+// Steps between rebalancings of the threads' shares (thread_shares.hpp).
+constexpr std::uint64_t kRebalanceEvery = 128;
 
 }  // namespace
 
@@ -221,15 +224,29 @@ void Simulation::run_fast(std::uint64_t steps) {
   {
     const auto threads = static_cast<std::size_t>(omp_get_num_threads());
     const auto tid = static_cast<std::size_t>(omp_get_thread_num());
-    // Disk ranges with equal numbers of free disks (the wall disks at the end are placed by
-    // the wall stage, not drifted or gathered), each starting at a group of the sum table;
-    // taken again after a rebuild renumbered them.
+#pragma omp single
+    shares_.resize(threads);  // implicit barrier
+    // Disk ranges by the threads' shares of the free disks (the wall disks at the end are
+    // placed by the wall stage, not drifted or gathered), each starting at a group of the
+    // sum table; taken again after a rebuild renumbered them or the shares changed.
     const auto bound = [&](std::size_t t) -> std::size_t {
       const std::size_t m = mobile_slots_.size();
       if (m == 0 || t == 0) return 0;
       if (t == threads) return mobile_slots_[m - 1] + 1;
-      return mobile_slots_[m * t / threads] / kSumLanes * kSumLanes;
+      const auto k = static_cast<std::size_t>(static_cast<double>(m) * shares_.cut(ThreadShares::disks, t));
+      return mobile_slots_[std::min(k, m - 1)] / kSumLanes * kSumLanes;
     };
+    const auto pair_bound = [&](std::size_t t, std::size_t np) -> std::size_t {
+      if (t == threads) return np;
+      return std::min(np, static_cast<std::size_t>(static_cast<double>(np) *
+                                                   shares_.cut(ThreadShares::pairs, t)));
+    };
+    const auto now_us = [] {
+      return std::chrono::duration<double, std::micro>(
+                 std::chrono::steady_clock::now().time_since_epoch())
+          .count();
+    };
+    double busy_from = now_us();
     std::size_t d0 = bound(tid), d1 = bound(tid + 1);
     // The last thread moves the walls: their disks come after every free disk, so no other
     // thread touches them while it does.
@@ -241,7 +258,14 @@ void Simulation::run_fast(std::uint64_t steps) {
                                                limit2, dt, d0, d1, bottom, mass);
     for (std::uint64_t k = 0; k < steps; ++k) {
       moved_[tid * kFlagStride] = moved ? 1 : 0;
+      shares_.add_busy(ThreadShares::disks, tid, now_us() - busy_from);
 #pragma omp barrier
+      if ((first + k) % kRebalanceEvery == 0) {
+#pragma omp single
+        shares_.rebalance();  // implicit barrier
+        d0 = bound(tid);
+        d1 = bound(tid + 1);
+      }
       // Every thread reads the same flags, so all take the same branch (an OR: order-free).
       // The flags are written again only after the barrier behind the pair pass.
       bool stale = false;
@@ -264,9 +288,12 @@ void Simulation::run_fast(std::uint64_t steps) {
       }
 
       const std::size_t np = list_.pair_count();
-      pair_pass_best<kClampAttraction>(model_.contact, hot, list_, np * tid / threads,
-                                       np * (tid + 1) / threads, sums_.terms());
+      busy_from = now_us();
+      pair_pass_best<kClampAttraction>(model_.contact, hot, list_, pair_bound(tid, np),
+                                       pair_bound(tid + 1, np), sums_.terms());
+      shares_.add_busy(ThreadShares::pairs, tid, now_us() - busy_from);
 #pragma omp barrier
+      busy_from = now_us();
       stages::gather_kick<kBottomFriction>(arrays, hot, sums_.values(), list_.sum_rows().data(),
                                            slot_props_.kind.data(), slot_props_.mass_kg.data(),
                                            model_.bottom, dt, d0, d1);

@@ -17,6 +17,7 @@
 #include "model.hpp"
 #include "neighbour_list.hpp"
 #include "state.hpp"
+#include "thread_shares.hpp"
 #include "walls.hpp"
 
 namespace shearcell {
@@ -115,6 +116,7 @@ class Simulation {
   std::vector<HotDisk> hot_;
   SumTable sums_;  // of the list (sum_table.hpp)
   std::vector<std::uint8_t> moved_;  // per-thread flags, one cache line apart
+  ThreadShares shares_;  // the threads' split of the step's work: speed only, never bits
   bool reference_ = false;
   // The ring (radius, velocity) whose disks the hot lines and positions hold, once placed
   // by move_wall_disks.

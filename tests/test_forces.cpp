@@ -15,6 +15,7 @@
 #include "scene_setup.hpp"
 #include "state_hash.hpp"
 #include "test_support.hpp"
+#include "thread_shares.hpp"
 
 using namespace shearcell;
 
@@ -171,6 +172,30 @@ TEST_CASE("1, 2, 3 and 4 threads give the same bits", "[forces]") {
   CHECK(hashes[1] == hashes[0]);
   CHECK(hashes[2] == hashes[0]);
   CHECK(hashes[3] == hashes[0]);
+}
+
+TEST_CASE("the threads' shares move halfway to equal finishing times", "[forces]") {
+  // The step's split of disks and pairs over threads follows their measured times
+  // (thread_shares.hpp); the test above holds every split to the same bits.
+  ThreadShares shares;
+  shares.resize(2);
+  CHECK(shares.cut(ThreadShares::disks, 1) == 0.5);
+  // Thread 1 took three times as long for the same pairs: equal times would need 3/4 of
+  // the pairs on thread 0, and the share moves halfway there.
+  shares.add_busy(ThreadShares::pairs, 0, 10.0);
+  shares.add_busy(ThreadShares::pairs, 1, 30.0);
+  shares.add_busy(ThreadShares::disks, 0, 5.0);  // thread 1 recorded no disk time
+  shares.rebalance();
+  CHECK(shares.cut(ThreadShares::pairs, 1) == Approx(0.625).epsilon(1e-12));
+  CHECK(shares.cut(ThreadShares::pairs, 2) == 1.0);
+  CHECK(shares.cut(ThreadShares::disks, 1) == 0.5);
+  // The times start again from zero: with none recorded, nothing moves.
+  shares.rebalance();
+  CHECK(shares.cut(ThreadShares::pairs, 1) == Approx(0.625).epsilon(1e-12));
+  // A new thread count starts from even shares.
+  shares.resize(4);
+  CHECK(shares.cut(ThreadShares::pairs, 1) == 0.25);
+  CHECK(shares.cut(ThreadShares::pairs, 3) == 0.75);
 }
 
 namespace {
