@@ -91,6 +91,16 @@ inline void pair_pass_best(const ContactLaw& law, const HotDisk* hot, const Neig
     pair_pass<kClampAttraction>(law, hot, pi, pj, at, begin, end, out);
 }
 
+// The same over all the list's pairs, the attraction clamp as `law` has it, chosen at run
+// time: for passes outside the step's loop (which has it compiled in).
+inline void pair_pass_all(const ContactLaw& law, const HotDisk* hot, const NeighbourList& list,
+                          SumTerms out) {
+  if (law.clamp_attraction)
+    pair_pass_best<true>(law, hot, list, 0, list.pair_count(), out);
+  else
+    pair_pass_best<false>(law, hot, list, 0, list.pair_count(), out);
+}
+
 // Sums of the disks of groups [g0, g1) from the table, lane by lane: out[4 (g - g0) + lane].
 // Each lane adds its rows in order from +0.0 (the compiler may run the lanes side by side;
 // each lane's chain keeps its order).

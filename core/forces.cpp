@@ -52,11 +52,7 @@ void fast_forces(const Model& model, const DiskProperties& props, const Neighbou
     hot[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d], props.radius_m[d], 0.0, 0.0};
   SumTable sums;
   sums.reset(list.sum_table_size(), list.pair_count());
-  const std::size_t np = list.pair_count();
-  if (model.contact.clamp_attraction)
-    pair_pass_best<true>(model.contact, hot.data(), list, 0, np, sums.terms());
-  else
-    pair_pass_best<false>(model.contact, hot.data(), list, 0, np, sums.terms());
+  pair_pass_all(model.contact, hot.data(), list, sums.terms());
   for (std::size_t d = 0; d < n; ++d) {
     if (!is_mobile(props.kind[d])) {
       s.fx[d] = s.fy[d] = s.torque[d] = 0.0;

@@ -189,6 +189,13 @@ bool Simulation::move_wall_disks(std::uint64_t next_step) {
   return moved;
 }
 
+stages::DiskArrays Simulation::disk_arrays() {
+  DiskState& s = state_.disks;
+  return {s.x.data(),  s.y.data(),      s.vx.data(),     s.vy.data(),
+          s.angle.data(), s.spin.data(), s.fx.data(),     s.fy.data(),
+          s.torque.data(), slot_props_.inv_mass.data(), slot_props_.inv_inertia.data()};
+}
+
 void Simulation::finish_step() {
   view_fresh_ = false;
   ++state_.step;
@@ -201,17 +208,7 @@ void Simulation::finish_step() {
 template <bool kClampAttraction, bool kBottomFriction, bool kPredict>
 void Simulation::run_fast(std::uint64_t steps) {
   DiskState& s = state_.disks;
-  const stages::DiskArrays arrays{s.x.data(),
-                                  s.y.data(),
-                                  s.vx.data(),
-                                  s.vy.data(),
-                                  s.angle.data(),
-                                  s.spin.data(),
-                                  s.fx.data(),
-                                  s.fy.data(),
-                                  s.torque.data(),
-                                  slot_props_.inv_mass.data(),
-                                  slot_props_.inv_inertia.data()};
+  const stages::DiskArrays arrays = disk_arrays();
   const double dt = model_.dt_s;
   const double limit2 = 0.25 * model_.skin_m * model_.skin_m;
   const std::uint64_t first = state_.step;
@@ -379,10 +376,7 @@ void Simulation::step_gear() {
     list_.build(slot_props_, s);
     reset_sums();
   }
-  if (model_.contact.clamp_attraction)
-    pair_pass_best<true>(model_.contact, hot_.data(), list_, 0, list_.pair_count(), sums_.terms());
-  else
-    pair_pass_best<false>(model_.contact, hot_.data(), list_, 0, list_.pair_count(), sums_.terms());
+  pair_pass_all(model_.contact, hot_.data(), list_, sums_.terms());
   constexpr double kC0 = 3.0 / 16.0, kC1 = 251.0 / 360.0, kC3 = 11.0 / 18.0, kC4 = 1.0 / 6.0,
                    kC5 = 1.0 / 60.0;
   for (const std::uint32_t d : mobile_slots_) {

@@ -13,6 +13,7 @@
 
 #include "disk_order.hpp"
 #include "force_kernel.hpp"
+#include "integrator_stages.hpp"
 #include "forces.hpp"
 #include "model.hpp"
 #include "neighbour_list.hpp"
@@ -93,6 +94,7 @@ class Simulation {
   void move_walls();
   bool move_wall_disks(std::uint64_t next_step);
   void finish_step();
+  stages::DiskArrays disk_arrays();  // the step's per-disk arrays, by slot
   void renumber_in_space();
   void restore_id_order();
   void renumber_slots(const std::vector<std::uint32_t>& from);

@@ -30,24 +30,14 @@ double fastest_us(int reps, F&& stage) {
 Simulation::StageTimes Simulation::time_stages(int reps) const {
   Simulation sim = *this;
   sim.advance(1);  // the hot lines, the list and the table as a step leaves them
-  DiskState& s = sim.state_.disks;
-  const stages::DiskArrays arrays{s.x.data(),      s.y.data(),      s.vx.data(),
-                                  s.vy.data(),     s.angle.data(),  s.spin.data(),
-                                  s.fx.data(),     s.fy.data(),     s.torque.data(),
-                                  sim.slot_props_.inv_mass.data(),
-                                  sim.slot_props_.inv_inertia.data()};
+  const stages::DiskArrays arrays = sim.disk_arrays();
   const std::size_t n = sim.mobile_slots_.empty() ? 0 : sim.mobile_slots_.back() + 1;
   const double dt = model_.dt_s, limit2 = 0.25 * model_.skin_m * model_.skin_m;
   HotDisk* hot = sim.hot_.data();
   const NeighbourList& list = sim.list_;
   StageTimes t;
   // The pair pass leaves the table as it found it: the same positions give the same terms.
-  t.pair_pass_us = fastest_us(reps, [&] {
-    if (model_.contact.clamp_attraction)
-      pair_pass_best<true>(model_.contact, hot, list, 0, list.pair_count(), sim.sums_.terms());
-    else
-      pair_pass_best<false>(model_.contact, hot, list, 0, list.pair_count(), sim.sums_.terms());
-  });
+  t.pair_pass_us = fastest_us(reps, [&] { pair_pass_all(model_.contact, hot, list, sim.sums_.terms()); });
   // The next two change velocities and positions by a step's worth each time: the same work.
   t.gather_kick_us = fastest_us(reps, [&] {
     if (model_.bottom.enabled())
