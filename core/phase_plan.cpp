@@ -13,8 +13,13 @@ PhasePlan couette_plan(const CouetteProtocol& c, double ring_radius_m, double dt
   const std::uint64_t compress_steps = steps_for(c.compress_duration_s, dt_s);
   PhasePlan plan;
   plan.push_back({"prepare", 0, c.compress_omega_rad_s, false, 0.0, 0});
-  plan.push_back(
-      {"compress", compress_steps, c.compress_omega_rad_s, true, ring_radius_m, compress_steps});
+  std::uint64_t start = 0;
+  if (c.approach_radius_m > 0.0) {
+    start = steps_for(c.approach_duration_s, dt_s);
+    plan.push_back({"approach", start, c.compress_omega_rad_s, true, c.approach_radius_m, start});
+  }
+  plan.push_back({"compress", start + compress_steps, c.compress_omega_rad_s, true, ring_radius_m,
+                  compress_steps});
   plan.push_back({"shear", kOpenEnded, c.shear_omega_rad_s, false, 0.0, 0});
   return plan;
 }

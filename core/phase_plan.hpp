@@ -28,14 +28,20 @@ inline constexpr std::uint64_t kOpenEnded = ~std::uint64_t{0};
 struct CouetteProtocol {
   double compress_omega_rad_s = 0.1;
   double compress_duration_s = 2.0;
+  // Optional: before the compression, an "approach" in which the ring closes from
+  // R_prepare to approach_radius_m in approach_duration_s (0: none, as the paper): a large
+  // cell's dilute start then costs less time, while the dense end still closes at the
+  // paper's speed.
+  double approach_radius_m = 0.0;
+  double approach_duration_s = 0.0;
   double shear_omega_rad_s = 0.1;
   double until_s = 360.0;
 };
 
 std::uint64_t steps_for(double time_s, double dt_s);
 
-// prepare (ends at step 0), compress (ring to R_o), shear (open-ended). A run stops at
-// `until`, also when that falls inside compression.
+// prepare (ends at step 0), [approach (ring to the approach radius),] compress (ring to
+// R_o), shear (open-ended). A run stops at `until`, also when that falls inside compression.
 PhasePlan couette_plan(const CouetteProtocol& protocol, double ring_radius_m, double dt_s);
 PhasePlan particles_plan();
 

@@ -76,6 +76,11 @@ const std::vector<KeySpec>& config_schema() {
        "wheel rate while the ring is compressed"},
       {"compress.duration", 'r', "2.0", "s", "positive", "couette",
        "time over which the ring shrinks to R_o"},
+      {"compress.approach_radius", 'r', "0", "m", "non-negative", "couette",
+       "0: none; else the ring first closes from walls.prepare_radius to this radius in "
+       "compress.approach_duration (a large cell's dilute start), then to R_o in compress.duration"},
+      {"compress.approach_duration", 'r', "0", "s", "non-negative", "couette",
+       "time of the approach to compress.approach_radius"},
       {"shear.omega", 'r', "0.1", "1/s", "non-negative", "couette",
        "wheel rate Omega of the shear phase"},
       {"shear.until", 'r', "360", "s", "positive", "couette",
@@ -342,6 +347,18 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
     p.wall_spacing_m = real(c, "walls.spacing");
     c.protocol.compress_omega_rad_s = real(c, "compress.omega");
     c.protocol.compress_duration_s = real(c, "compress.duration");
+    c.protocol.approach_radius_m = real(c, "compress.approach_radius");
+    c.protocol.approach_duration_s = real(c, "compress.approach_duration");
+    if (c.protocol.approach_radius_m > 0.0 &&
+        !(p.ring_radius_m < c.protocol.approach_radius_m &&
+          c.protocol.approach_radius_m < p.prepare_radius_m))
+      throw InputError(path +
+                       ": key 'compress.approach_radius' must lie between 'walls.ring_radius' and "
+                       "'walls.prepare_radius' (or be 0: no approach)");
+    if ((c.protocol.approach_radius_m > 0.0) != (c.protocol.approach_duration_s > 0.0))
+      throw InputError(path +
+                       ": keys 'compress.approach_radius' and 'compress.approach_duration' go "
+                       "together: both positive, or both 0 (no approach)");
     c.protocol.shear_omega_rad_s = real(c, "shear.omega");
     c.protocol.until_s = real(c, "shear.until");
     if (p.n_small + p.n_large == 0)

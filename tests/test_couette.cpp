@@ -96,6 +96,55 @@ TEST_CASE("during compression no disk leaves the annulus and overlaps stay small
   CHECK(worst_overlap < 0.03 * d);
 }
 
+TEST_CASE("an approach closes the ring to its radius first, then compression to R_o",
+          "[couette]") {
+  test::TempDir dir;
+  const std::string cfg = dir / "approach.toml";
+  test::write_text(cfg, R"(scene = "couette"
+[disks]
+n_small = 200
+n_large = 30
+[compress]
+approach_radius = 0.3
+approach_duration = 0.05
+duration = 0.05
+[shear]
+until = 0.12
+)");
+  const Config c = load_config(cfg);
+  Scenario sc = build_scenario(c);
+  REQUIRE(sc.plan.size() == 4);
+  CHECK(sc.plan[1].name == "approach");
+  CHECK(sc.plan[2].name == "compress");
+  const std::uint64_t a = steps_for(0.05, c.model.dt_s);
+  CHECK(sc.plan[1].end_step == a);
+  CHECK(sc.plan[2].end_step == a + steps_for(0.05, c.model.dt_s));
+  Simulation& sim = sc.sim;
+  enter_phase(sim, 0, sc.plan[0]);
+  run_plan(sim, sc.plan, a / 2);
+  // Halfway through the approach the ring is halfway from R_prepare to its radius, and
+  // moves at the approach's speed.
+  const double r_prepare = c.couette.prepare_radius_m, r_o = c.couette.ring_radius_m;
+  CHECK(sim.state().walls.ring_radius_m ==
+        Approx(r_prepare + (0.3 - r_prepare) * static_cast<double>(a / 2) / static_cast<double>(a)));
+  CHECK(sim.state().walls.ring_velocity_m_s ==
+        Approx((0.3 - r_prepare) / (static_cast<double>(a) * c.model.dt_s)));
+  run_plan(sim, sc.plan, a + 1);
+  CHECK(sim.state().phase == 2);
+  CHECK(sim.state().walls.ring_velocity_m_s ==
+        Approx((r_o - 0.3) / (static_cast<double>(sc.plan[2].end_step - a) * c.model.dt_s)));
+  run_plan(sim, sc.plan, sc.plan[2].end_step + 1);
+  CHECK(sim.state().phase == 3);
+  CHECK(sim.state().walls.ring_radius_m == r_o);
+  CHECK(sim.state().walls.ring_velocity_m_s == 0.0);
+  // Without the approach keys the plan is the paper's three phases.
+  const Config plain = load_config(test::source_path("configs/paper/nu0804.toml"));
+  const PhasePlan p = couette_plan(plain.protocol, plain.couette.ring_radius_m, plain.model.dt_s);
+  REQUIRE(p.size() == 3);
+  CHECK(p[1].name == "compress");
+  CHECK(p[1].end_step == steps_for(2.0, plain.model.dt_s));
+}
+
 TEST_CASE("a disk pressed onto the turning wheel is dragged in the wheel's direction",
           "[couette]") {
   // One small disk in an annulus one disk wide, squeezed by 0.2 mm between the wheel's
