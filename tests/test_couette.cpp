@@ -25,6 +25,13 @@ const Row kTable[] = {{"nu0789", 0.789}, {"nu0791", 0.791},  {"nu0793", 0.793}, 
                       {"nu0809", 0.809}, {"nu0810", 0.810},  {"nu0811", 0.811},  {"nu0819", 0.819},
                       {"nu0828", 0.828}};
 
+// A config from TOML text, through a file in `dir`.
+Config config_from_text(const test::TempDir& dir, const char* toml) {
+  const std::string cfg = dir / "scene.toml";
+  test::write_text(cfg, toml);
+  return load_config(cfg);
+}
+
 }  // namespace
 
 TEST_CASE("every Table II config reproduces the paper's packing fraction", "[couette]") {
@@ -99,8 +106,7 @@ TEST_CASE("during compression no disk leaves the annulus and overlaps stay small
 TEST_CASE("an approach closes the ring to its radius first, then compression to R_o",
           "[couette]") {
   test::TempDir dir;
-  const std::string cfg = dir / "approach.toml";
-  test::write_text(cfg, R"(scene = "couette"
+  const Config c = config_from_text(dir, R"(scene = "couette"
 [disks]
 n_small = 200
 n_large = 30
@@ -111,7 +117,6 @@ duration = 0.05
 [shear]
 until = 0.12
 )");
-  const Config c = load_config(cfg);
   Scenario sc = build_scenario(c);
   REQUIRE(sc.plan.size() == 4);
   CHECK(sc.plan[1].name == "approach");
@@ -150,8 +155,7 @@ TEST_CASE("a disk pressed onto the turning wheel is dragged in the wheel's direc
   // One small disk in an annulus one disk wide, squeezed by 0.2 mm between the wheel's
   // and the ring's wall disks once the ring has closed.
   test::TempDir dir;
-  const std::string cfg = dir / "one.toml";
-  test::write_text(cfg, R"(scene = "couette"
+  const Config c = config_from_text(dir, R"(scene = "couette"
 [disks]
 n_small = 1
 n_large = 0
@@ -164,7 +168,6 @@ duration = 0.5
 omega = 0.1
 until = 8.5
 )");
-  const Config c = load_config(cfg);
   Scenario sc = build_scenario(c);
   Simulation& sim = sc.sim;
   enter_phase(sim, 0, sc.plan[0]);
