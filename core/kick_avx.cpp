@@ -4,6 +4,8 @@
 
 #include <immintrin.h>
 
+#include <cstring>
+
 #include "integrator_stages.hpp"
 
 namespace shearcell::stages {
@@ -60,36 +62,42 @@ SHEARCELL_AVX inline void sum_group(const double* __restrict table,
                                  _MM_SHUFFLE(3, 0, 1, 2));
 }
 
+// gather_kick of the four disks d .. d+3, a group of the table.
+template <bool kBottomFriction>
+SHEARCELL_AVX inline void kick_group(const DiskArrays& s, const HotDisk* __restrict hot,
+                                     const double* __restrict table,
+                                     const std::uint32_t* __restrict rows,
+                                     const DiskKind* __restrict kind, __m256d half, std::size_t d) {
+  // DiskKind::free is 0: a lane is free where its kind byte, widened to 64 bits, is 0.
+  std::int32_t kinds;
+  std::memcpy(&kinds, kind + d, sizeof kinds);
+  const __m256d free = _mm256_castsi256_pd(_mm256_cmpeq_epi64(
+      _mm256_cvtepu8_epi64(_mm_cvtsi32_si128(kinds)), _mm256_setzero_si256()));
+  __m256d fx, fy, torque;
+  sum_group(table, rows, d / kSumLanes, fx, fy, torque);
+  if constexpr (kBottomFriction) {  // as drift4 left it in the hot lines
+    __m256d bx, by;
+    load_pairs(hot, d, &HotDisk::bottom_fx, bx, by);
+    fx = _mm256_add_pd(fx, bx);
+    fy = _mm256_add_pd(fy, by);
+  }
+  store_free(s.fx, d, fx, free);
+  store_free(s.fy, d, fy, free);
+  store_free(s.torque, d, torque, free);
+  kick_free(s.vx, s.inv_mass, d, half, fx, free);
+  kick_free(s.vy, s.inv_mass, d, half, fy, free);
+  kick_free(s.spin, s.inv_inertia, d, half, torque, free);
+}
+
 template <bool kBottomFriction>
 SHEARCELL_AVX void kick4(const DiskArrays& s, const HotDisk* __restrict hot,
                          const double* __restrict table, const std::uint32_t* __restrict rows,
                          const DiskKind* __restrict kind, const double* __restrict mass,
                          const BottomFriction& bottom, double dt, std::size_t begin,
                          std::size_t count) {
-  const __m256d half = _mm256_set1_pd(0.5 * dt), zero = _mm256_setzero_pd();
+  const __m256d half = _mm256_set1_pd(0.5 * dt);
   std::size_t q = 0;
-  for (; q + 4 <= count; q += 4) {
-    const std::size_t d = begin + q;
-    // DiskKind::free is 0: a lane is free where its kind, as a double, is 0.
-    const __m256d free = _mm256_cmp_pd(
-        _mm256_set_pd(static_cast<double>(kind[d + 3]), static_cast<double>(kind[d + 2]),
-                      static_cast<double>(kind[d + 1]), static_cast<double>(kind[d])),
-        zero, _CMP_EQ_OQ);
-    __m256d fx, fy, torque;
-    sum_group(table, rows, d / kSumLanes, fx, fy, torque);
-    if constexpr (kBottomFriction) {  // as drift4 left it in the hot lines
-      __m256d bx, by;
-      load_pairs(hot, d, &HotDisk::bottom_fx, bx, by);
-      fx = _mm256_add_pd(fx, bx);
-      fy = _mm256_add_pd(fy, by);
-    }
-    store_free(s.fx, d, fx, free);
-    store_free(s.fy, d, fy, free);
-    store_free(s.torque, d, torque, free);
-    kick_free(s.vx, s.inv_mass, d, half, fx, free);
-    kick_free(s.vy, s.inv_mass, d, half, fy, free);
-    kick_free(s.spin, s.inv_inertia, d, half, torque, free);
-  }
+  for (; q + 4 <= count; q += 4) kick_group<kBottomFriction>(s, hot, table, rows, kind, half, begin + q);
   if (q == count) return;
   // The last 1-3 disks, the scalar way (their group's sums, lane by lane).
   alignas(32) double c_fx[kSumLanes], c_fy[kSumLanes], c_torque[kSumLanes];
@@ -99,81 +107,99 @@ SHEARCELL_AVX void kick4(const DiskArrays& s, const HotDisk* __restrict hot,
                                count - q);
 }
 
-// kick_drift four disks at a time. The lanes' hot lines get x, y, vx, vy by a 4x4
-// transpose and spin one by one.
+// The constants of kick_drift, in registers.
+struct DriftConstants {
+  __m256d half, step, limit, mu_b, g, v_reg, sign;
+};
+
+SHEARCELL_AVX inline DriftConstants drift_constants(double dt, double limit2,
+                                                    const BottomFriction& bottom) {
+  return {_mm256_set1_pd(0.5 * dt),     _mm256_set1_pd(dt),          _mm256_set1_pd(limit2),
+          _mm256_set1_pd(bottom.mu_b),  _mm256_set1_pd(bottom.g_m_s2),
+          _mm256_set1_pd(bottom.v_reg_m_s), _mm256_set1_pd(-0.0)};
+}
+
+// kick_drift of the four disks d .. d+3. The lanes' hot lines get x, y, vx, vy by a 4x4
+// transpose and spin one by one. Returns the lanes that moved more than half the skin.
+template <bool kPredict, bool kBottomFriction>
+SHEARCELL_AVX inline __m256d drift_group(const DiskArrays& s, HotDisk* __restrict hot,
+                                         const double* __restrict anchor_x,
+                                         const double* __restrict anchor_y,
+                                         const DriftConstants& k, const double* __restrict mass,
+                                         std::size_t d) {
+  const __m256d half = k.half, step = k.step;
+  const __m256d ax = _mm256_mul_pd(_mm256_mul_pd(half, _mm256_loadu_pd(s.fx + d)),
+                                   _mm256_loadu_pd(s.inv_mass + d));
+  const __m256d ay = _mm256_mul_pd(_mm256_mul_pd(half, _mm256_loadu_pd(s.fy + d)),
+                                   _mm256_loadu_pd(s.inv_mass + d));
+  const __m256d aw = _mm256_mul_pd(_mm256_mul_pd(half, _mm256_loadu_pd(s.torque + d)),
+                                   _mm256_loadu_pd(s.inv_inertia + d));
+  const __m256d vx = _mm256_add_pd(_mm256_loadu_pd(s.vx + d), ax);
+  const __m256d vy = _mm256_add_pd(_mm256_loadu_pd(s.vy + d), ay);
+  const __m256d w = _mm256_add_pd(_mm256_loadu_pd(s.spin + d), aw);
+  const __m256d x = _mm256_add_pd(_mm256_loadu_pd(s.x + d), _mm256_mul_pd(step, vx));
+  const __m256d y = _mm256_add_pd(_mm256_loadu_pd(s.y + d), _mm256_mul_pd(step, vy));
+  _mm256_storeu_pd(s.vx + d, vx);
+  _mm256_storeu_pd(s.vy + d, vy);
+  _mm256_storeu_pd(s.spin + d, w);
+  _mm256_storeu_pd(s.x + d, x);
+  _mm256_storeu_pd(s.y + d, y);
+  _mm256_storeu_pd(s.angle + d, _mm256_add_pd(_mm256_loadu_pd(s.angle + d), _mm256_mul_pd(step, w)));
+  __m256d r0 = x, r1 = y, r2 = kPredict ? _mm256_add_pd(vx, ax) : vx;
+  __m256d r3 = kPredict ? _mm256_add_pd(vy, ay) : vy;
+  const __m256d ws = kPredict ? _mm256_add_pd(w, aw) : w;
+  // columns (x, y, vx, vy) of four disks in, rows out: the same transpose either way
+  const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
+  const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
+  r0 = _mm256_permute2f128_pd(t0, t2, 0x20);
+  r1 = _mm256_permute2f128_pd(t1, t3, 0x20);
+  r2 = _mm256_permute2f128_pd(t0, t2, 0x31);
+  r3 = _mm256_permute2f128_pd(t1, t3, 0x31);
+  _mm256_store_pd(&hot[d].x, r0);
+  _mm256_store_pd(&hot[d + 1].x, r1);
+  _mm256_store_pd(&hot[d + 2].x, r2);
+  _mm256_store_pd(&hot[d + 3].x, r3);
+  const __m128d w01 = _mm256_castpd256_pd128(ws), w23 = _mm256_extractf128_pd(ws, 1);
+  _mm_storel_pd(&hot[d].spin, w01);
+  _mm_storeh_pd(&hot[d + 1].spin, w01);
+  _mm_storel_pd(&hot[d + 2].spin, w23);
+  _mm_storeh_pd(&hot[d + 3].spin, w23);
+  if constexpr (kBottomFriction) {
+    // bottom_friction_force at the velocity the forces see (vx*, vy*): speed,
+    // scale = mu_b m g / max(speed, v_reg), f = -scale v*.
+    const __m256d vsx = kPredict ? _mm256_add_pd(vx, ax) : vx;
+    const __m256d vsy = kPredict ? _mm256_add_pd(vy, ay) : vy;
+    const __m256d speed =
+        _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(vsx, vsx), _mm256_mul_pd(vsy, vsy)));
+    // std::max(speed, v_reg) is (speed < v_reg) ? v_reg : speed, as is max_pd(v_reg, speed).
+    const __m256d scale =
+        _mm256_div_pd(_mm256_mul_pd(_mm256_mul_pd(k.mu_b, _mm256_loadu_pd(mass + d)), k.g),
+                      _mm256_max_pd(k.v_reg, speed));
+    const __m256d neg_scale = _mm256_xor_pd(scale, k.sign);
+    const __m256d bx = _mm256_mul_pd(neg_scale, vsx), by = _mm256_mul_pd(neg_scale, vsy);
+    const __m256d lo = _mm256_unpacklo_pd(bx, by), hi = _mm256_unpackhi_pd(bx, by);
+    _mm_store_pd(&hot[d].bottom_fx, _mm256_castpd256_pd128(lo));
+    _mm_store_pd(&hot[d + 1].bottom_fx, _mm256_castpd256_pd128(hi));
+    _mm_store_pd(&hot[d + 2].bottom_fx, _mm256_extractf128_pd(lo, 1));
+    _mm_store_pd(&hot[d + 3].bottom_fx, _mm256_extractf128_pd(hi, 1));
+  }
+  const __m256d dx = _mm256_sub_pd(x, _mm256_loadu_pd(anchor_x + d));
+  const __m256d dy = _mm256_sub_pd(y, _mm256_loadu_pd(anchor_y + d));
+  return _mm256_cmp_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)), k.limit,
+                       _CMP_GT_OQ);
+}
+
+// kick_drift of disks [begin, end): four at a time, then the last 0-3 the scalar way.
 template <bool kPredict, bool kBottomFriction>
 SHEARCELL_AVX bool drift4(const DiskArrays& s, HotDisk* __restrict hot,
                           const double* __restrict anchor_x, const double* __restrict anchor_y,
                           double limit2, double dt, std::size_t begin, std::size_t end,
                           const BottomFriction& bottom, const double* __restrict mass) {
-  const __m256d half = _mm256_set1_pd(0.5 * dt), step = _mm256_set1_pd(dt);
-  const __m256d limit = _mm256_set1_pd(limit2);
-  const __m256d mu_b = _mm256_set1_pd(bottom.mu_b), g = _mm256_set1_pd(bottom.g_m_s2);
-  const __m256d v_reg = _mm256_set1_pd(bottom.v_reg_m_s), sign = _mm256_set1_pd(-0.0);
+  const DriftConstants k = drift_constants(dt, limit2, bottom);
   __m256d far = _mm256_setzero_pd();
   std::size_t d = begin;
-  for (; d + 4 <= end; d += 4) {
-    const __m256d ax = _mm256_mul_pd(_mm256_mul_pd(half, _mm256_loadu_pd(s.fx + d)),
-                                     _mm256_loadu_pd(s.inv_mass + d));
-    const __m256d ay = _mm256_mul_pd(_mm256_mul_pd(half, _mm256_loadu_pd(s.fy + d)),
-                                     _mm256_loadu_pd(s.inv_mass + d));
-    const __m256d aw = _mm256_mul_pd(_mm256_mul_pd(half, _mm256_loadu_pd(s.torque + d)),
-                                     _mm256_loadu_pd(s.inv_inertia + d));
-    const __m256d vx = _mm256_add_pd(_mm256_loadu_pd(s.vx + d), ax);
-    const __m256d vy = _mm256_add_pd(_mm256_loadu_pd(s.vy + d), ay);
-    const __m256d w = _mm256_add_pd(_mm256_loadu_pd(s.spin + d), aw);
-    const __m256d x = _mm256_add_pd(_mm256_loadu_pd(s.x + d), _mm256_mul_pd(step, vx));
-    const __m256d y = _mm256_add_pd(_mm256_loadu_pd(s.y + d), _mm256_mul_pd(step, vy));
-    _mm256_storeu_pd(s.vx + d, vx);
-    _mm256_storeu_pd(s.vy + d, vy);
-    _mm256_storeu_pd(s.spin + d, w);
-    _mm256_storeu_pd(s.x + d, x);
-    _mm256_storeu_pd(s.y + d, y);
-    _mm256_storeu_pd(s.angle + d,
-                     _mm256_add_pd(_mm256_loadu_pd(s.angle + d), _mm256_mul_pd(step, w)));
-    __m256d r0 = x, r1 = y, r2 = kPredict ? _mm256_add_pd(vx, ax) : vx;
-    __m256d r3 = kPredict ? _mm256_add_pd(vy, ay) : vy;
-    const __m256d ws = kPredict ? _mm256_add_pd(w, aw) : w;
-    // columns (x, y, vx, vy) of four disks in, rows out: the same transpose either way
-    const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
-    const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
-    r0 = _mm256_permute2f128_pd(t0, t2, 0x20);
-    r1 = _mm256_permute2f128_pd(t1, t3, 0x20);
-    r2 = _mm256_permute2f128_pd(t0, t2, 0x31);
-    r3 = _mm256_permute2f128_pd(t1, t3, 0x31);
-    _mm256_store_pd(&hot[d].x, r0);
-    _mm256_store_pd(&hot[d + 1].x, r1);
-    _mm256_store_pd(&hot[d + 2].x, r2);
-    _mm256_store_pd(&hot[d + 3].x, r3);
-    const __m128d w01 = _mm256_castpd256_pd128(ws), w23 = _mm256_extractf128_pd(ws, 1);
-    _mm_storel_pd(&hot[d].spin, w01);
-    _mm_storeh_pd(&hot[d + 1].spin, w01);
-    _mm_storel_pd(&hot[d + 2].spin, w23);
-    _mm_storeh_pd(&hot[d + 3].spin, w23);
-    if constexpr (kBottomFriction) {
-      // bottom_friction_force at the velocity the forces see (vx*, vy*): speed,
-      // scale = mu_b m g / max(speed, v_reg), f = -scale v*.
-      const __m256d vsx = kPredict ? _mm256_add_pd(vx, ax) : vx;
-      const __m256d vsy = kPredict ? _mm256_add_pd(vy, ay) : vy;
-      const __m256d speed =
-          _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(vsx, vsx), _mm256_mul_pd(vsy, vsy)));
-      // std::max(speed, v_reg) is (speed < v_reg) ? v_reg : speed, as is max_pd(v_reg, speed).
-      const __m256d scale =
-          _mm256_div_pd(_mm256_mul_pd(_mm256_mul_pd(mu_b, _mm256_loadu_pd(mass + d)), g),
-                        _mm256_max_pd(v_reg, speed));
-      const __m256d neg_scale = _mm256_xor_pd(scale, sign);
-      const __m256d bx = _mm256_mul_pd(neg_scale, vsx), by = _mm256_mul_pd(neg_scale, vsy);
-      const __m256d lo = _mm256_unpacklo_pd(bx, by), hi = _mm256_unpackhi_pd(bx, by);
-      _mm_store_pd(&hot[d].bottom_fx, _mm256_castpd256_pd128(lo));
-      _mm_store_pd(&hot[d + 1].bottom_fx, _mm256_castpd256_pd128(hi));
-      _mm_store_pd(&hot[d + 2].bottom_fx, _mm256_extractf128_pd(lo, 1));
-      _mm_store_pd(&hot[d + 3].bottom_fx, _mm256_extractf128_pd(hi, 1));
-    }
-    const __m256d dx = _mm256_sub_pd(x, _mm256_loadu_pd(anchor_x + d));
-    const __m256d dy = _mm256_sub_pd(y, _mm256_loadu_pd(anchor_y + d));
-    far = _mm256_or_pd(far, _mm256_cmp_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)),
-                                          limit, _CMP_GT_OQ));
-  }
+  for (; d + 4 <= end; d += 4)
+    far = _mm256_or_pd(far, drift_group<kPredict, kBottomFriction>(s, hot, anchor_x, anchor_y, k, mass, d));
   const bool moved = _mm256_movemask_pd(far) != 0;
   const bool tail_moved = kick_drift<kPredict>(s, hot, anchor_x, anchor_y, limit2, dt, d, end);
   // The last 0-3 disks' bottom friction too: renumbering may move any disk to a slot the
@@ -183,6 +209,30 @@ SHEARCELL_AVX bool drift4(const DiskArrays& s, HotDisk* __restrict hot,
       bottom_friction_force(bottom, mass[d], hot[d].vx, hot[d].vy, hot[d].bottom_fx,
                             hot[d].bottom_fy);
   return tail_moved || moved;
+}
+
+// gather_kick, then kick_drift, of disks [begin, end) (begin: a group's first slot), a
+// group at a time; the last 1-3 disks the range stages' way.
+template <bool kPredict, bool kBottomFriction>
+SHEARCELL_AVX bool finish4(const DiskArrays& s, HotDisk* __restrict hot, const FinishInputs& in,
+                           std::size_t begin, std::size_t end) {
+  const __m256d half = _mm256_set1_pd(0.5 * in.dt);
+  const BottomFriction bottom = in.bottom ? *in.bottom : BottomFriction{};
+  const DriftConstants k = drift_constants(in.dt, in.limit2, bottom);
+  __m256d far = _mm256_setzero_pd();
+  std::size_t d = begin;
+  for (; d + kSumLanes <= end; d += kSumLanes) {
+    kick_group<kBottomFriction>(s, hot, in.table, in.rows, in.kind, half, d);
+    far = _mm256_or_pd(far, drift_group<kPredict, kBottomFriction>(s, hot, in.anchor_x, in.anchor_y,
+                                                                  k, in.mass, d));
+  }
+  bool tail_moved = false;
+  if (d < end) {
+    kick4<kBottomFriction>(s, hot, in.table, in.rows, in.kind, in.mass, bottom, in.dt, d, end - d);
+    tail_moved = drift4<kPredict, kBottomFriction>(s, hot, in.anchor_x, in.anchor_y, in.limit2,
+                                                   in.dt, d, end, bottom, in.mass);
+  }
+  return tail_moved || _mm256_movemask_pd(far) != 0;
 }
 
 }  // namespace
@@ -219,5 +269,17 @@ template void gather_kick_avx<true>(const DiskArrays&, const HotDisk*, const dou
 template void gather_kick_avx<false>(const DiskArrays&, const HotDisk*, const double*,
                                      const std::uint32_t*, const DiskKind*, const double*,
                                      const BottomFriction&, double, std::size_t, std::size_t);
+
+template <bool kPredict>
+bool finish_avx(const DiskArrays& s, HotDisk* hot, const FinishInputs& in, std::size_t begin,
+                std::size_t end) {
+  if (in.bottom == nullptr) return finish4<kPredict, false>(s, hot, in, begin, end);
+  return finish4<kPredict, true>(s, hot, in, begin, end);
+}
+
+template bool finish_avx<true>(const DiskArrays&, HotDisk*, const FinishInputs&, std::size_t,
+                               std::size_t);
+template bool finish_avx<false>(const DiskArrays&, HotDisk*, const FinishInputs&, std::size_t,
+                                std::size_t);
 
 }  // namespace shearcell::stages

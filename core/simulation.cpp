@@ -16,7 +16,12 @@ constexpr std::size_t kFlagStride = 64;
 // Steps between rebalancings of the threads' shares (thread_shares.hpp).
 constexpr std::uint64_t kRebalanceEvery = 128;
 
+// Free disks from which the step finishes each disk in one pass (set_one_pass_from).
+std::size_t one_pass_from = kOnePassFrom;
+
 }  // namespace
+
+void set_one_pass_from(std::size_t free_disks) { one_pass_from = free_disks; }
 
 Simulation::Simulation(Model model, DiskProperties props, WallGeometry walls, State state)
     : model_(model),
@@ -216,6 +221,8 @@ void Simulation::run_fast(std::uint64_t steps) {
   const BottomFriction* bottom = kBottomFriction ? &model_.bottom : nullptr;
   const double* mass = slot_props_.mass_kg.data();
   moved_.assign(static_cast<std::size_t>(omp_get_max_threads()) * kFlagStride, 0);
+  // A large cell's arrays do not stay in cache from the gather to the drift: one pass.
+  const bool one_pass = mobile_slots_.size() >= one_pass_from;
 
 #pragma omp parallel
   {
@@ -291,14 +298,22 @@ void Simulation::run_fast(std::uint64_t steps) {
       shares_.add_busy(ThreadShares::pairs, tid, now_us() - busy_from);
 #pragma omp barrier
       busy_from = now_us();
-      stages::gather_kick<kBottomFriction>(arrays, hot, sums_.values(), list_.sum_rows().data(),
-                                           slot_props_.kind.data(), slot_props_.mass_kg.data(),
-                                           model_.bottom, dt, d0, d1);
-      if (k + 1 == steps) break;
-      // The start of step k + 1.
+      const bool last = k + 1 == steps;
+      // The end of step k: gather and second kick; unless it is the last, the start of step
+      // k + 1 (walls, first kick and drift), in one pass over the disks for a large cell.
+      if (!one_pass || last)
+        stages::gather_kick<kBottomFriction>(arrays, hot, sums_.values(), list_.sum_rows().data(),
+                                             slot_props_.kind.data(), mass, model_.bottom, dt, d0, d1);
+      if (last) break;
       moved = walls && move_wall_disks(first + k + 2);
-      moved |= stages::kick_drift_best<kPredict>(arrays, hot, list_.anchor_x(), list_.anchor_y(),
-                                                 limit2, dt, d0, d1, bottom, mass);
+      if (one_pass)
+        moved |= stages::finish<kPredict>(arrays, hot,
+                                          {sums_.values(), list_.sum_rows().data(), slot_props_.kind.data(),
+                                           mass, bottom, list_.anchor_x(), list_.anchor_y(), limit2, dt},
+                                          d0, d1);
+      else
+        moved |= stages::kick_drift_best<kPredict>(arrays, hot, list_.anchor_x(), list_.anchor_y(),
+                                                   limit2, dt, d0, d1, bottom, mass);
     }
   }
   state_.step = first + steps - 1;

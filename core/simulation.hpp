@@ -23,6 +23,14 @@
 
 namespace shearcell {
 
+// From how many free disks the step ends each disk's step and starts its next in one pass
+// over the disks (stages::finish) instead of two (gather_kick, then kick_drift): the same
+// bits either way. Measured in-process on this project's 2-core VM (2 MB L2 per core), 1
+// thread: 1.02x the two passes' time at 3k disks, 0.92-0.94x at 30k, 0.88x at 300k.
+// set_one_pass_from: for tests (0: always one pass), from one thread between steps.
+inline constexpr std::size_t kOnePassFrom = 10000;
+void set_one_pass_from(std::size_t free_disks);
+
 class Simulation {
  public:
   Simulation(Model model, DiskProperties props, WallGeometry walls, State state);

@@ -157,6 +157,45 @@ TEST_CASE("renumbering the disks' slots in space at rebuilds changes no bit", "[
   omp_set_num_threads(2);
 }
 
+TEST_CASE("the one pass of a large cell's step gives the two passes' bits", "[forces]") {
+  // Forced on for small scenes: the Couette cell (walls, bottom friction) and the
+  // particles scene (fixed disks among free ones; its last group of four is not full), on
+  // 1 and 3 threads, AVX and scalar kernels.
+  const Config c =
+      load_config(test::source_path("tests/data/small_cell.toml"), {"shear.until=1.2"});
+  std::vector<DiskRecord> disks;
+  std::uint64_t rng = 13;
+  for (long long id = 0; id < 151; ++id)
+    disks.push_back({id, 0.1 * uniform01(rng), 0.1 * uniform01(rng), uniform01(rng) - 0.5,
+                     uniform01(rng) - 0.5, 10 * (uniform01(rng) - 0.5), id % 3 ? 7.42e-3 : 8.99e-3,
+                     id % 3 ? 0.275e-3 : 0.49e-3, id % 17 == 0});
+  Model model;
+  model.dt_s = 4e-5;
+  model.skin_m = 1e-3;
+  for (const bool scalar : {false, true})
+    for (const int threads : {1, 3}) {
+      use_scalar_kernels(scalar);
+      omp_set_num_threads(threads);
+      std::uint64_t couette[2], particles[2];
+      for (const bool one_pass : {false, true}) {
+        set_one_pass_from(one_pass ? 0 : kOnePassFrom);
+        Scenario sc = build_scenario(c);
+        enter_phase(sc.sim, 0, sc.plan[0]);
+        run_plan(sc.sim, sc.plan, steps_for(1.2, c.model.dt_s));
+        couette[one_pass] = state_hash(sc.sim.state(), sc.sim.properties());
+        Simulation p = build_particles(disks, model);
+        p.advance(2000);
+        particles[one_pass] = state_hash(p.state(), p.properties());
+      }
+      set_one_pass_from(kOnePassFrom);
+      INFO((scalar ? "scalar" : "AVX") << " kernels, " << threads << " threads");
+      CHECK(couette[0] == couette[1]);
+      CHECK(particles[0] == particles[1]);
+    }
+  use_scalar_kernels(false);
+  omp_set_num_threads(2);
+}
+
 TEST_CASE("1, 2, 3 and 4 threads give the same bits", "[forces]") {
   const Config c =
       load_config(test::source_path("tests/data/small_cell.toml"), {"shear.until=1.2"});
