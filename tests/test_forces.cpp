@@ -2,6 +2,7 @@
 #include <omp.h>
 
 #include <catch2/catch.hpp>
+#include <utility>
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -35,6 +36,28 @@ void require_kernels_agree(const Simulation& sim) {
   CHECK(same_bits(fast.fx, ref.fx));
   CHECK(same_bits(fast.fy, ref.fy));
   CHECK(same_bits(fast.torque, ref.torque));
+}
+
+// The state hashes of the two scenes the kernel tests run: the Couette cell (walls, bottom
+// friction) to t = 1.2 s, and a particles scene of n random disks (every 17th fixed) for
+// 2,000 steps.
+std::pair<std::uint64_t, std::uint64_t> scene_hashes(long long n, std::uint64_t rng) {
+  const Config c =
+      load_config(test::source_path("tests/data/small_cell.toml"), {"shear.until=1.2"});
+  Scenario sc = build_scenario(c);
+  enter_phase(sc.sim, 0, sc.plan[0]);
+  run_plan(sc.sim, sc.plan, steps_for(1.2, c.model.dt_s));
+  std::vector<DiskRecord> disks;
+  for (long long id = 0; id < n; ++id)
+    disks.push_back({id, 0.1 * uniform01(rng), 0.1 * uniform01(rng), uniform01(rng) - 0.5,
+                     uniform01(rng) - 0.5, 10 * (uniform01(rng) - 0.5), id % 3 ? 7.42e-3 : 8.99e-3,
+                     id % 3 ? 0.275e-3 : 0.49e-3, id % 17 == 0});
+  Model model;
+  model.dt_s = 4e-5;
+  model.skin_m = 1e-3;
+  Simulation p = build_particles(disks, model);
+  p.advance(2000);
+  return {state_hash(sc.sim.state(), sc.sim.properties()), state_hash(p.state(), p.properties())};
 }
 
 }  // namespace
@@ -79,34 +102,17 @@ TEST_CASE("stepping with the fast kernel and with the reference loop gives the s
 
 TEST_CASE("the scalar kernels of a processor without AVX2 give the AVX kernels' bits",
           "[forces]") {
-  // The Couette cell (walls, bottom friction) and the particles scene (fixed disks among
-  // free ones): every stage of the step, AVX and scalar, on 2 threads.
-  const Config c =
-      load_config(test::source_path("tests/data/small_cell.toml"), {"shear.until=1.2"});
-  std::vector<DiskRecord> disks;
-  std::uint64_t rng = 11;
-  for (long long id = 0; id < 150; ++id)
-    disks.push_back({id, 0.1 * uniform01(rng), 0.1 * uniform01(rng), uniform01(rng) - 0.5,
-                     uniform01(rng) - 0.5, 10 * (uniform01(rng) - 0.5), id % 3 ? 7.42e-3 : 8.99e-3,
-                     id % 3 ? 0.275e-3 : 0.49e-3, id % 17 == 0});
-  Model model;
-  model.dt_s = 4e-5;
-  model.skin_m = 1e-3;
-  std::uint64_t couette[2], particles[2];
+  // The Couette cell and the particles scene (fixed disks among free ones): every stage of
+  // the step, AVX and scalar, on 2 threads.
+  std::pair<std::uint64_t, std::uint64_t> hashes[2];
   for (const bool scalar : {false, true}) {
     use_scalar_kernels(scalar);
     CHECK(cpu_has_avx2() != scalar);  // this machine has AVX2
-    Scenario sc = build_scenario(c);
-    enter_phase(sc.sim, 0, sc.plan[0]);
-    run_plan(sc.sim, sc.plan, steps_for(1.2, c.model.dt_s));
-    couette[scalar] = state_hash(sc.sim.state(), sc.sim.properties());
-    Simulation p = build_particles(disks, model);
-    p.advance(2000);
-    particles[scalar] = state_hash(p.state(), p.properties());
+    hashes[scalar] = scene_hashes(150, 11);
   }
   use_scalar_kernels(false);
-  CHECK(couette[0] == couette[1]);
-  CHECK(particles[0] == particles[1]);
+  CHECK(hashes[0].first == hashes[1].first);
+  CHECK(hashes[0].second == hashes[1].second);
 }
 
 TEST_CASE("a term that is off costs nothing and changes nothing: bottom friction with mu_b = 0",
@@ -158,39 +164,21 @@ TEST_CASE("renumbering the disks' slots in space at rebuilds changes no bit", "[
 }
 
 TEST_CASE("the one pass of a large cell's step gives the two passes' bits", "[forces]") {
-  // Forced on for small scenes: the Couette cell (walls, bottom friction) and the
-  // particles scene (fixed disks among free ones; its last group of four is not full), on
-  // 1 and 3 threads, AVX and scalar kernels.
-  const Config c =
-      load_config(test::source_path("tests/data/small_cell.toml"), {"shear.until=1.2"});
-  std::vector<DiskRecord> disks;
-  std::uint64_t rng = 13;
-  for (long long id = 0; id < 151; ++id)
-    disks.push_back({id, 0.1 * uniform01(rng), 0.1 * uniform01(rng), uniform01(rng) - 0.5,
-                     uniform01(rng) - 0.5, 10 * (uniform01(rng) - 0.5), id % 3 ? 7.42e-3 : 8.99e-3,
-                     id % 3 ? 0.275e-3 : 0.49e-3, id % 17 == 0});
-  Model model;
-  model.dt_s = 4e-5;
-  model.skin_m = 1e-3;
+  // Forced on for small scenes: the Couette cell and the particles scene (its last group
+  // of four is not full), on 1 and 3 threads, AVX and scalar kernels.
   for (const bool scalar : {false, true})
     for (const int threads : {1, 3}) {
       use_scalar_kernels(scalar);
       omp_set_num_threads(threads);
-      std::uint64_t couette[2], particles[2];
+      std::pair<std::uint64_t, std::uint64_t> hashes[2];
       for (const bool one_pass : {false, true}) {
         set_one_pass_from(one_pass ? 0 : kOnePassFrom);
-        Scenario sc = build_scenario(c);
-        enter_phase(sc.sim, 0, sc.plan[0]);
-        run_plan(sc.sim, sc.plan, steps_for(1.2, c.model.dt_s));
-        couette[one_pass] = state_hash(sc.sim.state(), sc.sim.properties());
-        Simulation p = build_particles(disks, model);
-        p.advance(2000);
-        particles[one_pass] = state_hash(p.state(), p.properties());
+        hashes[one_pass] = scene_hashes(151, 13);
       }
       set_one_pass_from(kOnePassFrom);
       INFO((scalar ? "scalar" : "AVX") << " kernels, " << threads << " threads");
-      CHECK(couette[0] == couette[1]);
-      CHECK(particles[0] == particles[1]);
+      CHECK(hashes[0].first == hashes[1].first);
+      CHECK(hashes[0].second == hashes[1].second);
     }
   use_scalar_kernels(false);
   omp_set_num_threads(2);
