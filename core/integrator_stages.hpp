@@ -141,14 +141,14 @@ inline void gather_kick(const DiskArrays& s, const HotDisk* __restrict hot,
   }
 }
 
-// What finish() reads besides the disk arrays: the step's sum table, kinds, masses,
-// bottom friction (null when the step adds none), the list's anchors, the skin's limit, dt.
+// What finish() reads besides the disk arrays: the step's sum table, kinds, masses, bottom
+// friction (added when kBottomFriction), the list's anchors, the skin's limit, dt.
 struct FinishInputs {
   const double* table;
   const std::uint32_t* rows;
   const DiskKind* kind;
   const double* mass;
-  const BottomFriction* bottom;
+  const BottomFriction& bottom;
   const double* anchor_x;
   const double* anchor_y;
   double limit2;
@@ -159,19 +159,16 @@ struct FinishInputs {
 // first slot) in one pass: a group at a time in AVX registers (kick_avx.cpp), disk by disk
 // what the two range stages do, so the same bits. Returns whether some disk moved more
 // than half the skin.
-template <bool kPredict>
+template <bool kPredict, bool kBottomFriction>
 bool finish_avx(const DiskArrays& s, HotDisk* hot, const FinishInputs& in, std::size_t begin,
                 std::size_t end);
 
-template <bool kPredict>
+template <bool kPredict, bool kBottomFriction>
 inline bool finish(const DiskArrays& s, HotDisk* hot, const FinishInputs& in, std::size_t begin,
                    std::size_t end) {
-  if (cpu_has_avx2()) return finish_avx<kPredict>(s, hot, in, begin, end);
-  const BottomFriction none{};
-  if (in.bottom)
-    gather_kick<true>(s, hot, in.table, in.rows, in.kind, in.mass, *in.bottom, in.dt, begin, end);
-  else
-    gather_kick<false>(s, hot, in.table, in.rows, in.kind, in.mass, none, in.dt, begin, end);
+  if (cpu_has_avx2()) return finish_avx<kPredict, kBottomFriction>(s, hot, in, begin, end);
+  gather_kick<kBottomFriction>(s, hot, in.table, in.rows, in.kind, in.mass, in.bottom, in.dt, begin,
+                               end);
   return kick_drift<kPredict>(s, hot, in.anchor_x, in.anchor_y, in.limit2, in.dt, begin, end);
 }
 

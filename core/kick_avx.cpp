@@ -217,7 +217,7 @@ template <bool kPredict, bool kBottomFriction>
 SHEARCELL_AVX bool finish4(const DiskArrays& s, HotDisk* __restrict hot, const FinishInputs& in,
                            std::size_t begin, std::size_t end) {
   const __m256d half = _mm256_set1_pd(0.5 * in.dt);
-  const BottomFriction bottom = in.bottom ? *in.bottom : BottomFriction{};
+  const BottomFriction& bottom = in.bottom;
   const DriftConstants k = drift_constants(in.dt, in.limit2, bottom);
   __m256d far = _mm256_setzero_pd();
   std::size_t d = begin;
@@ -270,16 +270,19 @@ template void gather_kick_avx<false>(const DiskArrays&, const HotDisk*, const do
                                      const std::uint32_t*, const DiskKind*, const double*,
                                      const BottomFriction&, double, std::size_t, std::size_t);
 
-template <bool kPredict>
+template <bool kPredict, bool kBottomFriction>
 bool finish_avx(const DiskArrays& s, HotDisk* hot, const FinishInputs& in, std::size_t begin,
                 std::size_t end) {
-  if (in.bottom == nullptr) return finish4<kPredict, false>(s, hot, in, begin, end);
-  return finish4<kPredict, true>(s, hot, in, begin, end);
+  return finish4<kPredict, kBottomFriction>(s, hot, in, begin, end);
 }
 
-template bool finish_avx<true>(const DiskArrays&, HotDisk*, const FinishInputs&, std::size_t,
-                               std::size_t);
-template bool finish_avx<false>(const DiskArrays&, HotDisk*, const FinishInputs&, std::size_t,
-                                std::size_t);
+#define SHEARCELL_FINISH(P, B)                                                             \
+  template bool finish_avx<P, B>(const DiskArrays&, HotDisk*, const FinishInputs&, std::size_t, \
+                                 std::size_t);
+SHEARCELL_FINISH(true, true)
+SHEARCELL_FINISH(true, false)
+SHEARCELL_FINISH(false, true)
+SHEARCELL_FINISH(false, false)
+#undef SHEARCELL_FINISH
 
 }  // namespace shearcell::stages

@@ -307,10 +307,11 @@ void Simulation::run_fast(std::uint64_t steps) {
       if (last) break;
       moved = walls && move_wall_disks(first + k + 2);
       if (one_pass)
-        moved |= stages::finish<kPredict>(arrays, hot,
-                                          {sums_.values(), list_.sum_rows().data(), slot_props_.kind.data(),
-                                           mass, bottom, list_.anchor_x(), list_.anchor_y(), limit2, dt},
-                                          d0, d1);
+        moved |= stages::finish<kPredict, kBottomFriction>(
+            arrays, hot,
+            {sums_.values(), list_.sum_rows().data(), slot_props_.kind.data(), mass, model_.bottom,
+             list_.anchor_x(), list_.anchor_y(), limit2, dt},
+            d0, d1);
       else
         moved |= stages::kick_drift_best<kPredict>(arrays, hot, list_.anchor_x(), list_.anchor_y(),
                                                    limit2, dt, d0, d1, bottom, mass);
