@@ -9,6 +9,7 @@ add_library(shearcell_core
   neighbour_list.cpp
   kick_avx.cpp
   pair_pass_avx.cpp
+  pair_pass_avx512.cpp
   separation_growth.cpp
   shear_band.cpp
   particles_scene.cpp

@@ -67,17 +67,26 @@ inline void pair_pass(const ContactLaw& law, const HotDisk* __restrict hot,
   }
 }
 
-// The same pass four pairs at a time with AVX, bit-identical (pair_pass_avx.cpp).
-// cpu_has_avx2() says whether the AVX kernels run: the processor has AVX2 (the gather's
-// de-interleave needs it), and use_scalar_kernels(true) has not turned them off (tests:
-// the scalar loops a processor without AVX2 runs must give the same bits; call it between
-// steps, from one thread).
-bool cpu_has_avx2();
-void use_scalar_kernels(bool on);
+// The same pass four pairs at a time with AVX2, and eight at a time with AVX-512,
+// bit-identical (pair_pass_avx.cpp, pair_pass_avx512.cpp). The kernels that run are the
+// widest this processor has, at most the set limit_kernels() allows (tests: the narrower
+// kernels another processor runs must give the same bits; call it between steps, from
+// one thread). cpu_has_avx2(): the AVX2 kernels (or wider) run; the gather's
+// de-interleave needs AVX2. cpu_has_avx512(): the AVX-512 pair pass runs (AVX-512 F and
+// DQ, with the operating system saving the registers).
+enum class Kernels { scalar, avx2, avx512 };
+void limit_kernels(Kernels widest);
+Kernels kernels();
+inline bool cpu_has_avx2() { return kernels() >= Kernels::avx2; }
+inline bool cpu_has_avx512() { return kernels() >= Kernels::avx512; }
 template <bool kClampAttraction>
 void pair_pass_avx(const ContactLaw& law, const HotDisk* hot, const std::uint32_t* pi,
                    const std::uint32_t* pj, const std::uint32_t* at, std::size_t begin,
                    std::size_t end, SumTerms out);
+template <bool kClampAttraction>
+void pair_pass_avx512(const ContactLaw& law, const HotDisk* hot, const std::uint32_t* pi,
+                      const std::uint32_t* pj, const std::uint32_t* at, std::size_t begin,
+                      std::size_t end, SumTerms out);
 
 // The fastest pass this processor runs, over the list's pairs [begin, end).
 template <bool kClampAttraction>
@@ -85,10 +94,11 @@ inline void pair_pass_best(const ContactLaw& law, const HotDisk* hot, const Neig
                            std::size_t begin, std::size_t end, SumTerms out) {
   const std::uint32_t *pi = list.pair_i().data(), *pj = list.pair_j().data();
   const std::uint32_t* at = list.sum_at().data();
-  if (cpu_has_avx2())
-    pair_pass_avx<kClampAttraction>(law, hot, pi, pj, at, begin, end, out);
-  else
-    pair_pass<kClampAttraction>(law, hot, pi, pj, at, begin, end, out);
+  switch (kernels()) {
+    case Kernels::avx512: return pair_pass_avx512<kClampAttraction>(law, hot, pi, pj, at, begin, end, out);
+    case Kernels::avx2: return pair_pass_avx<kClampAttraction>(law, hot, pi, pj, at, begin, end, out);
+    case Kernels::scalar: return pair_pass<kClampAttraction>(law, hot, pi, pj, at, begin, end, out);
+  }
 }
 
 // The same over all the list's pairs, the attraction clamp as `law` has it, chosen at run

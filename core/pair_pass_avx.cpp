@@ -5,6 +5,7 @@
 
 #include <immintrin.h>
 
+#include <algorithm>
 #include <cstring>
 
 #include "force_kernel.hpp"
@@ -136,15 +137,21 @@ SHEARCELL_AVX void pass(const ContactLaw& law, const HotDisk* __restrict hot,
 }  // namespace
 
 namespace {
-bool scalar_only = false;
+Kernels widest_allowed = Kernels::avx512;
+
+Kernels widest_supported() {
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq")) return Kernels::avx512;
+  if (__builtin_cpu_supports("avx2")) return Kernels::avx2;
+  return Kernels::scalar;
+}
 }  // namespace
 
-bool cpu_has_avx2() {
-  static const bool avx = __builtin_cpu_supports("avx2");
-  return avx && !scalar_only;
+Kernels kernels() {
+  static const Kernels supported = widest_supported();
+  return std::min(supported, widest_allowed);
 }
 
-void use_scalar_kernels(bool on) { scalar_only = on; }
+void limit_kernels(Kernels widest) { widest_allowed = widest; }
 
 template <bool kClampAttraction>
 void pair_pass_avx(const ContactLaw& law, const HotDisk* hot, const std::uint32_t* pi,

@@ -100,19 +100,27 @@ TEST_CASE("stepping with the fast kernel and with the reference loop gives the s
   CHECK(state_hash(fast.state(), fast.properties()) == state_hash(ref.state(), ref.properties()));
 }
 
-TEST_CASE("the scalar kernels of a processor without AVX2 give the AVX kernels' bits",
+TEST_CASE("the kernels of every processor give the same bits: scalar, AVX2, AVX-512",
           "[forces]") {
   // The Couette cell and the particles scene (fixed disks among free ones): every stage of
-  // the step, AVX and scalar, on 2 threads.
-  std::pair<std::uint64_t, std::uint64_t> hashes[2];
-  for (const bool scalar : {false, true}) {
-    use_scalar_kernels(scalar);
-    CHECK(cpu_has_avx2() != scalar);  // this machine has AVX2
-    hashes[scalar] = scene_hashes(150, 11);
+  // the step, on 2 threads, with each kernel set this machine runs.
+  const Kernels sets[] = {Kernels::scalar, Kernels::avx2, Kernels::avx512};
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> hashes;
+  for (const Kernels set : sets) {
+    limit_kernels(set);
+    if (kernels() != set) {
+      WARN("this processor does not run the kernel set " << static_cast<int>(set));
+      continue;
+    }
+    hashes.push_back(scene_hashes(150, 11));
   }
-  use_scalar_kernels(false);
-  CHECK(hashes[0].first == hashes[1].first);
-  CHECK(hashes[0].second == hashes[1].second);
+  limit_kernels(Kernels::avx512);
+  REQUIRE(hashes.size() >= 2);  // scalar and AVX2 at least: every x86-64 machine CI runs on
+  for (std::size_t k = 1; k < hashes.size(); ++k) {
+    INFO("kernel set " << k << " against the scalar kernels");
+    CHECK(hashes[k].first == hashes[0].first);
+    CHECK(hashes[k].second == hashes[0].second);
+  }
 }
 
 TEST_CASE("a term that is off costs nothing and changes nothing: bottom friction with mu_b = 0",
@@ -165,10 +173,10 @@ TEST_CASE("renumbering the disks' slots in space at rebuilds changes no bit", "[
 
 TEST_CASE("the one pass of a large cell's step gives the two passes' bits", "[forces]") {
   // Forced on for small scenes: the Couette cell and the particles scene (its last group
-  // of four is not full), on 1 and 3 threads, AVX and scalar kernels.
+  // of four is not full), on 1 and 3 threads, the widest kernels and the scalar ones.
   for (const bool scalar : {false, true})
     for (const int threads : {1, 3}) {
-      use_scalar_kernels(scalar);
+      limit_kernels(scalar ? Kernels::scalar : Kernels::avx512);
       omp_set_num_threads(threads);
       std::pair<std::uint64_t, std::uint64_t> hashes[2];
       for (const bool one_pass : {false, true}) {
@@ -176,11 +184,11 @@ TEST_CASE("the one pass of a large cell's step gives the two passes' bits", "[fo
         hashes[one_pass] = scene_hashes(151, 13);
       }
       set_one_pass_from(kOnePassFrom);
-      INFO((scalar ? "scalar" : "AVX") << " kernels, " << threads << " threads");
+      INFO((scalar ? "scalar" : "widest") << " kernels, " << threads << " threads");
       CHECK(hashes[0].first == hashes[1].first);
       CHECK(hashes[0].second == hashes[1].second);
     }
-  use_scalar_kernels(false);
+  limit_kernels(Kernels::avx512);
   omp_set_num_threads(2);
 }
 
