@@ -8,6 +8,7 @@ add_library(shearcell_core
   disk_order.cpp
   neighbour_list.cpp
   kick_avx.cpp
+  kick_avx512.cpp
   pair_pass_avx.cpp
   pair_pass_avx512.cpp
   separation_growth.cpp

@@ -69,14 +69,25 @@ bool kick_drift_avx(const DiskArrays& s, HotDisk* hot, const double* anchor_x,
                     const double* anchor_y, double limit2, double dt, std::size_t begin,
                     std::size_t end, const BottomFriction* bottom, const double* mass);
 
+// The same eight disks at a time with AVX-512 (kick_avx512.cpp), bit-identical.
+template <bool kPredict>
+bool kick_drift_avx512(const DiskArrays& s, HotDisk* hot, const double* anchor_x,
+                       const double* anchor_y, double limit2, double dt, std::size_t begin,
+                       std::size_t end, const BottomFriction* bottom, const double* mass);
+
 // `bottom`: null when the step's gather_kick adds no bottom friction; `mass` by slot.
 template <bool kPredict>
 inline bool kick_drift_best(const DiskArrays& s, HotDisk* hot, const double* anchor_x,
                             const double* anchor_y, double limit2, double dt, std::size_t begin,
                             std::size_t end, const BottomFriction* bottom, const double* mass) {
-  return cpu_has_avx2() ? kick_drift_avx<kPredict>(s, hot, anchor_x, anchor_y, limit2, dt, begin,
-                                                   end, bottom, mass)
-                        : kick_drift<kPredict>(s, hot, anchor_x, anchor_y, limit2, dt, begin, end);
+  switch (kernels()) {
+    case Kernels::avx512:
+      return kick_drift_avx512<kPredict>(s, hot, anchor_x, anchor_y, limit2, dt, begin, end, bottom, mass);
+    case Kernels::avx2:
+      return kick_drift_avx<kPredict>(s, hot, anchor_x, anchor_y, limit2, dt, begin, end, bottom, mass);
+    case Kernels::scalar: break;
+  }
+  return kick_drift<kPredict>(s, hot, anchor_x, anchor_y, limit2, dt, begin, end);
 }
 
 // The per-disk end of the step for disks [begin, begin + count), given their contact sums
