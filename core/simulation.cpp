@@ -209,7 +209,8 @@ void Simulation::finish_step() {
 
 // `steps` velocity-Verlet steps in one parallel region. Each thread keeps a range of disks;
 // between the stages that read other threads' disks (the pair pass reads every hot line,
-// the gather every pair) the threads meet at a barrier.
+// the gather every pair) the threads meet at a barrier (meet_, spin_barrier.hpp; the rare
+// rebuilds and rebalancings use OpenMP's).
 template <bool kClampAttraction, bool kBottomFriction, bool kPredict>
 void Simulation::run_fast(std::uint64_t steps) {
   DiskState& s = state_.disks;
@@ -229,7 +230,10 @@ void Simulation::run_fast(std::uint64_t steps) {
     const auto threads = static_cast<std::size_t>(omp_get_num_threads());
     const auto tid = static_cast<std::size_t>(omp_get_thread_num());
 #pragma omp single
-    shares_.resize(threads);  // implicit barrier
+    {
+      shares_.resize(threads);
+      meet_.reset(threads);
+    }  // implicit barrier
     // Disk ranges by the threads' shares of the free disks (the wall disks at the end are
     // placed by the wall stage, not drifted or gathered), each starting at a group of the
     // sum table; taken again after a rebuild renumbered them or the shares changed.
@@ -263,7 +267,7 @@ void Simulation::run_fast(std::uint64_t steps) {
     for (std::uint64_t k = 0; k < steps; ++k) {
       moved_[tid * kFlagStride] = moved ? 1 : 0;
       shares_.add_busy(ThreadShares::disks, tid, now_us() - busy_from);
-#pragma omp barrier
+      meet_.wait(tid);
       if ((first + k) % kRebalanceEvery == 0) {
 #pragma omp single
         shares_.rebalance();  // implicit barrier
@@ -296,7 +300,7 @@ void Simulation::run_fast(std::uint64_t steps) {
       pair_pass_best<kClampAttraction>(model_.contact, hot, list_, pair_bound(tid, np),
                                        pair_bound(tid + 1, np), sums_.terms());
       shares_.add_busy(ThreadShares::pairs, tid, now_us() - busy_from);
-#pragma omp barrier
+      meet_.wait(tid);
       busy_from = now_us();
       const bool last = k + 1 == steps;
       // The end of step k: gather and second kick; unless it is the last, the start of step

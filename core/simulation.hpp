@@ -17,6 +17,7 @@
 #include "forces.hpp"
 #include "model.hpp"
 #include "neighbour_list.hpp"
+#include "spin_barrier.hpp"
 #include "state.hpp"
 #include "thread_shares.hpp"
 #include "walls.hpp"
@@ -127,6 +128,7 @@ class Simulation {
   SumTable sums_;  // of the list (sum_table.hpp)
   std::vector<std::uint8_t> moved_;  // per-thread flags, one cache line apart
   ThreadShares shares_;  // the threads' split of the step's work: speed only, never bits
+  SpinBarrier meet_;     // where the step's threads meet twice per step
   bool reference_ = false;
   // The ring (radius, velocity) whose disks the hot lines and positions hold, once placed
   // by move_wall_disks.
