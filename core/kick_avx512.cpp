@@ -3,6 +3,13 @@
 // four-lane drift (kick_avx.cpp) does, so the same bits. The bottom friction's square root
 // and division, the drift's costliest operations, run for eight disks at once.
 
+// GCC 12's AVX-512 intrinsics (unpack, sqrt, insert, widen) pass an undefined register
+// through, which its -W(maybe-)uninitialized reports in every caller (GCC bug 105593,
+// fixed in GCC 13): a false report from the compiler's own header, silenced in this file.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <immintrin.h>
 
 #include "integrator_stages.hpp"

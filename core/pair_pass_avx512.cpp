@@ -4,6 +4,13 @@
 // (tests/test_forces.cpp). Where the processor divides and takes square roots eight lanes
 // at a time, this pass pays for them half as often per pair.
 
+// GCC 12's AVX-512 intrinsics (unpack, sqrt, insert, widen) pass an undefined register
+// through, which its -W(maybe-)uninitialized reports in every caller (GCC bug 105593,
+// fixed in GCC 13): a false report from the compiler's own header, silenced in this file.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <immintrin.h>
 
 #include <cstring>
