@@ -13,6 +13,11 @@ namespace shearcell {
 namespace {
 
 constexpr std::size_t kFlagStride = 64;
+// The threads' disk ranges start at a multiple of 8 slots: a cache line of each per-disk
+// array of doubles (they start on lines), so that no line is written by two threads and
+// the eight-lane loads and stores never straddle two lines; also a group of the sum table.
+constexpr std::size_t kRangeAlign = 8;
+static_assert(kRangeAlign % kSumLanes == 0);
 // Steps between rebalancings of the threads' shares (thread_shares.hpp).
 constexpr std::uint64_t kRebalanceEvery = 128;
 
@@ -235,14 +240,14 @@ void Simulation::run_fast(std::uint64_t steps) {
       meet_.reset(threads);
     }  // implicit barrier
     // Disk ranges by the threads' shares of the free disks (the wall disks at the end are
-    // placed by the wall stage, not drifted or gathered), each starting at a group of the
-    // sum table; taken again after a rebuild renumbered them or the shares changed.
+    // placed by the wall stage, not drifted or gathered), each starting at a multiple of
+    // kRangeAlign; taken again after a rebuild renumbered them or the shares changed.
     const auto bound = [&](std::size_t t) -> std::size_t {
       const std::size_t m = mobile_slots_.size();
       if (m == 0 || t == 0) return 0;
       if (t == threads) return mobile_slots_[m - 1] + 1;
       const auto k = static_cast<std::size_t>(static_cast<double>(m) * shares_.cut(ThreadShares::disks, t));
-      return mobile_slots_[std::min(k, m - 1)] / kSumLanes * kSumLanes;
+      return mobile_slots_[std::min(k, m - 1)] / kRangeAlign * kRangeAlign;
     };
     const auto pair_bound = [&](std::size_t t, std::size_t np) -> std::size_t {
       if (t == threads) return np;
