@@ -33,8 +33,14 @@ struct SumTerms {
 class SumTable {
  public:
   // All +0.0, no pair live: for a new list of `pairs` pairs and `values` table entries.
+  // Storage grows with room to spare: a rebuild's table is often a few rows larger than
+  // the last one's, and each new allocation of a large cell's table (megabytes) costs
+  // page faults, where reusing it costs only the zeroing.
   void reset(std::size_t values, std::size_t pairs) {
-    value_.assign(values / kLineDoubles + 1, Line{});  // never empty
+    const std::size_t lines = values / kLineDoubles + 1;  // never empty
+    if (lines > value_.capacity()) value_.reserve(lines + lines / 8);
+    value_.assign(lines, Line{});
+    if (pairs > live_.capacity()) live_.reserve(pairs + pairs / 8);
     live_.assign(pairs, 0);
   }
   SumTerms terms() { return {value_.front().v, live_.data()}; }
