@@ -77,6 +77,14 @@ inline void pair_pass(const ContactLaw& law, const HotDisk* __restrict hot,
 enum class Kernels { scalar, avx2, avx512 };
 void limit_kernels(Kernels widest);
 Kernels kernels();
+inline const char* kernels_name(Kernels k) {
+  switch (k) {
+    case Kernels::avx512: return "avx512";
+    case Kernels::avx2: return "avx2";
+    case Kernels::scalar: break;
+  }
+  return "scalar";
+}
 inline bool cpu_has_avx2() { return kernels() >= Kernels::avx2; }
 inline bool cpu_has_avx512() { return kernels() >= Kernels::avx512; }
 template <bool kClampAttraction>

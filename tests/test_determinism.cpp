@@ -211,6 +211,29 @@ TEST_CASE("bench prints its columns, and 1 and 2 threads end in the same state",
   CHECK(hashes[0] == hashes[1]);
 }
 
+TEST_CASE("bench times each kernel set it is asked for, and all end in the same state",
+          "[determinism]") {
+  // Scalar and AVX2 run on every machine CI runs on (AVX-512 where there is one: the
+  // [forces] test holds it to the others).
+  const test::CliResult r = run_process("bench '" + test::source_path("tests/data/small_cell.toml") +
+                                        "' --threads 1 --steps 300 --warmup 0.05 --kernels scalar,avx2");
+  INFO(r.out);
+  REQUIRE(r.status == 0);
+  const std::size_t scalar = r.out.find("# scalar kernels"), avx2 = r.out.find("# avx2 kernels");
+  REQUIRE(scalar != std::string::npos);
+  REQUIRE(avx2 != std::string::npos);
+  CHECK(scalar < avx2);
+  const std::vector<std::string> hashes = bench_hashes(r.out);
+  REQUIRE(hashes.size() == 2);
+  CHECK(hashes[0].size() == 16);
+  CHECK(hashes[0] == hashes[1]);
+  // A set that does not exist: one message naming it, exit status 2.
+  const auto bad = test::run_cli({"bench", test::source_path("tests/data/small_cell.toml"),
+                                  "--steps", "10", "--kernels", "sse"});
+  CHECK(bad.status == 2);
+  CHECK(bad.err.find("'sse' is not a kernel set") != std::string::npos);
+}
+
 TEST_CASE("bench times a run directory from its newest checkpoint", "[determinism]") {
   test::TempDir dir;
   const std::string run = dir / "run";

@@ -56,9 +56,32 @@ Scenario bench_scenario(const BenchOptions& o, Config& config) {
   return restore_scenario(config, c.state, c.props);
 }
 
+// The kernel sets --kernels names, each one this processor runs; the widest when none.
+std::vector<Kernels> kernel_sets(const BenchOptions& o) {
+  limit_kernels(Kernels::avx512);
+  const Kernels widest = kernels();
+  std::vector<Kernels> sets;
+  for (const std::string& name : o.kernels) {
+    Kernels k = Kernels::scalar;
+    if (name == "avx512")
+      k = Kernels::avx512;
+    else if (name == "avx2")
+      k = Kernels::avx2;
+    else if (name != "scalar")
+      throw InputError("--kernels: '" + name + "' is not a kernel set (scalar, avx2, avx512)");
+    if (k > widest)
+      throw InputError("--kernels: this processor does not run the " + name +
+                       " kernels (the widest it runs: " + kernels_name(widest) + ")");
+    sets.push_back(k);
+  }
+  if (sets.empty()) sets.push_back(widest);
+  return sets;
+}
+
 }  // namespace
 
 int run_bench(const BenchOptions& o) {
+  const std::vector<Kernels> sets = kernel_sets(o);
   Config config;
   Scenario sc = bench_scenario(o, config);
 
@@ -70,75 +93,88 @@ int run_bench(const BenchOptions& o) {
   const double omega = sc.sim.state().walls.wheel_omega_rad_s;
   const std::size_t n = sc.sim.properties().size();
   if (!o.json)
-    std::printf("# %s: %zu disks (%zu free), dt = %.6g s, timed from t = %.3g s, %llu timed steps\n",
-                o.config_path.c_str(), n, sc.sim.mobile_ids().size(), config.model.dt_s,
-                sc.sim.state().time_s, o.steps);
+    std::printf(
+        "# %s: %zu disks (%zu free), dt = %.6g s, timed from t = %.3g s, %llu timed steps\n",
+        o.config_path.c_str(), n, sc.sim.mobile_ids().size(), config.model.dt_s,
+        sc.sim.state().time_s, o.steps);
   if (!o.json)
     std::printf("%8s %12s %16s %16s %10s %10s %10s %18s\n", "threads", "us/step",
                 "particle-steps/s", "s/rotation", "rebuilds", "pairs", "contacts", "state_hash");
   double first_us = 0.0;
-  for (const int t : o.threads) {
-    omp_set_num_threads(t);
-    Simulation sim = sc.sim;
-    const std::uint64_t rebuilds0 = sim.neighbours().rebuilds();
-    const auto start = std::chrono::steady_clock::now();
-    sim.advance(o.steps);
-    const double wall =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const double us = 1e6 * wall / static_cast<double>(o.steps);
-    if (first_us == 0.0) first_us = us;
-    const double per_rotation =
-        omega > 0 ? 2 * M_PI / (omega * config.model.dt_s) * wall / static_cast<double>(o.steps)
-                  : 0.0;
-    const auto contacts =
-        contact_stats(sim.properties(), sim.state().disks, sim.listed_pairs()).contacts;
-    const std::string hash = hash_hex(state_hash(sim.state(), sim.properties()));
-    const std::uint64_t rebuilds = sim.neighbours().rebuilds() - rebuilds0;
-    if (o.json) {
-      std::cout << JsonObject()
-                       .add("config", o.config_path)
-                       .add("disks", static_cast<std::uint64_t>(n))
-                       .add("threads", t)
-                       .add("steps", static_cast<std::uint64_t>(o.steps))
-                       .add("us_per_step", us)
-                       .add("particle_steps_per_s", static_cast<double>(n) * 1e6 / us)
-                       .add("s_per_rotation", per_rotation)
-                       .add("neighbour_rebuilds", rebuilds)
-                       .add("listed_pairs",
-                            static_cast<std::uint64_t>(sim.neighbours().pair_count()))
-                       .add("contacts", contacts)
-                       .add("state_hash", hash)
-                       .add("commit", build::commit)
-                       .str()
-                << "\n";
-    } else {
-      std::printf("%8d %12.2f %16.4g %16.1f %10llu %10zu %10llu %18s\n", t, us,
-                  static_cast<double>(n) * 1e6 / us, per_rotation,
-                  static_cast<unsigned long long>(rebuilds), sim.neighbours().pair_count(),
-                  static_cast<unsigned long long>(contacts), hash.c_str());
-    }
-    if (!o.csv_path.empty()) {
-      std::ofstream csv(o.csv_path, std::ios::app);
-      std::string sets_text;
-      for (const std::string& set : o.sets) sets_text += (sets_text.empty() ? "" : ";") + set;
-      csv << build::commit << "," << o.config_path << "," << sets_text << "," << o.warmup_s << ","
-          << n << "," << t << "," << o.steps << "," << us << "," << per_rotation << "," << rebuilds
-          << "," << contacts << "," << hash << "\n";
+  for (const Kernels set : sets) {
+    limit_kernels(set);
+    if (!o.json && (sets.size() > 1 || !o.kernels.empty()))
+      std::printf("# %s kernels\n", kernels_name(set));
+    for (const int t : o.threads) {
+      omp_set_num_threads(t);
+      Simulation sim = sc.sim;
+      const std::uint64_t rebuilds0 = sim.neighbours().rebuilds();
+      const auto start = std::chrono::steady_clock::now();
+      sim.advance(o.steps);
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double us = 1e6 * wall / static_cast<double>(o.steps);
+      if (first_us == 0.0) first_us = us;
+      const double per_rotation =
+          omega > 0 ? 2 * M_PI / (omega * config.model.dt_s) * wall / static_cast<double>(o.steps)
+                    : 0.0;
+      const auto contacts =
+          contact_stats(sim.properties(), sim.state().disks, sim.listed_pairs()).contacts;
+      const std::string hash = hash_hex(state_hash(sim.state(), sim.properties()));
+      const std::uint64_t rebuilds = sim.neighbours().rebuilds() - rebuilds0;
+      if (o.json) {
+        std::cout << JsonObject()
+                         .add("config", o.config_path)
+                         .add("disks", static_cast<std::uint64_t>(n))
+                         .add("threads", t)
+                         .add("steps", static_cast<std::uint64_t>(o.steps))
+                         .add("us_per_step", us)
+                         .add("particle_steps_per_s", static_cast<double>(n) * 1e6 / us)
+                         .add("s_per_rotation", per_rotation)
+                         .add("neighbour_rebuilds", rebuilds)
+                         .add("listed_pairs",
+                              static_cast<std::uint64_t>(sim.neighbours().pair_count()))
+                         .add("contacts", contacts)
+                         .add("state_hash", hash)
+                         .add("kernels", std::string(kernels_name(set)))
+                         .add("commit", build::commit)
+                         .str()
+                  << "\n";
+      } else {
+        std::printf("%8d %12.2f %16.4g %16.1f %10llu %10zu %10llu %18s\n", t, us,
+                    static_cast<double>(n) * 1e6 / us, per_rotation,
+                    static_cast<unsigned long long>(rebuilds), sim.neighbours().pair_count(),
+                    static_cast<unsigned long long>(contacts), hash.c_str());
+      }
+      if (!o.csv_path.empty()) {
+        std::ofstream csv(o.csv_path, std::ios::app);
+        std::string sets_text;
+        for (const std::string& set_text : o.sets)
+          sets_text += (sets_text.empty() ? "" : ";") + set_text;
+        if (!o.kernels.empty())  // a kernel set asked for by name
+          sets_text += std::string(sets_text.empty() ? "" : ";") + "kernels=" + kernels_name(set);
+        csv << build::commit << "," << o.config_path << "," << sets_text << "," << o.warmup_s << ","
+            << n << "," << t << "," << o.steps << "," << us << "," << per_rotation << ","
+            << rebuilds << "," << contacts << "," << hash << "\n";
+      }
     }
   }
+  limit_kernels(Kernels::avx512);  // the widest again, for what follows
   if (o.stages > 0) {
     if (config.model.integrator == Integrator::gear5)
-      throw InputError("bench --stages: times the velocity-Verlet step's stages; this scene "
-                       "uses time.integrator = 'gear5'");
+      throw InputError(
+          "bench --stages: times the velocity-Verlet step's stages; this scene "
+          "uses time.integrator = 'gear5'");
     omp_set_num_threads(1);
     const Simulation::StageTimes st = sc.sim.time_stages(o.stages);
     const double sum = st.pair_pass_us + st.gather_kick_us + st.kick_drift_us + st.walls_us;
-    std::printf("stages, 1 thread, fastest of %d runs each (us): pair pass %.2f (%.3f ns/pair), "
-                "gather+kick %.2f, kick+drift %.2f, walls %.2f; sum %.2f\n",
-                o.stages, st.pair_pass_us,
-                1e3 * st.pair_pass_us / static_cast<double>(std::max<std::size_t>(
-                                            sc.sim.neighbours().pair_count(), 1)),
-                st.gather_kick_us, st.kick_drift_us, st.walls_us, sum);
+    std::printf(
+        "stages, 1 thread, fastest of %d runs each (us): pair pass %.2f (%.3f ns/pair), "
+        "gather+kick %.2f, kick+drift %.2f, walls %.2f; sum %.2f\n",
+        o.stages, st.pair_pass_us,
+        1e3 * st.pair_pass_us /
+            static_cast<double>(std::max<std::size_t>(sc.sim.neighbours().pair_count(), 1)),
+        st.gather_kick_us, st.kick_drift_us, st.walls_us, sum);
   }
   if (o.output) {
     // Checkpoint and frame cost on the warmed state, into a scratch directory.

@@ -16,6 +16,8 @@ struct BenchOptions {
   bool output = false;   // also time checkpoint and frame writes
   int stages = 0;        // also time each stage alone, the fastest of this many runs
   std::string csv_path;  // append rows here when set
+  // Kernel sets to time (scalar, avx2, avx512); empty: the widest this processor runs.
+  std::vector<std::string> kernels;
 };
 
 int run_bench(const BenchOptions& options);

@@ -401,6 +401,10 @@ int cli_main(const std::vector<std::string>& args) {
   bench->add_option("--csv", bench_opts.csv_path, "append the results to this CSV file");
   bench->add_flag("--json", bench_opts.json, "one JSON object per thread count");
   bench->add_flag("--output", bench_opts.output, "also time checkpoint and frame writes");
+  bench->add_option("--kernels", bench_opts.kernels,
+                    "kernel sets to time, e.g. --kernels avx512,avx2,scalar (default: the "
+                    "widest this processor runs); all give the same bits")
+      ->delimiter(',');
   bench->add_option("--stages", bench_opts.stages,
                     "also time each stage of the step alone (1 thread), the fastest of N runs")
       ->check(CLI::Range(1, 1000000));
