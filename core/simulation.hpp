@@ -27,7 +27,9 @@ namespace shearcell {
 // From how many free disks the step ends each disk's step and starts its next in one pass
 // over the disks (stages::finish) instead of two (gather_kick, then kick_drift): the same
 // bits either way. Measured in-process on this project's 2-core VM (2 MB L2 per core), 1
-// thread: 1.02x the two passes' time at 3k disks, 0.92-0.94x at 30k, 0.88x at 300k.
+// thread: 1.02x the two passes' time at 3k disks, 0.92-0.94x at 30k, 0.88x at 300k, with
+// the AVX2 kernels; with the AVX-512 kernels (whose two-pass drift takes eight disks at a
+// time) 0.99-1.04x at 30k, 300k not measured (README, Speed, round 6).
 // set_one_pass_from: for tests (0: always one pass), from one thread between steps.
 inline constexpr std::size_t kOnePassFrom = 10000;
 void set_one_pass_from(std::size_t free_disks);
