@@ -63,12 +63,6 @@ SHEARCELL_AVX inline void store_lanes(double* __restrict table, const std::uint3
   _mm_storeh_pd(t3 + kSumTorque, w23);
 }
 
-// Byte q is bit q of the index: four pairs' live flags from their touch mask at once.
-constexpr std::uint32_t kLiveBytes[16] = {
-    0x00000000, 0x00000001, 0x00000100, 0x00000101, 0x00010000, 0x00010001, 0x00010100,
-    0x00010101, 0x01000000, 0x01000001, 0x01000100, 0x01000101, 0x01010000, 0x01010001,
-    0x01010100, 0x01010101};
-
 template <bool kClampAttraction>
 SHEARCELL_AVX void pass(const ContactLaw& law, const HotDisk* __restrict hot,
                         const std::uint32_t* __restrict pi, const std::uint32_t* __restrict pj,

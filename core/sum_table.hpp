@@ -23,6 +23,13 @@ inline constexpr std::size_t kSumTerm = 3;                 // doubles per term: 
 inline constexpr std::size_t kSumRow = kSumTerm * kSumLanes;  // doubles per row
 inline constexpr std::size_t kSumFy = 1, kSumTorque = 2;      // offsets in a term
 
+// Four pairs' live flags (one byte each) from their touch mask: byte q is bit q of the
+// index. The vector pair passes store four flags at once from it.
+inline constexpr std::uint32_t kLiveBytes[16] = {
+    0x00000000, 0x00000001, 0x00000100, 0x00000101, 0x00010000, 0x00010001, 0x00010100,
+    0x00010101, 0x01000000, 0x01000001, 0x01000100, 0x01000101, 0x01010000, 0x01010001,
+    0x01010100, 0x01010101};
+
 // What the pair pass writes: the table, and per pair whether its terms are live (nonzero
 // possible).
 struct SumTerms {
