@@ -21,12 +21,20 @@ static_assert(kRangeAlign % kSumLanes == 0);
 // Steps between rebalancings of the threads' shares (thread_shares.hpp).
 constexpr std::uint64_t kRebalanceEvery = 128;
 
-// Free disks from which the step finishes each disk in one pass (set_one_pass_from).
-std::size_t one_pass_from = kOnePassFrom;
+Passes passes_setting = Passes::by_size;
 
 }  // namespace
 
-void set_one_pass_from(std::size_t free_disks) { one_pass_from = free_disks; }
+void set_passes(Passes p) { passes_setting = p; }
+Passes passes() { return passes_setting; }
+bool takes_one_pass(std::size_t free_disks) {
+  switch (passes_setting) {
+    case Passes::one: return true;
+    case Passes::two: return false;
+    case Passes::by_size: break;
+  }
+  return free_disks >= (kernels() == Kernels::avx512 ? kOnePassFromAvx512 : kOnePassFrom);
+}
 
 Simulation::Simulation(Model model, DiskProperties props, WallGeometry walls, State state)
     : model_(model),
@@ -228,7 +236,7 @@ void Simulation::run_fast(std::uint64_t steps) {
   const double* mass = slot_props_.mass_kg.data();
   moved_.assign(static_cast<std::size_t>(omp_get_max_threads()) * kFlagStride, 0);
   // A large cell's arrays do not stay in cache from the gather to the drift: one pass.
-  const bool one_pass = mobile_slots_.size() >= one_pass_from;
+  const bool one_pass = takes_one_pass(mobile_slots_.size());
 
 #pragma omp parallel
   {

@@ -29,10 +29,25 @@ namespace shearcell {
 // bits either way. Measured in-process on this project's 2-core VM (2 MB L2 per core), 1
 // thread: 1.02x the two passes' time at 3k disks, 0.92-0.94x at 30k, 0.88x at 300k, with
 // the AVX2 kernels; with the AVX-512 kernels (whose two-pass drift takes eight disks at a
-// time) 0.99-1.04x at 30k, 300k not measured (README, Speed, round 6).
-// set_one_pass_from: for tests (0: always one pass), from one thread between steps.
+// time) 0.99-1.04x at 30k (README, Speed, round 6), and kOnePassFromAvx512 from round 7.
 inline constexpr std::size_t kOnePassFrom = 10000;
-void set_one_pass_from(std::size_t free_disks);
+inline constexpr std::size_t kOnePassFromAvx512 = 10000;
+// Which step the fast path takes: by the cell's size and the kernel set (the thresholds
+// above), or always the one pass or the two (tests, bench --passes). From one thread
+// between steps.
+enum class Passes { by_size, one, two };
+void set_passes(Passes p);
+Passes passes();
+inline const char* passes_name(Passes p) {
+  switch (p) {
+    case Passes::one: return "one";
+    case Passes::two: return "two";
+    case Passes::by_size: break;
+  }
+  return "by_size";
+}
+// Whether a cell of this many free disks takes the one pass under the current setting.
+bool takes_one_pass(std::size_t free_disks);
 
 class Simulation {
  public:

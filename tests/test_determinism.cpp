@@ -234,6 +234,27 @@ TEST_CASE("bench times each kernel set it is asked for, and all end in the same 
   CHECK(bad.err.find("'sse' is not a kernel set") != std::string::npos);
 }
 
+TEST_CASE("bench times the one pass and the two passes it is asked for, to the same state",
+          "[determinism]") {
+  // The small cell takes two passes by its size: asked for, it takes the one pass too.
+  const test::CliResult r = run_process("bench '" + test::source_path("tests/data/small_cell.toml") +
+                                        "' --threads 2 --steps 300 --warmup 0.05 --passes one,two");
+  INFO(r.out);
+  REQUIRE(r.status == 0);
+  const std::size_t one = r.out.find(" kernels, one pass\n"), two = r.out.find(" kernels, two passes\n");
+  REQUIRE(one != std::string::npos);
+  REQUIRE(two != std::string::npos);
+  CHECK(one < two);
+  const std::vector<std::string> hashes = bench_hashes(r.out);
+  REQUIRE(hashes.size() == 2);
+  CHECK(hashes[0].size() == 16);
+  CHECK(hashes[0] == hashes[1]);
+  const auto bad = test::run_cli({"bench", test::source_path("tests/data/small_cell.toml"),
+                                  "--steps", "10", "--passes", "three"});
+  CHECK(bad.status == 2);
+  CHECK(bad.err.find("'three' is not a step (one, two)") != std::string::npos);
+}
+
 TEST_CASE("bench times a run directory from its newest checkpoint", "[determinism]") {
   test::TempDir dir;
   const std::string run = dir / "run";

@@ -180,10 +180,10 @@ TEST_CASE("the one pass of a large cell's step gives the two passes' bits", "[fo
       omp_set_num_threads(threads);
       std::pair<std::uint64_t, std::uint64_t> hashes[2];
       for (const bool one_pass : {false, true}) {
-        set_one_pass_from(one_pass ? 0 : kOnePassFrom);
+        set_passes(one_pass ? Passes::one : Passes::two);
         hashes[one_pass] = scene_hashes(151, 13);
       }
-      set_one_pass_from(kOnePassFrom);
+      set_passes(Passes::by_size);
       INFO((scalar ? "scalar" : "widest") << " kernels, " << threads << " threads");
       CHECK(hashes[0].first == hashes[1].first);
       CHECK(hashes[0].second == hashes[1].second);

@@ -78,10 +78,26 @@ std::vector<Kernels> kernel_sets(const BenchOptions& o) {
   return sets;
 }
 
+// The steps --passes names; by the cell's size when none.
+std::vector<Passes> pass_sets(const BenchOptions& o) {
+  std::vector<Passes> sets;
+  for (const std::string& name : o.passes) {
+    if (name == "one")
+      sets.push_back(Passes::one);
+    else if (name == "two")
+      sets.push_back(Passes::two);
+    else
+      throw InputError("--passes: '" + name + "' is not a step (one, two)");
+  }
+  if (sets.empty()) sets.push_back(Passes::by_size);
+  return sets;
+}
+
 }  // namespace
 
 int run_bench(const BenchOptions& o) {
   const std::vector<Kernels> sets = kernel_sets(o);
+  const std::vector<Passes> pass_list = pass_sets(o);
   Config config;
   Scenario sc = bench_scenario(o, config);
 
@@ -101,10 +117,16 @@ int run_bench(const BenchOptions& o) {
     std::printf("%8s %12s %16s %16s %10s %10s %10s %18s\n", "threads", "us/step",
                 "particle-steps/s", "s/rotation", "rebuilds", "pairs", "contacts", "state_hash");
   double first_us = 0.0;
-  for (const Kernels set : sets) {
+  std::vector<std::pair<Kernels, Passes>> variants;
+  for (const Kernels set : sets)
+    for (const Passes pass : pass_list) variants.emplace_back(set, pass);
+  for (const auto& [set, pass] : variants) {
     limit_kernels(set);
-    if (!o.json && (sets.size() > 1 || !o.kernels.empty()))
-      std::printf("# %s kernels\n", kernels_name(set));
+    set_passes(pass);
+    const bool one = takes_one_pass(sc.sim.mobile_ids().size());
+    if (!o.json && (sets.size() > 1 || !o.kernels.empty() || !o.passes.empty()))
+      std::printf("# %s kernels, %s pass%s\n", kernels_name(set), one ? "one" : "two",
+                  one ? "" : "es");
     for (const int t : o.threads) {
       omp_set_num_threads(t);
       Simulation sim = sc.sim;
@@ -137,6 +159,7 @@ int run_bench(const BenchOptions& o) {
                          .add("contacts", contacts)
                          .add("state_hash", hash)
                          .add("kernels", std::string(kernels_name(set)))
+                         .add("passes", std::string(one ? "one" : "two"))
                          .add("commit", build::commit)
                          .str()
                   << "\n";
@@ -153,13 +176,16 @@ int run_bench(const BenchOptions& o) {
           sets_text += (sets_text.empty() ? "" : ";") + set_text;
         if (!o.kernels.empty())  // a kernel set asked for by name
           sets_text += std::string(sets_text.empty() ? "" : ";") + "kernels=" + kernels_name(set);
+        if (!o.passes.empty())  // a step asked for by name
+          sets_text += std::string(sets_text.empty() ? "" : ";") + "passes=" + (one ? "one" : "two");
         csv << build::commit << "," << o.config_path << "," << sets_text << "," << o.warmup_s << ","
             << n << "," << t << "," << o.steps << "," << us << "," << per_rotation << ","
             << rebuilds << "," << contacts << "," << hash << "\n";
       }
     }
   }
-  limit_kernels(Kernels::avx512);  // the widest again, for what follows
+  limit_kernels(Kernels::avx512);  // the widest again, and the step by size, for what follows
+  set_passes(Passes::by_size);
   if (o.stages > 0) {
     if (config.model.integrator == Integrator::gear5)
       throw InputError(

@@ -18,6 +18,9 @@ struct BenchOptions {
   std::string csv_path;  // append rows here when set
   // Kernel sets to time (scalar, avx2, avx512); empty: the widest this processor runs.
   std::vector<std::string> kernels;
+  // Steps to time (one, two: the one pass or the two over the disks); empty: by the
+  // cell's size, as a run takes it.
+  std::vector<std::string> passes;
 };
 
 int run_bench(const BenchOptions& options);

@@ -405,6 +405,11 @@ int cli_main(const std::vector<std::string>& args) {
                     "kernel sets to time, e.g. --kernels avx512,avx2,scalar (default: the "
                     "widest this processor runs); all give the same bits")
       ->delimiter(',');
+  bench->add_option("--passes", bench_opts.passes,
+                    "steps to time, e.g. --passes one,two: each disk's step ended and the next "
+                    "begun in one pass over the disks, or in two (default: by the cell's size, "
+                    "as a run does); both give the same bits")
+      ->delimiter(',');
   bench->add_option("--stages", bench_opts.stages,
                     "also time each stage of the step alone (1 thread), the fastest of N runs")
       ->check(CLI::Range(1, 1000000));
