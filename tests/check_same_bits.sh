@@ -2,8 +2,8 @@
 # Same bits on every compiler, optimisation level and libm code path (issue 11): build the
 # engine twice more (the other compiler of GCC/Clang at -O3, and this compiler at -O0), run a
 # short Couette scene (placement, 0.2 s of compression, 0.15 s of shear), a particles scene seeded by its final
-# state, the full-size placement and a lattice of 10,100 disks (large enough for the step's
-# one pass, core/simulation.hpp's kOnePassFrom) on each build, with and without glibc's hwcaps
+# state, the full-size placement and a lattice of 10,100 disks (also through bench with the
+# step's one pass and its two passes forced) on each build, with and without glibc's hwcaps
 # tunables (which switch its libm between FMA and non-FMA code), and require every state
 # hash to equal the reference recorded in tests/data/reference_hashes.txt.
 #
@@ -41,14 +41,9 @@ build() {  # NAME CC CXX BUILD_TYPE EXTRA_FLAGS
 build "$other-O3" "$other_cc" "$other_cxx" Release ""
 build "$this-O0" "$(cached SHEARCELL_C_COMPILER)" "$(cached SHEARCELL_CXX_COMPILER)" None "-O0"
 
-# The lattice scene must be large enough for the one pass, or it checks nothing new.
+# The lattice scene is also run through bench with the one pass and the two passes forced
+# (core/simulation.hpp: which one a run takes depends on the cell's size and the kernel set).
 lattice_cols=100 lattice_rows=101
-one_pass_from=$(sed -n 's/.*kOnePassFrom = \([0-9]*\);.*/\1/p' "$src/core/simulation.hpp")
-[ -n "$one_pass_from" ] || { echo "kOnePassFrom not found in core/simulation.hpp"; exit 1; }
-if [ $((lattice_cols * lattice_rows)) -lt "$one_pass_from" ]; then
-  echo "the lattice scene has $((lattice_cols * lattice_rows)) disks, fewer than kOnePassFrom = $one_pass_from"
-  exit 1
-fi
 awk -v cols=$lattice_cols -v rows=$lattice_rows -f "$src/tests/data/lattice.awk" > "$work/lattice.csv"
 printf 'scene = "particles"\n[particles]\nfile = "%s"\nuntil = 0.02\n' "$work/lattice.csv" \
   > "$work/lattice.toml"
@@ -71,9 +66,16 @@ scenes() {  # BINARY LABEL [ENV...] -> "label scene hash" lines
     --threads 1 > "$d/placement.out" 2> "$d/placement.err" || { cat "$d/placement.err"; exit 1; }
   env "$@" "$bin" run "$work/lattice.toml" --out "$d/lattice" --threads 2 \
     > "$d/lattice.out" 2> "$d/lattice.err" || { cat "$d/lattice.err"; exit 1; }
+  local steps
+  steps=$(sed -n 's/^steps = //p' "$d/lattice.out")
+  env "$@" "$bin" bench "$work/lattice.toml" --warmup 0 --steps "$steps" --threads 2 \
+    --passes one,two > "$d/passes.out" 2> "$d/passes.err" || { cat "$d/passes.err"; exit 1; }
   for s in couette particles placement lattice; do
     echo "$label $s $(hash_of "$d/$s.out")"
   done
+  # bench's rows: "# <kernels> kernels, one pass" then a row ending in its state hash
+  awk -v label="$label" '/^# .* kernels, / {pass = $4} /^ +2 / {print label "," pass "-pass lattice", $NF}' \
+    "$d/passes.out"
 }
 
 results="$work/results"
@@ -106,6 +108,8 @@ while read -r scene expected; do
   done < "$results"
 done < "$ref"
 n=$(grep -vc '^#' "$ref")
+runs=$(wc -l < "$results")
+[ "$runs" -eq 36 ] || { echo "$runs results, expected 36 (3 builds x 2 libm paths x 6)"; fail=1; }
 [ "$n" -eq 4 ] || { echo "reference file has $n scenes, expected 4"; fail=1; }
-[ "$fail" -eq 0 ] && echo "same bits: $(wc -l < "$results") runs (3 builds x 2 libm paths x 4 scenes) equal the references"
+[ "$fail" -eq 0 ] && echo "same bits: $(wc -l < "$results") runs (3 builds x 2 libm paths x 6) equal the references (4 scenes, and the lattice through bench with the one pass and the two)"
 exit "$fail"
