@@ -62,18 +62,21 @@ SHEARCELL_AVX inline void sum_group(const double* __restrict table,
                                  _MM_SHUFFLE(3, 0, 1, 2));
 }
 
-// gather_kick of the four disks d .. d+3, a group of the table.
-template <bool kBottomFriction>
+// gather_kick of the four disks d .. d+3, a group of the table; their forces also in
+// fx, fy, torque (a non-free lane: the force it keeps). kStoreForce: store them too (the
+// two-pass step's kick_drift reads them back; the one pass's next kick takes them from
+// the registers, and the last step of an advance stores them).
+template <bool kBottomFriction, bool kStoreForce = true>
 SHEARCELL_AVX inline void kick_group(const DiskArrays& s, const HotDisk* __restrict hot,
                                      const double* __restrict table,
                                      const std::uint32_t* __restrict rows,
-                                     const DiskKind* __restrict kind, __m256d half, std::size_t d) {
+                                     const DiskKind* __restrict kind, __m256d half, std::size_t d,
+                                     __m256d& fx, __m256d& fy, __m256d& torque) {
   // DiskKind::free is 0: a lane is free where its kind byte, widened to 64 bits, is 0.
   std::int32_t kinds;
   std::memcpy(&kinds, kind + d, sizeof kinds);
   const __m256d free = _mm256_castsi256_pd(_mm256_cmpeq_epi64(
       _mm256_cvtepu8_epi64(_mm_cvtsi32_si128(kinds)), _mm256_setzero_si256()));
-  __m256d fx, fy, torque;
   sum_group(table, rows, d / kSumLanes, fx, fy, torque);
   if constexpr (kBottomFriction) {  // as drift4 left it in the hot lines
     __m256d bx, by;
@@ -81,9 +84,16 @@ SHEARCELL_AVX inline void kick_group(const DiskArrays& s, const HotDisk* __restr
     fx = _mm256_add_pd(fx, bx);
     fy = _mm256_add_pd(fy, by);
   }
-  store_free(s.fx, d, fx, free);
-  store_free(s.fy, d, fy, free);
-  store_free(s.torque, d, torque, free);
+  if (kStoreForce || _mm256_movemask_pd(free) != 0xF) {
+    fx = _mm256_blendv_pd(_mm256_loadu_pd(s.fx + d), fx, free);
+    fy = _mm256_blendv_pd(_mm256_loadu_pd(s.fy + d), fy, free);
+    torque = _mm256_blendv_pd(_mm256_loadu_pd(s.torque + d), torque, free);
+    if constexpr (kStoreForce) {
+      _mm256_storeu_pd(s.fx + d, fx);
+      _mm256_storeu_pd(s.fy + d, fy);
+      _mm256_storeu_pd(s.torque + d, torque);
+    }
+  }
   kick_free(s.vx, s.inv_mass, d, half, fx, free);
   kick_free(s.vy, s.inv_mass, d, half, fy, free);
   kick_free(s.spin, s.inv_inertia, d, half, torque, free);
@@ -97,7 +107,10 @@ SHEARCELL_AVX void kick4(const DiskArrays& s, const HotDisk* __restrict hot,
                          std::size_t count) {
   const __m256d half = _mm256_set1_pd(0.5 * dt);
   std::size_t q = 0;
-  for (; q + 4 <= count; q += 4) kick_group<kBottomFriction>(s, hot, table, rows, kind, half, begin + q);
+  for (; q + 4 <= count; q += 4) {
+    __m256d fx, fy, torque;
+    kick_group<kBottomFriction>(s, hot, table, rows, kind, half, begin + q, fx, fy, torque);
+  }
   if (q == count) return;
   // The last 1-3 disks, the scalar way (their group's sums, lane by lane).
   alignas(32) double c_fx[kSumLanes], c_fy[kSumLanes], c_torque[kSumLanes];
@@ -119,21 +132,20 @@ SHEARCELL_AVX inline DriftConstants drift_constants(double dt, double limit2,
           _mm256_set1_pd(bottom.v_reg_m_s), _mm256_set1_pd(-0.0)};
 }
 
-// kick_drift of the four disks d .. d+3. The lanes' hot lines get x, y, vx, vy by a 4x4
-// transpose and spin one by one. Returns the lanes that moved more than half the skin.
+// kick_drift of the four disks d .. d+3 under the forces fx, fy, torque. The lanes' hot
+// lines get x, y, vx, vy by a 4x4 transpose and spin one by one. Returns the lanes that
+// moved more than half the skin.
 template <bool kPredict, bool kBottomFriction>
 SHEARCELL_AVX inline __m256d drift_group(const DiskArrays& s, HotDisk* __restrict hot,
                                          const double* __restrict anchor_x,
                                          const double* __restrict anchor_y,
                                          const DriftConstants& k, const double* __restrict mass,
-                                         std::size_t d) {
+                                         std::size_t d, __m256d fx, __m256d fy, __m256d torque) {
   const __m256d half = k.half, step = k.step;
-  const __m256d ax = _mm256_mul_pd(_mm256_mul_pd(half, _mm256_loadu_pd(s.fx + d)),
-                                   _mm256_loadu_pd(s.inv_mass + d));
-  const __m256d ay = _mm256_mul_pd(_mm256_mul_pd(half, _mm256_loadu_pd(s.fy + d)),
-                                   _mm256_loadu_pd(s.inv_mass + d));
-  const __m256d aw = _mm256_mul_pd(_mm256_mul_pd(half, _mm256_loadu_pd(s.torque + d)),
-                                   _mm256_loadu_pd(s.inv_inertia + d));
+  const __m256d ax = _mm256_mul_pd(_mm256_mul_pd(half, fx), _mm256_loadu_pd(s.inv_mass + d));
+  const __m256d ay = _mm256_mul_pd(_mm256_mul_pd(half, fy), _mm256_loadu_pd(s.inv_mass + d));
+  const __m256d aw =
+      _mm256_mul_pd(_mm256_mul_pd(half, torque), _mm256_loadu_pd(s.inv_inertia + d));
   const __m256d vx = _mm256_add_pd(_mm256_loadu_pd(s.vx + d), ax);
   const __m256d vy = _mm256_add_pd(_mm256_loadu_pd(s.vy + d), ay);
   const __m256d w = _mm256_add_pd(_mm256_loadu_pd(s.spin + d), aw);
@@ -199,7 +211,9 @@ SHEARCELL_AVX bool drift4(const DiskArrays& s, HotDisk* __restrict hot,
   __m256d far = _mm256_setzero_pd();
   std::size_t d = begin;
   for (; d + 4 <= end; d += 4)
-    far = _mm256_or_pd(far, drift_group<kPredict, kBottomFriction>(s, hot, anchor_x, anchor_y, k, mass, d));
+    far = _mm256_or_pd(far, drift_group<kPredict, kBottomFriction>(
+                                s, hot, anchor_x, anchor_y, k, mass, d, _mm256_loadu_pd(s.fx + d),
+                                _mm256_loadu_pd(s.fy + d), _mm256_loadu_pd(s.torque + d)));
   const bool moved = _mm256_movemask_pd(far) != 0;
   const bool tail_moved = kick_drift<kPredict>(s, hot, anchor_x, anchor_y, limit2, dt, d, end);
   // The last 0-3 disks' bottom friction too: renumbering may move any disk to a slot the
@@ -222,9 +236,10 @@ SHEARCELL_AVX bool finish4(const DiskArrays& s, HotDisk* __restrict hot, const F
   __m256d far = _mm256_setzero_pd();
   std::size_t d = begin;
   for (; d + kSumLanes <= end; d += kSumLanes) {
-    kick_group<kBottomFriction>(s, hot, in.table, in.rows, in.kind, half, d);
+    __m256d fx, fy, torque;
+    kick_group<kBottomFriction, false>(s, hot, in.table, in.rows, in.kind, half, d, fx, fy, torque);
     far = _mm256_or_pd(far, drift_group<kPredict, kBottomFriction>(s, hot, in.anchor_x, in.anchor_y,
-                                                                  k, in.mass, d));
+                                                                  k, in.mass, d, fx, fy, torque));
   }
   bool tail_moved = false;
   if (d < end) {
