@@ -26,15 +26,14 @@ namespace shearcell {
 
 // From how many free disks the step ends each disk's step and starts its next in one pass
 // over the disks (stages::finish) instead of two (gather_kick, then kick_drift): the same
-// bits either way. Measured in-process on this project's 2-core VM (2 MB L2 per core), 1
-// thread: 1.02x the two passes' time at 3k disks, 0.92-0.94x at 30k, 0.88x at 300k, with
-// the AVX2 kernels; with the AVX-512 kernels (whose two-pass drift takes eight disks at a
-// time) 0.99-1.04x at 30k (README, Speed, round 6), and kOnePassFromAvx512 from round 7.
+// bits either way. Measured on this project's 2-core VM (2 MB L2 per core), 1 thread, one
+// pass/two passes: with the AVX2 kernels 1.02 at 3k disks, 0.92-0.94 at 30k, 0.88 at 300k;
+// with the AVX-512 ones (whose two-pass drift takes eight disks at a time; README, Speed,
+// round 7) 0.81-0.93 at 300k, and at 30k no clear winner (in-process 1.02-1.05, whole
+// processes 0.83-1.05, median 0.96).
 inline constexpr std::size_t kOnePassFrom = 10000;
-inline constexpr std::size_t kOnePassFromAvx512 = 10000;
-// Which step the fast path takes: by the cell's size and the kernel set (the thresholds
-// above), or always the one pass or the two (tests, bench --passes). From one thread
-// between steps.
+// Which step the fast path takes: by the cell's size (kOnePassFrom), or always the one
+// pass or the two (tests, bench --passes). From one thread between steps.
 enum class Passes { by_size, one, two };
 void set_passes(Passes p);
 Passes passes();
