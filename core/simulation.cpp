@@ -59,13 +59,17 @@ Simulation::Simulation(Model model, DiskProperties props, WallGeometry walls, St
   // The kernel is assembled once: a term that is off is not in the loop (SPEC.md §6).
   select_step(model_.bottom.enabled());
   place_wall_disks(walls_, state_.walls, state_.disks);
-  list_.build(slot_props_, state_.disks, order_.id.data());
-  reset_sums();
   if (model_.integrator == Integrator::gear5 && state_.disks.gear.empty()) start_gear();
   const DiskState& s = state_.disks;
   hot_.resize(n);
   for (std::size_t d = 0; d < n; ++d)
     hot_[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d], slot_props_.radius_m[d], 0.0, 0.0};
+  // The slots in space from the start, as after a rebuild: a state restored from a
+  // checkpoint (by id) would otherwise be stepped with its neighbours scattered in memory
+  // until its first rebuild (at 300k, a hundred steps or more). gear5 keeps id order.
+  if (model_.integrator != Integrator::gear5) renumber_in_space();
+  list_.build(slot_props_, state_.disks, order_.id.data());
+  reset_sums();
 }
 
 const State& Simulation::state() const {
@@ -100,12 +104,13 @@ void Simulation::renumber_slots(const std::vector<std::uint32_t>& from) {
     if (is_mobile(slot_props_.kind[k])) mobile_slots_.push_back(static_cast<std::uint32_t>(k));
 }
 
-// At a rebuild, the first and then every kRenumberEvery-th: the slots below every wall disk
-// in cell order. Between rebuilds a disk moves half a skin at most, so the order decays
+// At construction and then at every kRenumberEvery-th rebuild: the slots below every wall
+// disk in cell order. Between rebuilds a disk moves half a skin at most, so the order decays
 // slowly, and renumbering (some twenty arrays moved) costs about a step. The arrays keep
 // their addresses.
 void Simulation::renumber_in_space() {
   constexpr std::uint64_t kRenumberEvery = 32;
+  if (renumbered_ == 0) return;  // no free disk
   renumber_slots(list_.cell_order(slot_props_, state_.disks, renumbered_));
   next_renumber_ = list_.rebuilds() + kRenumberEvery;
 }

@@ -143,16 +143,21 @@ TEST_CASE("renumbering the disks' slots in space at rebuilds changes no bit", "[
   for (const int threads : {1, 2}) {
     omp_set_num_threads(threads);
     Scenario spatial = build_scenario(c), by_id = build_scenario(c);
+    CHECK_FALSE(spatial.sim.slots_are_ids());  // renumbered at construction
     by_id.sim.keep_id_order();
+    CHECK(by_id.sim.slots_are_ids());
+    std::uint64_t rebuilds[2];  // while stepping
     for (Scenario* sc : {&spatial, &by_id}) {
+      const std::uint64_t before = sc->sim.neighbours().rebuilds();
       enter_phase(sc->sim, 0, sc->plan[0]);
       run_plan(sc->sim, sc->plan, steps_for(1.4, c.model.dt_s));
+      rebuilds[sc == &by_id] = sc->sim.neighbours().rebuilds() - before;
     }
     INFO(threads << " threads");
     CHECK_FALSE(spatial.sim.slots_are_ids());
     CHECK(by_id.sim.slots_are_ids());
-    CHECK(spatial.sim.neighbours().rebuilds() > 2 * 32);  // renumbered every 32nd rebuild
-    CHECK(spatial.sim.neighbours().rebuilds() == by_id.sim.neighbours().rebuilds());
+    CHECK(rebuilds[0] > 2 * 32);  // renumbered every 32nd rebuild
+    CHECK(rebuilds[0] == rebuilds[1]);
     CHECK(state_hash(spatial.sim.state(), spatial.sim.properties()) ==
           state_hash(by_id.sim.state(), by_id.sim.properties()));
     // The same pairs listed, named by id.
