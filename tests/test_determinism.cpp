@@ -211,48 +211,50 @@ TEST_CASE("bench prints its columns, and 1 and 2 threads end in the same state",
   CHECK(hashes[0] == hashes[1]);
 }
 
-TEST_CASE("bench times each kernel set it is asked for, and all end in the same state",
-          "[determinism]") {
-  // Scalar and AVX2 run on every machine CI runs on (AVX-512 where there is one: the
-  // [forces] test holds it to the others).
+namespace {
+
+// bench on the small cell with `options` naming two variants: exit 0, a header line for
+// each (`first` above `second`), two rows ending in the same state hash; and with `bad`
+// instead, exit status 2 and a message containing `complaint`.
+void check_bench_variants(const std::string& options, const std::string& first,
+                          const std::string& second, const std::vector<std::string>& bad,
+                          const std::string& complaint) {
   const test::CliResult r = run_process("bench '" + test::source_path("tests/data/small_cell.toml") +
-                                        "' --threads 1 --steps 300 --warmup 0.05 --kernels scalar,avx2");
+                                        "' --steps 300 --warmup 0.05 " + options);
   INFO(r.out);
   REQUIRE(r.status == 0);
-  const std::size_t scalar = r.out.find("# scalar kernels"), avx2 = r.out.find("# avx2 kernels");
-  REQUIRE(scalar != std::string::npos);
-  REQUIRE(avx2 != std::string::npos);
-  CHECK(scalar < avx2);
+  const std::size_t a = r.out.find(first), b = r.out.find(second);
+  REQUIRE(a != std::string::npos);
+  REQUIRE(b != std::string::npos);
+  CHECK(a < b);
   const std::vector<std::string> hashes = bench_hashes(r.out);
   REQUIRE(hashes.size() == 2);
   CHECK(hashes[0].size() == 16);
   CHECK(hashes[0] == hashes[1]);
-  // A set that does not exist: one message naming it, exit status 2.
-  const auto bad = test::run_cli({"bench", test::source_path("tests/data/small_cell.toml"),
-                                  "--steps", "10", "--kernels", "sse"});
-  CHECK(bad.status == 2);
-  CHECK(bad.err.find("'sse' is not a kernel set") != std::string::npos);
+  std::vector<std::string> args = {"bench", test::source_path("tests/data/small_cell.toml"),
+                                   "--steps", "10"};
+  args.insert(args.end(), bad.begin(), bad.end());
+  const auto refused = test::run_cli(args);
+  CHECK(refused.status == 2);
+  CHECK(refused.err.find(complaint) != std::string::npos);
+}
+
+}  // namespace
+
+TEST_CASE("bench times each kernel set it is asked for, and all end in the same state",
+          "[determinism]") {
+  // Scalar and AVX2 run on every machine CI runs on (AVX-512 where there is one: the
+  // [forces] test holds it to the others).
+  check_bench_variants("--threads 1 --kernels scalar,avx2", "# scalar kernels", "# avx2 kernels",
+                       {"--kernels", "sse"}, "'sse' is not a kernel set");
 }
 
 TEST_CASE("bench times the one pass and the two passes it is asked for, to the same state",
           "[determinism]") {
   // The small cell takes two passes by its size: asked for, it takes the one pass too.
-  const test::CliResult r = run_process("bench '" + test::source_path("tests/data/small_cell.toml") +
-                                        "' --threads 2 --steps 300 --warmup 0.05 --passes one,two");
-  INFO(r.out);
-  REQUIRE(r.status == 0);
-  const std::size_t one = r.out.find(" kernels, one pass\n"), two = r.out.find(" kernels, two passes\n");
-  REQUIRE(one != std::string::npos);
-  REQUIRE(two != std::string::npos);
-  CHECK(one < two);
-  const std::vector<std::string> hashes = bench_hashes(r.out);
-  REQUIRE(hashes.size() == 2);
-  CHECK(hashes[0].size() == 16);
-  CHECK(hashes[0] == hashes[1]);
-  const auto bad = test::run_cli({"bench", test::source_path("tests/data/small_cell.toml"),
-                                  "--steps", "10", "--passes", "three"});
-  CHECK(bad.status == 2);
-  CHECK(bad.err.find("'three' is not a step (one, two)") != std::string::npos);
+  check_bench_variants("--threads 2 --passes one,two", " kernels, one pass\n",
+                       " kernels, two passes\n", {"--passes", "three"},
+                       "'three' is not a step (one, two)");
 }
 
 TEST_CASE("bench times a run directory from its newest checkpoint", "[determinism]") {
