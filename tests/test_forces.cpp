@@ -178,10 +178,13 @@ TEST_CASE("renumbering the disks' slots in space at rebuilds changes no bit", "[
 
 TEST_CASE("the one pass of a large cell's step gives the two passes' bits", "[forces]") {
   // Forced on for small scenes: the Couette cell and the particles scene (its last group
-  // of four is not full), on 1 and 3 threads, the widest kernels and the scalar ones.
-  for (const bool scalar : {false, true})
+  // of four is not full), on 1 and 3 threads, with every kernel set this processor runs.
+  limit_kernels(Kernels::avx512);
+  const Kernels widest = kernels();
+  for (const Kernels set : {Kernels::avx512, Kernels::avx2, Kernels::scalar})
     for (const int threads : {1, 3}) {
-      limit_kernels(scalar ? Kernels::scalar : Kernels::avx512);
+      if (set > widest) continue;
+      limit_kernels(set);
       omp_set_num_threads(threads);
       std::pair<std::uint64_t, std::uint64_t> hashes[2];
       for (const bool one_pass : {false, true}) {
@@ -189,7 +192,7 @@ TEST_CASE("the one pass of a large cell's step gives the two passes' bits", "[fo
         hashes[one_pass] = scene_hashes(151, 13);
       }
       set_passes(Passes::by_size);
-      INFO((scalar ? "scalar" : "widest") << " kernels, " << threads << " threads");
+      INFO(kernels_name(set) << " kernels, " << threads << " threads");
       CHECK(hashes[0].first == hashes[1].first);
       CHECK(hashes[0].second == hashes[1].second);
     }
