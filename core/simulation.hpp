@@ -3,9 +3,9 @@
 // scene built), state (what the step changes), and derived data (neighbour list and the
 // kernel's scratch arrays, rebuilt from the state at will).
 //
-// The step keeps the disks in slots of its own (disk_order.hpp), renumbered in space at
-// neighbour-list rebuilds; what this class gives out (state(), properties(), ids) is by
-// disk id, as the scene made it.
+// The step keeps the disks in slots of its own (disk_order.hpp), renumbered in space when
+// it is built and at neighbour-list rebuilds; what this class gives out (state(),
+// properties(), ids) is by disk id, as the scene made it.
 
 #include <cstdint>
 #include <utility>
