@@ -26,7 +26,6 @@ Passes passes_setting = Passes::by_size;
 }  // namespace
 
 void set_passes(Passes p) { passes_setting = p; }
-Passes passes() { return passes_setting; }
 bool takes_one_pass(std::size_t free_disks) {
   switch (passes_setting) {
     case Passes::one: return true;

@@ -36,15 +36,6 @@ inline constexpr std::size_t kOnePassFrom = 10000;
 // pass or the two (tests, bench --passes). From one thread between steps.
 enum class Passes { by_size, one, two };
 void set_passes(Passes p);
-Passes passes();
-inline const char* passes_name(Passes p) {
-  switch (p) {
-    case Passes::one: return "one";
-    case Passes::two: return "two";
-    case Passes::by_size: break;
-  }
-  return "by_size";
-}
 // Whether a cell of this many free disks takes the one pass under the current setting.
 bool takes_one_pass(std::size_t free_disks);
 
