@@ -93,6 +93,81 @@ std::vector<Passes> pass_sets(const BenchOptions& o) {
   return sets;
 }
 
+// A kernel set and step, as bench names them.
+struct Variant {
+  const char* kernels;
+  bool one_pass;
+};
+
+// What one timing of `steps` steps from a state measured.
+struct Timing {
+  int threads = 0;
+  double us = 0.0;            // per step
+  double per_rotation = 0.0;  // wall seconds per wheel rotation (0 when the wheel stands)
+  std::uint64_t rebuilds = 0, contacts = 0;
+  std::size_t pairs = 0;
+  std::string hash;
+};
+
+// `steps` steps of a copy of `start` on `threads` threads.
+Timing time_steps(const Simulation& start, int threads, unsigned long long steps, double omega,
+                  double dt) {
+  omp_set_num_threads(threads);
+  Simulation sim = start;
+  const std::uint64_t rebuilds0 = sim.neighbours().rebuilds();
+  const auto t0 = std::chrono::steady_clock::now();
+  sim.advance(steps);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  Timing t;
+  t.threads = threads;
+  t.us = 1e6 * wall / static_cast<double>(steps);
+  t.per_rotation = omega > 0 ? 2 * M_PI / (omega * dt) * wall / static_cast<double>(steps) : 0.0;
+  t.contacts = contact_stats(sim.properties(), sim.state().disks, sim.listed_pairs()).contacts;
+  t.hash = hash_hex(state_hash(sim.state(), sim.properties()));
+  t.rebuilds = sim.neighbours().rebuilds() - rebuilds0;
+  t.pairs = sim.neighbours().pair_count();
+  return t;
+}
+
+// One timing as a JSON object or a table row, and as a CSV row when asked for.
+void report(const BenchOptions& o, std::size_t n, const Variant& v, const Timing& t) {
+  const double rate = static_cast<double>(n) * 1e6 / t.us;
+  if (o.json) {
+    std::cout << JsonObject()
+                     .add("config", o.config_path)
+                     .add("disks", static_cast<std::uint64_t>(n))
+                     .add("threads", t.threads)
+                     .add("steps", static_cast<std::uint64_t>(o.steps))
+                     .add("us_per_step", t.us)
+                     .add("particle_steps_per_s", rate)
+                     .add("s_per_rotation", t.per_rotation)
+                     .add("neighbour_rebuilds", t.rebuilds)
+                     .add("listed_pairs", static_cast<std::uint64_t>(t.pairs))
+                     .add("contacts", t.contacts)
+                     .add("state_hash", t.hash)
+                     .add("kernels", std::string(v.kernels))
+                     .add("passes", std::string(v.one_pass ? "one" : "two"))
+                     .add("commit", build::commit)
+                     .str()
+              << "\n";
+  } else {
+    std::printf("%8d %12.2f %16.4g %16.1f %10llu %10zu %10llu %18s\n", t.threads, t.us, rate,
+                t.per_rotation, static_cast<unsigned long long>(t.rebuilds), t.pairs,
+                static_cast<unsigned long long>(t.contacts), t.hash.c_str());
+  }
+  if (o.csv_path.empty()) return;
+  // The sets column: the --set overrides, and the kernels and step when asked for by name.
+  std::vector<std::string> parts = o.sets;
+  if (!o.kernels.empty()) parts.push_back(std::string("kernels=") + v.kernels);
+  if (!o.passes.empty()) parts.push_back(std::string("passes=") + (v.one_pass ? "one" : "two"));
+  std::string sets_text;
+  for (const std::string& part : parts) sets_text += (sets_text.empty() ? "" : ";") + part;
+  std::ofstream csv(o.csv_path, std::ios::app);
+  csv << build::commit << "," << o.config_path << "," << sets_text << "," << o.warmup_s << "," << n
+      << "," << t.threads << "," << o.steps << "," << t.us << "," << t.per_rotation << ","
+      << t.rebuilds << "," << t.contacts << "," << t.hash << "\n";
+}
+
 }  // namespace
 
 int run_bench(const BenchOptions& o) {
@@ -123,65 +198,13 @@ int run_bench(const BenchOptions& o) {
   for (const auto& [set, pass] : variants) {
     limit_kernels(set);
     set_passes(pass);
-    const bool one = takes_one_pass(sc.sim.mobile_ids().size());
+    const Variant v{kernels_name(set), takes_one_pass(sc.sim.mobile_ids().size())};
     if (!o.json && (sets.size() > 1 || !o.kernels.empty() || !o.passes.empty()))
-      std::printf("# %s kernels, %s pass%s\n", kernels_name(set), one ? "one" : "two",
-                  one ? "" : "es");
+      std::printf("# %s kernels, %s\n", v.kernels, v.one_pass ? "one pass" : "two passes");
     for (const int t : o.threads) {
-      omp_set_num_threads(t);
-      Simulation sim = sc.sim;
-      const std::uint64_t rebuilds0 = sim.neighbours().rebuilds();
-      const auto start = std::chrono::steady_clock::now();
-      sim.advance(o.steps);
-      const double wall =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      const double us = 1e6 * wall / static_cast<double>(o.steps);
-      if (first_us == 0.0) first_us = us;
-      const double per_rotation =
-          omega > 0 ? 2 * M_PI / (omega * config.model.dt_s) * wall / static_cast<double>(o.steps)
-                    : 0.0;
-      const auto contacts =
-          contact_stats(sim.properties(), sim.state().disks, sim.listed_pairs()).contacts;
-      const std::string hash = hash_hex(state_hash(sim.state(), sim.properties()));
-      const std::uint64_t rebuilds = sim.neighbours().rebuilds() - rebuilds0;
-      if (o.json) {
-        std::cout << JsonObject()
-                         .add("config", o.config_path)
-                         .add("disks", static_cast<std::uint64_t>(n))
-                         .add("threads", t)
-                         .add("steps", static_cast<std::uint64_t>(o.steps))
-                         .add("us_per_step", us)
-                         .add("particle_steps_per_s", static_cast<double>(n) * 1e6 / us)
-                         .add("s_per_rotation", per_rotation)
-                         .add("neighbour_rebuilds", rebuilds)
-                         .add("listed_pairs",
-                              static_cast<std::uint64_t>(sim.neighbours().pair_count()))
-                         .add("contacts", contacts)
-                         .add("state_hash", hash)
-                         .add("kernels", std::string(kernels_name(set)))
-                         .add("passes", std::string(one ? "one" : "two"))
-                         .add("commit", build::commit)
-                         .str()
-                  << "\n";
-      } else {
-        std::printf("%8d %12.2f %16.4g %16.1f %10llu %10zu %10llu %18s\n", t, us,
-                    static_cast<double>(n) * 1e6 / us, per_rotation,
-                    static_cast<unsigned long long>(rebuilds), sim.neighbours().pair_count(),
-                    static_cast<unsigned long long>(contacts), hash.c_str());
-      }
-      if (!o.csv_path.empty()) {
-        std::ofstream csv(o.csv_path, std::ios::app);
-        std::string sets_text;
-        for (const std::string& set_text : o.sets)
-          sets_text += (sets_text.empty() ? "" : ";") + set_text;
-        if (!o.kernels.empty())  // a kernel set asked for by name
-          sets_text += std::string(sets_text.empty() ? "" : ";") + "kernels=" + kernels_name(set);
-        if (!o.passes.empty())  // a step asked for by name
-          sets_text += std::string(sets_text.empty() ? "" : ";") + "passes=" + (one ? "one" : "two");
-        csv << build::commit << "," << o.config_path << "," << sets_text << "," << o.warmup_s << ","
-            << n << "," << t << "," << o.steps << "," << us << "," << per_rotation << ","
-            << rebuilds << "," << contacts << "," << hash << "\n";
-      }
+      const Timing timing = time_steps(sc.sim, t, o.steps, omega, config.model.dt_s);
+      if (first_us == 0.0) first_us = timing.us;
+      report(o, n, v, timing);
     }
   }
   limit_kernels(Kernels::avx512);  // the widest again, and the step by size, for what follows
