@@ -41,14 +41,31 @@ inline void store_terms(double* __restrict table, const std::uint32_t* __restric
 }
 
 // Pair p apart: +0.0 terms, written only if the table may hold others.
-inline void store_apart(SumTerms out, const std::uint32_t* __restrict at, std::size_t p) {
+template <bool kCount>
+inline void store_apart(SumTerms out, const std::uint32_t* __restrict pi,
+                        const std::uint32_t* __restrict pj, const std::uint32_t* __restrict at,
+                        std::size_t p) {
   if (!out.live[p]) return;
   store_terms(out.value, at, p, 0.0, 0.0, 0.0, 0.0);
   out.live[p] = 0;
+  if constexpr (kCount) count_live(out, pi[p], pj[p], 1, 0);
 }
 
-// Forces of pairs [begin, end) into the sum table.
-template <bool kClampAttraction>
+// Pairs p .. p + L - 1 from the live flags `was` to `now` (one byte each): the groups'
+// counts of those that changed.
+template <std::size_t L, typename Bytes>
+inline void count_changes(SumTerms out, const std::uint32_t* __restrict pi,
+                          const std::uint32_t* __restrict pj, std::size_t p, Bytes was, Bytes now) {
+  for (Bytes changed = was ^ now; changed != 0; changed &= changed - 1) {
+    const auto q = static_cast<std::size_t>(__builtin_ctzll(changed) / 8);
+    count_live(out, pi[p + q], pj[p + q], static_cast<int>(was >> (8 * q) & 1u),
+               static_cast<int>(now >> (8 * q) & 1u));
+  }
+}
+
+// Forces of pairs [begin, end) into the sum table; kCount: the groups' live terms
+// counted too (out.count).
+template <bool kClampAttraction, bool kCount>
 inline void pair_pass(const ContactLaw& law, const HotDisk* __restrict hot,
                       const std::uint32_t* __restrict pi, const std::uint32_t* __restrict pj,
                       const std::uint32_t* __restrict at, std::size_t begin, std::size_t end,
@@ -60,9 +77,10 @@ inline void pair_pass(const ContactLaw& law, const HotDisk* __restrict hot,
     if (contact_force<kClampAttraction>(law, {a.x, a.y, a.vx, a.vy, a.spin, a.radius},
                                         {b.x, b.y, b.vx, b.vy, b.spin, b.radius}, f)) {
       store_terms(out.value, at, p, f.fx, f.fy, f.torque_i, f.torque_j);
+      if (kCount && !out.live[p]) count_live(out, pi[p], pj[p], 0, 1);
       out.live[p] = 1;
     } else {
-      store_apart(out, at, p);
+      store_apart<kCount>(out, pi, pj, at, p);
     }
   }
 }
@@ -87,26 +105,38 @@ inline const char* kernels_name(Kernels k) {
 }
 inline bool cpu_has_avx2() { return kernels() >= Kernels::avx2; }
 inline bool cpu_has_avx512() { return kernels() >= Kernels::avx512; }
-template <bool kClampAttraction>
+template <bool kClampAttraction, bool kCount>
 void pair_pass_avx(const ContactLaw& law, const HotDisk* hot, const std::uint32_t* pi,
                    const std::uint32_t* pj, const std::uint32_t* at, std::size_t begin,
                    std::size_t end, SumTerms out);
-template <bool kClampAttraction>
+template <bool kClampAttraction, bool kCount>
 void pair_pass_avx512(const ContactLaw& law, const HotDisk* hot, const std::uint32_t* pi,
                       const std::uint32_t* pj, const std::uint32_t* at, std::size_t begin,
                       std::size_t end, SumTerms out);
 
 // The fastest pass this processor runs, over the list's pairs [begin, end).
-template <bool kClampAttraction>
-inline void pair_pass_best(const ContactLaw& law, const HotDisk* hot, const NeighbourList& list,
-                           std::size_t begin, std::size_t end, SumTerms out) {
+template <bool kClampAttraction, bool kCount>
+inline void pair_pass_kernel(const ContactLaw& law, const HotDisk* hot, const NeighbourList& list,
+                             std::size_t begin, std::size_t end, SumTerms out) {
   const std::uint32_t *pi = list.pair_i().data(), *pj = list.pair_j().data();
   const std::uint32_t* at = list.sum_at().data();
   switch (kernels()) {
-    case Kernels::avx512: return pair_pass_avx512<kClampAttraction>(law, hot, pi, pj, at, begin, end, out);
-    case Kernels::avx2: return pair_pass_avx<kClampAttraction>(law, hot, pi, pj, at, begin, end, out);
-    case Kernels::scalar: return pair_pass<kClampAttraction>(law, hot, pi, pj, at, begin, end, out);
+    case Kernels::avx512:
+      return pair_pass_avx512<kClampAttraction, kCount>(law, hot, pi, pj, at, begin, end, out);
+    case Kernels::avx2:
+      return pair_pass_avx<kClampAttraction, kCount>(law, hot, pi, pj, at, begin, end, out);
+    case Kernels::scalar:
+      return pair_pass<kClampAttraction, kCount>(law, hot, pi, pj, at, begin, end, out);
   }
+}
+
+template <bool kClampAttraction>
+inline void pair_pass_best(const ContactLaw& law, const HotDisk* hot, const NeighbourList& list,
+                           std::size_t begin, std::size_t end, SumTerms out) {
+  if (out.count != nullptr)
+    pair_pass_kernel<kClampAttraction, true>(law, hot, list, begin, end, out);
+  else
+    pair_pass_kernel<kClampAttraction, false>(law, hot, list, begin, end, out);
 }
 
 // The same over all the list's pairs, the attraction clamp as `law` has it, chosen at run

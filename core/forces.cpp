@@ -51,7 +51,7 @@ void fast_forces(const Model& model, const DiskProperties& props, const Neighbou
   for (std::size_t d = 0; d < n; ++d)
     hot[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d], props.radius_m[d], 0.0, 0.0};
   SumTable sums;
-  sums.reset(list.sum_table_size(), list.pair_count());
+  sums.reset(list.sum_table_size(), list.pair_count(), 0);  // gathered disk by disk: not counted
   pair_pass_all(model.contact, hot.data(), list, sums.terms());
   for (std::size_t d = 0; d < n; ++d) {
     if (!is_mobile(props.kind[d])) {

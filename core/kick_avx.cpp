@@ -71,13 +71,17 @@ SHEARCELL_AVX inline void kick_group(const DiskArrays& s, const HotDisk* __restr
                                      const double* __restrict table,
                                      const std::uint32_t* __restrict rows,
                                      const DiskKind* __restrict kind, __m256d half, std::size_t d,
-                                     __m256d& fx, __m256d& fy, __m256d& torque) {
+                                     __m256d& fx, __m256d& fy, __m256d& torque,
+                                     bool live = true) {
   // DiskKind::free is 0: a lane is free where its kind byte, widened to 64 bits, is 0.
   std::int32_t kinds;
   std::memcpy(&kinds, kind + d, sizeof kinds);
   const __m256d free = _mm256_castsi256_pd(_mm256_cmpeq_epi64(
       _mm256_cvtepu8_epi64(_mm_cvtsi32_si128(kinds)), _mm256_setzero_si256()));
-  sum_group(table, rows, d / kSumLanes, fx, fy, torque);
+  if (live)
+    sum_group(table, rows, d / kSumLanes, fx, fy, torque);
+  else  // what its rows would sum to (sum_table.hpp, GroupCounts)
+    fx = fy = torque = _mm256_setzero_pd();
   if constexpr (kBottomFriction) {  // as drift4 left it in the hot lines
     __m256d bx, by;
     load_pairs(hot, d, &HotDisk::bottom_fx, bx, by);
@@ -225,22 +229,49 @@ SHEARCELL_AVX bool drift4(const DiskArrays& s, HotDisk* __restrict hot,
   return tail_moved || moved;
 }
 
+// gather_kick, then kick_drift, of the groups from slot d on while a whole group fits
+// before `end`, a group at a time; d ends at the first slot not done. kSparse: the table
+// is read only for the groups with live terms, whose rows are prefetched a few groups
+// ahead (they are too sparse for the hardware prefetcher to see); else for every group,
+// as the hardware prefetcher streams it.
+template <bool kPredict, bool kBottomFriction, bool kSparse>
+SHEARCELL_AVX void finish_groups(const DiskArrays& s, HotDisk* __restrict hot,
+                                 const FinishInputs& in, const DriftConstants& k, std::size_t& d,
+                                 std::size_t end, __m256d& far) {
+  constexpr std::size_t kAhead = 8;  // groups
+  const GroupCounts counts = in.counts;
+  for (; d + kSumLanes <= end; d += kSumLanes) {
+    const std::size_t g = d / kSumLanes;
+    if constexpr (kSparse) {
+      const std::size_t next = g + kAhead;
+      if (next < in.groups && counts.live(next)) {
+        const auto* from = reinterpret_cast<const char*>(in.table + in.rows[next] * kSumRow);
+        const auto* to = reinterpret_cast<const char*>(in.table + in.rows[next + 1] * kSumRow);
+        for (; from < to; from += 64) _mm_prefetch(from, _MM_HINT_T0);
+      }
+    }
+    __m256d fx, fy, torque;
+    kick_group<kBottomFriction, false>(s, hot, in.table, in.rows, in.kind, k.half, d, fx, fy,
+                                       torque, !kSparse || counts.live(g));
+    far = _mm256_or_pd(far, drift_group<kPredict, kBottomFriction>(s, hot, in.anchor_x, in.anchor_y,
+                                                                  k, in.mass, d, fx, fy, torque));
+  }
+}
+
 // gather_kick, then kick_drift, of disks [begin, end) (begin: a group's first slot), a
-// group at a time; the last 1-3 disks the range stages' way.
+// group at a time; the last 1-3 disks the range stages' way. The table is read the
+// sparse way when the pair pass counts the groups' live terms (sum_table.hpp).
 template <bool kPredict, bool kBottomFriction>
 SHEARCELL_AVX bool finish4(const DiskArrays& s, HotDisk* __restrict hot, const FinishInputs& in,
                            std::size_t begin, std::size_t end) {
-  const __m256d half = _mm256_set1_pd(0.5 * in.dt);
   const BottomFriction& bottom = in.bottom;
   const DriftConstants k = drift_constants(in.dt, in.limit2, bottom);
   __m256d far = _mm256_setzero_pd();
   std::size_t d = begin;
-  for (; d + kSumLanes <= end; d += kSumLanes) {
-    __m256d fx, fy, torque;
-    kick_group<kBottomFriction, false>(s, hot, in.table, in.rows, in.kind, half, d, fx, fy, torque);
-    far = _mm256_or_pd(far, drift_group<kPredict, kBottomFriction>(s, hot, in.anchor_x, in.anchor_y,
-                                                                  k, in.mass, d, fx, fy, torque));
-  }
+  if (in.counts.count != nullptr)
+    finish_groups<kPredict, kBottomFriction, true>(s, hot, in, k, d, end, far);
+  else
+    finish_groups<kPredict, kBottomFriction, false>(s, hot, in, k, d, end, far);
   bool tail_moved = false;
   if (d < end) {
     kick4<kBottomFriction>(s, hot, in.table, in.rows, in.kind, in.mass, bottom, in.dt, d, end - d);

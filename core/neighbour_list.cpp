@@ -165,6 +165,7 @@ void NeighbourList::finish_build() {
   // below still walk partners in ascending id, so no sum changes order.
   constexpr std::size_t kBlock = 64;
   const std::size_t np = si.size();
+  touching_at_build_ = static_cast<std::size_t>(std::count(touch.begin(), touch.end(), 1));
   std::vector<std::uint32_t>& slot = slot_;  // new index of pair p of the scan's order
   slot.resize(np);
   pair_i_.resize(np);

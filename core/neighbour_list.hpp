@@ -59,6 +59,8 @@ class NeighbourList {
   double skin_m() const { return skin_m_; }
   std::uint64_t rebuilds() const { return rebuilds_; }
   std::size_t pair_count() const { return pair_i_.size(); }
+  // How many of the pairs touched when the list was built.
+  std::size_t touching_at_build() const { return touching_at_build_; }
 
   // Pairs of slots (i, j), id(i) < id(j): in the scan's order by blocks of 64, within a
   // block those that touched at the build first. Nothing may depend on this order (the
@@ -73,12 +75,14 @@ class NeighbourList {
   const std::vector<std::uint32_t>& sum_at() const { return sum_at_; }
   const std::vector<std::uint32_t>& sum_rows() const { return sum_rows_; }
   std::size_t sum_table_size() const;
+  std::size_t sum_groups() const { return sum_rows_.empty() ? 0 : sum_rows_.size() - 1; }
 
  private:
   void sort_into_cells(const DiskProperties& props, const DiskState& disks);
 
   double skin_m_;
   std::uint64_t rebuilds_ = 0;
+  std::size_t touching_at_build_ = 0;
   const std::uint32_t* id_ = nullptr;  // of the build in progress
   DiskDoubles anchor_x_, anchor_y_;
   std::vector<std::uint32_t> pair_i_, pair_j_;

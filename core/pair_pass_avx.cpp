@@ -63,7 +63,7 @@ SHEARCELL_AVX inline void store_lanes(double* __restrict table, const std::uint3
   _mm_storeh_pd(t3 + kSumTorque, w23);
 }
 
-template <bool kClampAttraction>
+template <bool kClampAttraction, bool kCount>
 SHEARCELL_AVX void pass(const ContactLaw& law, const HotDisk* __restrict hot,
                         const std::uint32_t* __restrict pi, const std::uint32_t* __restrict pj,
                         const std::uint32_t* __restrict at, std::size_t begin, std::size_t end,
@@ -85,10 +85,13 @@ SHEARCELL_AVX void pass(const ContactLaw& law, const HotDisk* __restrict hot,
       std::uint32_t live;  // the four pairs' flags at once
       std::memcpy(&live, out.live + p, sizeof live);
       if (live != 0)
-        for (std::size_t q = 0; q < 4; ++q) store_apart(out, at, p + q);
+        for (std::size_t q = 0; q < 4; ++q) store_apart<kCount>(out, pi, pj, at, p + q);
       continue;
     }
     const std::uint32_t now = kLiveBytes[touching];
+    std::uint32_t was;
+    std::memcpy(&was, out.live + p, sizeof was);
+    if (kCount && was != now) count_changes<4>(out, pi, pj, p, was, now);
     std::memcpy(out.live + p, &now, sizeof now);
     const __m256d dist = _mm256_sqrt_pd(dist2);
     const __m256d inv = _mm256_div_pd(one, dist);
@@ -125,7 +128,7 @@ SHEARCELL_AVX void pass(const ContactLaw& law, const HotDisk* __restrict hot,
     store_lanes(table, at + 2 * p, fx, fy, ti);
     store_lanes(table, at + 2 * p + 1, _mm256_xor_pd(fx, sign), _mm256_xor_pd(fy, sign), tj);
   }
-  pair_pass<kClampAttraction>(law, hot, pi, pj, at, p, end, out);  // the last 0-3 pairs
+  pair_pass<kClampAttraction, kCount>(law, hot, pi, pj, at, p, end, out);  // the last 0-3 pairs
 }
 
 }  // namespace
@@ -147,18 +150,21 @@ Kernels kernels() {
 
 void limit_kernels(Kernels widest) { widest_allowed = widest; }
 
-template <bool kClampAttraction>
+template <bool kClampAttraction, bool kCount>
 void pair_pass_avx(const ContactLaw& law, const HotDisk* hot, const std::uint32_t* pi,
                    const std::uint32_t* pj, const std::uint32_t* at, std::size_t begin,
                    std::size_t end, SumTerms out) {
-  pass<kClampAttraction>(law, hot, pi, pj, at, begin, end, out);
+  pass<kClampAttraction, kCount>(law, hot, pi, pj, at, begin, end, out);
 }
 
-template void pair_pass_avx<true>(const ContactLaw&, const HotDisk*, const std::uint32_t*,
-                                  const std::uint32_t*, const std::uint32_t*, std::size_t,
-                                  std::size_t, SumTerms);
-template void pair_pass_avx<false>(const ContactLaw&, const HotDisk*, const std::uint32_t*,
-                                   const std::uint32_t*, const std::uint32_t*, std::size_t,
-                                   std::size_t, SumTerms);
+#define SHEARCELL_PASS(C, K)                                                                    \
+  template void pair_pass_avx<C, K>(const ContactLaw&, const HotDisk*, const std::uint32_t*, \
+                         const std::uint32_t*, const std::uint32_t*, std::size_t, std::size_t,  \
+                         SumTerms);
+SHEARCELL_PASS(true, true)
+SHEARCELL_PASS(true, false)
+SHEARCELL_PASS(false, true)
+SHEARCELL_PASS(false, false)
+#undef SHEARCELL_PASS
 
 }  // namespace shearcell

@@ -88,7 +88,7 @@ SHEARCELL_AVX512 inline void store_lanes(double* __restrict table, const std::ui
   store_part<3>(table, at, even, odd, torque);
 }
 
-template <bool kClampAttraction>
+template <bool kClampAttraction, bool kCount>
 SHEARCELL_AVX512 void pass(const ContactLaw& law, const HotDisk* __restrict hot,
                            const std::uint32_t* __restrict pi, const std::uint32_t* __restrict pj,
                            const std::uint32_t* __restrict at, std::size_t begin, std::size_t end,
@@ -109,10 +109,13 @@ SHEARCELL_AVX512 void pass(const ContactLaw& law, const HotDisk* __restrict hot,
       std::uint64_t live;  // the eight pairs' flags at once
       std::memcpy(&live, out.live + p, sizeof live);
       if (live != 0)
-        for (std::size_t q = 0; q < 8; ++q) store_apart(out, at, p + q);
+        for (std::size_t q = 0; q < 8; ++q) store_apart<kCount>(out, pi, pj, at, p + q);
       continue;
     }
     const std::uint64_t now = kLiveBytes[touch & 15u] | std::uint64_t{kLiveBytes[touch >> 4]} << 32;
+    std::uint64_t was;
+    std::memcpy(&was, out.live + p, sizeof was);
+    if (kCount && was != now) count_changes<8>(out, pi, pj, p, was, now);
     std::memcpy(out.live + p, &now, sizeof now);
     const __m512d dist = _mm512_sqrt_pd(dist2);
     const __m512d inv = _mm512_div_pd(one, dist);
@@ -149,23 +152,26 @@ SHEARCELL_AVX512 void pass(const ContactLaw& law, const HotDisk* __restrict hot,
     store_lanes(table, at + 2 * p, fx, fy, ti);
     store_lanes(table, at + 2 * p + 1, _mm512_xor_pd(fx, sign), _mm512_xor_pd(fy, sign), tj);
   }
-  pair_pass_avx<kClampAttraction>(law, hot, pi, pj, at, p, end, out);  // the last 0-7 pairs
+  pair_pass_avx<kClampAttraction, kCount>(law, hot, pi, pj, at, p, end, out);  // the last 0-7 pairs
 }
 
 }  // namespace
 
-template <bool kClampAttraction>
+template <bool kClampAttraction, bool kCount>
 void pair_pass_avx512(const ContactLaw& law, const HotDisk* hot, const std::uint32_t* pi,
                       const std::uint32_t* pj, const std::uint32_t* at, std::size_t begin,
                       std::size_t end, SumTerms out) {
-  pass<kClampAttraction>(law, hot, pi, pj, at, begin, end, out);
+  pass<kClampAttraction, kCount>(law, hot, pi, pj, at, begin, end, out);
 }
 
-template void pair_pass_avx512<true>(const ContactLaw&, const HotDisk*, const std::uint32_t*,
-                                     const std::uint32_t*, const std::uint32_t*, std::size_t,
-                                     std::size_t, SumTerms);
-template void pair_pass_avx512<false>(const ContactLaw&, const HotDisk*, const std::uint32_t*,
-                                      const std::uint32_t*, const std::uint32_t*, std::size_t,
-                                      std::size_t, SumTerms);
+#define SHEARCELL_PASS(C, K)                                                                    \
+  template void pair_pass_avx512<C, K>(const ContactLaw&, const HotDisk*, const std::uint32_t*, \
+                         const std::uint32_t*, const std::uint32_t*, std::size_t, std::size_t,  \
+                         SumTerms);
+SHEARCELL_PASS(true, true)
+SHEARCELL_PASS(true, false)
+SHEARCELL_PASS(false, true)
+SHEARCELL_PASS(false, false)
+#undef SHEARCELL_PASS
 
 }  // namespace shearcell

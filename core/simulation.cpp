@@ -20,6 +20,10 @@ constexpr std::size_t kRangeAlign = 8;
 static_assert(kRangeAlign % kSumLanes == 0);
 // Steps between rebalancings of the threads' shares (thread_shares.hpp).
 constexpr std::uint64_t kRebalanceEvery = 128;
+// The pair pass counts each group's live terms, and the one pass reads the sum table only
+// where they are, when fewer than one listed pair in kSparseSums touched at the rebuild:
+// a packing mostly at rest (a large cell far from its wheel). Speed only, never bits.
+constexpr std::size_t kSparseSums = 20;
 
 Passes passes_setting = Passes::by_size;
 
@@ -123,7 +127,10 @@ void Simulation::restore_id_order() {
 }
 
 // A table for the list just built: +0.0 in the rows' unused lanes, which no pair writes.
-void Simulation::reset_sums() { sums_.reset(list_.sum_table_size(), list_.pair_count()); }
+void Simulation::reset_sums() {
+  const bool sparse = list_.touching_at_build() * kSparseSums < list_.pair_count();
+  sums_.reset(list_.sum_table_size(), list_.pair_count(), sparse ? list_.sum_groups() : 0);
+}
 
 void Simulation::use_reference_forces(bool on) {
   if (on) restore_id_order();
@@ -250,6 +257,7 @@ void Simulation::run_fast(std::uint64_t steps) {
     {
       shares_.resize(threads);
       meet_.reset(threads);
+      sums_.use_sets(threads);
     }  // implicit barrier
     // Disk ranges by the threads' shares of the free disks (the wall disks at the end are
     // placed by the wall stage, not drifted or gathered), each starting at a multiple of
@@ -315,7 +323,7 @@ void Simulation::run_fast(std::uint64_t steps) {
       const std::size_t np = list_.pair_count();
       busy_from = now_us();
       pair_pass_best<kClampAttraction>(model_.contact, hot, list_, pair_bound(tid, np),
-                                       pair_bound(tid + 1, np), sums_.terms());
+                                       pair_bound(tid + 1, np), sums_.terms(tid));
       shares_.add_busy(ThreadShares::pairs, tid, now_us() - busy_from);
       meet_.wait(tid);
       busy_from = now_us();
@@ -330,7 +338,7 @@ void Simulation::run_fast(std::uint64_t steps) {
       if (one_pass)
         moved |= stages::finish<kPredict, kBottomFriction>(
             arrays, hot,
-            {sums_.values(), list_.sum_rows().data(), slot_props_.kind.data(), mass, model_.bottom,
+            {sums_.values(), list_.sum_rows().data(), sums_.counts(), list_.sum_groups(), slot_props_.kind.data(), mass, model_.bottom,
              list_.anchor_x(), list_.anchor_y(), limit2, dt},
             d0, d1);
       else

@@ -71,6 +71,10 @@ class Simulation {
   // The listed pairs as ids (i, j), i < j, in the list's order.
   std::vector<std::pair<std::uint32_t, std::uint32_t>> listed_pairs() const;
   const std::vector<std::uint32_t>& mobile_ids() const { return mobile_; }
+  // Whether the pair pass counts each group's live terms, so that the one pass reads only
+  // the groups of the sum table that hold some (chosen at each rebuild: when few listed
+  // pairs touch; speed only, never bits).
+  bool sums_counted() const { return sums_.counts().count != nullptr; }
   // Whether the slots are still the ids (false once a rebuild has renumbered them).
   bool slots_are_ids() const { return order_.is_identity(); }
 

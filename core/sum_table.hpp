@@ -30,28 +30,66 @@ inline constexpr std::uint32_t kLiveBytes[16] = {
     0x00010101, 0x01000000, 0x01000001, 0x01000100, 0x01000101, 0x01010000, 0x01010001,
     0x01010100, 0x01010101};
 
-// What the pair pass writes: the table, and per pair whether its terms are live (nonzero
-// possible).
+// What the pair pass writes: the table; per pair whether its terms are live (nonzero
+// possible); and the count of live terms per group, in this writer's set of counts. A
+// group's true count is the sum over the sets (a pair may turn live in one thread's pass
+// and apart in another's, after the threads' shares moved), so one set's count may be
+// negative; the sum is never. count: null when the terms are not counted.
 struct SumTerms {
   double* value;
   std::uint8_t* live;
+  std::int32_t* count;
+};
+
+// Pair p's live flag from `was` to `now` (0 or 1): the counts of its disks' groups follow.
+inline void count_live(SumTerms out, std::uint32_t i, std::uint32_t j, int was, int now) {
+  const int delta = now - was;
+  out.count[i / kSumLanes] += delta;
+  out.count[j / kSumLanes] += delta;
+}
+
+// Which groups hold live terms: the sum of a group's counts over the sets. A group with
+// none sums to +0.0 in every lane without reading its rows (each row holds +0.0 or -0.0
+// there, and +0.0 + -0.0 is +0.0). count: null when the table's terms are not counted.
+struct GroupCounts {
+  const std::int32_t* count;
+  std::size_t stride, sets;
+  bool live(std::size_t g) const {
+    std::int32_t sum = 0;
+    for (std::size_t k = 0; k < sets; ++k) sum += count[k * stride + g];
+    return sum != 0;
+  }
 };
 
 class SumTable {
  public:
-  // All +0.0, no pair live: for a new list of `pairs` pairs and `values` table entries.
+  // All +0.0, no pair live: for a new list of `pairs` pairs and `values` table entries,
+  // its terms counted for each of `groups` groups (none: not counted).
   // Storage grows with room to spare: a rebuild's table is often a few rows larger than
   // the last one's, and each new allocation of a large cell's table (megabytes) costs
   // page faults, where reusing it costs only the zeroing.
-  void reset(std::size_t values, std::size_t pairs) {
+  void reset(std::size_t values, std::size_t pairs, std::size_t groups) {
     const std::size_t lines = values / kLineDoubles + 1;  // never empty
     if (lines > value_.capacity()) value_.reserve(lines + lines / 8);
     value_.assign(lines, Line{});
     if (pairs > live_.capacity()) live_.reserve(pairs + pairs / 8);
     live_.assign(pairs, 0);
+    stride_ = (groups + 15) / 16 * 16;  // each set on cache lines of its own
+    count_.assign(stride_ * sets_, 0);
   }
-  SumTerms terms() { return {value_.front().v, live_.data()}; }
+  // At least `sets` sets of counts, one per thread of the step's pair pass (more sets do
+  // not change a sum).
+  void use_sets(std::size_t sets) {
+    if (sets <= sets_) return;
+    sets_ = sets;
+    count_.resize(stride_ * sets_, 0);
+  }
+  // What pair-pass thread `set` writes.
+  SumTerms terms(std::size_t set = 0) {
+    return {value_.front().v, live_.data(), counted() ? count_.data() + set * stride_ : nullptr};
+  }
   const double* values() const { return value_.front().v; }
+  GroupCounts counts() const { return {counted() ? count_.data() : nullptr, stride_, sets_}; }
 
  private:
   // The table starts on a cache line, so that no row's loads of four doubles straddle two
@@ -62,6 +100,9 @@ class SumTable {
   };
   std::vector<Line> value_{1};
   std::vector<std::uint8_t> live_;
+  bool counted() const { return stride_ != 0; }
+  std::vector<std::int32_t> count_;  // sets_ sets of stride_ counts
+  std::size_t stride_ = 0, sets_ = 1;
 };
 
 }  // namespace shearcell

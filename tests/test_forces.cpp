@@ -200,6 +200,55 @@ TEST_CASE("the one pass of a large cell's step gives the two passes' bits", "[fo
   omp_set_num_threads(2);
 }
 
+TEST_CASE("the one pass reading only the sum table's live groups gives the two passes' bits",
+          "[forces]") {
+  // A loose lattice of 900 disks at rest, gaps of 0.2-1.8 mm under a 1 mm skin, with a
+  // fast disk in every 29th place: contacts form and break around the fast ones while
+  // most listed pairs never touch, so the pair pass counts the groups' live terms; as the
+  // collisions spread, more pairs touch, and from some rebuild on it no longer does.
+  std::vector<DiskRecord> disks;
+  std::uint64_t rng = 29;
+  for (long long id = 0; id < 900; ++id) {
+    const double angle = 2 * 3.141592653589793 * uniform01(rng);
+    const double speed = id % 29 == 3 ? 0.5 : 0.0;
+    disks.push_back({id, 9.2e-3 * static_cast<double>(id % 30), 9.2e-3 * static_cast<double>(id / 30),
+                     speed * cos_ieee(angle), speed * sin_ieee(angle), 0.0,
+                     id % 2 ? 7.42e-3 : 8.99e-3, id % 2 ? 0.275e-3 : 0.49e-3, false});
+  }
+  Model model;
+  model.dt_s = 4e-5;
+  model.skin_m = 1e-3;
+  limit_kernels(Kernels::avx512);
+  const Kernels widest = kernels();
+  for (const Kernels set : {Kernels::avx512, Kernels::avx2, Kernels::scalar})
+    for (const int threads : {1, 3}) {
+      if (set > widest) continue;
+      limit_kernels(set);
+      omp_set_num_threads(threads);
+      std::uint64_t hashes[2];
+      int counted = 0, touching = 0;  // of the one pass's 20 advances
+      for (const bool one_pass : {false, true}) {
+        set_passes(one_pass ? Passes::one : Passes::two);
+        Simulation sim = build_particles(disks, model);
+        for (int k = 0; k < 20; ++k) {
+          sim.advance(100);
+          if (!one_pass) continue;
+          counted += sim.sums_counted() ? 1 : 0;
+          touching += contact_stats(sim.properties(), sim.state().disks, sim.listed_pairs()).contacts > 0;
+        }
+        hashes[one_pass] = state_hash(sim.state(), sim.properties());
+      }
+      set_passes(Passes::by_size);
+      INFO(kernels_name(set) << " kernels, " << threads << " threads");
+      CHECK(counted >= 10);
+      CHECK(counted < 20);
+      CHECK(touching == 20);
+      CHECK(hashes[0] == hashes[1]);
+    }
+  limit_kernels(Kernels::avx512);
+  omp_set_num_threads(2);
+}
+
 TEST_CASE("1, 2, 3 and 4 threads give the same bits", "[forces]") {
   const Config c =
       load_config(test::source_path("tests/data/small_cell.toml"), {"shear.until=1.2"});
