@@ -114,6 +114,18 @@ void pair_pass_avx512(const ContactLaw& law, const HotDisk* hot, const std::uint
                       const std::uint32_t* pj, const std::uint32_t* at, std::size_t begin,
                       std::size_t end, SumTerms out);
 
+// The explicit instantiations of a vector pass, in its file: the attraction clamp on or
+// off, the counts kept or not.
+#define SHEARCELL_PAIR_PASS_INSTANCE(name, C, K)                                             \
+  template void name<C, K>(const ContactLaw&, const HotDisk*, const std::uint32_t*,         \
+                           const std::uint32_t*, const std::uint32_t*, std::size_t,          \
+                           std::size_t, SumTerms);
+#define SHEARCELL_PAIR_PASS_INSTANCES(name)   \
+  SHEARCELL_PAIR_PASS_INSTANCE(name, true, true)   \
+  SHEARCELL_PAIR_PASS_INSTANCE(name, true, false)  \
+  SHEARCELL_PAIR_PASS_INSTANCE(name, false, true)  \
+  SHEARCELL_PAIR_PASS_INSTANCE(name, false, false)
+
 // The fastest pass this processor runs, over the list's pairs [begin, end).
 template <bool kClampAttraction, bool kCount>
 inline void pair_pass_kernel(const ContactLaw& law, const HotDisk* hot, const NeighbourList& list,

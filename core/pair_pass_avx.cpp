@@ -157,14 +157,6 @@ void pair_pass_avx(const ContactLaw& law, const HotDisk* hot, const std::uint32_
   pass<kClampAttraction, kCount>(law, hot, pi, pj, at, begin, end, out);
 }
 
-#define SHEARCELL_PASS(C, K)                                                                    \
-  template void pair_pass_avx<C, K>(const ContactLaw&, const HotDisk*, const std::uint32_t*, \
-                         const std::uint32_t*, const std::uint32_t*, std::size_t, std::size_t,  \
-                         SumTerms);
-SHEARCELL_PASS(true, true)
-SHEARCELL_PASS(true, false)
-SHEARCELL_PASS(false, true)
-SHEARCELL_PASS(false, false)
-#undef SHEARCELL_PASS
+SHEARCELL_PAIR_PASS_INSTANCES(pair_pass_avx)
 
 }  // namespace shearcell

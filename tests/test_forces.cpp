@@ -60,6 +60,23 @@ std::pair<std::uint64_t, std::uint64_t> scene_hashes(long long n, std::uint64_t 
   return {state_hash(sc.sim.state(), sc.sim.properties()), state_hash(p.state(), p.properties())};
 }
 
+// f(set, threads) for every kernel set this processor runs, on 1 and 3 threads; then the
+// widest set and 2 threads again.
+template <typename F>
+void each_kernel_set_on_1_and_3_threads(F f) {
+  limit_kernels(Kernels::avx512);
+  const Kernels widest = kernels();
+  for (const Kernels set : {Kernels::avx512, Kernels::avx2, Kernels::scalar})
+    for (const int threads : {1, 3}) {
+      if (set > widest) continue;
+      limit_kernels(set);
+      omp_set_num_threads(threads);
+      f(set, threads);
+    }
+  limit_kernels(Kernels::avx512);
+  omp_set_num_threads(2);
+}
+
 }  // namespace
 
 TEST_CASE("the fast force kernel equals the reference loop on a compressed Couette packing",
@@ -179,25 +196,17 @@ TEST_CASE("renumbering the disks' slots in space at rebuilds changes no bit", "[
 TEST_CASE("the one pass of a large cell's step gives the two passes' bits", "[forces]") {
   // Forced on for small scenes: the Couette cell and the particles scene (its last group
   // of four is not full), on 1 and 3 threads, with every kernel set this processor runs.
-  limit_kernels(Kernels::avx512);
-  const Kernels widest = kernels();
-  for (const Kernels set : {Kernels::avx512, Kernels::avx2, Kernels::scalar})
-    for (const int threads : {1, 3}) {
-      if (set > widest) continue;
-      limit_kernels(set);
-      omp_set_num_threads(threads);
-      std::pair<std::uint64_t, std::uint64_t> hashes[2];
-      for (const bool one_pass : {false, true}) {
-        set_passes(one_pass ? Passes::one : Passes::two);
-        hashes[one_pass] = scene_hashes(151, 13);
-      }
-      set_passes(Passes::by_size);
-      INFO(kernels_name(set) << " kernels, " << threads << " threads");
-      CHECK(hashes[0].first == hashes[1].first);
-      CHECK(hashes[0].second == hashes[1].second);
+  each_kernel_set_on_1_and_3_threads([](Kernels set, int threads) {
+    std::pair<std::uint64_t, std::uint64_t> hashes[2];
+    for (const bool one_pass : {false, true}) {
+      set_passes(one_pass ? Passes::one : Passes::two);
+      hashes[one_pass] = scene_hashes(151, 13);
     }
-  limit_kernels(Kernels::avx512);
-  omp_set_num_threads(2);
+    set_passes(Passes::by_size);
+    INFO(kernels_name(set) << " kernels, " << threads << " threads");
+    CHECK(hashes[0].first == hashes[1].first);
+    CHECK(hashes[0].second == hashes[1].second);
+  });
 }
 
 TEST_CASE("the one pass reading only the sum table's live groups gives the two passes' bits",
@@ -218,35 +227,27 @@ TEST_CASE("the one pass reading only the sum table's live groups gives the two p
   Model model;
   model.dt_s = 4e-5;
   model.skin_m = 1e-3;
-  limit_kernels(Kernels::avx512);
-  const Kernels widest = kernels();
-  for (const Kernels set : {Kernels::avx512, Kernels::avx2, Kernels::scalar})
-    for (const int threads : {1, 3}) {
-      if (set > widest) continue;
-      limit_kernels(set);
-      omp_set_num_threads(threads);
-      std::uint64_t hashes[2];
-      int counted = 0, touching = 0;  // of the one pass's 20 advances
-      for (const bool one_pass : {false, true}) {
-        set_passes(one_pass ? Passes::one : Passes::two);
-        Simulation sim = build_particles(disks, model);
-        for (int k = 0; k < 20; ++k) {
-          sim.advance(100);
-          if (!one_pass) continue;
-          counted += sim.sums_counted() ? 1 : 0;
-          touching += contact_stats(sim.properties(), sim.state().disks, sim.listed_pairs()).contacts > 0;
-        }
-        hashes[one_pass] = state_hash(sim.state(), sim.properties());
+  each_kernel_set_on_1_and_3_threads([&](Kernels set, int threads) {
+    std::uint64_t hashes[2];
+    int counted = 0, touching = 0;  // of the one pass's 20 advances
+    for (const bool one_pass : {false, true}) {
+      set_passes(one_pass ? Passes::one : Passes::two);
+      Simulation sim = build_particles(disks, model);
+      for (int k = 0; k < 20; ++k) {
+        sim.advance(100);
+        if (!one_pass) continue;
+        counted += sim.sums_counted() ? 1 : 0;
+        touching += contact_stats(sim.properties(), sim.state().disks, sim.listed_pairs()).contacts > 0;
       }
-      set_passes(Passes::by_size);
-      INFO(kernels_name(set) << " kernels, " << threads << " threads");
-      CHECK(counted >= 10);
-      CHECK(counted < 20);
-      CHECK(touching == 20);
-      CHECK(hashes[0] == hashes[1]);
+      hashes[one_pass] = state_hash(sim.state(), sim.properties());
     }
-  limit_kernels(Kernels::avx512);
-  omp_set_num_threads(2);
+    set_passes(Passes::by_size);
+    INFO(kernels_name(set) << " kernels, " << threads << " threads");
+    CHECK(counted >= 10);
+    CHECK(counted < 20);
+    CHECK(touching == 20);
+    CHECK(hashes[0] == hashes[1]);
+  });
 }
 
 TEST_CASE("1, 2, 3 and 4 threads give the same bits", "[forces]") {

@@ -3,7 +3,9 @@
 // turn for about --seconds of wall time, round after round, so that the machine's drifts
 // (this project's VM changes speed by 1.5x within minutes) hit every state alike. Prints
 // each round's ns per particle-step (disks as `shearcell bench` counts them: all of
-// them) and its ratios to the first directory's, then the medians over the rounds.
+// them) and its ratios to the first directory's, then the medians over the rounds, and
+// the medians of the same ratios per free disk (the wall disks, a tenth of the paper's
+// cell and a fortieth of a 30k ring, are placed, not integrated).
 //
 //   build/per_particle [--rounds R] [--seconds S] [--threads T] RUN_DIR...
 #include <omp.h>
@@ -92,9 +94,14 @@ int main(int argc, char** argv) {
   std::printf("# %d threads, %d rounds of about %.2g s per state; ns per particle-step (all disks)\n",
               threads, rounds, seconds);
   for (std::size_t s = 0; s < dirs.size(); ++s)
-    std::printf("# [%zu] %s: %zu disks, %llu steps per turn\n", s, dirs[s].c_str(),
-                states[s].sim.properties().size(), static_cast<unsigned long long>(chunk[s]));
-  std::vector<std::vector<double>> ns(dirs.size()), ratio(dirs.size());
+    std::printf("# [%zu] %s: %zu disks (%zu free), %llu steps per turn\n", s, dirs[s].c_str(),
+                states[s].sim.properties().size(), states[s].sim.mobile_ids().size(),
+                static_cast<unsigned long long>(chunk[s]));
+  std::vector<std::vector<double>> ns(dirs.size()), ratio(dirs.size()), free_ratio(dirs.size());
+  const auto free_per_all = [&](std::size_t s) {
+    return static_cast<double>(states[s].sim.mobile_ids().size()) /
+           static_cast<double>(states[s].sim.properties().size());
+  };
   for (int r = 0; r < rounds; ++r) {
     std::printf("round %2d:", r + 1);
     for (std::size_t s = 0; s < dirs.size(); ++s) {
@@ -105,6 +112,7 @@ int main(int argc, char** argv) {
     }
     for (std::size_t s = 1; s < dirs.size(); ++s) {
       ratio[s].push_back(ns[s].back() / ns[0].back());
+      free_ratio[s].push_back(ratio[s].back() * free_per_all(0) / free_per_all(s));
       std::printf("  [%zu]/[0] %.3f", s, ratio[s].back());
     }
     std::printf("\n");
@@ -113,6 +121,8 @@ int main(int argc, char** argv) {
   std::printf("median:  ");
   for (std::size_t s = 0; s < dirs.size(); ++s) std::printf("  [%zu] %.3f", s, median(ns[s]));
   for (std::size_t s = 1; s < dirs.size(); ++s) std::printf("  [%zu]/[0] %.3f", s, median(ratio[s]));
+  std::printf("\nmedian per free disk:");
+  for (std::size_t s = 1; s < dirs.size(); ++s) std::printf("  [%zu]/[0] %.3f", s, median(free_ratio[s]));
   std::printf("\n");
   for (std::size_t s = 0; s < dirs.size(); ++s)
     std::printf("# [%zu] state_hash %016llx at step %llu\n", s,
