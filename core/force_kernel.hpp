@@ -51,9 +51,9 @@ inline void store_apart(SumTerms out, const std::uint32_t* __restrict pi,
   if constexpr (kCount) count_live(out, pi[p], pj[p], 1, 0);
 }
 
-// Pairs p .. p + L - 1 from the live flags `was` to `now` (one byte each): the groups'
-// counts of those that changed.
-template <std::size_t L, typename Bytes>
+// The pairs from p on whose live flags (one byte each, pair p in the lowest) went from
+// `was` to `now`: their groups' counts.
+template <typename Bytes>
 inline void count_changes(SumTerms out, const std::uint32_t* __restrict pi,
                           const std::uint32_t* __restrict pj, std::size_t p, Bytes was, Bytes now) {
   for (Bytes changed = was ^ now; changed != 0; changed &= changed - 1) {

@@ -158,7 +158,6 @@ struct FinishInputs {
   const double* table;
   const std::uint32_t* rows;
   GroupCounts counts;  // when counted, the groups without live terms are not read
-  std::size_t groups;  // the table's
   const DiskKind* kind;
   const double* mass;
   const BottomFriction& bottom;

@@ -244,7 +244,7 @@ SHEARCELL_AVX void finish_groups(const DiskArrays& s, HotDisk* __restrict hot,
     const std::size_t g = d / kSumLanes;
     if constexpr (kSparse) {
       const std::size_t next = g + kAhead;
-      if (next < in.groups && counts.live(next)) {
+      if (next < counts.groups && counts.live(next)) {
         const auto* from = reinterpret_cast<const char*>(in.table + in.rows[next] * kSumRow);
         const auto* to = reinterpret_cast<const char*>(in.table + in.rows[next + 1] * kSumRow);
         for (; from < to; from += 64) _mm_prefetch(from, _MM_HINT_T0);

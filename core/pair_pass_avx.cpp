@@ -91,7 +91,7 @@ SHEARCELL_AVX void pass(const ContactLaw& law, const HotDisk* __restrict hot,
     const std::uint32_t now = kLiveBytes[touching];
     std::uint32_t was;
     std::memcpy(&was, out.live + p, sizeof was);
-    if (kCount && was != now) count_changes<4>(out, pi, pj, p, was, now);
+    if (kCount && was != now) count_changes(out, pi, pj, p, was, now);
     std::memcpy(out.live + p, &now, sizeof now);
     const __m256d dist = _mm256_sqrt_pd(dist2);
     const __m256d inv = _mm256_div_pd(one, dist);

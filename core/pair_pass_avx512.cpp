@@ -115,7 +115,7 @@ SHEARCELL_AVX512 void pass(const ContactLaw& law, const HotDisk* __restrict hot,
     const std::uint64_t now = kLiveBytes[touch & 15u] | std::uint64_t{kLiveBytes[touch >> 4]} << 32;
     std::uint64_t was;
     std::memcpy(&was, out.live + p, sizeof was);
-    if (kCount && was != now) count_changes<8>(out, pi, pj, p, was, now);
+    if (kCount && was != now) count_changes(out, pi, pj, p, was, now);
     std::memcpy(out.live + p, &now, sizeof now);
     const __m512d dist = _mm512_sqrt_pd(dist2);
     const __m512d inv = _mm512_div_pd(one, dist);

@@ -338,8 +338,8 @@ void Simulation::run_fast(std::uint64_t steps) {
       if (one_pass)
         moved |= stages::finish<kPredict, kBottomFriction>(
             arrays, hot,
-            {sums_.values(), list_.sum_rows().data(), sums_.counts(), list_.sum_groups(), slot_props_.kind.data(), mass, model_.bottom,
-             list_.anchor_x(), list_.anchor_y(), limit2, dt},
+            {sums_.values(), list_.sum_rows().data(), sums_.counts(), slot_props_.kind.data(),
+             mass, model_.bottom, list_.anchor_x(), list_.anchor_y(), limit2, dt},
             d0, d1);
       else
         moved |= stages::kick_drift_best<kPredict>(arrays, hot, list_.anchor_x(), list_.anchor_y(),

@@ -53,7 +53,7 @@ inline void count_live(SumTerms out, std::uint32_t i, std::uint32_t j, int was, 
 // there, and +0.0 + -0.0 is +0.0). count: null when the table's terms are not counted.
 struct GroupCounts {
   const std::int32_t* count;
-  std::size_t stride, sets;
+  std::size_t groups, stride, sets;
   bool live(std::size_t g) const {
     std::int32_t sum = 0;
     for (std::size_t k = 0; k < sets; ++k) sum += count[k * stride + g];
@@ -74,6 +74,7 @@ class SumTable {
     value_.assign(lines, Line{});
     if (pairs > live_.capacity()) live_.reserve(pairs + pairs / 8);
     live_.assign(pairs, 0);
+    groups_ = groups;
     stride_ = (groups + 15) / 16 * 16;  // each set on cache lines of its own
     count_.assign(stride_ * sets_, 0);
   }
@@ -89,7 +90,9 @@ class SumTable {
     return {value_.front().v, live_.data(), counted() ? count_.data() + set * stride_ : nullptr};
   }
   const double* values() const { return value_.front().v; }
-  GroupCounts counts() const { return {counted() ? count_.data() : nullptr, stride_, sets_}; }
+  GroupCounts counts() const {
+    return {counted() ? count_.data() : nullptr, groups_, stride_, sets_};
+  }
 
  private:
   // The table starts on a cache line, so that no row's loads of four doubles straddle two
@@ -102,7 +105,7 @@ class SumTable {
   std::vector<std::uint8_t> live_;
   bool counted() const { return stride_ != 0; }
   std::vector<std::int32_t> count_;  // sets_ sets of stride_ counts
-  std::size_t stride_ = 0, sets_ = 1;
+  std::size_t groups_ = 0, stride_ = 0, sets_ = 1;
 };
 
 }  // namespace shearcell

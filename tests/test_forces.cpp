@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <optional>
 
 #include "config.hpp"
 #include "elementary.hpp"
@@ -227,19 +228,24 @@ TEST_CASE("the one pass reading only the sum table's live groups gives the two p
   Model model;
   model.dt_s = 4e-5;
   model.skin_m = 1e-3;
+  std::vector<std::uint64_t> one_pass_hashes;  // of every kernel set and thread count
   each_kernel_set_on_1_and_3_threads([&](Kernels set, int threads) {
-    std::uint64_t hashes[2];
+    std::uint64_t hashes[2], resumed_hash = 0;
     int counted = 0, touching = 0;  // of the one pass's 20 advances
     for (const bool one_pass : {false, true}) {
       set_passes(one_pass ? Passes::one : Passes::two);
       Simulation sim = build_particles(disks, model);
+      std::optional<Simulation> resumed;  // built from the state at step 1,000, as a restore does
       for (int k = 0; k < 20; ++k) {
         sim.advance(100);
         if (!one_pass) continue;
+        if (resumed) resumed->advance(100);
+        if (k == 9) resumed.emplace(sim.model(), sim.properties(), sim.wall_geometry(), sim.state());
         counted += sim.sums_counted() ? 1 : 0;
         touching += contact_stats(sim.properties(), sim.state().disks, sim.listed_pairs()).contacts > 0;
       }
       hashes[one_pass] = state_hash(sim.state(), sim.properties());
+      if (resumed) resumed_hash = state_hash(resumed->state(), resumed->properties());
     }
     set_passes(Passes::by_size);
     INFO(kernels_name(set) << " kernels, " << threads << " threads");
@@ -247,7 +253,11 @@ TEST_CASE("the one pass reading only the sum table's live groups gives the two p
     CHECK(counted < 20);
     CHECK(touching == 20);
     CHECK(hashes[0] == hashes[1]);
+    CHECK(resumed_hash == hashes[1]);
+    one_pass_hashes.push_back(hashes[1]);
   });
+  REQUIRE(one_pass_hashes.size() >= 4);  // scalar and AVX2 at least, on 1 and 3 threads
+  for (const std::uint64_t h : one_pass_hashes) CHECK(h == one_pass_hashes[0]);
 }
 
 TEST_CASE("1, 2, 3 and 4 threads give the same bits", "[forces]") {

@@ -14,5 +14,5 @@ add_dependencies(shearcell_cli build_commit)
 # A benchmark, not a command: the cost per particle-step of several run directories'
 # states, interleaved in one process (tools/per_particle/per_particle.cpp).
 add_executable(per_particle per_particle/per_particle.cpp ${CMAKE_SOURCE_DIR}/io/fault_point_off.cpp)
-target_link_libraries(per_particle PRIVATE shearcell_replay)
+target_link_libraries(per_particle PRIVATE shearcell_cli)
 set_target_properties(per_particle PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

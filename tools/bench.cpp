@@ -30,32 +30,6 @@ std::string until_key(const Config& c) {
   return c.scene == Scene::couette ? "shear.until=" : "particles.until=";
 }
 
-// A scene config, or a run directory: then its config.toml and its newest checkpoint.
-// Either way `until` is moved past the timing window.
-Scenario bench_scenario(const BenchOptions& o, Config& config) {
-  char until[64];
-  std::snprintf(until, sizeof until, "%.17g", o.warmup_s + 1e6);
-  std::vector<std::string> sets = o.sets;
-  const fs::path dir(o.config_path);
-  if (!fs::is_directory(dir)) {
-    sets.push_back(until_key(load_config(o.config_path, sets)) + until);
-    config = load_config(o.config_path, sets);
-    return build_scenario(config);
-  }
-  const fs::path toml = dir / "config.toml";
-  if (!fs::is_regular_file(toml))
-    throw InputError(o.config_path + ": not a run directory (no config.toml)");
-  sets.push_back(until_key(load_config(toml.string(), sets)) + until);
-  config = load_config(toml.string(), sets);
-  std::vector<fs::path> files;
-  if (fs::is_directory(dir / "checkpoints"))
-    for (const auto& e : fs::directory_iterator(dir / "checkpoints"))
-      if (e.path().extension() == ".h5") files.push_back(e.path());
-  if (files.empty()) throw InputError(o.config_path + ": no checkpoint in checkpoints/");
-  const Checkpoint c = read_checkpoint(std::max_element(files.begin(), files.end())->string());
-  return restore_scenario(config, c.state, c.props);
-}
-
 // The kernel sets --kernels names, each one this processor runs; the widest when none.
 std::vector<Kernels> kernel_sets(const BenchOptions& o) {
   limit_kernels(Kernels::avx512);
@@ -170,11 +144,34 @@ void report(const BenchOptions& o, std::size_t n, const Variant& v, const Timing
 
 }  // namespace
 
+Scenario bench_scenario(const std::string& path, std::vector<std::string> sets, double until_s,
+                        Config& config) {
+  char until[64];
+  std::snprintf(until, sizeof until, "%.17g", until_s);
+  const fs::path dir(path);
+  if (!fs::is_directory(dir)) {
+    sets.push_back(until_key(load_config(path, sets)) + until);
+    config = load_config(path, sets);
+    return build_scenario(config);
+  }
+  const fs::path toml = dir / "config.toml";
+  if (!fs::is_regular_file(toml)) throw InputError(path + ": not a run directory (no config.toml)");
+  sets.push_back(until_key(load_config(toml.string(), sets)) + until);
+  config = load_config(toml.string(), sets);
+  std::vector<fs::path> files;
+  if (fs::is_directory(dir / "checkpoints"))
+    for (const auto& e : fs::directory_iterator(dir / "checkpoints"))
+      if (e.path().extension() == ".h5") files.push_back(e.path());
+  if (files.empty()) throw InputError(path + ": no checkpoint in checkpoints/");
+  const Checkpoint c = read_checkpoint(std::max_element(files.begin(), files.end())->string());
+  return restore_scenario(config, c.state, c.props);
+}
+
 int run_bench(const BenchOptions& o) {
   const std::vector<Kernels> sets = kernel_sets(o);
   const std::vector<Passes> pass_list = pass_sets(o);
   Config config;
-  Scenario sc = bench_scenario(o, config);
+  Scenario sc = bench_scenario(o.config_path, o.sets, o.warmup_s + 1e6, config);
 
   // Warm up through the plan (compression included) to the timing window.
   const std::uint64_t warm_steps = steps_for(o.warmup_s, config.model.dt_s);

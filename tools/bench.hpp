@@ -4,6 +4,9 @@
 #include <string>
 #include <vector>
 
+#include "config.hpp"
+#include "scene_setup.hpp"
+
 namespace shearcell {
 
 struct BenchOptions {
@@ -24,5 +27,11 @@ struct BenchOptions {
 };
 
 int run_bench(const BenchOptions& options);
+
+// The state bench times: the scene of a config built, or a run directory's newest
+// checkpoint restored under its config.toml; either way with `until` moved to until_s and
+// `sets` applied, the config into `config`. Throws InputError (tools/per_particle too).
+Scenario bench_scenario(const std::string& path, std::vector<std::string> sets, double until_s,
+                        Config& config);
 
 }  // namespace shearcell

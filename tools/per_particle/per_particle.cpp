@@ -18,13 +18,11 @@
 #include <string>
 #include <vector>
 
-#include "checkpoint.hpp"
-#include "config.hpp"
-#include "scene_setup.hpp"
+#include "bench.hpp"
+#include "input_error.hpp"
 #include "state_hash.hpp"
 
 using namespace shearcell;
-namespace fs = std::filesystem;
 
 namespace {
 
@@ -32,21 +30,6 @@ namespace {
   std::fprintf(stderr, "per_particle: %s\nusage: per_particle [--rounds R] [--seconds S] [--threads T] RUN_DIR...\n",
                why.c_str());
   std::exit(2);
-}
-
-Scenario restore(const std::string& dir) {
-  if (!fs::is_regular_file(fs::path(dir) / "config.toml"))
-    usage(dir + ": not a run directory (no config.toml)");
-  const Config probe = load_config(dir + "/config.toml", {});
-  const std::string until = probe.scene == Scene::couette ? "shear.until=1e6" : "particles.until=1e6";
-  const Config config = load_config(dir + "/config.toml", {until});
-  std::vector<fs::path> files;
-  if (fs::is_directory(fs::path(dir) / "checkpoints"))
-    for (const auto& e : fs::directory_iterator(fs::path(dir) / "checkpoints"))
-      if (e.path().extension() == ".h5") files.push_back(e.path());
-  if (files.empty()) usage(dir + ": no checkpoint in checkpoints/");
-  const Checkpoint c = read_checkpoint(std::max_element(files.begin(), files.end())->string());
-  return restore_scenario(config, c.state, c.props);
 }
 
 double seconds_of(Simulation& sim, std::uint64_t steps) {
@@ -85,7 +68,13 @@ int main(int argc, char** argv) {
   std::vector<Scenario> states;
   std::vector<std::uint64_t> chunk;  // steps per turn
   for (const std::string& d : dirs) {
-    states.push_back(restore(d));
+    Config config;
+    try {
+      if (!std::filesystem::is_directory(d)) usage(d + ": not a run directory");
+      states.push_back(bench_scenario(d, {}, 1e6, config));
+    } catch (const InputError& e) {
+      usage(e.what());
+    }
     Simulation& sim = states.back().sim;
     sim.advance(1);  // the list and the table as a step leaves them
     const double per_step = seconds_of(sim, 10) / 10;
