@@ -43,7 +43,7 @@ void renumber(DiskProperties& p, const std::vector<std::uint32_t>& from) {
   renumber_array(p.kind, from);
 }
 
-void renumber(std::vector<HotDisk>& hot, const std::vector<std::uint32_t>& from) {
+void renumber(HotLines& hot, const std::vector<std::uint32_t>& from) {
   renumber_array(hot, from);
 }
 

@@ -27,7 +27,7 @@ struct DiskOrder {
 // step keeps the identity).
 void renumber(DiskState& disks, const std::vector<std::uint32_t>& from);
 void renumber(DiskProperties& props, const std::vector<std::uint32_t>& from);
-void renumber(std::vector<HotDisk>& hot, const std::vector<std::uint32_t>& from);
+void renumber(HotLines& hot, const std::vector<std::uint32_t>& from);
 
 // The disks by id, from the disks by slot.
 void disks_by_id(const DiskState& by_slot, const DiskOrder& order, DiskState& by_id);

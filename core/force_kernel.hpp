@@ -2,8 +2,8 @@
 // The fast force kernel's stages, shared by the step (simulation.cpp) and by
 // fast_forces() (forces.cpp), which the tests hold against the reference loop.
 //
-// Layout: the pair pass reads one 64-byte line per disk (HotDisk: position, the
-// velocities the forces see, radius) and writes each listed pair's terms into the sum
+// Layout: the pair pass reads 48 bytes per disk (HotDisk: position, the velocities the
+// forces see, radius) and writes each listed pair's terms into the sum
 // table (sum_table.hpp), where the gather adds each disk's terms in ascending partner id.
 
 #include <cstdint>
@@ -16,13 +16,15 @@
 
 namespace shearcell {
 
-// bottom_fx, bottom_fy: the bottom friction at the velocity the forces see, which the AVX
-// kick_drift writes for the AVX gather_kick of the same step (integrator_stages.hpp); the
-// scalar stages compute it where they use it and leave these alone.
-struct alignas(64) HotDisk {
-  double x, y, vx, vy, spin, radius, bottom_fx, bottom_fy;
+// Three 16-byte halves, (x, y), (vx, vy), (spin, radius), each on 16 bytes of one cache
+// line: the vector passes load them a half at a time. 48 bytes, not a padded 64: a large
+// cell's step streams these lines three times (pair pass, kick, drift), and the bytes it
+// moves are what bound it.
+struct alignas(16) HotDisk {
+  double x, y, vx, vy, spin, radius;
 };
-static_assert(sizeof(HotDisk) == 64);
+static_assert(sizeof(HotDisk) == 48);
+using HotLines = std::vector<HotDisk, LineAligned<HotDisk>>;
 
 // Pair p's terms: the force on its i at table[at[2p]] (fx), + kSumFy, and its torque at
 // + kSumTorque; for its j at at[2p + 1] the exact negation of the force (-f is -1.0 * f,

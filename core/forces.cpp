@@ -47,9 +47,9 @@ void reference_forces_impl(const Model& model, const DiskProperties& props, Disk
 void fast_forces(const Model& model, const DiskProperties& props, const NeighbourList& list,
                  DiskState& s) {
   const std::size_t n = props.size();
-  std::vector<HotDisk> hot(n);
+  HotLines hot(n);
   for (std::size_t d = 0; d < n; ++d)
-    hot[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d], props.radius_m[d], 0.0, 0.0};
+    hot[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d], props.radius_m[d]};
   SumTable sums;
   sums.reset(list.sum_table_size(), list.pair_count(), 0);  // gathered disk by disk: not counted
   pair_pass_all(model.contact, hot.data(), list, sums.terms());

@@ -60,31 +60,27 @@ inline bool kick_drift(const DiskArrays& s, HotDisk* __restrict hot,
   return moved;
 }
 
-// The same four disks at a time with AVX (kick_avx.cpp), bit-identical. With `bottom`
-// (the step's gather_kick adds bottom friction) it also writes each disk's bottom friction
-// at the velocity the forces see into its hot line, for the AVX gather_kick to add: the
-// square root and division then run here, where nothing waits for them.
+// The same four disks at a time with AVX (kick_avx.cpp), bit-identical.
 template <bool kPredict>
 bool kick_drift_avx(const DiskArrays& s, HotDisk* hot, const double* anchor_x,
                     const double* anchor_y, double limit2, double dt, std::size_t begin,
-                    std::size_t end, const BottomFriction* bottom, const double* mass);
+                    std::size_t end);
 
 // The same eight disks at a time with AVX-512 (kick_avx512.cpp), bit-identical.
 template <bool kPredict>
 bool kick_drift_avx512(const DiskArrays& s, HotDisk* hot, const double* anchor_x,
                        const double* anchor_y, double limit2, double dt, std::size_t begin,
-                       std::size_t end, const BottomFriction* bottom, const double* mass);
+                       std::size_t end);
 
-// `bottom`: null when the step's gather_kick adds no bottom friction; `mass` by slot.
 template <bool kPredict>
 inline bool kick_drift_best(const DiskArrays& s, HotDisk* hot, const double* anchor_x,
                             const double* anchor_y, double limit2, double dt, std::size_t begin,
-                            std::size_t end, const BottomFriction* bottom, const double* mass) {
+                            std::size_t end) {
   switch (kernels()) {
     case Kernels::avx512:
-      return kick_drift_avx512<kPredict>(s, hot, anchor_x, anchor_y, limit2, dt, begin, end, bottom, mass);
+      return kick_drift_avx512<kPredict>(s, hot, anchor_x, anchor_y, limit2, dt, begin, end);
     case Kernels::avx2:
-      return kick_drift_avx<kPredict>(s, hot, anchor_x, anchor_y, limit2, dt, begin, end, bottom, mass);
+      return kick_drift_avx<kPredict>(s, hot, anchor_x, anchor_y, limit2, dt, begin, end);
     case Kernels::scalar: break;
   }
   return kick_drift<kPredict>(s, hot, anchor_x, anchor_y, limit2, dt, begin, end);
@@ -121,8 +117,7 @@ inline void finish_kick(const DiskArrays& s, const HotDisk* __restrict hot,
 }
 
 // gather_kick four disks (a group of the table) at a time with AVX (kick_avx.cpp), each
-// lane the scalar stages' operations in the same order, so the same bits. The bottom
-// friction comes from the hot lines, where the AVX kick_drift of the step put it.
+// lane the scalar stages' operations in the same order, so the same bits.
 template <bool kBottomFriction>
 void gather_kick_avx(const DiskArrays& s, const HotDisk* hot, const double* table,
                      const std::uint32_t* rows, const DiskKind* kind, const double* mass,

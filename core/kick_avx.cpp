@@ -62,6 +62,36 @@ SHEARCELL_AVX inline void sum_group(const double* __restrict table,
                                  _MM_SHUFFLE(3, 0, 1, 2));
 }
 
+// The constants of the kick and the drift, in registers.
+struct DriftConstants {
+  __m256d half, step, limit, mu_b, g, v_reg, sign;
+};
+
+SHEARCELL_AVX inline DriftConstants drift_constants(double dt, double limit2,
+                                                    const BottomFriction& bottom) {
+  return {_mm256_set1_pd(0.5 * dt),     _mm256_set1_pd(dt),          _mm256_set1_pd(limit2),
+          _mm256_set1_pd(bottom.mu_b),  _mm256_set1_pd(bottom.g_m_s2),
+          _mm256_set1_pd(bottom.v_reg_m_s), _mm256_set1_pd(-0.0)};
+}
+
+// bottom_friction_force of disks d .. d+3 at the velocity the forces see, from their hot
+// lines: speed, scale = mu_b m g / max(speed, v_reg), f = -scale v*; max_pd(v_reg, speed)
+// is (speed < v_reg) ? v_reg : speed, and -scale v is (-scale) v.
+SHEARCELL_AVX inline void bottom_group(const HotDisk* __restrict hot, const double* __restrict mass,
+                                       const DriftConstants& k, std::size_t d, __m256d& bx,
+                                       __m256d& by) {
+  __m256d vsx, vsy;
+  load_pairs(hot, d, &HotDisk::vx, vsx, vsy);
+  const __m256d speed =
+      _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(vsx, vsx), _mm256_mul_pd(vsy, vsy)));
+  const __m256d scale =
+      _mm256_div_pd(_mm256_mul_pd(_mm256_mul_pd(k.mu_b, _mm256_loadu_pd(mass + d)), k.g),
+                    _mm256_max_pd(k.v_reg, speed));
+  const __m256d neg_scale = _mm256_xor_pd(scale, k.sign);
+  bx = _mm256_mul_pd(neg_scale, vsx);
+  by = _mm256_mul_pd(neg_scale, vsy);
+}
+
 // gather_kick of the four disks d .. d+3, a group of the table; their forces also in
 // fx, fy, torque (a non-free lane: the force it keeps). kStoreForce: store them too (the
 // two-pass step's kick_drift reads them back; the one pass's next kick takes them from
@@ -70,8 +100,9 @@ template <bool kBottomFriction, bool kStoreForce = true>
 SHEARCELL_AVX inline void kick_group(const DiskArrays& s, const HotDisk* __restrict hot,
                                      const double* __restrict table,
                                      const std::uint32_t* __restrict rows,
-                                     const DiskKind* __restrict kind, __m256d half, std::size_t d,
-                                     __m256d& fx, __m256d& fy, __m256d& torque,
+                                     const DiskKind* __restrict kind,
+                                     const double* __restrict mass, const DriftConstants& k,
+                                     std::size_t d, __m256d& fx, __m256d& fy, __m256d& torque,
                                      bool live = true) {
   // DiskKind::free is 0: a lane is free where its kind byte, widened to 64 bits, is 0.
   std::int32_t kinds;
@@ -82,9 +113,9 @@ SHEARCELL_AVX inline void kick_group(const DiskArrays& s, const HotDisk* __restr
     sum_group(table, rows, d / kSumLanes, fx, fy, torque);
   else  // what its rows would sum to (sum_table.hpp, GroupCounts)
     fx = fy = torque = _mm256_setzero_pd();
-  if constexpr (kBottomFriction) {  // as drift4 left it in the hot lines
+  if constexpr (kBottomFriction) {
     __m256d bx, by;
-    load_pairs(hot, d, &HotDisk::bottom_fx, bx, by);
+    bottom_group(hot, mass, k, d, bx, by);
     fx = _mm256_add_pd(fx, bx);
     fy = _mm256_add_pd(fy, by);
   }
@@ -98,9 +129,9 @@ SHEARCELL_AVX inline void kick_group(const DiskArrays& s, const HotDisk* __restr
       _mm256_storeu_pd(s.torque + d, torque);
     }
   }
-  kick_free(s.vx, s.inv_mass, d, half, fx, free);
-  kick_free(s.vy, s.inv_mass, d, half, fy, free);
-  kick_free(s.spin, s.inv_inertia, d, half, torque, free);
+  kick_free(s.vx, s.inv_mass, d, k.half, fx, free);
+  kick_free(s.vy, s.inv_mass, d, k.half, fy, free);
+  kick_free(s.spin, s.inv_inertia, d, k.half, torque, free);
 }
 
 template <bool kBottomFriction>
@@ -109,11 +140,11 @@ SHEARCELL_AVX void kick4(const DiskArrays& s, const HotDisk* __restrict hot,
                          const DiskKind* __restrict kind, const double* __restrict mass,
                          const BottomFriction& bottom, double dt, std::size_t begin,
                          std::size_t count) {
-  const __m256d half = _mm256_set1_pd(0.5 * dt);
+  const DriftConstants k = drift_constants(dt, 0.0, bottom);
   std::size_t q = 0;
   for (; q + 4 <= count; q += 4) {
     __m256d fx, fy, torque;
-    kick_group<kBottomFriction>(s, hot, table, rows, kind, half, begin + q, fx, fy, torque);
+    kick_group<kBottomFriction>(s, hot, table, rows, kind, mass, k, begin + q, fx, fy, torque);
   }
   if (q == count) return;
   // The last 1-3 disks, the scalar way (their group's sums, lane by lane).
@@ -124,27 +155,16 @@ SHEARCELL_AVX void kick4(const DiskArrays& s, const HotDisk* __restrict hot,
                                count - q);
 }
 
-// The constants of kick_drift, in registers.
-struct DriftConstants {
-  __m256d half, step, limit, mu_b, g, v_reg, sign;
-};
-
-SHEARCELL_AVX inline DriftConstants drift_constants(double dt, double limit2,
-                                                    const BottomFriction& bottom) {
-  return {_mm256_set1_pd(0.5 * dt),     _mm256_set1_pd(dt),          _mm256_set1_pd(limit2),
-          _mm256_set1_pd(bottom.mu_b),  _mm256_set1_pd(bottom.g_m_s2),
-          _mm256_set1_pd(bottom.v_reg_m_s), _mm256_set1_pd(-0.0)};
-}
-
 // kick_drift of the four disks d .. d+3 under the forces fx, fy, torque. The lanes' hot
-// lines get x, y, vx, vy by a 4x4 transpose and spin one by one. Returns the lanes that
+// lines get x, y, vx, vy by a 4x4 transpose (every other disk's across two cache lines)
+// and spin one by one. Returns the lanes that
 // moved more than half the skin.
-template <bool kPredict, bool kBottomFriction>
+template <bool kPredict>
 SHEARCELL_AVX inline __m256d drift_group(const DiskArrays& s, HotDisk* __restrict hot,
                                          const double* __restrict anchor_x,
                                          const double* __restrict anchor_y,
-                                         const DriftConstants& k, const double* __restrict mass,
-                                         std::size_t d, __m256d fx, __m256d fy, __m256d torque) {
+                                         const DriftConstants& k, std::size_t d, __m256d fx,
+                                         __m256d fy, __m256d torque) {
   const __m256d half = k.half, step = k.step;
   const __m256d ax = _mm256_mul_pd(_mm256_mul_pd(half, fx), _mm256_loadu_pd(s.inv_mass + d));
   const __m256d ay = _mm256_mul_pd(_mm256_mul_pd(half, fy), _mm256_loadu_pd(s.inv_mass + d));
@@ -171,34 +191,15 @@ SHEARCELL_AVX inline __m256d drift_group(const DiskArrays& s, HotDisk* __restric
   r1 = _mm256_permute2f128_pd(t1, t3, 0x20);
   r2 = _mm256_permute2f128_pd(t0, t2, 0x31);
   r3 = _mm256_permute2f128_pd(t1, t3, 0x31);
-  _mm256_store_pd(&hot[d].x, r0);
-  _mm256_store_pd(&hot[d + 1].x, r1);
-  _mm256_store_pd(&hot[d + 2].x, r2);
-  _mm256_store_pd(&hot[d + 3].x, r3);
+  _mm256_storeu_pd(&hot[d].x, r0);
+  _mm256_storeu_pd(&hot[d + 1].x, r1);
+  _mm256_storeu_pd(&hot[d + 2].x, r2);
+  _mm256_storeu_pd(&hot[d + 3].x, r3);
   const __m128d w01 = _mm256_castpd256_pd128(ws), w23 = _mm256_extractf128_pd(ws, 1);
   _mm_storel_pd(&hot[d].spin, w01);
   _mm_storeh_pd(&hot[d + 1].spin, w01);
   _mm_storel_pd(&hot[d + 2].spin, w23);
   _mm_storeh_pd(&hot[d + 3].spin, w23);
-  if constexpr (kBottomFriction) {
-    // bottom_friction_force at the velocity the forces see (vx*, vy*): speed,
-    // scale = mu_b m g / max(speed, v_reg), f = -scale v*.
-    const __m256d vsx = kPredict ? _mm256_add_pd(vx, ax) : vx;
-    const __m256d vsy = kPredict ? _mm256_add_pd(vy, ay) : vy;
-    const __m256d speed =
-        _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(vsx, vsx), _mm256_mul_pd(vsy, vsy)));
-    // std::max(speed, v_reg) is (speed < v_reg) ? v_reg : speed, as is max_pd(v_reg, speed).
-    const __m256d scale =
-        _mm256_div_pd(_mm256_mul_pd(_mm256_mul_pd(k.mu_b, _mm256_loadu_pd(mass + d)), k.g),
-                      _mm256_max_pd(k.v_reg, speed));
-    const __m256d neg_scale = _mm256_xor_pd(scale, k.sign);
-    const __m256d bx = _mm256_mul_pd(neg_scale, vsx), by = _mm256_mul_pd(neg_scale, vsy);
-    const __m256d lo = _mm256_unpacklo_pd(bx, by), hi = _mm256_unpackhi_pd(bx, by);
-    _mm_store_pd(&hot[d].bottom_fx, _mm256_castpd256_pd128(lo));
-    _mm_store_pd(&hot[d + 1].bottom_fx, _mm256_castpd256_pd128(hi));
-    _mm_store_pd(&hot[d + 2].bottom_fx, _mm256_extractf128_pd(lo, 1));
-    _mm_store_pd(&hot[d + 3].bottom_fx, _mm256_extractf128_pd(hi, 1));
-  }
   const __m256d dx = _mm256_sub_pd(x, _mm256_loadu_pd(anchor_x + d));
   const __m256d dy = _mm256_sub_pd(y, _mm256_loadu_pd(anchor_y + d));
   return _mm256_cmp_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)), k.limit,
@@ -206,26 +207,20 @@ SHEARCELL_AVX inline __m256d drift_group(const DiskArrays& s, HotDisk* __restric
 }
 
 // kick_drift of disks [begin, end): four at a time, then the last 0-3 the scalar way.
-template <bool kPredict, bool kBottomFriction>
+template <bool kPredict>
 SHEARCELL_AVX bool drift4(const DiskArrays& s, HotDisk* __restrict hot,
                           const double* __restrict anchor_x, const double* __restrict anchor_y,
-                          double limit2, double dt, std::size_t begin, std::size_t end,
-                          const BottomFriction& bottom, const double* __restrict mass) {
-  const DriftConstants k = drift_constants(dt, limit2, bottom);
+                          double limit2, double dt, std::size_t begin, std::size_t end) {
+  const DriftConstants k = drift_constants(dt, limit2, BottomFriction{});
   __m256d far = _mm256_setzero_pd();
   std::size_t d = begin;
   for (; d + 4 <= end; d += 4)
-    far = _mm256_or_pd(far, drift_group<kPredict, kBottomFriction>(
-                                s, hot, anchor_x, anchor_y, k, mass, d, _mm256_loadu_pd(s.fx + d),
-                                _mm256_loadu_pd(s.fy + d), _mm256_loadu_pd(s.torque + d)));
+    far = _mm256_or_pd(far, drift_group<kPredict>(s, hot, anchor_x, anchor_y, k, d,
+                                                  _mm256_loadu_pd(s.fx + d),
+                                                  _mm256_loadu_pd(s.fy + d),
+                                                  _mm256_loadu_pd(s.torque + d)));
   const bool moved = _mm256_movemask_pd(far) != 0;
   const bool tail_moved = kick_drift<kPredict>(s, hot, anchor_x, anchor_y, limit2, dt, d, end);
-  // The last 0-3 disks' bottom friction too: renumbering may move any disk to a slot the
-  // AVX kick reads four at a time. -scale v is (-scale) v, the bits the lanes give.
-  if constexpr (kBottomFriction)
-    for (; d < end; ++d)
-      bottom_friction_force(bottom, mass[d], hot[d].vx, hot[d].vy, hot[d].bottom_fx,
-                            hot[d].bottom_fy);
   return tail_moved || moved;
 }
 
@@ -251,10 +246,10 @@ SHEARCELL_AVX void finish_groups(const DiskArrays& s, HotDisk* __restrict hot,
       }
     }
     __m256d fx, fy, torque;
-    kick_group<kBottomFriction, false>(s, hot, in.table, in.rows, in.kind, k.half, d, fx, fy,
-                                       torque, !kSparse || counts.live(g));
-    far = _mm256_or_pd(far, drift_group<kPredict, kBottomFriction>(s, hot, in.anchor_x, in.anchor_y,
-                                                                  k, in.mass, d, fx, fy, torque));
+    kick_group<kBottomFriction, false>(s, hot, in.table, in.rows, in.kind, in.mass, k, d, fx,
+                                       fy, torque, !kSparse || counts.live(g));
+    far = _mm256_or_pd(far, drift_group<kPredict>(s, hot, in.anchor_x, in.anchor_y, k, d, fx, fy,
+                                                  torque));
   }
 }
 
@@ -275,8 +270,7 @@ SHEARCELL_AVX bool finish4(const DiskArrays& s, HotDisk* __restrict hot, const F
   bool tail_moved = false;
   if (d < end) {
     kick4<kBottomFriction>(s, hot, in.table, in.rows, in.kind, in.mass, bottom, in.dt, d, end - d);
-    tail_moved = drift4<kPredict, kBottomFriction>(s, hot, in.anchor_x, in.anchor_y, in.limit2,
-                                                   in.dt, d, end, bottom, in.mass);
+    tail_moved = drift4<kPredict>(s, hot, in.anchor_x, in.anchor_y, in.limit2, in.dt, d, end);
   }
   return tail_moved || _mm256_movemask_pd(far) != 0;
 }
@@ -286,20 +280,14 @@ SHEARCELL_AVX bool finish4(const DiskArrays& s, HotDisk* __restrict hot, const F
 template <bool kPredict>
 bool kick_drift_avx(const DiskArrays& s, HotDisk* hot, const double* anchor_x,
                     const double* anchor_y, double limit2, double dt, std::size_t begin,
-                    std::size_t end, const BottomFriction* bottom, const double* mass) {
-  if (bottom == nullptr)
-    return drift4<kPredict, false>(s, hot, anchor_x, anchor_y, limit2, dt, begin, end,
-                                   BottomFriction{}, mass);
-  return drift4<kPredict, true>(s, hot, anchor_x, anchor_y, limit2, dt, begin, end, *bottom,
-                                mass);
+                    std::size_t end) {
+  return drift4<kPredict>(s, hot, anchor_x, anchor_y, limit2, dt, begin, end);
 }
 
 template bool kick_drift_avx<true>(const DiskArrays&, HotDisk*, const double*, const double*,
-                                   double, double, std::size_t, std::size_t,
-                                   const BottomFriction*, const double*);
+                                   double, double, std::size_t, std::size_t);
 template bool kick_drift_avx<false>(const DiskArrays&, HotDisk*, const double*, const double*,
-                                    double, double, std::size_t, std::size_t,
-                                    const BottomFriction*, const double*);
+                                    double, double, std::size_t, std::size_t);
 
 template <bool kBottomFriction>
 void gather_kick_avx(const DiskArrays& s, const HotDisk* hot, const double* table,

@@ -1,7 +1,6 @@
 // kick_drift (integrator_stages.hpp) eight disks at a time with AVX-512: each lane does the
 // scalar loop's operations in the same order — no FMA, IEEE sqrt and division — as the
-// four-lane drift (kick_avx.cpp) does, so the same bits. The bottom friction's square root
-// and division, the drift's costliest operations, run for eight disks at once.
+// four-lane drift (kick_avx.cpp) does, so the same bits.
 
 // GCC 12's AVX-512 intrinsics (unpack, sqrt, insert, widen) pass an undefined register
 // through, which its -W(maybe-)uninitialized reports in every caller (GCC bug 105593,
@@ -29,45 +28,36 @@ SHEARCELL_AVX512 inline __m256d quarter(__m512d v) {
 }
 
 // Disks d .. d+3's hot lines from lanes 4H .. 4H + 3: x, y, vx, vy (the velocities the
-// forces see) by a 4x4 transpose, spin one by one, and the bottom friction (bx, by).
-template <int H, bool kBottomFriction>
+// forces see) by a 4x4 transpose, spin one by one.
+template <int H>
 SHEARCELL_AVX512 inline void store_hot(HotDisk* __restrict hot, std::size_t d, __m512d x8,
-                                       __m512d y8, __m512d vx8, __m512d vy8, __m512d spin8,
-                                       __m512d bx8, __m512d by8) {
+                                       __m512d y8, __m512d vx8, __m512d vy8, __m512d spin8) {
   const __m256d r0 = quarter<H>(x8), r1 = quarter<H>(y8), r2 = quarter<H>(vx8), r3 = quarter<H>(vy8);
   const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
   const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
-  _mm256_store_pd(&hot[d].x, _mm256_permute2f128_pd(t0, t2, 0x20));
-  _mm256_store_pd(&hot[d + 1].x, _mm256_permute2f128_pd(t1, t3, 0x20));
-  _mm256_store_pd(&hot[d + 2].x, _mm256_permute2f128_pd(t0, t2, 0x31));
-  _mm256_store_pd(&hot[d + 3].x, _mm256_permute2f128_pd(t1, t3, 0x31));
+  _mm256_storeu_pd(&hot[d].x, _mm256_permute2f128_pd(t0, t2, 0x20));
+  _mm256_storeu_pd(&hot[d + 1].x, _mm256_permute2f128_pd(t1, t3, 0x20));
+  _mm256_storeu_pd(&hot[d + 2].x, _mm256_permute2f128_pd(t0, t2, 0x31));
+  _mm256_storeu_pd(&hot[d + 3].x, _mm256_permute2f128_pd(t1, t3, 0x31));
   const __m256d ws = quarter<H>(spin8);
   const __m128d w01 = _mm256_castpd256_pd128(ws), w23 = _mm256_extractf128_pd(ws, 1);
   _mm_storel_pd(&hot[d].spin, w01);
   _mm_storeh_pd(&hot[d + 1].spin, w01);
   _mm_storel_pd(&hot[d + 2].spin, w23);
   _mm_storeh_pd(&hot[d + 3].spin, w23);
-  if constexpr (kBottomFriction) {
-    const __m256d bx = quarter<H>(bx8), by = quarter<H>(by8);
-    const __m256d lo = _mm256_unpacklo_pd(bx, by), hi = _mm256_unpackhi_pd(bx, by);
-    _mm_store_pd(&hot[d].bottom_fx, _mm256_castpd256_pd128(lo));
-    _mm_store_pd(&hot[d + 1].bottom_fx, _mm256_castpd256_pd128(hi));
-    _mm_store_pd(&hot[d + 2].bottom_fx, _mm256_extractf128_pd(lo, 1));
-    _mm_store_pd(&hot[d + 3].bottom_fx, _mm256_extractf128_pd(hi, 1));
-  }
 }
 
 struct Constants {
-  __m512d half, step, limit, mu_b, g, v_reg, sign;
+  __m512d half, step, limit;
 };
 
 // kick_drift of the eight disks d .. d+7, as drift_group (kick_avx.cpp) does for four.
 // Returns the lanes that moved more than half the skin.
-template <bool kPredict, bool kBottomFriction>
+template <bool kPredict>
 SHEARCELL_AVX512 inline __mmask8 drift8(const DiskArrays& s, HotDisk* __restrict hot,
                                         const double* __restrict anchor_x,
                                         const double* __restrict anchor_y, const Constants& k,
-                                        const double* __restrict mass, std::size_t d) {
+                                        std::size_t d) {
   const __m512d half = k.half, step = k.step;
   const __m512d ax = _mm512_mul_pd(_mm512_mul_pd(half, _mm512_loadu_pd(s.fx + d)),
                                    _mm512_loadu_pd(s.inv_mass + d));
@@ -89,21 +79,8 @@ SHEARCELL_AVX512 inline __mmask8 drift8(const DiskArrays& s, HotDisk* __restrict
   const __m512d vsx = kPredict ? _mm512_add_pd(vx, ax) : vx;
   const __m512d vsy = kPredict ? _mm512_add_pd(vy, ay) : vy;
   const __m512d ws = kPredict ? _mm512_add_pd(w, aw) : w;
-  __m512d bx = vsx, by = vsy;  // unused without bottom friction
-  if constexpr (kBottomFriction) {
-    // bottom_friction_force at (vx*, vy*): speed, scale = mu_b m g / max(speed, v_reg),
-    // f = -scale v*; max_pd(v_reg, speed) is (speed < v_reg) ? v_reg : speed.
-    const __m512d speed =
-        _mm512_sqrt_pd(_mm512_add_pd(_mm512_mul_pd(vsx, vsx), _mm512_mul_pd(vsy, vsy)));
-    const __m512d scale =
-        _mm512_div_pd(_mm512_mul_pd(_mm512_mul_pd(k.mu_b, _mm512_loadu_pd(mass + d)), k.g),
-                      _mm512_max_pd(k.v_reg, speed));
-    const __m512d neg_scale = _mm512_xor_pd(scale, k.sign);
-    bx = _mm512_mul_pd(neg_scale, vsx);
-    by = _mm512_mul_pd(neg_scale, vsy);
-  }
-  store_hot<0, kBottomFriction>(hot, d, x, y, vsx, vsy, ws, bx, by);
-  store_hot<1, kBottomFriction>(hot, d + 4, x, y, vsx, vsy, ws, bx, by);
+  store_hot<0>(hot, d, x, y, vsx, vsy, ws);
+  store_hot<1>(hot, d + 4, x, y, vsx, vsy, ws);
   const __m512d dx = _mm512_sub_pd(x, _mm512_loadu_pd(anchor_x + d));
   const __m512d dy = _mm512_sub_pd(y, _mm512_loadu_pd(anchor_y + d));
   return _mm512_cmp_pd_mask(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), k.limit,
@@ -112,22 +89,16 @@ SHEARCELL_AVX512 inline __mmask8 drift8(const DiskArrays& s, HotDisk* __restrict
 
 // kick_drift of disks [begin, end): eight at a time, then the last 0-7 by the four-lane
 // drift.
-template <bool kPredict, bool kBottomFriction>
+template <bool kPredict>
 SHEARCELL_AVX512 bool drift(const DiskArrays& s, HotDisk* __restrict hot,
                             const double* __restrict anchor_x, const double* __restrict anchor_y,
-                            double limit2, double dt, std::size_t begin, std::size_t end,
-                            const BottomFriction* bottom, const double* __restrict mass) {
-  const BottomFriction none{};
-  const BottomFriction& b = kBottomFriction ? *bottom : none;
-  const Constants k{_mm512_set1_pd(0.5 * dt), _mm512_set1_pd(dt),      _mm512_set1_pd(limit2),
-                    _mm512_set1_pd(b.mu_b),   _mm512_set1_pd(b.g_m_s2), _mm512_set1_pd(b.v_reg_m_s),
-                    _mm512_set1_pd(-0.0)};
+                            double limit2, double dt, std::size_t begin, std::size_t end) {
+  const Constants k{_mm512_set1_pd(0.5 * dt), _mm512_set1_pd(dt), _mm512_set1_pd(limit2)};
   __mmask8 far = 0;
   std::size_t d = begin;
-  for (; d + 8 <= end; d += 8)
-    far |= drift8<kPredict, kBottomFriction>(s, hot, anchor_x, anchor_y, k, mass, d);
+  for (; d + 8 <= end; d += 8) far |= drift8<kPredict>(s, hot, anchor_x, anchor_y, k, d);
   const bool tail_moved =
-      d < end && kick_drift_avx<kPredict>(s, hot, anchor_x, anchor_y, limit2, dt, d, end, bottom, mass);
+      d < end && kick_drift_avx<kPredict>(s, hot, anchor_x, anchor_y, limit2, dt, d, end);
   return tail_moved || far != 0;
 }
 
@@ -136,17 +107,13 @@ SHEARCELL_AVX512 bool drift(const DiskArrays& s, HotDisk* __restrict hot,
 template <bool kPredict>
 bool kick_drift_avx512(const DiskArrays& s, HotDisk* hot, const double* anchor_x,
                        const double* anchor_y, double limit2, double dt, std::size_t begin,
-                       std::size_t end, const BottomFriction* bottom, const double* mass) {
-  if (bottom == nullptr)
-    return drift<kPredict, false>(s, hot, anchor_x, anchor_y, limit2, dt, begin, end, bottom, mass);
-  return drift<kPredict, true>(s, hot, anchor_x, anchor_y, limit2, dt, begin, end, bottom, mass);
+                       std::size_t end) {
+  return drift<kPredict>(s, hot, anchor_x, anchor_y, limit2, dt, begin, end);
 }
 
 template bool kick_drift_avx512<true>(const DiskArrays&, HotDisk*, const double*, const double*,
-                                      double, double, std::size_t, std::size_t,
-                                      const BottomFriction*, const double*);
+                                      double, double, std::size_t, std::size_t);
 template bool kick_drift_avx512<false>(const DiskArrays&, HotDisk*, const double*, const double*,
-                                       double, double, std::size_t, std::size_t,
-                                       const BottomFriction*, const double*);
+                                       double, double, std::size_t, std::size_t);
 
 }  // namespace shearcell::stages

@@ -66,7 +66,7 @@ Simulation::Simulation(Model model, DiskProperties props, WallGeometry walls, St
   const DiskState& s = state_.disks;
   hot_.resize(n);
   for (std::size_t d = 0; d < n; ++d)
-    hot_[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d], slot_props_.radius_m[d], 0.0, 0.0};
+    hot_[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d], slot_props_.radius_m[d]};
   // The slots in space from the start, as after a rebuild: a state restored from a
   // checkpoint (by id) would otherwise be stepped with its neighbours scattered in memory
   // until its first rebuild (at 300k, a hundred steps or more). gear5 keeps id order.
@@ -200,7 +200,7 @@ bool Simulation::move_wall_disks(std::uint64_t next_step) {
   const auto refresh = [&](const std::vector<std::uint32_t>& ids) {
     bool moved = false;
     for (const std::uint32_t d : ids) {
-      hot_[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d], slot_props_.radius_m[d], 0.0, 0.0};
+      hot_[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d], slot_props_.radius_m[d]};
       moved |= list_.moved_far(d, s.x[d], s.y[d]);
     }
     return moved;
@@ -243,7 +243,6 @@ void Simulation::run_fast(std::uint64_t steps) {
   const double limit2 = 0.25 * model_.skin_m * model_.skin_m;
   const std::uint64_t first = state_.step;
   HotDisk* hot = hot_.data();
-  const BottomFriction* bottom = kBottomFriction ? &model_.bottom : nullptr;
   const double* mass = slot_props_.mass_kg.data();
   moved_.assign(static_cast<std::size_t>(omp_get_max_threads()) * kFlagStride, 0);
   // A large cell's arrays do not stay in cache from the gather to the drift: one pass.
@@ -288,7 +287,7 @@ void Simulation::run_fast(std::uint64_t steps) {
     // The first step's kick_drift; each later one follows the gather of the step before.
     bool moved = walls && move_wall_disks(first + 1);
     moved |= stages::kick_drift_best<kPredict>(arrays, hot, list_.anchor_x(), list_.anchor_y(),
-                                               limit2, dt, d0, d1, bottom, mass);
+                                               limit2, dt, d0, d1);
     for (std::uint64_t k = 0; k < steps; ++k) {
       moved_[tid * kFlagStride] = moved ? 1 : 0;
       shares_.add_busy(ThreadShares::disks, tid, now_us() - busy_from);
@@ -343,7 +342,7 @@ void Simulation::run_fast(std::uint64_t steps) {
             d0, d1);
       else
         moved |= stages::kick_drift_best<kPredict>(arrays, hot, list_.anchor_x(), list_.anchor_y(),
-                                                   limit2, dt, d0, d1, bottom, mass);
+                                                   limit2, dt, d0, d1);
     }
   }
   state_.step = first + steps - 1;
@@ -408,13 +407,13 @@ void Simulation::step_gear() {
       r[1] = r[1] + 4.0 * r[2] + 10.0 * r[3];
       r[2] = r[2] + 5.0 * r[3];
     }
-    hot_[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d], slot_props_.radius_m[d], 0.0, 0.0};
+    hot_[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d], slot_props_.radius_m[d]};
     stale |= list_.moved_far(d, s.x[d], s.y[d]);
   }
   move_walls();
   for (const auto* ids : {&walls_.wheel_ids, &walls_.ring_ids})
     for (const std::uint32_t d : *ids) {
-      hot_[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d], slot_props_.radius_m[d], 0.0, 0.0};
+      hot_[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d], slot_props_.radius_m[d]};
       stale |= list_.moved_far(d, s.x[d], s.y[d]);
     }
   if (stale) {

@@ -135,7 +135,7 @@ class Simulation {
   std::vector<std::uint32_t> mobile_slots_;  // their slots, ascending
   NeighbourList list_;
   void (Simulation::*run_fn_)(std::uint64_t) = nullptr;  // the fast steps for this model's terms, chosen once
-  std::vector<HotDisk> hot_;
+  HotLines hot_;
   SumTable sums_;  // of the list (sum_table.hpp)
   std::vector<std::uint8_t> moved_;  // per-thread flags, one cache line apart
   ThreadShares shares_;  // the threads' split of the step's work: speed only, never bits

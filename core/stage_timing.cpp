@@ -49,15 +49,12 @@ Simulation::StageTimes Simulation::time_stages(int reps) const {
                                  sim.slot_props_.kind.data(), sim.slot_props_.mass_kg.data(),
                                  model_.bottom, dt, 0, n);
   });
-  const BottomFriction* bottom = model_.bottom.enabled() ? &model_.bottom : nullptr;
-  const double* mass = sim.slot_props_.mass_kg.data();
   t.kick_drift_us = fastest_us(reps, [&] {
     if (model_.integrator == Integrator::verlet)
-      stages::kick_drift_best<true>(arrays, hot, list.anchor_x(), list.anchor_y(), limit2, dt, 0, n,
-                                    bottom, mass);
+      stages::kick_drift_best<true>(arrays, hot, list.anchor_x(), list.anchor_y(), limit2, dt, 0, n);
     else
       stages::kick_drift_best<false>(arrays, hot, list.anchor_x(), list.anchor_y(), limit2, dt, 0,
-                                     n, bottom, mass);
+                                     n);
   });
   std::uint64_t step = sim.state_.step;
   t.walls_us = fastest_us(reps, [&] { sim.move_wall_disks(++step); });
