@@ -30,13 +30,13 @@ struct DiskArrays {
 // v* = v(t+dt/2) + dt/2 F/m when kPredict, else v(t+dt/2).
 // Non-free disks pass through unchanged in velocity (F = 0, 1/m = 0); the walls' positions
 // are overwritten by the wall stage, and fixed disks have v = 0.
-// Returns whether some disk in the range moved more than half the skin.
+// Returns the largest |v(t+dt/2)|^2 of the range (no disk moved farther than dt times its
+// root this step; a NaN speed is passed over, as the skin test passes over a NaN position).
 template <bool kPredict>
-inline bool kick_drift(const DiskArrays& s, HotDisk* __restrict hot,
-                       const double* __restrict anchor_x, const double* __restrict anchor_y,
-                       double limit2, double dt, std::size_t begin, std::size_t end) {
+inline double kick_drift(const DiskArrays& s, HotDisk* __restrict hot, double dt,
+                         std::size_t begin, std::size_t end) {
   const double half = 0.5 * dt;
-  bool moved = false;
+  double fastest2 = 0.0;
   for (std::size_t d = begin; d < end; ++d) {
     const double ax = half * s.fx[d] * s.inv_mass[d];
     const double ay = half * s.fy[d] * s.inv_mass[d];
@@ -54,36 +54,30 @@ inline bool kick_drift(const DiskArrays& s, HotDisk* __restrict hot,
     hot[d].vx = kPredict ? vx + ax : vx;
     hot[d].vy = kPredict ? vy + ay : vy;
     hot[d].spin = kPredict ? w + aw : w;
-    const double dx = x - anchor_x[d], dy = y - anchor_y[d];
-    moved |= dx * dx + dy * dy > limit2;
+    fastest2 = std::max(fastest2, vx * vx + vy * vy);
   }
-  return moved;
+  return fastest2;
 }
 
 // The same four disks at a time with AVX (kick_avx.cpp), bit-identical.
 template <bool kPredict>
-bool kick_drift_avx(const DiskArrays& s, HotDisk* hot, const double* anchor_x,
-                    const double* anchor_y, double limit2, double dt, std::size_t begin,
-                    std::size_t end);
+double kick_drift_avx(const DiskArrays& s, HotDisk* hot, double dt, std::size_t begin,
+                      std::size_t end);
 
 // The same eight disks at a time with AVX-512 (kick_avx512.cpp), bit-identical.
 template <bool kPredict>
-bool kick_drift_avx512(const DiskArrays& s, HotDisk* hot, const double* anchor_x,
-                       const double* anchor_y, double limit2, double dt, std::size_t begin,
-                       std::size_t end);
+double kick_drift_avx512(const DiskArrays& s, HotDisk* hot, double dt, std::size_t begin,
+                         std::size_t end);
 
 template <bool kPredict>
-inline bool kick_drift_best(const DiskArrays& s, HotDisk* hot, const double* anchor_x,
-                            const double* anchor_y, double limit2, double dt, std::size_t begin,
-                            std::size_t end) {
+inline double kick_drift_best(const DiskArrays& s, HotDisk* hot, double dt, std::size_t begin,
+                              std::size_t end) {
   switch (kernels()) {
-    case Kernels::avx512:
-      return kick_drift_avx512<kPredict>(s, hot, anchor_x, anchor_y, limit2, dt, begin, end);
-    case Kernels::avx2:
-      return kick_drift_avx<kPredict>(s, hot, anchor_x, anchor_y, limit2, dt, begin, end);
+    case Kernels::avx512: return kick_drift_avx512<kPredict>(s, hot, dt, begin, end);
+    case Kernels::avx2: return kick_drift_avx<kPredict>(s, hot, dt, begin, end);
     case Kernels::scalar: break;
   }
-  return kick_drift<kPredict>(s, hot, anchor_x, anchor_y, limit2, dt, begin, end);
+  return kick_drift<kPredict>(s, hot, dt, begin, end);
 }
 
 // The per-disk end of the step for disks [begin, begin + count), given their contact sums
@@ -148,7 +142,7 @@ inline void gather_kick(const DiskArrays& s, const HotDisk* __restrict hot,
 }
 
 // What finish() reads besides the disk arrays: the step's sum table, kinds, masses, bottom
-// friction (added when kBottomFriction), the list's anchors, the skin's limit, dt.
+// friction (added when kBottomFriction), dt.
 struct FinishInputs {
   const double* table;
   const std::uint32_t* rows;
@@ -156,27 +150,23 @@ struct FinishInputs {
   const DiskKind* kind;
   const double* mass;
   const BottomFriction& bottom;
-  const double* anchor_x;
-  const double* anchor_y;
-  double limit2;
   double dt;
 };
 
 // gather_kick, then the next step's kick_drift, of disks [begin, end) (begin: a group's
 // first slot) in one pass: a group at a time in AVX registers (kick_avx.cpp), disk by disk
-// what the two range stages do, so the same bits. Returns whether some disk moved more
-// than half the skin.
+// what the two range stages do, so the same bits. Returns what kick_drift returns.
 template <bool kPredict, bool kBottomFriction>
-bool finish_avx(const DiskArrays& s, HotDisk* hot, const FinishInputs& in, std::size_t begin,
-                std::size_t end);
+double finish_avx(const DiskArrays& s, HotDisk* hot, const FinishInputs& in, std::size_t begin,
+                  std::size_t end);
 
 template <bool kPredict, bool kBottomFriction>
-inline bool finish(const DiskArrays& s, HotDisk* hot, const FinishInputs& in, std::size_t begin,
-                   std::size_t end) {
+inline double finish(const DiskArrays& s, HotDisk* hot, const FinishInputs& in,
+                     std::size_t begin, std::size_t end) {
   if (cpu_has_avx2()) return finish_avx<kPredict, kBottomFriction>(s, hot, in, begin, end);
   gather_kick<kBottomFriction>(s, hot, in.table, in.rows, in.kind, in.mass, in.bottom, in.dt, begin,
                                end);
-  return kick_drift<kPredict>(s, hot, in.anchor_x, in.anchor_y, in.limit2, in.dt, begin, end);
+  return kick_drift<kPredict>(s, hot, in.dt, begin, end);
 }
 
 }  // namespace shearcell::stages

@@ -64,12 +64,11 @@ SHEARCELL_AVX inline void sum_group(const double* __restrict table,
 
 // The constants of the kick and the drift, in registers.
 struct DriftConstants {
-  __m256d half, step, limit, mu_b, g, v_reg, sign;
+  __m256d half, step, mu_b, g, v_reg, sign;
 };
 
-SHEARCELL_AVX inline DriftConstants drift_constants(double dt, double limit2,
-                                                    const BottomFriction& bottom) {
-  return {_mm256_set1_pd(0.5 * dt),     _mm256_set1_pd(dt),          _mm256_set1_pd(limit2),
+SHEARCELL_AVX inline DriftConstants drift_constants(double dt, const BottomFriction& bottom) {
+  return {_mm256_set1_pd(0.5 * dt),     _mm256_set1_pd(dt),
           _mm256_set1_pd(bottom.mu_b),  _mm256_set1_pd(bottom.g_m_s2),
           _mm256_set1_pd(bottom.v_reg_m_s), _mm256_set1_pd(-0.0)};
 }
@@ -140,7 +139,7 @@ SHEARCELL_AVX void kick4(const DiskArrays& s, const HotDisk* __restrict hot,
                          const DiskKind* __restrict kind, const double* __restrict mass,
                          const BottomFriction& bottom, double dt, std::size_t begin,
                          std::size_t count) {
-  const DriftConstants k = drift_constants(dt, 0.0, bottom);
+  const DriftConstants k = drift_constants(dt, bottom);
   std::size_t q = 0;
   for (; q + 4 <= count; q += 4) {
     __m256d fx, fy, torque;
@@ -157,12 +156,9 @@ SHEARCELL_AVX void kick4(const DiskArrays& s, const HotDisk* __restrict hot,
 
 // kick_drift of the four disks d .. d+3 under the forces fx, fy, torque. The lanes' hot
 // lines get x, y, vx, vy by a 4x4 transpose (every other disk's across two cache lines)
-// and spin one by one. Returns the lanes that
-// moved more than half the skin.
+// and spin one by one. Returns the lanes' |v(t+dt/2)|^2.
 template <bool kPredict>
 SHEARCELL_AVX inline __m256d drift_group(const DiskArrays& s, HotDisk* __restrict hot,
-                                         const double* __restrict anchor_x,
-                                         const double* __restrict anchor_y,
                                          const DriftConstants& k, std::size_t d, __m256d fx,
                                          __m256d fy, __m256d torque) {
   const __m256d half = k.half, step = k.step;
@@ -200,28 +196,31 @@ SHEARCELL_AVX inline __m256d drift_group(const DiskArrays& s, HotDisk* __restric
   _mm_storeh_pd(&hot[d + 1].spin, w01);
   _mm_storel_pd(&hot[d + 2].spin, w23);
   _mm_storeh_pd(&hot[d + 3].spin, w23);
-  const __m256d dx = _mm256_sub_pd(x, _mm256_loadu_pd(anchor_x + d));
-  const __m256d dy = _mm256_sub_pd(y, _mm256_loadu_pd(anchor_y + d));
-  return _mm256_cmp_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)), k.limit,
-                       _CMP_GT_OQ);
+  return _mm256_add_pd(_mm256_mul_pd(vx, vx), _mm256_mul_pd(vy, vy));
+}
+
+// The largest of `fastest`'s lanes and `tail` (max_pd(a, b) is b where either is NaN: a
+// NaN lane is passed over, as std::max(m, NaN) passes it over).
+SHEARCELL_AVX inline double largest(__m256d fastest, double tail) {
+  alignas(32) double lane[4];
+  _mm256_store_pd(lane, fastest);
+  for (const double v : lane) tail = std::max(tail, v);
+  return tail;
 }
 
 // kick_drift of disks [begin, end): four at a time, then the last 0-3 the scalar way.
 template <bool kPredict>
-SHEARCELL_AVX bool drift4(const DiskArrays& s, HotDisk* __restrict hot,
-                          const double* __restrict anchor_x, const double* __restrict anchor_y,
-                          double limit2, double dt, std::size_t begin, std::size_t end) {
-  const DriftConstants k = drift_constants(dt, limit2, BottomFriction{});
-  __m256d far = _mm256_setzero_pd();
+SHEARCELL_AVX double drift4(const DiskArrays& s, HotDisk* __restrict hot, double dt,
+                            std::size_t begin, std::size_t end) {
+  const DriftConstants k = drift_constants(dt, BottomFriction{});
+  __m256d fastest = _mm256_setzero_pd();
   std::size_t d = begin;
   for (; d + 4 <= end; d += 4)
-    far = _mm256_or_pd(far, drift_group<kPredict>(s, hot, anchor_x, anchor_y, k, d,
-                                                  _mm256_loadu_pd(s.fx + d),
+    fastest = _mm256_max_pd(drift_group<kPredict>(s, hot, k, d, _mm256_loadu_pd(s.fx + d),
                                                   _mm256_loadu_pd(s.fy + d),
-                                                  _mm256_loadu_pd(s.torque + d)));
-  const bool moved = _mm256_movemask_pd(far) != 0;
-  const bool tail_moved = kick_drift<kPredict>(s, hot, anchor_x, anchor_y, limit2, dt, d, end);
-  return tail_moved || moved;
+                                                  _mm256_loadu_pd(s.torque + d)),
+                            fastest);
+  return largest(fastest, kick_drift<kPredict>(s, hot, dt, d, end));
 }
 
 // gather_kick, then kick_drift, of the groups from slot d on while a whole group fits
@@ -232,7 +231,7 @@ SHEARCELL_AVX bool drift4(const DiskArrays& s, HotDisk* __restrict hot,
 template <bool kPredict, bool kBottomFriction, bool kSparse>
 SHEARCELL_AVX void finish_groups(const DiskArrays& s, HotDisk* __restrict hot,
                                  const FinishInputs& in, const DriftConstants& k, std::size_t& d,
-                                 std::size_t end, __m256d& far) {
+                                 std::size_t end, __m256d& fastest) {
   constexpr std::size_t kAhead = 8;  // groups
   const GroupCounts counts = in.counts;
   for (; d + kSumLanes <= end; d += kSumLanes) {
@@ -248,8 +247,7 @@ SHEARCELL_AVX void finish_groups(const DiskArrays& s, HotDisk* __restrict hot,
     __m256d fx, fy, torque;
     kick_group<kBottomFriction, false>(s, hot, in.table, in.rows, in.kind, in.mass, k, d, fx,
                                        fy, torque, !kSparse || counts.live(g));
-    far = _mm256_or_pd(far, drift_group<kPredict>(s, hot, in.anchor_x, in.anchor_y, k, d, fx, fy,
-                                                  torque));
+    fastest = _mm256_max_pd(drift_group<kPredict>(s, hot, k, d, fx, fy, torque), fastest);
   }
 }
 
@@ -257,37 +255,36 @@ SHEARCELL_AVX void finish_groups(const DiskArrays& s, HotDisk* __restrict hot,
 // group at a time; the last 1-3 disks the range stages' way. The table is read the
 // sparse way when the pair pass counts the groups' live terms (sum_table.hpp).
 template <bool kPredict, bool kBottomFriction>
-SHEARCELL_AVX bool finish4(const DiskArrays& s, HotDisk* __restrict hot, const FinishInputs& in,
-                           std::size_t begin, std::size_t end) {
-  const BottomFriction& bottom = in.bottom;
-  const DriftConstants k = drift_constants(in.dt, in.limit2, bottom);
-  __m256d far = _mm256_setzero_pd();
+SHEARCELL_AVX double finish4(const DiskArrays& s, HotDisk* __restrict hot, const FinishInputs& in,
+                             std::size_t begin, std::size_t end) {
+  const DriftConstants k = drift_constants(in.dt, in.bottom);
+  __m256d fastest = _mm256_setzero_pd();
   std::size_t d = begin;
   if (in.counts.count != nullptr)
-    finish_groups<kPredict, kBottomFriction, true>(s, hot, in, k, d, end, far);
+    finish_groups<kPredict, kBottomFriction, true>(s, hot, in, k, d, end, fastest);
   else
-    finish_groups<kPredict, kBottomFriction, false>(s, hot, in, k, d, end, far);
-  bool tail_moved = false;
+    finish_groups<kPredict, kBottomFriction, false>(s, hot, in, k, d, end, fastest);
+  double tail = 0.0;
   if (d < end) {
-    kick4<kBottomFriction>(s, hot, in.table, in.rows, in.kind, in.mass, bottom, in.dt, d, end - d);
-    tail_moved = drift4<kPredict>(s, hot, in.anchor_x, in.anchor_y, in.limit2, in.dt, d, end);
+    kick4<kBottomFriction>(s, hot, in.table, in.rows, in.kind, in.mass, in.bottom, in.dt, d,
+                           end - d);
+    tail = drift4<kPredict>(s, hot, in.dt, d, end);
   }
-  return tail_moved || _mm256_movemask_pd(far) != 0;
+  return largest(fastest, tail);
 }
 
 }  // namespace
 
 template <bool kPredict>
-bool kick_drift_avx(const DiskArrays& s, HotDisk* hot, const double* anchor_x,
-                    const double* anchor_y, double limit2, double dt, std::size_t begin,
-                    std::size_t end) {
-  return drift4<kPredict>(s, hot, anchor_x, anchor_y, limit2, dt, begin, end);
+double kick_drift_avx(const DiskArrays& s, HotDisk* hot, double dt, std::size_t begin,
+                      std::size_t end) {
+  return drift4<kPredict>(s, hot, dt, begin, end);
 }
 
-template bool kick_drift_avx<true>(const DiskArrays&, HotDisk*, const double*, const double*,
-                                   double, double, std::size_t, std::size_t);
-template bool kick_drift_avx<false>(const DiskArrays&, HotDisk*, const double*, const double*,
-                                    double, double, std::size_t, std::size_t);
+template double kick_drift_avx<true>(const DiskArrays&, HotDisk*, double, std::size_t,
+                                     std::size_t);
+template double kick_drift_avx<false>(const DiskArrays&, HotDisk*, double, std::size_t,
+                                      std::size_t);
 
 template <bool kBottomFriction>
 void gather_kick_avx(const DiskArrays& s, const HotDisk* hot, const double* table,
@@ -305,14 +302,14 @@ template void gather_kick_avx<false>(const DiskArrays&, const HotDisk*, const do
                                      const BottomFriction&, double, std::size_t, std::size_t);
 
 template <bool kPredict, bool kBottomFriction>
-bool finish_avx(const DiskArrays& s, HotDisk* hot, const FinishInputs& in, std::size_t begin,
-                std::size_t end) {
+double finish_avx(const DiskArrays& s, HotDisk* hot, const FinishInputs& in, std::size_t begin,
+                  std::size_t end) {
   return finish4<kPredict, kBottomFriction>(s, hot, in, begin, end);
 }
 
-#define SHEARCELL_FINISH(P, B)                                                             \
-  template bool finish_avx<P, B>(const DiskArrays&, HotDisk*, const FinishInputs&, std::size_t, \
-                                 std::size_t);
+#define SHEARCELL_FINISH(P, B)                                                          \
+  template double finish_avx<P, B>(const DiskArrays&, HotDisk*, const FinishInputs&,    \
+                                   std::size_t, std::size_t);
 SHEARCELL_FINISH(true, true)
 SHEARCELL_FINISH(true, false)
 SHEARCELL_FINISH(false, true)

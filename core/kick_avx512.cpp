@@ -48,16 +48,14 @@ SHEARCELL_AVX512 inline void store_hot(HotDisk* __restrict hot, std::size_t d, _
 }
 
 struct Constants {
-  __m512d half, step, limit;
+  __m512d half, step;
 };
 
 // kick_drift of the eight disks d .. d+7, as drift_group (kick_avx.cpp) does for four.
-// Returns the lanes that moved more than half the skin.
+// Returns the lanes' |v(t+dt/2)|^2.
 template <bool kPredict>
-SHEARCELL_AVX512 inline __mmask8 drift8(const DiskArrays& s, HotDisk* __restrict hot,
-                                        const double* __restrict anchor_x,
-                                        const double* __restrict anchor_y, const Constants& k,
-                                        std::size_t d) {
+SHEARCELL_AVX512 inline __m512d drift8(const DiskArrays& s, HotDisk* __restrict hot,
+                                       const Constants& k, std::size_t d) {
   const __m512d half = k.half, step = k.step;
   const __m512d ax = _mm512_mul_pd(_mm512_mul_pd(half, _mm512_loadu_pd(s.fx + d)),
                                    _mm512_loadu_pd(s.inv_mass + d));
@@ -81,39 +79,37 @@ SHEARCELL_AVX512 inline __mmask8 drift8(const DiskArrays& s, HotDisk* __restrict
   const __m512d ws = kPredict ? _mm512_add_pd(w, aw) : w;
   store_hot<0>(hot, d, x, y, vsx, vsy, ws);
   store_hot<1>(hot, d + 4, x, y, vsx, vsy, ws);
-  const __m512d dx = _mm512_sub_pd(x, _mm512_loadu_pd(anchor_x + d));
-  const __m512d dy = _mm512_sub_pd(y, _mm512_loadu_pd(anchor_y + d));
-  return _mm512_cmp_pd_mask(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), k.limit,
-                            _CMP_GT_OQ);
+  return _mm512_add_pd(_mm512_mul_pd(vx, vx), _mm512_mul_pd(vy, vy));
 }
 
 // kick_drift of disks [begin, end): eight at a time, then the last 0-7 by the four-lane
-// drift.
+// drift; the largest |v(t+dt/2)|^2 (max_pd(a, b) is b where either is NaN: a NaN lane is
+// passed over, as the scalar loop passes it over).
 template <bool kPredict>
-SHEARCELL_AVX512 bool drift(const DiskArrays& s, HotDisk* __restrict hot,
-                            const double* __restrict anchor_x, const double* __restrict anchor_y,
-                            double limit2, double dt, std::size_t begin, std::size_t end) {
-  const Constants k{_mm512_set1_pd(0.5 * dt), _mm512_set1_pd(dt), _mm512_set1_pd(limit2)};
-  __mmask8 far = 0;
+SHEARCELL_AVX512 double drift(const DiskArrays& s, HotDisk* __restrict hot, double dt,
+                              std::size_t begin, std::size_t end) {
+  const Constants k{_mm512_set1_pd(0.5 * dt), _mm512_set1_pd(dt)};
+  __m512d fastest = _mm512_setzero_pd();
   std::size_t d = begin;
-  for (; d + 8 <= end; d += 8) far |= drift8<kPredict>(s, hot, anchor_x, anchor_y, k, d);
-  const bool tail_moved =
-      d < end && kick_drift_avx<kPredict>(s, hot, anchor_x, anchor_y, limit2, dt, d, end);
-  return tail_moved || far != 0;
+  for (; d + 8 <= end; d += 8) fastest = _mm512_max_pd(drift8<kPredict>(s, hot, k, d), fastest);
+  double largest = d < end ? kick_drift_avx<kPredict>(s, hot, dt, d, end) : 0.0;
+  alignas(64) double lane[8];
+  _mm512_store_pd(lane, fastest);
+  for (const double v : lane) largest = std::max(largest, v);
+  return largest;
 }
 
 }  // namespace
 
 template <bool kPredict>
-bool kick_drift_avx512(const DiskArrays& s, HotDisk* hot, const double* anchor_x,
-                       const double* anchor_y, double limit2, double dt, std::size_t begin,
-                       std::size_t end) {
-  return drift<kPredict>(s, hot, anchor_x, anchor_y, limit2, dt, begin, end);
+double kick_drift_avx512(const DiskArrays& s, HotDisk* hot, double dt, std::size_t begin,
+                         std::size_t end) {
+  return drift<kPredict>(s, hot, dt, begin, end);
 }
 
-template bool kick_drift_avx512<true>(const DiskArrays&, HotDisk*, const double*, const double*,
-                                      double, double, std::size_t, std::size_t);
-template bool kick_drift_avx512<false>(const DiskArrays&, HotDisk*, const double*, const double*,
-                                       double, double, std::size_t, std::size_t);
+template double kick_drift_avx512<true>(const DiskArrays&, HotDisk*, double, std::size_t,
+                                        std::size_t);
+template double kick_drift_avx512<false>(const DiskArrays&, HotDisk*, double, std::size_t,
+                                         std::size_t);
 
 }  // namespace shearcell::stages

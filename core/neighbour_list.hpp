@@ -10,6 +10,7 @@
 // says which disk each slot holds, so that every pair is oriented with the lower id as
 // its i and every gather list walks partners in ascending id, whatever the slots.
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -51,11 +52,21 @@ class NeighbourList {
   // last build.
   bool moved_far(std::size_t d, double x, double y) const {
     const double dx = x - anchor_x_[d], dy = y - anchor_y_[d];
-    return dx * dx + dy * dy > 0.25 * skin_m_ * skin_m_;
+    return dx * dx + dy * dy > limit2();
   }
 
-  const double* anchor_x() const { return anchor_x_.data(); }
-  const double* anchor_y() const { return anchor_y_.data(); }
+  // The largest squared distance of disks [begin, end), now at x, y, from where they were
+  // at the last build (a NaN passed over, as moved_far passes it over): moved_far holds for
+  // one of them exactly when this exceeds limit2().
+  double farthest2(const double* x, const double* y, std::size_t begin, std::size_t end) const {
+    double far2 = 0.0;
+    for (std::size_t d = begin; d < end; ++d) {
+      const double dx = x[d] - anchor_x_[d], dy = y[d] - anchor_y_[d];
+      far2 = std::max(far2, dx * dx + dy * dy);
+    }
+    return far2;
+  }
+  double limit2() const { return 0.25 * skin_m_ * skin_m_; }
   double skin_m() const { return skin_m_; }
   std::uint64_t rebuilds() const { return rebuilds_; }
   std::size_t pair_count() const { return pair_i_.size(); }

@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 
 #include "integrator_stages.hpp"
@@ -13,6 +15,11 @@ namespace shearcell {
 namespace {
 
 constexpr std::size_t kFlagStride = 64;
+constexpr std::size_t kReachStride = 8;  // doubles: a cache line per thread
+// The fraction of half the skin that the free disks' travel bound may reach before their
+// distances from the anchors are measured: far more margin than the bound's own rounding
+// (relative 1e-16 per step) needs.
+constexpr double kMeasureAt = 0.99;
 // The threads' disk ranges start at a multiple of 8 slots: a cache line of each per-disk
 // array of doubles (they start on lines), so that no line is written by two threads and
 // the eight-lane loads and stores never straddle two lines; also a group of the sum table.
@@ -240,11 +247,11 @@ void Simulation::run_fast(std::uint64_t steps) {
   DiskState& s = state_.disks;
   const stages::DiskArrays arrays = disk_arrays();
   const double dt = model_.dt_s;
-  const double limit2 = 0.25 * model_.skin_m * model_.skin_m;
   const std::uint64_t first = state_.step;
   HotDisk* hot = hot_.data();
   const double* mass = slot_props_.mass_kg.data();
   moved_.assign(static_cast<std::size_t>(omp_get_max_threads()) * kFlagStride, 0);
+  reach_.assign(static_cast<std::size_t>(omp_get_max_threads()) * kReachStride, 0.0);
   // A large cell's arrays do not stay in cache from the gather to the drift: one pass.
   const bool one_pass = takes_one_pass(mobile_slots_.size());
 
@@ -284,12 +291,21 @@ void Simulation::run_fast(std::uint64_t steps) {
     // thread touches them while it does.
     const bool walls = tid + 1 == threads;
 
+    // When to rebuild: when a wall disk (moved_far, tested as the walls move) or a free disk
+    // moved more than half the skin since the last build. For the free disks, `travel`
+    // bounds that distance: the farthest one's when last measured, plus dt times each
+    // step's largest speed since. Their distances are measured again only when it nears
+    // half the skin, so the list is rebuilt at the very steps a test of every disk at every
+    // step would give. Every thread computes the same travel from the same numbers.
+    double travel = std::numeric_limits<double>::infinity();  // not known yet: measure
+    const double half_skin = std::sqrt(list_.limit2());
+
     // The first step's kick_drift; each later one follows the gather of the step before.
     bool moved = walls && move_wall_disks(first + 1);
-    moved |= stages::kick_drift_best<kPredict>(arrays, hot, list_.anchor_x(), list_.anchor_y(),
-                                               limit2, dt, d0, d1);
+    double fastest2 = stages::kick_drift_best<kPredict>(arrays, hot, dt, d0, d1);
     for (std::uint64_t k = 0; k < steps; ++k) {
       moved_[tid * kFlagStride] = moved ? 1 : 0;
+      reach_[tid * kReachStride] = fastest2;
       shares_.add_busy(ThreadShares::disks, tid, now_us() - busy_from);
       meet_.wait(tid);
       if ((first + k) % kRebalanceEvery == 0) {
@@ -298,11 +314,26 @@ void Simulation::run_fast(std::uint64_t steps) {
         d0 = bound(tid);
         d1 = bound(tid + 1);
       }
-      // Every thread reads the same flags, so all take the same branch (an OR: order-free).
-      // The flags are written again only after the barrier behind the pair pass.
+      // Every thread reads the same flags and speeds, so all take the same branches (an OR
+      // and a max: order-free). They are written again only after the barrier behind the
+      // pair pass.
       bool stale = false;
-      for (std::size_t t = 0; t < threads; ++t) stale |= moved_[t * kFlagStride] != 0;
+      double all_fastest2 = 0.0;
+      for (std::size_t t = 0; t < threads; ++t) {
+        stale |= moved_[t * kFlagStride] != 0;
+        all_fastest2 = std::max(all_fastest2, reach_[t * kReachStride]);
+      }
+      travel += dt * std::sqrt(all_fastest2);
+      if (!stale && travel > kMeasureAt * half_skin) {
+        reach_[tid * kReachStride + 1] = list_.farthest2(s.x.data(), s.y.data(), d0, d1);
+        meet_.wait(tid);
+        double far2 = 0.0;
+        for (std::size_t t = 0; t < threads; ++t) far2 = std::max(far2, reach_[t * kReachStride + 1]);
+        stale = far2 > list_.limit2();
+        travel = std::sqrt(far2);
+      }
       if (stale) {
+        travel = 0.0;
 #pragma omp single
         {
           if (renumber_ && list_.rebuilds() >= next_renumber_) renumber_in_space();
@@ -335,14 +366,13 @@ void Simulation::run_fast(std::uint64_t steps) {
       if (last) break;
       moved = walls && move_wall_disks(first + k + 2);
       if (one_pass)
-        moved |= stages::finish<kPredict, kBottomFriction>(
+        fastest2 = stages::finish<kPredict, kBottomFriction>(
             arrays, hot,
             {sums_.values(), list_.sum_rows().data(), sums_.counts(), slot_props_.kind.data(),
-             mass, model_.bottom, list_.anchor_x(), list_.anchor_y(), limit2, dt},
+             mass, model_.bottom, dt},
             d0, d1);
       else
-        moved |= stages::kick_drift_best<kPredict>(arrays, hot, list_.anchor_x(), list_.anchor_y(),
-                                                   limit2, dt, d0, d1);
+        fastest2 = stages::kick_drift_best<kPredict>(arrays, hot, dt, d0, d1);
     }
   }
   state_.step = first + steps - 1;

@@ -138,6 +138,7 @@ class Simulation {
   HotLines hot_;
   SumTable sums_;  // of the list (sum_table.hpp)
   std::vector<std::uint8_t> moved_;  // per-thread flags, one cache line apart
+  std::vector<double> reach_;        // per thread, a line apart: fastest |v|^2, farthest^2
   ThreadShares shares_;  // the threads' split of the step's work: speed only, never bits
   SpinBarrier meet_;     // where the step's threads meet twice per step
   bool reference_ = false;

@@ -32,7 +32,7 @@ Simulation::StageTimes Simulation::time_stages(int reps) const {
   sim.advance(1);  // the hot lines, the list and the table as a step leaves them
   const stages::DiskArrays arrays = sim.disk_arrays();
   const std::size_t n = sim.mobile_slots_.empty() ? 0 : sim.mobile_slots_.back() + 1;
-  const double dt = model_.dt_s, limit2 = 0.25 * model_.skin_m * model_.skin_m;
+  const double dt = model_.dt_s;
   HotDisk* hot = sim.hot_.data();
   const NeighbourList& list = sim.list_;
   StageTimes t;
@@ -51,10 +51,9 @@ Simulation::StageTimes Simulation::time_stages(int reps) const {
   });
   t.kick_drift_us = fastest_us(reps, [&] {
     if (model_.integrator == Integrator::verlet)
-      stages::kick_drift_best<true>(arrays, hot, list.anchor_x(), list.anchor_y(), limit2, dt, 0, n);
+      stages::kick_drift_best<true>(arrays, hot, dt, 0, n);
     else
-      stages::kick_drift_best<false>(arrays, hot, list.anchor_x(), list.anchor_y(), limit2, dt, 0,
-                                     n);
+      stages::kick_drift_best<false>(arrays, hot, dt, 0, n);
   });
   std::uint64_t step = sim.state_.step;
   t.walls_us = fastest_us(reps, [&] { sim.move_wall_disks(++step); });

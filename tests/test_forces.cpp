@@ -94,9 +94,10 @@ TEST_CASE("the fast force kernel equals the reference loop on a compressed Couet
   require_kernels_agree(Simulation(m, sc.sim.properties(), sc.sim.wall_geometry(), sc.sim.state()));
 }
 
-TEST_CASE("stepping with the fast kernel and with the reference loop gives the same state",
-          "[forces]") {
-  // A dense random cluster of 150 disks, some fixed, colliding for 3,000 steps.
+namespace {
+
+// A dense random cluster of 150 disks, some fixed, flying apart and colliding.
+std::vector<DiskRecord> random_cluster() {
   std::vector<DiskRecord> disks;
   std::uint64_t rng = 7;
   for (long long id = 0; id < 150; ++id) {
@@ -106,16 +107,59 @@ TEST_CASE("stepping with the fast kernel and with the reference loop gives the s
                      10 * (uniform01(rng) - 0.5), diameter, id % 3 == 0 ? 0.49e-3 : 0.275e-3,
                      id % 17 == 0});
   }
+  return disks;
+}
+
+Model cluster_model() {
   Model model;
   model.dt_s = 4e-5;
   model.skin_m = 1e-3;
-  Simulation fast = build_particles(disks, model);
-  Simulation ref = build_particles(disks, model);
+  return model;
+}
+
+}  // namespace
+
+TEST_CASE("stepping with the fast kernel and with the reference loop gives the same state",
+          "[forces]") {
+  Simulation fast = build_particles(random_cluster(), cluster_model());
+  Simulation ref = build_particles(random_cluster(), cluster_model());
   ref.use_reference_forces(true);
   fast.advance(3000);
   ref.advance(3000);
   CHECK(fast.neighbours().rebuilds() > 1);
   CHECK(state_hash(fast.state(), fast.properties()) == state_hash(ref.state(), ref.properties()));
+}
+
+TEST_CASE("the fast step rebuilds the list at the steps a test of every disk at every step "
+          "gives", "[forces]") {
+  // The reference loop tests every disk's distance from its anchor at every step; the fast
+  // step only when its bound on the free disks' travel nears half the skin. Both must
+  // rebuild exactly as often, on one and two passes, on 1 and 3 threads, in one advance or
+  // in many (each advance starts by measuring the distances).
+  Simulation ref = build_particles(random_cluster(), cluster_model());
+  ref.use_reference_forces(true);  // which builds the list again, in id order
+  const std::uint64_t ref_built = ref.neighbours().rebuilds();
+  std::vector<std::uint64_t> rebuilds_at;  // the reference's rebuilds after each 100 steps
+  for (int chunk = 0; chunk < 30; ++chunk) {
+    ref.advance(100);
+    rebuilds_at.push_back(ref.neighbours().rebuilds() - ref_built);
+  }
+  REQUIRE(rebuilds_at.back() > 10);
+  for (const bool one_pass : {false, true})
+    for (const int threads : {1, 3}) {
+      set_passes(one_pass ? Passes::one : Passes::two);
+      omp_set_num_threads(threads);
+      Simulation fast = build_particles(random_cluster(), cluster_model());
+      const std::uint64_t built = fast.neighbours().rebuilds();
+      for (int chunk = 0; chunk < 30; ++chunk) {
+        fast.advance(chunk % 3 == 0 ? 100 : 1);
+        if (chunk % 3 != 0) fast.advance(99);
+        CHECK(fast.neighbours().rebuilds() - built == rebuilds_at[chunk]);
+      }
+      CHECK(state_hash(fast.state(), fast.properties()) == state_hash(ref.state(), ref.properties()));
+    }
+  set_passes(Passes::by_size);
+  omp_set_num_threads(2);
 }
 
 TEST_CASE("the kernels of every processor give the same bits: scalar, AVX2, AVX-512",
