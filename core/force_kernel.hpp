@@ -7,6 +7,7 @@
 // table (sum_table.hpp), where the gather adds each disk's terms in ascending partner id.
 
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "contact_law.hpp"
@@ -63,6 +64,24 @@ inline void count_changes(SumTerms out, const std::uint32_t* __restrict pi,
     count_live(out, pi[p + q], pj[p + q], static_cast<int>(was >> (8 * q) & 1u),
                static_cast<int>(now >> (8 * q) & 1u));
   }
+}
+
+// A sparse list's vector pass (kCount: few pairs touch, sum_table.hpp) reads the table
+// positions `at` only for the kLanes pairs of which one touches, too sparsely for the
+// hardware prefetcher to follow: those of the kLanes pairs kPositionsAhead after p are
+// prefetched when one of them was live at the last step.
+inline constexpr std::size_t kPositionsAhead = 128;
+template <std::size_t kLanes>
+inline void prefetch_positions(SumTerms out, const std::uint32_t* at, std::size_t p,
+                               std::size_t end) {
+  const std::size_t q = p + kPositionsAhead;
+  if (q + 8 > end) return;
+  std::uint64_t live;  // 8 flags: those of kLanes = 4 or 8 pairs
+  std::memcpy(&live, out.live + q, sizeof live);
+  if (kLanes < 8) live &= 0xFFFFFFFFu;
+  if (live == 0) return;
+  __builtin_prefetch(at + 2 * q);
+  __builtin_prefetch(at + 2 * (q + kLanes) - 1);  // the same line, or the next
 }
 
 // Forces of pairs [begin, end) into the sum table; kCount: the groups' live terms

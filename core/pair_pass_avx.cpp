@@ -75,6 +75,7 @@ SHEARCELL_AVX void pass(const ContactLaw& law, const HotDisk* __restrict hot,
   const __m256d sign = _mm256_set1_pd(-0.0);
   std::size_t p = begin;
   for (; p + 4 <= end; p += 4) {
+    if constexpr (kCount) prefetch_positions<4>(out, at, p, end);
     const Lanes a = load4(hot, pi + p), b = load4(hot, pj + p);
     const __m256d dx = _mm256_sub_pd(a.x, b.x), dy = _mm256_sub_pd(a.y, b.y);
     const __m256d reach = _mm256_add_pd(a.radius, b.radius);

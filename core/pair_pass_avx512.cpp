@@ -100,6 +100,7 @@ SHEARCELL_AVX512 void pass(const ContactLaw& law, const HotDisk* __restrict hot,
   const __m512d sign = _mm512_set1_pd(-0.0);
   std::size_t p = begin;
   for (; p + 8 <= end; p += 8) {
+    if constexpr (kCount) prefetch_positions<8>(out, at, p, end);
     const Lanes a = load8(hot, pi + p), b = load8(hot, pj + p);
     const __m512d dx = _mm512_sub_pd(a.x, b.x), dy = _mm512_sub_pd(a.y, b.y);
     const __m512d reach = _mm512_add_pd(a.radius, b.radius);
