@@ -9,6 +9,7 @@
 #include <cstdint>
 
 #include "force_kernel.hpp"
+#include "mass_classes.hpp"
 
 namespace shearcell::stages {
 
@@ -141,14 +142,16 @@ inline void gather_kick(const DiskArrays& s, const HotDisk* __restrict hot,
   }
 }
 
-// What finish() reads besides the disk arrays: the step's sum table, kinds, masses, bottom
-// friction (added when kBottomFriction), dt.
+// What finish() reads besides the disk arrays: the step's sum table, kinds, masses (and
+// their classes, or null: read from the arrays), bottom friction (added when
+// kBottomFriction), dt.
 struct FinishInputs {
   const double* table;
   const std::uint32_t* rows;
   GroupCounts counts;  // when counted, the groups without live terms are not read
   const DiskKind* kind;
   const double* mass;
+  const MassClasses* classes;
   const BottomFriction& bottom;
   double dt;
 };

@@ -29,13 +29,49 @@ SHEARCELL_AVX inline void store_free(double* p, std::size_t d, __m256d v, __m256
   _mm256_storeu_pd(p + d, _mm256_blendv_pd(_mm256_loadu_pd(p + d), v, free));
 }
 
-// v[d .. d+3] += half f inv[d .. d+3] where the lane is free.
-SHEARCELL_AVX inline void kick_free(double* v, const double* inv, std::size_t d, __m256d half,
+// v[d .. d+3] += half f inv where the lane is free.
+SHEARCELL_AVX inline void kick_free(double* v, __m256d inv, std::size_t d, __m256d half,
                                     __m256d f, __m256d free) {
-  store_free(v, d,
-             _mm256_add_pd(_mm256_loadu_pd(v + d),
-                           _mm256_mul_pd(_mm256_mul_pd(half, f), _mm256_loadu_pd(inv + d))),
+  store_free(v, d, _mm256_add_pd(_mm256_loadu_pd(v + d), _mm256_mul_pd(_mm256_mul_pd(half, f), inv)),
              free);
+}
+
+// The masses of four disks, a register each.
+struct MassLanes {
+  __m256d mass, inv_mass, inv_inertia;
+};
+
+// Disks d .. d+3's masses from the per-disk arrays (mass null: the drift's, without it).
+SHEARCELL_AVX inline MassLanes masses_of(const DiskArrays& s, const double* __restrict mass,
+                                         std::size_t d) {
+  return {mass != nullptr ? _mm256_loadu_pd(mass + d) : _mm256_setzero_pd(),
+          _mm256_loadu_pd(s.inv_mass + d), _mm256_loadu_pd(s.inv_inertia + d)};
+}
+
+// The classes' values (mass_classes.hpp), class c in lane c.
+struct ClassLanes {
+  __m256d mass, inv_mass, inv_inertia;
+};
+
+SHEARCELL_AVX inline ClassLanes class_lanes(const MassClasses& c) {
+  return {_mm256_loadu_pd(c.mass), _mm256_loadu_pd(c.inv_mass), _mm256_loadu_pd(c.inv_inertia)};
+}
+
+// The doubles of v that `halves` names by their 32-bit halves (2c, 2c + 1 for lane c).
+SHEARCELL_AVX inline __m256d pick(__m256d v, __m256i halves) {
+  return _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(v), halves));
+}
+
+// Disks d .. d+3's masses by their class bytes: lane q takes lane of[d + q] of each class
+// register (one cross-lane permute per value).
+SHEARCELL_AVX inline MassLanes masses_by_class(const ClassLanes& c, const std::uint8_t* __restrict of,
+                                               std::size_t d) {
+  std::int32_t bytes;
+  std::memcpy(&bytes, of + d, sizeof bytes);
+  const __m256i twice = _mm256_slli_epi64(_mm256_cvtepu8_epi64(_mm_cvtsi32_si128(bytes)), 1);
+  const __m256i halves = _mm256_or_si256(
+      twice, _mm256_slli_epi64(_mm256_add_epi64(twice, _mm256_set1_epi64x(1)), 32));
+  return {pick(c.mass, halves), pick(c.inv_mass, halves), pick(c.inv_inertia, halves)};
 }
 
 // The contact sums of the four disks of group g (sum_table.hpp): each lane adds its rows
@@ -76,7 +112,7 @@ SHEARCELL_AVX inline DriftConstants drift_constants(double dt, const BottomFrict
 // bottom_friction_force of disks d .. d+3 at the velocity the forces see, from their hot
 // lines: speed, scale = mu_b m g / max(speed, v_reg), f = -scale v*; max_pd(v_reg, speed)
 // is (speed < v_reg) ? v_reg : speed, and -scale v is (-scale) v.
-SHEARCELL_AVX inline void bottom_group(const HotDisk* __restrict hot, const double* __restrict mass,
+SHEARCELL_AVX inline void bottom_group(const HotDisk* __restrict hot, __m256d mass,
                                        const DriftConstants& k, std::size_t d, __m256d& bx,
                                        __m256d& by) {
   __m256d vsx, vsy;
@@ -84,8 +120,7 @@ SHEARCELL_AVX inline void bottom_group(const HotDisk* __restrict hot, const doub
   const __m256d speed =
       _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(vsx, vsx), _mm256_mul_pd(vsy, vsy)));
   const __m256d scale =
-      _mm256_div_pd(_mm256_mul_pd(_mm256_mul_pd(k.mu_b, _mm256_loadu_pd(mass + d)), k.g),
-                    _mm256_max_pd(k.v_reg, speed));
+      _mm256_div_pd(_mm256_mul_pd(_mm256_mul_pd(k.mu_b, mass), k.g), _mm256_max_pd(k.v_reg, speed));
   const __m256d neg_scale = _mm256_xor_pd(scale, k.sign);
   bx = _mm256_mul_pd(neg_scale, vsx);
   by = _mm256_mul_pd(neg_scale, vsy);
@@ -99,10 +134,9 @@ template <bool kBottomFriction, bool kStoreForce = true>
 SHEARCELL_AVX inline void kick_group(const DiskArrays& s, const HotDisk* __restrict hot,
                                      const double* __restrict table,
                                      const std::uint32_t* __restrict rows,
-                                     const DiskKind* __restrict kind,
-                                     const double* __restrict mass, const DriftConstants& k,
-                                     std::size_t d, __m256d& fx, __m256d& fy, __m256d& torque,
-                                     bool live = true) {
+                                     const DiskKind* __restrict kind, const MassLanes& m,
+                                     const DriftConstants& k, std::size_t d, __m256d& fx,
+                                     __m256d& fy, __m256d& torque, bool live = true) {
   // DiskKind::free is 0: a lane is free where its kind byte, widened to 64 bits, is 0.
   std::int32_t kinds;
   std::memcpy(&kinds, kind + d, sizeof kinds);
@@ -114,7 +148,7 @@ SHEARCELL_AVX inline void kick_group(const DiskArrays& s, const HotDisk* __restr
     fx = fy = torque = _mm256_setzero_pd();
   if constexpr (kBottomFriction) {
     __m256d bx, by;
-    bottom_group(hot, mass, k, d, bx, by);
+    bottom_group(hot, m.mass, k, d, bx, by);
     fx = _mm256_add_pd(fx, bx);
     fy = _mm256_add_pd(fy, by);
   }
@@ -128,9 +162,9 @@ SHEARCELL_AVX inline void kick_group(const DiskArrays& s, const HotDisk* __restr
       _mm256_storeu_pd(s.torque + d, torque);
     }
   }
-  kick_free(s.vx, s.inv_mass, d, k.half, fx, free);
-  kick_free(s.vy, s.inv_mass, d, k.half, fy, free);
-  kick_free(s.spin, s.inv_inertia, d, k.half, torque, free);
+  kick_free(s.vx, m.inv_mass, d, k.half, fx, free);
+  kick_free(s.vy, m.inv_mass, d, k.half, fy, free);
+  kick_free(s.spin, m.inv_inertia, d, k.half, torque, free);
 }
 
 template <bool kBottomFriction>
@@ -143,7 +177,8 @@ SHEARCELL_AVX void kick4(const DiskArrays& s, const HotDisk* __restrict hot,
   std::size_t q = 0;
   for (; q + 4 <= count; q += 4) {
     __m256d fx, fy, torque;
-    kick_group<kBottomFriction>(s, hot, table, rows, kind, mass, k, begin + q, fx, fy, torque);
+    kick_group<kBottomFriction>(s, hot, table, rows, kind, masses_of(s, mass, begin + q), k,
+                                begin + q, fx, fy, torque);
   }
   if (q == count) return;
   // The last 1-3 disks, the scalar way (their group's sums, lane by lane).
@@ -159,13 +194,12 @@ SHEARCELL_AVX void kick4(const DiskArrays& s, const HotDisk* __restrict hot,
 // and spin one by one. Returns the lanes' |v(t+dt/2)|^2.
 template <bool kPredict>
 SHEARCELL_AVX inline __m256d drift_group(const DiskArrays& s, HotDisk* __restrict hot,
-                                         const DriftConstants& k, std::size_t d, __m256d fx,
-                                         __m256d fy, __m256d torque) {
+                                         const DriftConstants& k, const MassLanes& m,
+                                         std::size_t d, __m256d fx, __m256d fy, __m256d torque) {
   const __m256d half = k.half, step = k.step;
-  const __m256d ax = _mm256_mul_pd(_mm256_mul_pd(half, fx), _mm256_loadu_pd(s.inv_mass + d));
-  const __m256d ay = _mm256_mul_pd(_mm256_mul_pd(half, fy), _mm256_loadu_pd(s.inv_mass + d));
-  const __m256d aw =
-      _mm256_mul_pd(_mm256_mul_pd(half, torque), _mm256_loadu_pd(s.inv_inertia + d));
+  const __m256d ax = _mm256_mul_pd(_mm256_mul_pd(half, fx), m.inv_mass);
+  const __m256d ay = _mm256_mul_pd(_mm256_mul_pd(half, fy), m.inv_mass);
+  const __m256d aw = _mm256_mul_pd(_mm256_mul_pd(half, torque), m.inv_inertia);
   const __m256d vx = _mm256_add_pd(_mm256_loadu_pd(s.vx + d), ax);
   const __m256d vy = _mm256_add_pd(_mm256_loadu_pd(s.vy + d), ay);
   const __m256d w = _mm256_add_pd(_mm256_loadu_pd(s.spin + d), aw);
@@ -216,7 +250,8 @@ SHEARCELL_AVX double drift4(const DiskArrays& s, HotDisk* __restrict hot, double
   __m256d fastest = _mm256_setzero_pd();
   std::size_t d = begin;
   for (; d + 4 <= end; d += 4)
-    fastest = _mm256_max_pd(drift_group<kPredict>(s, hot, k, d, _mm256_loadu_pd(s.fx + d),
+    fastest = _mm256_max_pd(drift_group<kPredict>(s, hot, k, masses_of(s, nullptr, d), d,
+                                                  _mm256_loadu_pd(s.fx + d),
                                                   _mm256_loadu_pd(s.fy + d),
                                                   _mm256_loadu_pd(s.torque + d)),
                             fastest);
@@ -228,12 +263,15 @@ SHEARCELL_AVX double drift4(const DiskArrays& s, HotDisk* __restrict hot, double
 // is read only for the groups with live terms, whose rows are prefetched a few groups
 // ahead (they are too sparse for the hardware prefetcher to see); else for every group,
 // as the hardware prefetcher streams it.
-template <bool kPredict, bool kBottomFriction, bool kSparse>
+// kByClass: the masses by the disks' classes (in.classes), else from the arrays.
+template <bool kPredict, bool kBottomFriction, bool kSparse, bool kByClass>
 SHEARCELL_AVX void finish_groups(const DiskArrays& s, HotDisk* __restrict hot,
                                  const FinishInputs& in, const DriftConstants& k, std::size_t& d,
                                  std::size_t end, __m256d& fastest) {
   constexpr std::size_t kAhead = 8;  // groups
   const GroupCounts counts = in.counts;
+  const ClassLanes classes = kByClass ? class_lanes(*in.classes) : ClassLanes{};
+  const std::uint8_t* of = kByClass ? in.classes->of.data() : nullptr;
   for (; d + kSumLanes <= end; d += kSumLanes) {
     const std::size_t g = d / kSumLanes;
     if constexpr (kSparse) {
@@ -244,10 +282,11 @@ SHEARCELL_AVX void finish_groups(const DiskArrays& s, HotDisk* __restrict hot,
         for (; from < to; from += 64) _mm_prefetch(from, _MM_HINT_T0);
       }
     }
+    const MassLanes m = kByClass ? masses_by_class(classes, of, d) : masses_of(s, in.mass, d);
     __m256d fx, fy, torque;
-    kick_group<kBottomFriction, false>(s, hot, in.table, in.rows, in.kind, in.mass, k, d, fx,
-                                       fy, torque, !kSparse || counts.live(g));
-    fastest = _mm256_max_pd(drift_group<kPredict>(s, hot, k, d, fx, fy, torque), fastest);
+    kick_group<kBottomFriction, false>(s, hot, in.table, in.rows, in.kind, m, k, d, fx, fy,
+                                       torque, !kSparse || counts.live(g));
+    fastest = _mm256_max_pd(drift_group<kPredict>(s, hot, k, m, d, fx, fy, torque), fastest);
   }
 }
 
@@ -260,10 +299,15 @@ SHEARCELL_AVX double finish4(const DiskArrays& s, HotDisk* __restrict hot, const
   const DriftConstants k = drift_constants(in.dt, in.bottom);
   __m256d fastest = _mm256_setzero_pd();
   std::size_t d = begin;
-  if (in.counts.count != nullptr)
-    finish_groups<kPredict, kBottomFriction, true>(s, hot, in, k, d, end, fastest);
+  const bool sparse = in.counts.count != nullptr, by_class = in.classes != nullptr;
+  if (sparse && by_class)
+    finish_groups<kPredict, kBottomFriction, true, true>(s, hot, in, k, d, end, fastest);
+  else if (sparse)
+    finish_groups<kPredict, kBottomFriction, true, false>(s, hot, in, k, d, end, fastest);
+  else if (by_class)
+    finish_groups<kPredict, kBottomFriction, false, true>(s, hot, in, k, d, end, fastest);
   else
-    finish_groups<kPredict, kBottomFriction, false>(s, hot, in, k, d, end, fastest);
+    finish_groups<kPredict, kBottomFriction, false, false>(s, hot, in, k, d, end, fastest);
   double tail = 0.0;
   if (d < end) {
     kick4<kBottomFriction>(s, hot, in.table, in.rows, in.kind, in.mass, in.bottom, in.dt, d,

@@ -53,6 +53,7 @@ Simulation::Simulation(Model model, DiskProperties props, WallGeometry walls, St
       state_(std::move(state)),
       slot_props_(props_),
       list_(model.skin_m) {
+  classes_.assign(slot_props_);
   const std::size_t n = props_.size();
   if (state_.disks.size() != n) throw std::invalid_argument("state and disk properties differ in size");
   for (std::size_t d = 0; d < n; ++d)
@@ -107,6 +108,7 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> Simulation::listed_pairs() 
 void Simulation::renumber_slots(const std::vector<std::uint32_t>& from) {
   renumber(state_.disks, from);
   renumber(slot_props_, from);
+  classes_.assign(slot_props_);
   renumber(hot_, from);
   order_.renumber(from);
   mobile_slots_.clear();
@@ -369,7 +371,7 @@ void Simulation::run_fast(std::uint64_t steps) {
         fastest2 = stages::finish<kPredict, kBottomFriction>(
             arrays, hot,
             {sums_.values(), list_.sum_rows().data(), sums_.counts(), slot_props_.kind.data(),
-             mass, model_.bottom, dt},
+             mass, classes_.usable() ? &classes_ : nullptr, model_.bottom, dt},
             d0, d1);
       else
         fastest2 = stages::kick_drift_best<kPredict>(arrays, hot, dt, d0, d1);

@@ -14,6 +14,7 @@
 #include "disk_order.hpp"
 #include "force_kernel.hpp"
 #include "integrator_stages.hpp"
+#include "mass_classes.hpp"
 #include "forces.hpp"
 #include "model.hpp"
 #include "neighbour_list.hpp"
@@ -75,6 +76,9 @@ class Simulation {
   // the groups of the sum table that hold some (chosen at each rebuild: when few listed
   // pairs touch; speed only, never bits).
   bool sums_counted() const { return sums_.counts().count != nullptr; }
+  // Whether the one pass picks the disks' masses by class (mass_classes.hpp): the slots
+  // take at most MassClasses::kMax distinct values.
+  bool masses_by_class() const { return classes_.usable(); }
   // Whether the slots are still the ids (false once a rebuild has renumbered them).
   bool slots_are_ids() const { return order_.is_identity(); }
 
@@ -126,6 +130,7 @@ class Simulation {
   State state_;               // disks by slot
   DiskOrder order_;
   DiskProperties slot_props_;  // props_ by slot
+  MassClasses classes_;        // of slot_props_
   std::size_t renumbered_ = 0;  // slots [0, renumbered_) may be renumbered: below every wall disk
   bool renumber_ = true;
   std::uint64_t next_renumber_ = 0;  // renumber at the rebuild that brings this count

@@ -254,6 +254,31 @@ TEST_CASE("the one pass of a large cell's step gives the two passes' bits", "[fo
   });
 }
 
+TEST_CASE("the one pass picks the disks' masses by class, or from the arrays, with the same bits",
+          "[forces]") {
+  // The random cluster takes three classes (two species and the fixed disks' zeros); with
+  // five masses for its free disks, seven, more than a register's four lanes hold.
+  for (const bool many : {false, true}) {
+    std::vector<DiskRecord> disks = random_cluster();
+    if (many)
+      for (DiskRecord& d : disks) d.mass *= 1.0 + 0.1 * static_cast<double>(d.id % 5);
+    each_kernel_set_on_1_and_3_threads([&](Kernels set, int threads) {
+      std::uint64_t hashes[2];
+      for (const bool one_pass : {false, true}) {
+        set_passes(one_pass ? Passes::one : Passes::two);
+        Simulation sim = build_particles(disks, cluster_model());
+        CHECK(sim.masses_by_class() == !many);
+        sim.advance(1500);
+        hashes[one_pass] = state_hash(sim.state(), sim.properties());
+      }
+      set_passes(Passes::by_size);
+      INFO(kernels_name(set) << " kernels, " << threads << " threads, " << (many ? "seven" : "three")
+                             << " classes");
+      CHECK(hashes[0] == hashes[1]);
+    });
+  }
+}
+
 TEST_CASE("the one pass reading only the sum table's live groups gives the two passes' bits",
           "[forces]") {
   // A loose lattice of 900 disks at rest, gaps of 0.2-1.8 mm under a 1 mm skin, with a
