@@ -142,6 +142,15 @@ inline void gather_kick(const DiskArrays& s, const HotDisk* __restrict hot,
   }
 }
 
+// s.x, s.y of disks [begin, end) from their hot lines, where finish() leaves the positions.
+inline void sync_positions(const DiskArrays& s, const HotDisk* __restrict hot, std::size_t begin,
+                           std::size_t end) {
+  for (std::size_t d = begin; d < end; ++d) {
+    s.x[d] = hot[d].x;
+    s.y[d] = hot[d].y;
+  }
+}
+
 // What finish() reads besides the disk arrays: the step's sum table, kinds, masses (and
 // their classes, or null: read from the arrays), bottom friction (added when
 // kBottomFriction), dt.
@@ -159,6 +168,8 @@ struct FinishInputs {
 // gather_kick, then the next step's kick_drift, of disks [begin, end) (begin: a group's
 // first slot) in one pass: a group at a time in AVX registers (kick_avx.cpp), disk by disk
 // what the two range stages do, so the same bits. Returns what kick_drift returns.
+// The AVX pass keeps the positions in the hot lines alone, which it streams anyway: after
+// it, s.x and s.y are stale until sync_positions.
 template <bool kPredict, bool kBottomFriction>
 double finish_avx(const DiskArrays& s, HotDisk* hot, const FinishInputs& in, std::size_t begin,
                   std::size_t end);

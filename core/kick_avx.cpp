@@ -191,8 +191,10 @@ SHEARCELL_AVX void kick4(const DiskArrays& s, const HotDisk* __restrict hot,
 
 // kick_drift of the four disks d .. d+3 under the forces fx, fy, torque. The lanes' hot
 // lines get x, y, vx, vy by a 4x4 transpose (every other disk's across two cache lines)
-// and spin one by one. Returns the lanes' |v(t+dt/2)|^2.
-template <bool kPredict>
+// and spin one by one. kInHot: the positions are read from the hot lines and written only
+// there (the one pass: s.x and s.y are brought up to date by sync_positions); else from
+// and to s.x and s.y as well. Returns the lanes' |v(t+dt/2)|^2.
+template <bool kPredict, bool kInHot = false>
 SHEARCELL_AVX inline __m256d drift_group(const DiskArrays& s, HotDisk* __restrict hot,
                                          const DriftConstants& k, const MassLanes& m,
                                          std::size_t d, __m256d fx, __m256d fy, __m256d torque) {
@@ -203,13 +205,22 @@ SHEARCELL_AVX inline __m256d drift_group(const DiskArrays& s, HotDisk* __restric
   const __m256d vx = _mm256_add_pd(_mm256_loadu_pd(s.vx + d), ax);
   const __m256d vy = _mm256_add_pd(_mm256_loadu_pd(s.vy + d), ay);
   const __m256d w = _mm256_add_pd(_mm256_loadu_pd(s.spin + d), aw);
-  const __m256d x = _mm256_add_pd(_mm256_loadu_pd(s.x + d), _mm256_mul_pd(step, vx));
-  const __m256d y = _mm256_add_pd(_mm256_loadu_pd(s.y + d), _mm256_mul_pd(step, vy));
+  __m256d x0, y0;
+  if constexpr (kInHot) {
+    load_pairs(hot, d, &HotDisk::x, x0, y0);
+  } else {
+    x0 = _mm256_loadu_pd(s.x + d);
+    y0 = _mm256_loadu_pd(s.y + d);
+  }
+  const __m256d x = _mm256_add_pd(x0, _mm256_mul_pd(step, vx));
+  const __m256d y = _mm256_add_pd(y0, _mm256_mul_pd(step, vy));
   _mm256_storeu_pd(s.vx + d, vx);
   _mm256_storeu_pd(s.vy + d, vy);
   _mm256_storeu_pd(s.spin + d, w);
-  _mm256_storeu_pd(s.x + d, x);
-  _mm256_storeu_pd(s.y + d, y);
+  if constexpr (!kInHot) {
+    _mm256_storeu_pd(s.x + d, x);
+    _mm256_storeu_pd(s.y + d, y);
+  }
   _mm256_storeu_pd(s.angle + d, _mm256_add_pd(_mm256_loadu_pd(s.angle + d), _mm256_mul_pd(step, w)));
   __m256d r0 = x, r1 = y, r2 = kPredict ? _mm256_add_pd(vx, ax) : vx;
   __m256d r3 = kPredict ? _mm256_add_pd(vy, ay) : vy;
@@ -286,7 +297,7 @@ SHEARCELL_AVX void finish_groups(const DiskArrays& s, HotDisk* __restrict hot,
     __m256d fx, fy, torque;
     kick_group<kBottomFriction, false>(s, hot, in.table, in.rows, in.kind, m, k, d, fx, fy,
                                        torque, !kSparse || counts.live(g));
-    fastest = _mm256_max_pd(drift_group<kPredict>(s, hot, k, m, d, fx, fy, torque), fastest);
+    fastest = _mm256_max_pd(drift_group<kPredict, true>(s, hot, k, m, d, fx, fy, torque), fastest);
   }
 }
 

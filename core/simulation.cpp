@@ -327,6 +327,7 @@ void Simulation::run_fast(std::uint64_t steps) {
       }
       travel += dt * std::sqrt(all_fastest2);
       if (!stale && travel > kMeasureAt * half_skin) {
+        if (one_pass) stages::sync_positions(arrays, hot, d0, d1);
         reach_[tid * kReachStride + 1] = list_.farthest2(s.x.data(), s.y.data(), d0, d1);
         meet_.wait(tid);
         double far2 = 0.0;
@@ -336,6 +337,10 @@ void Simulation::run_fast(std::uint64_t steps) {
       }
       if (stale) {
         travel = 0.0;
+        if (one_pass) {  // every disk's position, before one thread renumbers and bins them
+          stages::sync_positions(arrays, hot, d0, d1);
+#pragma omp barrier
+        }
 #pragma omp single
         {
           if (renumber_ && list_.rebuilds() >= next_renumber_) renumber_in_space();
@@ -376,6 +381,8 @@ void Simulation::run_fast(std::uint64_t steps) {
       else
         fastest2 = stages::kick_drift_best<kPredict>(arrays, hot, dt, d0, d1);
     }
+    // The last drift is behind the last step's first barrier; every disk is in some range.
+    if (one_pass) stages::sync_positions(arrays, hot, d0, d1);
   }
   state_.step = first + steps - 1;
   finish_step();
