@@ -254,6 +254,38 @@ TEST_CASE("the one pass of a large cell's step gives the two passes' bits", "[fo
   });
 }
 
+TEST_CASE("the one pass writes every position back before a rebuild the wheel calls for",
+          "[forces]") {
+  // The one pass keeps the free disks' positions in the hot lines alone. A wheel turning at
+  // 2 rev/s moves its disks half the skin every few tens of steps, so the wheel calls for
+  // nearly every rebuild, long before the free disks' travel bound asks for their
+  // distances (which writes the positions back too): the rebuild must bin the free disks
+  // where they are, not where the last write-back left them, or the list misses pairs.
+  const Config c = load_config(test::source_path("tests/data/small_cell.toml"),
+                               {"shear.omega=2"});
+  for (const int threads : {1, 3}) {
+    omp_set_num_threads(threads);
+    std::uint64_t hashes[2], rebuilds[2];
+    for (const bool one_pass : {false, true}) {
+      Scenario sc = build_scenario(c);
+      enter_phase(sc.sim, 0, sc.plan[0]);
+      const std::uint64_t compressed = sc.plan[sc.plan.size() - 2].end_step;
+      run_plan(sc.sim, sc.plan, compressed);
+      set_passes(one_pass ? Passes::one : Passes::two);
+      const std::uint64_t built = sc.sim.neighbours().rebuilds();
+      run_plan(sc.sim, sc.plan, compressed + 5000);  // in one advance
+      rebuilds[one_pass] = sc.sim.neighbours().rebuilds() - built;
+      hashes[one_pass] = state_hash(sc.sim.state(), sc.sim.properties());
+    }
+    set_passes(Passes::by_size);
+    INFO(threads << " threads");
+    CHECK(rebuilds[0] > 100);
+    CHECK(rebuilds[1] == rebuilds[0]);
+    CHECK(hashes[1] == hashes[0]);
+  }
+  omp_set_num_threads(2);
+}
+
 TEST_CASE("the one pass picks the disks' masses by class, or from the arrays, with the same bits",
           "[forces]") {
   // The random cluster takes three classes (two species and the fixed disks' zeros); with
