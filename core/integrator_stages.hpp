@@ -174,9 +174,15 @@ template <bool kPredict, bool kBottomFriction>
 double finish_avx(const DiskArrays& s, HotDisk* hot, const FinishInputs& in, std::size_t begin,
                   std::size_t end);
 
+// The same eight disks (two groups) at a time with AVX-512 (kick_avx512.cpp).
+template <bool kPredict, bool kBottomFriction>
+double finish_avx512(const DiskArrays& s, HotDisk* hot, const FinishInputs& in,
+                     std::size_t begin, std::size_t end);
+
 template <bool kPredict, bool kBottomFriction>
 inline double finish(const DiskArrays& s, HotDisk* hot, const FinishInputs& in,
                      std::size_t begin, std::size_t end) {
+  if (cpu_has_avx512()) return finish_avx512<kPredict, kBottomFriction>(s, hot, in, begin, end);
   if (cpu_has_avx2()) return finish_avx<kPredict, kBottomFriction>(s, hot, in, begin, end);
   gather_kick<kBottomFriction>(s, hot, in.table, in.rows, in.kind, in.mass, in.bottom, in.dt, begin,
                                end);

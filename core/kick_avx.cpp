@@ -6,125 +6,12 @@
 
 #include <cstring>
 
-#include "integrator_stages.hpp"
+#include "kick_lanes.hpp"
 
 namespace shearcell::stages {
 namespace {
 
-#define SHEARCELL_AVX __attribute__((target("avx2")))
-
-// Two adjacent fields of disks d .. d+3 (`first` and the one after it), a register each.
-SHEARCELL_AVX inline void load_pairs(const HotDisk* hot, std::size_t d, double HotDisk::*first,
-                                     __m256d& a, __m256d& b) {
-  const __m128d r0 = _mm_load_pd(&(hot[d].*first)), r1 = _mm_load_pd(&(hot[d + 1].*first));
-  const __m128d r2 = _mm_load_pd(&(hot[d + 2].*first)), r3 = _mm_load_pd(&(hot[d + 3].*first));
-  const __m256d lo = _mm256_insertf128_pd(_mm256_castpd128_pd256(r0), r2, 1);  // a0 b0 a2 b2
-  const __m256d hi = _mm256_insertf128_pd(_mm256_castpd128_pd256(r1), r3, 1);  // a1 b1 a3 b3
-  a = _mm256_unpacklo_pd(lo, hi);  // a0 a1 a2 a3
-  b = _mm256_unpackhi_pd(lo, hi);
-}
-
-// p[d .. d+3] = v where the lane is free.
-SHEARCELL_AVX inline void store_free(double* p, std::size_t d, __m256d v, __m256d free) {
-  _mm256_storeu_pd(p + d, _mm256_blendv_pd(_mm256_loadu_pd(p + d), v, free));
-}
-
-// v[d .. d+3] += half f inv where the lane is free.
-SHEARCELL_AVX inline void kick_free(double* v, __m256d inv, std::size_t d, __m256d half,
-                                    __m256d f, __m256d free) {
-  store_free(v, d, _mm256_add_pd(_mm256_loadu_pd(v + d), _mm256_mul_pd(_mm256_mul_pd(half, f), inv)),
-             free);
-}
-
-// The masses of four disks, a register each.
-struct MassLanes {
-  __m256d mass, inv_mass, inv_inertia;
-};
-
-// Disks d .. d+3's masses from the per-disk arrays (mass null: the drift's, without it).
-SHEARCELL_AVX inline MassLanes masses_of(const DiskArrays& s, const double* __restrict mass,
-                                         std::size_t d) {
-  return {mass != nullptr ? _mm256_loadu_pd(mass + d) : _mm256_setzero_pd(),
-          _mm256_loadu_pd(s.inv_mass + d), _mm256_loadu_pd(s.inv_inertia + d)};
-}
-
-// The classes' values (mass_classes.hpp), class c in lane c.
-struct ClassLanes {
-  __m256d mass, inv_mass, inv_inertia;
-};
-
-SHEARCELL_AVX inline ClassLanes class_lanes(const MassClasses& c) {
-  return {_mm256_loadu_pd(c.mass), _mm256_loadu_pd(c.inv_mass), _mm256_loadu_pd(c.inv_inertia)};
-}
-
-// The doubles of v that `halves` names by their 32-bit halves (2c, 2c + 1 for lane c).
-SHEARCELL_AVX inline __m256d pick(__m256d v, __m256i halves) {
-  return _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(v), halves));
-}
-
-// Disks d .. d+3's masses by their class bytes: lane q takes lane of[d + q] of each class
-// register (one cross-lane permute per value).
-SHEARCELL_AVX inline MassLanes masses_by_class(const ClassLanes& c, const std::uint8_t* __restrict of,
-                                               std::size_t d) {
-  std::int32_t bytes;
-  std::memcpy(&bytes, of + d, sizeof bytes);
-  const __m256i twice = _mm256_slli_epi64(_mm256_cvtepu8_epi64(_mm_cvtsi32_si128(bytes)), 1);
-  const __m256i halves = _mm256_or_si256(
-      twice, _mm256_slli_epi64(_mm256_add_epi64(twice, _mm256_set1_epi64x(1)), 32));
-  return {pick(c.mass, halves), pick(c.inv_mass, halves), pick(c.inv_inertia, halves)};
-}
-
-// The contact sums of the four disks of group g (sum_table.hpp): each lane adds its rows
-// in order from +0.0, as sum_groups does. A row is three registers,
-//   a = fx0 fy0 t0 fx1,  b = fy1 t1 fx2 fy2,  c = t2 fx3 fy3 t3,
-// each summed down the rows; then one de-interleave gives the lanes' fx, fy and torque.
-SHEARCELL_AVX inline void sum_group(const double* __restrict table,
-                                    const std::uint32_t* __restrict rows, std::size_t g,
-                                    __m256d& fx, __m256d& fy, __m256d& torque) {
-  __m256d a = _mm256_setzero_pd(), b = a, c = a;
-  for (std::uint32_t r = rows[g]; r < rows[g + 1]; ++r) {
-    const double* row = table + r * kSumRow;
-    a = _mm256_add_pd(a, _mm256_load_pd(row));
-    b = _mm256_add_pd(b, _mm256_load_pd(row + 4));
-    c = _mm256_add_pd(c, _mm256_load_pd(row + 8));
-  }
-  // fx = a0 a3 b2 c1, fy = a1 b0 b3 c2, torque = a2 b1 c0 c3 (blends pick the lanes, a
-  // permute orders them)
-  fx = _mm256_permute4x64_pd(_mm256_blend_pd(_mm256_blend_pd(a, b, 0b0100), c, 0b0010),
-                             _MM_SHUFFLE(1, 2, 3, 0));
-  fy = _mm256_permute4x64_pd(_mm256_blend_pd(_mm256_blend_pd(a, b, 0b1001), c, 0b0100),
-                             _MM_SHUFFLE(2, 3, 0, 1));
-  torque = _mm256_permute4x64_pd(_mm256_blend_pd(_mm256_blend_pd(a, b, 0b0010), c, 0b1001),
-                                 _MM_SHUFFLE(3, 0, 1, 2));
-}
-
-// The constants of the kick and the drift, in registers.
-struct DriftConstants {
-  __m256d half, step, mu_b, g, v_reg, sign;
-};
-
-SHEARCELL_AVX inline DriftConstants drift_constants(double dt, const BottomFriction& bottom) {
-  return {_mm256_set1_pd(0.5 * dt),     _mm256_set1_pd(dt),
-          _mm256_set1_pd(bottom.mu_b),  _mm256_set1_pd(bottom.g_m_s2),
-          _mm256_set1_pd(bottom.v_reg_m_s), _mm256_set1_pd(-0.0)};
-}
-
-// bottom_friction_force of disks d .. d+3 at the velocity the forces see, from their hot
-// lines: speed, scale = mu_b m g / max(speed, v_reg), f = -scale v*; max_pd(v_reg, speed)
-// is (speed < v_reg) ? v_reg : speed, and -scale v is (-scale) v.
-SHEARCELL_AVX inline void bottom_group(const HotDisk* __restrict hot, __m256d mass,
-                                       const DriftConstants& k, std::size_t d, __m256d& bx,
-                                       __m256d& by) {
-  __m256d vsx, vsy;
-  load_pairs(hot, d, &HotDisk::vx, vsx, vsy);
-  const __m256d speed =
-      _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(vsx, vsx), _mm256_mul_pd(vsy, vsy)));
-  const __m256d scale =
-      _mm256_div_pd(_mm256_mul_pd(_mm256_mul_pd(k.mu_b, mass), k.g), _mm256_max_pd(k.v_reg, speed));
-  const __m256d neg_scale = _mm256_xor_pd(scale, k.sign);
-  bx = _mm256_mul_pd(neg_scale, vsx);
-  by = _mm256_mul_pd(neg_scale, vsy);
-}
+using namespace lanes;
 
 // gather_kick of the four disks d .. d+3, a group of the table; their forces also in
 // fx, fy, torque (a non-free lane: the force it keeps). kStoreForce: store them too (the

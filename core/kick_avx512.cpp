@@ -1,6 +1,6 @@
-// kick_drift (integrator_stages.hpp) eight disks at a time with AVX-512: each lane does the
-// scalar loop's operations in the same order — no FMA, IEEE sqrt and division — as the
-// four-lane drift (kick_avx.cpp) does, so the same bits.
+// kick_drift (integrator_stages.hpp) and the one pass (finish) eight disks at a time with
+// AVX-512: each lane does the scalar loop's operations in the same order — no FMA, IEEE
+// sqrt and division — as the four-lane stages (kick_avx.cpp) do, so the same bits.
 
 // GCC 12's AVX-512 intrinsics (unpack, sqrt, insert, widen) pass an undefined register
 // through, which its -W(maybe-)uninitialized reports in every caller (GCC bug 105593,
@@ -11,7 +11,7 @@
 #endif
 #include <immintrin.h>
 
-#include "integrator_stages.hpp"
+#include "kick_lanes.hpp"
 
 namespace shearcell::stages {
 namespace {
@@ -99,7 +99,138 @@ SHEARCELL_AVX512 double drift(const DiskArrays& s, HotDisk* __restrict hot, doub
   return largest;
 }
 
+// Lanes 0-3 from lo, 4-7 from hi.
+SHEARCELL_AVX512 inline __m512d join(__m256d lo, __m256d hi) {
+  return _mm512_insertf64x4(_mm512_castpd256_pd512(lo), hi, 1);
+}
+
+// A group's sums (zero when it has no live terms, as kick_group takes them), plus the
+// bottom friction, four lanes at a time as the four-lane one pass adds them.
+template <bool kBottomFriction, bool kSparse>
+SHEARCELL_AVX512 inline void group_forces(const HotDisk* __restrict hot, const FinishInputs& in,
+                                          const lanes::DriftConstants& k4, __m256d mass,
+                                          std::size_t d, __m256d& fx, __m256d& fy,
+                                          __m256d& torque) {
+  if (!kSparse || in.counts.live(d / kSumLanes))
+    lanes::sum_group(in.table, in.rows, d / kSumLanes, fx, fy, torque);
+  else
+    fx = fy = torque = _mm256_setzero_pd();
+  if constexpr (kBottomFriction) {
+    __m256d bx, by;
+    lanes::bottom_group(hot, mass, k4, d, bx, by);
+    fx = _mm256_add_pd(fx, bx);
+    fy = _mm256_add_pd(fy, by);
+  }
+}
+
+// The one pass of the groups from slot d on, two at a time (eight disks) while both fit
+// before `end`: what finish_groups (kick_avx.cpp) does for each of them, the sums and the
+// bottom friction a group at a time, the kick and the drift in eight lanes. d ends at the
+// first slot not done.
+template <bool kPredict, bool kBottomFriction, bool kSparse, bool kByClass>
+SHEARCELL_AVX512 void finish_pairs(const DiskArrays& s, HotDisk* __restrict hot,
+                                   const FinishInputs& in, std::size_t& d, std::size_t end,
+                                   __m512d& fastest) {
+  constexpr std::size_t kAhead = 8;  // groups, as the four-lane pass prefetches
+  const lanes::DriftConstants k4 = lanes::drift_constants(in.dt, in.bottom);
+  const __m512d half = _mm512_set1_pd(0.5 * in.dt), step = _mm512_set1_pd(in.dt);
+  const lanes::ClassLanes classes = kByClass ? lanes::class_lanes(*in.classes) : lanes::ClassLanes{};
+  const std::uint8_t* of = kByClass ? in.classes->of.data() : nullptr;
+  for (; d + 2 * kSumLanes <= end; d += 2 * kSumLanes) {
+    if constexpr (kSparse) {
+      for (std::size_t next = d / kSumLanes + kAhead; next < d / kSumLanes + kAhead + 2; ++next) {
+        if (next >= in.counts.groups || !in.counts.live(next)) continue;
+        const auto* from = reinterpret_cast<const char*>(in.table + in.rows[next] * kSumRow);
+        const auto* to = reinterpret_cast<const char*>(in.table + in.rows[next + 1] * kSumRow);
+        for (; from < to; from += 64) _mm_prefetch(from, _MM_HINT_T0);
+      }
+    }
+    const lanes::MassLanes m0 = kByClass ? lanes::masses_by_class(classes, of, d)
+                                         : lanes::masses_of(s, in.mass, d);
+    const lanes::MassLanes m1 = kByClass ? lanes::masses_by_class(classes, of, d + kSumLanes)
+                                         : lanes::masses_of(s, in.mass, d + kSumLanes);
+    __m256d fx0, fy0, t0, fx1, fy1, t1;
+    group_forces<kBottomFriction, kSparse>(hot, in, k4, m0.mass, d, fx0, fy0, t0);
+    group_forces<kBottomFriction, kSparse>(hot, in, k4, m1.mass, d + kSumLanes, fx1, fy1, t1);
+    __m512d fx = join(fx0, fx1), fy = join(fy0, fy1), torque = join(t0, t1);
+    // DiskKind::free is 0; a non-free lane keeps the force it has.
+    std::uint64_t kinds;
+    std::memcpy(&kinds, in.kind + d, sizeof kinds);
+    const __mmask8 free = _mm512_cmpeq_epi64_mask(
+        _mm512_cvtepu8_epi64(_mm_cvtsi64_si128(static_cast<long long>(kinds))), _mm512_setzero_si512());
+    if (free != 0xFF) {
+      fx = _mm512_mask_blend_pd(free, _mm512_loadu_pd(s.fx + d), fx);
+      fy = _mm512_mask_blend_pd(free, _mm512_loadu_pd(s.fy + d), fy);
+      torque = _mm512_mask_blend_pd(free, _mm512_loadu_pd(s.torque + d), torque);
+    }
+    const __m512d inv_mass = join(m0.inv_mass, m1.inv_mass);
+    const __m512d inv_inertia = join(m0.inv_inertia, m1.inv_inertia);
+    // The kick of the free lanes, then the next step's kick and drift of every lane, each
+    // by the same half-step change.
+    const __m512d ax = _mm512_mul_pd(_mm512_mul_pd(half, fx), inv_mass);
+    const __m512d ay = _mm512_mul_pd(_mm512_mul_pd(half, fy), inv_mass);
+    const __m512d aw = _mm512_mul_pd(_mm512_mul_pd(half, torque), inv_inertia);
+    const __m512d vx0 = _mm512_loadu_pd(s.vx + d), vy0 = _mm512_loadu_pd(s.vy + d);
+    const __m512d w0 = _mm512_loadu_pd(s.spin + d);
+    const __m512d vx = _mm512_add_pd(_mm512_mask_add_pd(vx0, free, vx0, ax), ax);
+    const __m512d vy = _mm512_add_pd(_mm512_mask_add_pd(vy0, free, vy0, ay), ay);
+    const __m512d w = _mm512_add_pd(_mm512_mask_add_pd(w0, free, w0, aw), aw);
+    __m256d xa, ya, xb, yb;
+    lanes::load_pairs(hot, d, &HotDisk::x, xa, ya);
+    lanes::load_pairs(hot, d + kSumLanes, &HotDisk::x, xb, yb);
+    const __m512d x = _mm512_add_pd(join(xa, xb), _mm512_mul_pd(step, vx));
+    const __m512d y = _mm512_add_pd(join(ya, yb), _mm512_mul_pd(step, vy));
+    _mm512_storeu_pd(s.vx + d, vx);
+    _mm512_storeu_pd(s.vy + d, vy);
+    _mm512_storeu_pd(s.spin + d, w);
+    _mm512_storeu_pd(s.angle + d, _mm512_add_pd(_mm512_loadu_pd(s.angle + d), _mm512_mul_pd(step, w)));
+    const __m512d vsx = kPredict ? _mm512_add_pd(vx, ax) : vx;
+    const __m512d vsy = kPredict ? _mm512_add_pd(vy, ay) : vy;
+    const __m512d ws = kPredict ? _mm512_add_pd(w, aw) : w;
+    store_hot<0>(hot, d, x, y, vsx, vsy, ws);
+    store_hot<1>(hot, d + kSumLanes, x, y, vsx, vsy, ws);
+    fastest = _mm512_max_pd(_mm512_add_pd(_mm512_mul_pd(vx, vx), _mm512_mul_pd(vy, vy)), fastest);
+  }
+}
+
+template <bool kPredict, bool kBottomFriction>
+SHEARCELL_AVX512 double finish8(const DiskArrays& s, HotDisk* __restrict hot, const FinishInputs& in,
+                                std::size_t begin, std::size_t end) {
+  __m512d fastest = _mm512_setzero_pd();
+  std::size_t d = begin;
+  const bool sparse = in.counts.count != nullptr, by_class = in.classes != nullptr;
+  if (sparse && by_class)
+    finish_pairs<kPredict, kBottomFriction, true, true>(s, hot, in, d, end, fastest);
+  else if (sparse)
+    finish_pairs<kPredict, kBottomFriction, true, false>(s, hot, in, d, end, fastest);
+  else if (by_class)
+    finish_pairs<kPredict, kBottomFriction, false, true>(s, hot, in, d, end, fastest);
+  else
+    finish_pairs<kPredict, kBottomFriction, false, false>(s, hot, in, d, end, fastest);
+  // The last group and the last 1-3 disks, as the four-lane pass takes them.
+  double largest = d < end ? finish_avx<kPredict, kBottomFriction>(s, hot, in, d, end) : 0.0;
+  alignas(64) double lane[8];
+  _mm512_store_pd(lane, fastest);
+  for (const double v : lane) largest = std::max(largest, v);
+  return largest;
+}
+
 }  // namespace
+
+template <bool kPredict, bool kBottomFriction>
+double finish_avx512(const DiskArrays& s, HotDisk* hot, const FinishInputs& in, std::size_t begin,
+                     std::size_t end) {
+  return finish8<kPredict, kBottomFriction>(s, hot, in, begin, end);
+}
+
+#define SHEARCELL_FINISH(P, B)                                                          \
+  template double finish_avx512<P, B>(const DiskArrays&, HotDisk*, const FinishInputs&, \
+                                      std::size_t, std::size_t);
+SHEARCELL_FINISH(true, true)
+SHEARCELL_FINISH(true, false)
+SHEARCELL_FINISH(false, true)
+SHEARCELL_FINISH(false, false)
+#undef SHEARCELL_FINISH
 
 template <bool kPredict>
 double kick_drift_avx512(const DiskArrays& s, HotDisk* hot, double dt, std::size_t begin,
