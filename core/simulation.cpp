@@ -43,7 +43,7 @@ bool takes_one_pass(std::size_t free_disks) {
     case Passes::two: return false;
     case Passes::by_size: break;
   }
-  return free_disks >= kOnePassFrom;
+  return free_disks >= (kernels() >= Kernels::avx512 ? kOnePassFrom : kOnePassFromAvx2);
 }
 
 Simulation::Simulation(Model model, DiskProperties props, WallGeometry walls, State state)

@@ -27,12 +27,13 @@ namespace shearcell {
 
 // From how many free disks the step ends each disk's step and starts its next in one pass
 // over the disks (stages::finish) instead of two (gather_kick, then kick_drift): the same
-// bits either way. Measured on this project's 2-core VM (2 MB L2 per core), 1 thread, one
-// pass/two passes: with the AVX2 kernels 1.02 at 3k disks, 0.92-0.94 at 30k, 0.88 at 300k;
-// with the AVX-512 ones (whose two-pass drift takes eight disks at a time; README, Speed,
-// round 7) 0.81-0.93 at 300k, and at 30k no clear winner (in-process 1.02-1.05, whole
-// processes 0.83-1.05, median 0.96).
-inline constexpr std::size_t kOnePassFrom = 10000;
+// bits either way. Measured on this project's 2-core VM, one pass/two passes, in process
+// (tools/ab_steps): since the one pass takes eight disks at a time with AVX-512 (README,
+// Speed, round 10), at 3k disks 1.003 and 0.994 on 1 thread, 0.930 and 0.907 on 2; at 30k
+// and 300k the one pass was already the faster (round 7: 0.81-0.96). With the AVX2
+// kernels alone, 1.02 at 3k disks, 0.92-0.94 at 30k, 0.88 at 300k: from 10,000 there.
+inline constexpr std::size_t kOnePassFrom = 2000;
+inline constexpr std::size_t kOnePassFromAvx2 = 10000;  // with the AVX2 or scalar kernels
 // Which step the fast path takes: by the cell's size (kOnePassFrom), or always the one
 // pass or the two (tests, bench --passes). From one thread between steps.
 enum class Passes { by_size, one, two };
