@@ -163,7 +163,7 @@ void NeighbourList::finish_build() {
   // pass computes four pairs at a time and skips a group of four that does not touch, and
   // touching lasts, so groups are then mostly all-touching or all-apart. The gather lists
   // below still walk partners in ascending id, so no sum changes order.
-  constexpr std::size_t kBlock = 64;
+  constexpr std::size_t kBlock = kPairBlock;
   const std::size_t np = si.size();
   touching_at_build_ = static_cast<std::size_t>(std::count(touch.begin(), touch.end(), 1));
   std::vector<std::uint32_t>& slot = slot_;  // new index of pair p of the scan's order
@@ -241,6 +241,33 @@ void NeighbourList::finish_build() {
 
 std::size_t NeighbourList::sum_table_size() const {
   return sum_rows_.empty() ? 0 : sum_rows_.back() * kSumRow;
+}
+
+void NeighbourList::sort_blocks(std::uint8_t* live, std::size_t begin, std::size_t end) {
+  constexpr std::size_t kBlock = kPairBlock;
+  std::uint32_t pi[kBlock], pj[kBlock], at[2 * kBlock];
+  for (std::size_t b = (begin + kBlock - 1) / kBlock * kBlock; b + kBlock <= end; b += kBlock) {
+    std::size_t q = b;
+    while (q < b + kBlock && live[q] != 0) ++q;
+    while (q < b + kBlock && live[q] == 0) ++q;
+    if (q == b + kBlock) continue;  // in order already
+    std::size_t n = 0;
+    for (int pass = 1; pass >= 0; --pass)
+      for (std::size_t p = b; p < b + kBlock; ++p)
+        if (live[p] == pass) {
+          pi[n] = pair_i_[p];
+          pj[n] = pair_j_[p];
+          at[2 * n] = sum_at_[2 * p];
+          at[2 * n + 1] = sum_at_[2 * p + 1];
+          ++n;
+        }
+    const std::size_t live_count = static_cast<std::size_t>(std::count(live + b, live + b + kBlock, 1));
+    std::copy(pi, pi + kBlock, pair_i_.begin() + static_cast<std::ptrdiff_t>(b));
+    std::copy(pj, pj + kBlock, pair_j_.begin() + static_cast<std::ptrdiff_t>(b));
+    std::copy(at, at + 2 * kBlock, sum_at_.begin() + static_cast<std::ptrdiff_t>(2 * b));
+    std::fill(live + b, live + b + live_count, std::uint8_t{1});
+    std::fill(live + b + live_count, live + b + kBlock, std::uint8_t{0});
+  }
 }
 
 }  // namespace shearcell

@@ -73,9 +73,11 @@ class NeighbourList {
   // How many of the pairs touched when the list was built.
   std::size_t touching_at_build() const { return touching_at_build_; }
 
-  // Pairs of slots (i, j), id(i) < id(j): in the scan's order by blocks of 64, within a
-  // block those that touched at the build first. Nothing may depend on this order (the
-  // sum table fixes every sum's order); what must not, picks by ids.
+  // Pairs of slots (i, j), id(i) < id(j): in the scan's order by blocks of kPairBlock,
+  // within a block those that touched at the build (or, since, at the last sort_blocks)
+  // first. Nothing may depend on this order (the sum table fixes every sum's order); what
+  // must not, picks by ids.
+  static constexpr std::size_t kPairBlock = 64;
   const std::vector<std::uint32_t>& pair_i() const { return pair_i_; }
   const std::vector<std::uint32_t>& pair_j() const { return pair_j_; }
 
@@ -84,8 +86,15 @@ class NeighbourList {
   // group holds the k-th term, in ascending partner id, of each of its disks' sums. Pair p
   // writes its term for its i at sum_at[2p] and for its j at sum_at[2p + 1].
   const std::vector<std::uint32_t>& sum_at() const { return sum_at_; }
+  // Within each whole block of pairs in [begin, end), the pairs whose flag in `live` (one
+  // per pair, 0 or 1) is set first, each part in its order, their flags moved with them:
+  // the order a build gives them when those are the pairs that touch. The pair pass, which
+  // computes eight pairs at a time and skips eight that are all apart, then finds as many
+  // all-apart eights as a build would. Only the pairs' order changes; disjoint ranges may be
+  // sorted at once.
   const std::vector<std::uint32_t>& sum_rows() const { return sum_rows_; }
   std::size_t sum_table_size() const;
+  void sort_blocks(std::uint8_t* live, std::size_t begin, std::size_t end);
   std::size_t sum_groups() const { return sum_rows_.empty() ? 0 : sum_rows_.size() - 1; }
 
  private:

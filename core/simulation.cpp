@@ -27,6 +27,8 @@ constexpr std::size_t kRangeAlign = 8;
 static_assert(kRangeAlign % kSumLanes == 0);
 // Steps between rebalancings of the threads' shares (thread_shares.hpp).
 constexpr std::uint64_t kRebalanceEvery = 128;
+// Steps between re-sorts of the pairs by touching (NeighbourList::sort_blocks).
+constexpr std::uint64_t kSortPairsEvery = 64;
 // The pair pass counts each group's live terms, and the one pass reads the sum table only
 // where they are, when fewer than one listed pair in kSparseSums touched at the rebuild:
 // a packing mostly at rest (a large cell far from its wheel). Speed only, never bits.
@@ -361,6 +363,8 @@ void Simulation::run_fast(std::uint64_t steps) {
       busy_from = now_us();
       pair_pass_best<kClampAttraction>(model_.contact, hot, list_, pair_bound(tid, np),
                                        pair_bound(tid + 1, np), sums_.terms(tid));
+      if ((first + k) % kSortPairsEvery == 0)
+        list_.sort_blocks(sums_.terms(tid).live, pair_bound(tid, np), pair_bound(tid + 1, np));
       shares_.add_busy(ThreadShares::pairs, tid, now_us() - busy_from);
       meet_.wait(tid);
       busy_from = now_us();

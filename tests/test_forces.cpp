@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstring>
 #include <optional>
+#include <tuple>
+#include <vector>
 
 #include "config.hpp"
 #include "elementary.hpp"
@@ -118,6 +120,39 @@ Model cluster_model() {
 }
 
 }  // namespace
+
+TEST_CASE("re-sorting the pairs by touching moves each pair's slots and table places together",
+          "[forces]") {
+  Simulation sim = build_particles(random_cluster(), cluster_model());
+  NeighbourList list(sim.model().skin_m);
+  DiskState disks = sim.state().disks;
+  list.build(sim.properties(), disks);
+  const std::size_t np = list.pair_count(), block = NeighbourList::kPairBlock;
+  REQUIRE(np > 3 * block);
+  std::vector<std::uint8_t> live(np);
+  std::uint64_t rng = 5;
+  for (std::uint8_t& f : live) f = uniform01(rng) < 0.5 ? 1 : 0;
+  // Each pair as (i, j, its two table places, its flag), before and after.
+  using Pair = std::tuple<std::uint32_t, std::uint32_t, std::uint32_t, std::uint32_t, std::uint8_t>;
+  const auto pairs = [&] {
+    std::vector<Pair> out;
+    for (std::size_t p = 0; p < np; ++p)
+      out.emplace_back(list.pair_i()[p], list.pair_j()[p], list.sum_at()[2 * p],
+                       list.sum_at()[2 * p + 1], live[p]);
+    return out;
+  };
+  const std::vector<Pair> before = pairs();
+  const std::size_t begin = 3, end = np - 5;  // the first and the last block are not whole
+  list.sort_blocks(live.data(), begin, end);
+  const std::vector<Pair> after = pairs();
+  std::vector<Pair> expected = before;
+  for (std::size_t b = block; b + block <= end; b += block)
+    std::stable_partition(expected.begin() + static_cast<std::ptrdiff_t>(b),
+                          expected.begin() + static_cast<std::ptrdiff_t>(b + block),
+                          [](const Pair& q) { return std::get<4>(q) == 1; });
+  CHECK(after == expected);
+  CHECK(after != before);
+}
 
 TEST_CASE("stepping with the fast kernel and with the reference loop gives the same state",
           "[forces]") {
