@@ -174,6 +174,17 @@ template <bool kPredict, bool kBottomFriction>
 double finish_avx(const DiskArrays& s, HotDisk* hot, const FinishInputs& in, std::size_t begin,
                   std::size_t end);
 
+// The explicit instantiations of a vector one pass, in its file: kPredict and
+// kBottomFriction on or off.
+#define SHEARCELL_FINISH_INSTANCE(name, P, B)                                         \
+  template double name<P, B>(const DiskArrays&, HotDisk*, const FinishInputs&, std::size_t, \
+                             std::size_t);
+#define SHEARCELL_FINISH_INSTANCES(name)       \
+  SHEARCELL_FINISH_INSTANCE(name, true, true)  \
+  SHEARCELL_FINISH_INSTANCE(name, true, false) \
+  SHEARCELL_FINISH_INSTANCE(name, false, true) \
+  SHEARCELL_FINISH_INSTANCE(name, false, false)
+
 // The same eight disks (two groups) at a time with AVX-512 (kick_avx512.cpp).
 template <bool kPredict, bool kBottomFriction>
 double finish_avx512(const DiskArrays& s, HotDisk* hot, const FinishInputs& in,

@@ -249,13 +249,6 @@ double finish_avx(const DiskArrays& s, HotDisk* hot, const FinishInputs& in, std
   return finish4<kPredict, kBottomFriction>(s, hot, in, begin, end);
 }
 
-#define SHEARCELL_FINISH(P, B)                                                          \
-  template double finish_avx<P, B>(const DiskArrays&, HotDisk*, const FinishInputs&,    \
-                                   std::size_t, std::size_t);
-SHEARCELL_FINISH(true, true)
-SHEARCELL_FINISH(true, false)
-SHEARCELL_FINISH(false, true)
-SHEARCELL_FINISH(false, false)
-#undef SHEARCELL_FINISH
+SHEARCELL_FINISH_INSTANCES(finish_avx)
 
 }  // namespace shearcell::stages

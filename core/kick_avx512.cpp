@@ -51,6 +51,27 @@ struct Constants {
   __m512d half, step;
 };
 
+// The end of the drift of the eight disks d .. d+7 from their new velocities v(t+dt/2)
+// (vx, vy, w), positions (x, y) and the half-step changes (ax, ay, aw): the velocities and
+// the angle into the arrays; into the hot lines the positions and the velocities the forces
+// see (v + the change again when kPredict). Returns the lanes' |v(t+dt/2)|^2.
+template <bool kPredict>
+SHEARCELL_AVX512 inline __m512d end_drift8(const DiskArrays& s, HotDisk* __restrict hot,
+                                           __m512d step, std::size_t d, __m512d x, __m512d y,
+                                           __m512d vx, __m512d vy, __m512d w, __m512d ax,
+                                           __m512d ay, __m512d aw) {
+  _mm512_storeu_pd(s.vx + d, vx);
+  _mm512_storeu_pd(s.vy + d, vy);
+  _mm512_storeu_pd(s.spin + d, w);
+  _mm512_storeu_pd(s.angle + d, _mm512_add_pd(_mm512_loadu_pd(s.angle + d), _mm512_mul_pd(step, w)));
+  const __m512d vsx = kPredict ? _mm512_add_pd(vx, ax) : vx;
+  const __m512d vsy = kPredict ? _mm512_add_pd(vy, ay) : vy;
+  const __m512d ws = kPredict ? _mm512_add_pd(w, aw) : w;
+  store_hot<0>(hot, d, x, y, vsx, vsy, ws);
+  store_hot<1>(hot, d + 4, x, y, vsx, vsy, ws);
+  return _mm512_add_pd(_mm512_mul_pd(vx, vx), _mm512_mul_pd(vy, vy));
+}
+
 // kick_drift of the eight disks d .. d+7, as drift_group (kick_avx.cpp) does for four.
 // Returns the lanes' |v(t+dt/2)|^2.
 template <bool kPredict>
@@ -68,18 +89,9 @@ SHEARCELL_AVX512 inline __m512d drift8(const DiskArrays& s, HotDisk* __restrict 
   const __m512d w = _mm512_add_pd(_mm512_loadu_pd(s.spin + d), aw);
   const __m512d x = _mm512_add_pd(_mm512_loadu_pd(s.x + d), _mm512_mul_pd(step, vx));
   const __m512d y = _mm512_add_pd(_mm512_loadu_pd(s.y + d), _mm512_mul_pd(step, vy));
-  _mm512_storeu_pd(s.vx + d, vx);
-  _mm512_storeu_pd(s.vy + d, vy);
-  _mm512_storeu_pd(s.spin + d, w);
   _mm512_storeu_pd(s.x + d, x);
   _mm512_storeu_pd(s.y + d, y);
-  _mm512_storeu_pd(s.angle + d, _mm512_add_pd(_mm512_loadu_pd(s.angle + d), _mm512_mul_pd(step, w)));
-  const __m512d vsx = kPredict ? _mm512_add_pd(vx, ax) : vx;
-  const __m512d vsy = kPredict ? _mm512_add_pd(vy, ay) : vy;
-  const __m512d ws = kPredict ? _mm512_add_pd(w, aw) : w;
-  store_hot<0>(hot, d, x, y, vsx, vsy, ws);
-  store_hot<1>(hot, d + 4, x, y, vsx, vsy, ws);
-  return _mm512_add_pd(_mm512_mul_pd(vx, vx), _mm512_mul_pd(vy, vy));
+  return end_drift8<kPredict>(s, hot, step, d, x, y, vx, vy, w, ax, ay, aw);
 }
 
 // kick_drift of disks [begin, end): eight at a time, then the last 0-7 by the four-lane
@@ -180,16 +192,8 @@ SHEARCELL_AVX512 void finish_pairs(const DiskArrays& s, HotDisk* __restrict hot,
     lanes::load_pairs(hot, d + kSumLanes, &HotDisk::x, xb, yb);
     const __m512d x = _mm512_add_pd(join(xa, xb), _mm512_mul_pd(step, vx));
     const __m512d y = _mm512_add_pd(join(ya, yb), _mm512_mul_pd(step, vy));
-    _mm512_storeu_pd(s.vx + d, vx);
-    _mm512_storeu_pd(s.vy + d, vy);
-    _mm512_storeu_pd(s.spin + d, w);
-    _mm512_storeu_pd(s.angle + d, _mm512_add_pd(_mm512_loadu_pd(s.angle + d), _mm512_mul_pd(step, w)));
-    const __m512d vsx = kPredict ? _mm512_add_pd(vx, ax) : vx;
-    const __m512d vsy = kPredict ? _mm512_add_pd(vy, ay) : vy;
-    const __m512d ws = kPredict ? _mm512_add_pd(w, aw) : w;
-    store_hot<0>(hot, d, x, y, vsx, vsy, ws);
-    store_hot<1>(hot, d + kSumLanes, x, y, vsx, vsy, ws);
-    fastest = _mm512_max_pd(_mm512_add_pd(_mm512_mul_pd(vx, vx), _mm512_mul_pd(vy, vy)), fastest);
+    fastest = _mm512_max_pd(end_drift8<kPredict>(s, hot, step, d, x, y, vx, vy, w, ax, ay, aw),
+                            fastest);
   }
 }
 
@@ -223,14 +227,7 @@ double finish_avx512(const DiskArrays& s, HotDisk* hot, const FinishInputs& in, 
   return finish8<kPredict, kBottomFriction>(s, hot, in, begin, end);
 }
 
-#define SHEARCELL_FINISH(P, B)                                                          \
-  template double finish_avx512<P, B>(const DiskArrays&, HotDisk*, const FinishInputs&, \
-                                      std::size_t, std::size_t);
-SHEARCELL_FINISH(true, true)
-SHEARCELL_FINISH(true, false)
-SHEARCELL_FINISH(false, true)
-SHEARCELL_FINISH(false, false)
-#undef SHEARCELL_FINISH
+SHEARCELL_FINISH_INSTANCES(finish_avx512)
 
 template <bool kPredict>
 double kick_drift_avx512(const DiskArrays& s, HotDisk* hot, double dt, std::size_t begin,
