@@ -86,16 +86,17 @@ class NeighbourList {
   // group holds the k-th term, in ascending partner id, of each of its disks' sums. Pair p
   // writes its term for its i at sum_at[2p] and for its j at sum_at[2p + 1].
   const std::vector<std::uint32_t>& sum_at() const { return sum_at_; }
-  // Within each whole block of pairs in [begin, end), the pairs whose flag in `live` (one
-  // per pair, 0 or 1) is set first, each part in its order, their flags moved with them:
-  // the order a build gives them when those are the pairs that touch. The pair pass, which
-  // computes eight pairs at a time and skips eight that are all apart, then finds as many
-  // all-apart eights as a build would. Only the pairs' order changes; disjoint ranges may be
-  // sorted at once.
   const std::vector<std::uint32_t>& sum_rows() const { return sum_rows_; }
   std::size_t sum_table_size() const;
-  void sort_blocks(std::uint8_t* live, std::size_t begin, std::size_t end);
   std::size_t sum_groups() const { return sum_rows_.empty() ? 0 : sum_rows_.size() - 1; }
+
+  // Within each whole block of kPairBlock pairs in [begin, end), the pairs whose flag in
+  // `live` (one per pair, 0 or 1) is set first, each part in its order; their table places
+  // and flags move with them. That is the order a build gives them when those are the
+  // pairs that touch: the pair pass, which computes eight pairs at a time and skips eight
+  // that are all apart, then skips as many as after a build. Only the pairs' order changes;
+  // disjoint ranges may be sorted at once.
+  void sort_blocks(std::uint8_t* live, std::size_t begin, std::size_t end);
 
  private:
   void sort_into_cells(const DiskProperties& props, const DiskState& disks);
