@@ -29,16 +29,7 @@ SHEARCELL_AVX inline void kick_group(const DiskArrays& s, const HotDisk* __restr
   std::memcpy(&kinds, kind + d, sizeof kinds);
   const __m256d free = _mm256_castsi256_pd(_mm256_cmpeq_epi64(
       _mm256_cvtepu8_epi64(_mm_cvtsi32_si128(kinds)), _mm256_setzero_si256()));
-  if (live)
-    sum_group(table, rows, d / kSumLanes, fx, fy, torque);
-  else  // what its rows would sum to (sum_table.hpp, GroupCounts)
-    fx = fy = torque = _mm256_setzero_pd();
-  if constexpr (kBottomFriction) {
-    __m256d bx, by;
-    bottom_group(hot, m.mass, k, d, bx, by);
-    fx = _mm256_add_pd(fx, bx);
-    fy = _mm256_add_pd(fy, by);
-  }
+  group_forces<kBottomFriction>(hot, table, rows, m.mass, k, d, live, fx, fy, torque);
   if (kStoreForce || _mm256_movemask_pd(free) != 0xF) {
     fx = _mm256_blendv_pd(_mm256_loadu_pd(s.fx + d), fx, free);
     fy = _mm256_blendv_pd(_mm256_loadu_pd(s.fy + d), fy, free);
@@ -166,20 +157,12 @@ template <bool kPredict, bool kBottomFriction, bool kSparse, bool kByClass>
 SHEARCELL_AVX void finish_groups(const DiskArrays& s, HotDisk* __restrict hot,
                                  const FinishInputs& in, const DriftConstants& k, std::size_t& d,
                                  std::size_t end, __m256d& fastest) {
-  constexpr std::size_t kAhead = 8;  // groups
   const GroupCounts counts = in.counts;
   const ClassLanes classes = kByClass ? class_lanes(*in.classes) : ClassLanes{};
   const std::uint8_t* of = kByClass ? in.classes->of.data() : nullptr;
   for (; d + kSumLanes <= end; d += kSumLanes) {
     const std::size_t g = d / kSumLanes;
-    if constexpr (kSparse) {
-      const std::size_t next = g + kAhead;
-      if (next < counts.groups && counts.live(next)) {
-        const auto* from = reinterpret_cast<const char*>(in.table + in.rows[next] * kSumRow);
-        const auto* to = reinterpret_cast<const char*>(in.table + in.rows[next + 1] * kSumRow);
-        for (; from < to; from += 64) _mm_prefetch(from, _MM_HINT_T0);
-      }
-    }
+    if constexpr (kSparse) prefetch_live_rows(in, g + kRowsAhead);
     const MassLanes m = kByClass ? masses_by_class(classes, of, d) : masses_of(s, in.mass, d);
     __m256d fx, fy, torque;
     kick_group<kBottomFriction, false>(s, hot, in.table, in.rows, in.kind, m, k, d, fx, fy,

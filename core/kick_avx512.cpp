@@ -116,25 +116,6 @@ SHEARCELL_AVX512 inline __m512d join(__m256d lo, __m256d hi) {
   return _mm512_insertf64x4(_mm512_castpd256_pd512(lo), hi, 1);
 }
 
-// A group's sums (zero when it has no live terms, as kick_group takes them), plus the
-// bottom friction, four lanes at a time as the four-lane one pass adds them.
-template <bool kBottomFriction, bool kSparse>
-SHEARCELL_AVX512 inline void group_forces(const HotDisk* __restrict hot, const FinishInputs& in,
-                                          const lanes::DriftConstants& k4, __m256d mass,
-                                          std::size_t d, __m256d& fx, __m256d& fy,
-                                          __m256d& torque) {
-  if (!kSparse || in.counts.live(d / kSumLanes))
-    lanes::sum_group(in.table, in.rows, d / kSumLanes, fx, fy, torque);
-  else
-    fx = fy = torque = _mm256_setzero_pd();
-  if constexpr (kBottomFriction) {
-    __m256d bx, by;
-    lanes::bottom_group(hot, mass, k4, d, bx, by);
-    fx = _mm256_add_pd(fx, bx);
-    fy = _mm256_add_pd(fy, by);
-  }
-}
-
 // The one pass of the groups from slot d on, two at a time (eight disks) while both fit
 // before `end`: what finish_groups (kick_avx.cpp) does for each of them, the sums and the
 // bottom friction a group at a time, the kick and the drift in eight lanes. d ends at the
@@ -143,27 +124,25 @@ template <bool kPredict, bool kBottomFriction, bool kSparse, bool kByClass>
 SHEARCELL_AVX512 void finish_pairs(const DiskArrays& s, HotDisk* __restrict hot,
                                    const FinishInputs& in, std::size_t& d, std::size_t end,
                                    __m512d& fastest) {
-  constexpr std::size_t kAhead = 8;  // groups, as the four-lane pass prefetches
   const lanes::DriftConstants k4 = lanes::drift_constants(in.dt, in.bottom);
   const __m512d half = _mm512_set1_pd(0.5 * in.dt), step = _mm512_set1_pd(in.dt);
   const lanes::ClassLanes classes = kByClass ? lanes::class_lanes(*in.classes) : lanes::ClassLanes{};
   const std::uint8_t* of = kByClass ? in.classes->of.data() : nullptr;
   for (; d + 2 * kSumLanes <= end; d += 2 * kSumLanes) {
+    const std::size_t g = d / kSumLanes;
     if constexpr (kSparse) {
-      for (std::size_t next = d / kSumLanes + kAhead; next < d / kSumLanes + kAhead + 2; ++next) {
-        if (next >= in.counts.groups || !in.counts.live(next)) continue;
-        const auto* from = reinterpret_cast<const char*>(in.table + in.rows[next] * kSumRow);
-        const auto* to = reinterpret_cast<const char*>(in.table + in.rows[next + 1] * kSumRow);
-        for (; from < to; from += 64) _mm_prefetch(from, _MM_HINT_T0);
-      }
+      lanes::prefetch_live_rows(in, g + lanes::kRowsAhead);
+      lanes::prefetch_live_rows(in, g + 1 + lanes::kRowsAhead);
     }
     const lanes::MassLanes m0 = kByClass ? lanes::masses_by_class(classes, of, d)
                                          : lanes::masses_of(s, in.mass, d);
     const lanes::MassLanes m1 = kByClass ? lanes::masses_by_class(classes, of, d + kSumLanes)
                                          : lanes::masses_of(s, in.mass, d + kSumLanes);
     __m256d fx0, fy0, t0, fx1, fy1, t1;
-    group_forces<kBottomFriction, kSparse>(hot, in, k4, m0.mass, d, fx0, fy0, t0);
-    group_forces<kBottomFriction, kSparse>(hot, in, k4, m1.mass, d + kSumLanes, fx1, fy1, t1);
+    lanes::group_forces<kBottomFriction>(hot, in.table, in.rows, m0.mass, k4, d,
+                                         !kSparse || in.counts.live(g), fx0, fy0, t0);
+    lanes::group_forces<kBottomFriction>(hot, in.table, in.rows, m1.mass, k4, d + kSumLanes,
+                                         !kSparse || in.counts.live(g + 1), fx1, fy1, t1);
     __m512d fx = join(fx0, fx1), fy = join(fy0, fy1), torque = join(t0, t1);
     // DiskKind::free is 0; a non-free lane keeps the force it has.
     std::uint64_t kinds;

@@ -127,4 +127,36 @@ SHEARCELL_AVX inline void bottom_group(const HotDisk* __restrict hot, __m256d ma
   by = _mm256_mul_pd(neg_scale, vsy);
 }
 
+// The forces of the four disks d .. d+3 (a group of the table) before the kick: their
+// contact sums (+0.0 when the group has no live terms: what its rows would sum to,
+// sum_table.hpp, GroupCounts), plus the bottom friction when kBottomFriction.
+template <bool kBottomFriction>
+SHEARCELL_AVX inline void group_forces(const HotDisk* __restrict hot, const double* __restrict table,
+                                       const std::uint32_t* __restrict rows, __m256d mass,
+                                       const DriftConstants& k, std::size_t d, bool live,
+                                       __m256d& fx, __m256d& fy, __m256d& torque) {
+  if (live)
+    sum_group(table, rows, d / kSumLanes, fx, fy, torque);
+  else
+    fx = fy = torque = _mm256_setzero_pd();
+  if constexpr (kBottomFriction) {
+    __m256d bx, by;
+    bottom_group(hot, mass, k, d, bx, by);
+    fx = _mm256_add_pd(fx, bx);
+    fy = _mm256_add_pd(fy, by);
+  }
+}
+
+// How many groups ahead the one pass over a sparse table prefetches the rows of the next
+// live group (they are too sparse for the hardware prefetcher to see).
+inline constexpr std::size_t kRowsAhead = 8;
+
+// The rows of group g into the cache when it is live.
+inline void prefetch_live_rows(const FinishInputs& in, std::size_t g) {
+  if (g >= in.counts.groups || !in.counts.live(g)) return;
+  const auto* from = reinterpret_cast<const char*>(in.table + in.rows[g] * kSumRow);
+  const auto* to = reinterpret_cast<const char*>(in.table + in.rows[g + 1] * kSumRow);
+  for (; from < to; from += 64) _mm_prefetch(from, _MM_HINT_T0);
+}
+
 }  // namespace shearcell::stages::lanes

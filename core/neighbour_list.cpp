@@ -251,8 +251,8 @@ void NeighbourList::sort_blocks(std::uint8_t* live, std::size_t begin, std::size
     while (q < b + kBlock && live[q] != 0) ++q;
     while (q < b + kBlock && live[q] == 0) ++q;
     if (q == b + kBlock) continue;  // in order already
-    std::size_t n = 0;
-    for (int pass = 1; pass >= 0; --pass)
+    std::size_t n = 0, live_count = 0;
+    for (int pass = 1; pass >= 0; --pass) {
       for (std::size_t p = b; p < b + kBlock; ++p)
         if (live[p] == pass) {
           pi[n] = pair_i_[p];
@@ -261,7 +261,8 @@ void NeighbourList::sort_blocks(std::uint8_t* live, std::size_t begin, std::size
           at[2 * n + 1] = sum_at_[2 * p + 1];
           ++n;
         }
-    const std::size_t live_count = static_cast<std::size_t>(std::count(live + b, live + b + kBlock, 1));
+      if (pass == 1) live_count = n;
+    }
     std::copy(pi, pi + kBlock, pair_i_.begin() + static_cast<std::ptrdiff_t>(b));
     std::copy(pj, pj + kBlock, pair_j_.begin() + static_cast<std::ptrdiff_t>(b));
     std::copy(at, at + 2 * kBlock, sum_at_.begin() + static_cast<std::ptrdiff_t>(2 * b));
