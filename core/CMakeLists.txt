@@ -7,6 +7,7 @@ add_library(shearcell_core
   histogram.cpp
   disk_order.cpp
   neighbour_list.cpp
+  sweep_plan.cpp
   kick_avx.cpp
   kick_avx512.cpp
   pair_pass_avx.cpp

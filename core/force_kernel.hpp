@@ -185,12 +185,13 @@ inline void pair_pass_all(const ContactLaw& law, const HotDisk* hot, const Neigh
 // Sums of the disks of groups [g0, g1) from the table, lane by lane: out[4 (g - g0) + lane].
 // Each lane adds its rows in order from +0.0 (the compiler may run the lanes side by side;
 // each lane's chain keeps its order).
-inline void sum_groups(const double* __restrict table, const std::uint32_t* __restrict rows,
-                       std::size_t g0, std::size_t g1, double* __restrict fx,
-                       double* __restrict fy, double* __restrict torque) {
+// Cleared after when rows.clear says so.
+inline void sum_groups(double* __restrict table, const SumRows& rows, std::size_t g0,
+                       std::size_t g1, double* __restrict fx, double* __restrict fy,
+                       double* __restrict torque) {
   for (std::size_t g = g0; g < g1; ++g) {
     double sx[kSumLanes] = {}, sy[kSumLanes] = {}, st[kSumLanes] = {};
-    for (std::uint32_t r = rows[g]; r < rows[g + 1]; ++r) {
+    for (std::uint32_t r = rows.first[g]; r < rows.end[g]; ++r) {
       const double* row = table + r * kSumRow;
       for (std::size_t l = 0; l < kSumLanes; ++l) {
         sx[l] += row[l * kSumTerm];
@@ -198,6 +199,8 @@ inline void sum_groups(const double* __restrict table, const std::uint32_t* __re
         st[l] += row[l * kSumTerm + kSumTorque];
       }
     }
+    if (rows.clear)
+      std::fill(table + rows.first[g] * kSumRow, table + rows.end[g] * kSumRow, 0.0);
     for (std::size_t l = 0; l < kSumLanes; ++l) {
       fx[(g - g0) * kSumLanes + l] = sx[l];
       fy[(g - g0) * kSumLanes + l] = sy[l];

@@ -114,8 +114,8 @@ inline void finish_kick(const DiskArrays& s, const HotDisk* __restrict hot,
 // gather_kick four disks (a group of the table) at a time with AVX (kick_avx.cpp), each
 // lane the scalar stages' operations in the same order, so the same bits.
 template <bool kBottomFriction>
-void gather_kick_avx(const DiskArrays& s, const HotDisk* hot, const double* table,
-                     const std::uint32_t* rows, const DiskKind* kind, const double* mass,
+void gather_kick_avx(const DiskArrays& s, const HotDisk* hot, double* table,
+                     const SumRows& rows, const DiskKind* kind, const double* mass,
                      const BottomFriction& bottom, double dt, std::size_t begin,
                      std::size_t end);
 
@@ -124,7 +124,7 @@ void gather_kick_avx(const DiskArrays& s, const HotDisk* hot, const double* tabl
 // on the block. `begin` is the first slot of a group of the table.
 template <bool kBottomFriction>
 inline void gather_kick(const DiskArrays& s, const HotDisk* __restrict hot,
-                        const double* __restrict table, const std::uint32_t* __restrict rows,
+                        double* __restrict table, const SumRows& rows,
                         const DiskKind* __restrict kind, const double* __restrict mass,
                         const BottomFriction& bottom, double dt, std::size_t begin,
                         std::size_t end) {
@@ -155,8 +155,8 @@ inline void sync_positions(const DiskArrays& s, const HotDisk* __restrict hot, s
 // their classes, or null: read from the arrays), bottom friction (added when
 // kBottomFriction), dt.
 struct FinishInputs {
-  const double* table;
-  const std::uint32_t* rows;
+  double* table;
+  SumRows rows;
   GroupCounts counts;  // when counted, the groups without live terms are not read
   const DiskKind* kind;
   const double* mass;

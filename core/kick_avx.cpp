@@ -19,8 +19,7 @@ using namespace lanes;
 // the registers, and the last step of an advance stores them).
 template <bool kBottomFriction, bool kStoreForce = true>
 SHEARCELL_AVX inline void kick_group(const DiskArrays& s, const HotDisk* __restrict hot,
-                                     const double* __restrict table,
-                                     const std::uint32_t* __restrict rows,
+                                     double* __restrict table, const SumRows& rows,
                                      const DiskKind* __restrict kind, const MassLanes& m,
                                      const DriftConstants& k, std::size_t d, __m256d& fx,
                                      __m256d& fy, __m256d& torque, bool live = true) {
@@ -47,7 +46,7 @@ SHEARCELL_AVX inline void kick_group(const DiskArrays& s, const HotDisk* __restr
 
 template <bool kBottomFriction>
 SHEARCELL_AVX void kick4(const DiskArrays& s, const HotDisk* __restrict hot,
-                         const double* __restrict table, const std::uint32_t* __restrict rows,
+                         double* __restrict table, const SumRows& rows,
                          const DiskKind* __restrict kind, const double* __restrict mass,
                          const BottomFriction& bottom, double dt, std::size_t begin,
                          std::size_t count) {
@@ -212,18 +211,18 @@ template double kick_drift_avx<false>(const DiskArrays&, HotDisk*, double, std::
                                       std::size_t);
 
 template <bool kBottomFriction>
-void gather_kick_avx(const DiskArrays& s, const HotDisk* hot, const double* table,
-                     const std::uint32_t* rows, const DiskKind* kind, const double* mass,
+void gather_kick_avx(const DiskArrays& s, const HotDisk* hot, double* table,
+                     const SumRows& rows, const DiskKind* kind, const double* mass,
                      const BottomFriction& bottom, double dt, std::size_t begin,
                      std::size_t end) {
   kick4<kBottomFriction>(s, hot, table, rows, kind, mass, bottom, dt, begin, end - begin);
 }
 
-template void gather_kick_avx<true>(const DiskArrays&, const HotDisk*, const double*,
-                                    const std::uint32_t*, const DiskKind*, const double*,
+template void gather_kick_avx<true>(const DiskArrays&, const HotDisk*, double*,
+                                    const SumRows&, const DiskKind*, const double*,
                                     const BottomFriction&, double, std::size_t, std::size_t);
-template void gather_kick_avx<false>(const DiskArrays&, const HotDisk*, const double*,
-                                     const std::uint32_t*, const DiskKind*, const double*,
+template void gather_kick_avx<false>(const DiskArrays&, const HotDisk*, double*,
+                                     const SumRows&, const DiskKind*, const double*,
                                      const BottomFriction&, double, std::size_t, std::size_t);
 
 template <bool kPredict, bool kBottomFriction>

@@ -79,16 +79,24 @@ SHEARCELL_AVX inline MassLanes masses_by_class(const ClassLanes& c, const std::u
 // in order from +0.0, as sum_groups does. A row is three registers,
 //   a = fx0 fy0 t0 fx1,  b = fy1 t1 fx2 fy2,  c = t2 fx3 fy3 t3,
 // each summed down the rows; then one de-interleave gives the lanes' fx, fy and torque.
-SHEARCELL_AVX inline void sum_group(const double* __restrict table,
-                                    const std::uint32_t* __restrict rows, std::size_t g,
+// Then, when rows.clear says so, each row +0.0 again.
+SHEARCELL_AVX inline void sum_group(double* __restrict table, const SumRows& rows, std::size_t g,
                                     __m256d& fx, __m256d& fy, __m256d& torque) {
   __m256d a = _mm256_setzero_pd(), b = a, c = a;
-  for (std::uint32_t r = rows[g]; r < rows[g + 1]; ++r) {
+  for (std::uint32_t r = rows.first[g]; r < rows.end[g]; ++r) {
     const double* row = table + r * kSumRow;
     a = _mm256_add_pd(a, _mm256_load_pd(row));
     b = _mm256_add_pd(b, _mm256_load_pd(row + 4));
     c = _mm256_add_pd(c, _mm256_load_pd(row + 8));
   }
+  if (rows.clear)
+    for (std::uint32_t r = rows.first[g]; r < rows.end[g]; ++r) {
+      double* row = table + r * kSumRow;
+      const __m256d zero = _mm256_setzero_pd();
+      _mm256_store_pd(row, zero);
+      _mm256_store_pd(row + 4, zero);
+      _mm256_store_pd(row + 8, zero);
+    }
   // fx = a0 a3 b2 c1, fy = a1 b0 b3 c2, torque = a2 b1 c0 c3 (blends pick the lanes, a
   // permute orders them)
   fx = _mm256_permute4x64_pd(_mm256_blend_pd(_mm256_blend_pd(a, b, 0b0100), c, 0b0010),
@@ -131,8 +139,8 @@ SHEARCELL_AVX inline void bottom_group(const HotDisk* __restrict hot, __m256d ma
 // contact sums (+0.0 when the group has no live terms: what its rows would sum to,
 // sum_table.hpp, GroupCounts), plus the bottom friction when kBottomFriction.
 template <bool kBottomFriction>
-SHEARCELL_AVX inline void group_forces(const HotDisk* __restrict hot, const double* __restrict table,
-                                       const std::uint32_t* __restrict rows, __m256d mass,
+SHEARCELL_AVX inline void group_forces(const HotDisk* __restrict hot, double* __restrict table,
+                                       const SumRows& rows, __m256d mass,
                                        const DriftConstants& k, std::size_t d, bool live,
                                        __m256d& fx, __m256d& fy, __m256d& torque) {
   if (live)
@@ -154,8 +162,8 @@ inline constexpr std::size_t kRowsAhead = 8;
 // The rows of group g into the cache when it is live.
 inline void prefetch_live_rows(const FinishInputs& in, std::size_t g) {
   if (g >= in.counts.groups || !in.counts.live(g)) return;
-  const auto* from = reinterpret_cast<const char*>(in.table + in.rows[g] * kSumRow);
-  const auto* to = reinterpret_cast<const char*>(in.table + in.rows[g + 1] * kSumRow);
+  const auto* from = reinterpret_cast<const char*>(in.table + in.rows.first[g] * kSumRow);
+  const auto* to = reinterpret_cast<const char*>(in.table + in.rows.end[g] * kSumRow);
   for (; from < to; from += 64) _mm_prefetch(from, _MM_HINT_T0);
 }
 

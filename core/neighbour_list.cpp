@@ -33,6 +33,7 @@ void NeighbourList::begin_build(const DiskProperties& props, const DiskState& di
   part_i_.resize(parts);
   part_j_.resize(parts);
   part_touch_.resize(parts);
+  part_key_.resize(parts);
   sort_into_cells(props, disks);
 }
 
@@ -102,9 +103,11 @@ void NeighbourList::scan(const DiskProperties& props, const DiskState& disks, st
   std::vector<std::uint32_t>& out_i = part_i_[part];
   std::vector<std::uint32_t>& out_j = part_j_[part];
   std::vector<std::uint8_t>& out_touch = part_touch_[part];
+  std::vector<std::uint32_t>& out_key = part_key_[part];
   out_i.clear();
   out_j.clear();
   out_touch.clear();
+  out_key.clear();
   std::vector<std::uint32_t> partners;
   const std::size_t nx = nx_, ny = ny_;
   const double* __restrict x = disks.x.data();
@@ -141,6 +144,7 @@ void NeighbourList::scan(const DiskProperties& props, const DiskState& disks, st
       const double dx = x[i] - x[j], dy = y[i] - y[j];
       const double touch = radius[i] + radius[j];
       out_touch.push_back(dx * dx + dy * dy < touch * touch ? 1 : 0);
+      out_key.push_back(i_mobile && (!is_mobile(kind[j]) || slot_i < j) ? slot_i : j);
     }
   }
 }
@@ -151,14 +155,24 @@ void NeighbourList::finish_build() {
   std::vector<std::uint32_t>& si = joined_i_;
   std::vector<std::uint32_t>& sj = joined_j_;
   std::vector<std::uint8_t>& touch = joined_touch_;
-  si.clear();
-  sj.clear();
-  touch.clear();
-  for (std::size_t k = 0; k < part_i_.size(); ++k) {
-    si.insert(si.end(), part_i_[k].begin(), part_i_[k].end());
-    sj.insert(sj.end(), part_j_[k].begin(), part_j_[k].end());
-    touch.insert(touch.end(), part_touch_[k].begin(), part_touch_[k].end());
-  }
+  // Joined in the order of their first free slot, the scan's order within one (a counting
+  // sort): a wall disk's pairs, which the scan finds at the end, then sit next to their
+  // free disk's, so that each disk's pairs are close together in the list.
+  key_start_.assign(n + 1, 0);
+  for (const auto& keys : part_key_)
+    for (const std::uint32_t key : keys) ++key_start_[key + 1];
+  for (std::size_t d = 0; d < n; ++d) key_start_[d + 1] += key_start_[d];
+  const std::size_t total = key_start_[n];
+  si.resize(total);
+  sj.resize(total);
+  touch.resize(total);
+  for (std::size_t k = 0; k < part_i_.size(); ++k)
+    for (std::size_t q = 0; q < part_i_[k].size(); ++q) {
+      const std::uint32_t at = key_start_[part_key_[k][q]]++;
+      si[at] = part_i_[k][q];
+      sj[at] = part_j_[k][q];
+      touch[at] = part_touch_[k][q];
+    }
   // Within each block of kBlock pairs, those touching now come first (stably): the pair
   // pass computes four pairs at a time and skips a group of four that does not touch, and
   // touching lasts, so groups are then mostly all-touching or all-apart. The gather lists

@@ -73,19 +73,26 @@ class NeighbourList {
   // How many of the pairs touched when the list was built.
   std::size_t touching_at_build() const { return touching_at_build_; }
 
-  // Pairs of slots (i, j), id(i) < id(j): in the scan's order by blocks of kPairBlock,
-  // within a block those that touched at the build (or, since, at the last sort_blocks)
-  // first. Nothing may depend on this order (the sum table fixes every sum's order); what
+  // Pairs of slots (i, j), id(i) < id(j): by their first free slot (the lower of their
+  // free disks' slots; the scan's order within one) in blocks of kPairBlock, within a block
+  // those that touched at the build (or, since, at the last sort_blocks) first. Nothing may depend on this order (the sum table fixes every sum's order); what
   // must not, picks by ids.
   static constexpr std::size_t kPairBlock = 64;
   const std::vector<std::uint32_t>& pair_i() const { return pair_i_; }
   const std::vector<std::uint32_t>& pair_j() const { return pair_j_; }
+  // The first pair, in the build's order, whose first free slot is `slot` or later: pairs
+  // [pairs_from(a), pairs_from(b)) are those of the free disks in slots [a, b), give or
+  // take the pairs that sort_blocks moved within a block.
+  std::size_t pairs_from(std::size_t slot) const { return slot == 0 ? 0 : key_start_[slot - 1]; }
 
   // The contact sums' table (force_kernel.hpp): the disks in groups of kSumLanes
   // consecutive slots, group g owning rows sum_rows[g] .. sum_rows[g + 1]; row k of a
   // group holds the k-th term, in ascending partner id, of each of its disks' sums. Pair p
   // writes its term for its i at sum_at[2p] and for its j at sum_at[2p + 1].
   const std::vector<std::uint32_t>& sum_at() const { return sum_at_; }
+  // The same places, to move: a sweep (sweep_plan.hpp) lays the table out its own way.
+  // Where a term is written changes no sum, as long as its readers look there.
+  std::uint32_t* sum_places() { return sum_at_.data(); }
   const std::vector<std::uint32_t>& sum_rows() const { return sum_rows_; }
   std::size_t sum_table_size() const;
   std::size_t sum_groups() const { return sum_rows_.empty() ? 0 : sum_rows_.size() - 1; }
@@ -114,9 +121,11 @@ class NeighbourList {
   std::size_t nx_ = 0, ny_ = 0;
   std::vector<std::vector<std::uint32_t>> part_i_, part_j_;  // pairs found by each part
   std::vector<std::vector<std::uint8_t>> part_touch_;        // ... and whether they touch
+  std::vector<std::vector<std::uint32_t>> part_key_;         // ... and their first free slot
   std::vector<std::uint32_t> joined_i_, joined_j_, slot_;    // finish_build's scratch
   std::vector<std::uint32_t> gather_offset_, gather_entry_, gather_key_;
   std::vector<std::uint8_t> joined_touch_;
+  std::vector<std::uint32_t> key_start_;
 };
 
 }  // namespace shearcell

@@ -33,12 +33,22 @@ constexpr std::uint64_t kSortPairsEvery = 64;
 // where they are, when fewer than one listed pair in kSparseSums touched at the rebuild:
 // a packing mostly at rest (a large cell far from its wheel). Speed only, never bits.
 constexpr std::size_t kSparseSums = 20;
+// Cells from this many free disks take the swept step (sweep_plan.hpp) when their table is
+// not sparse: the table, about 120 bytes a disk, then far outgrows the last-level cache.
+// Speed only, never bits.
+constexpr std::size_t kSweepFrom = 100000;
 
 Passes passes_setting = Passes::by_size;
+Sweeps sweeps_setting = Sweeps::by_size;
+std::size_t sweep_chunk = SweepPlan::kChunk;
 
 }  // namespace
 
 void set_passes(Passes p) { passes_setting = p; }
+void set_sweeps(Sweeps s, std::size_t chunk) {
+  sweeps_setting = s;
+  sweep_chunk = chunk;
+}
 bool takes_one_pass(std::size_t free_disks) {
   switch (passes_setting) {
     case Passes::one: return true;
@@ -139,8 +149,46 @@ void Simulation::restore_id_order() {
 
 // A table for the list just built: +0.0 in the rows' unused lanes, which no pair writes.
 void Simulation::reset_sums() {
+  sweep_.forget();
   const bool sparse = list_.touching_at_build() * kSparseSums < list_.pair_count();
   sums_.reset(list_.sum_table_size(), list_.pair_count(), sparse ? list_.sum_groups() : 0);
+}
+
+std::size_t Simulation::slot_cut(std::size_t t, std::size_t threads) const {
+  const std::size_t m = mobile_slots_.size();
+  if (m == 0 || t == 0) return 0;
+  if (t == threads) return mobile_slots_[m - 1] + 1;
+  const auto k = static_cast<std::size_t>(static_cast<double>(m) * shares_.cut(ThreadShares::disks, t));
+  return mobile_slots_[std::min(k, m - 1)] / kRangeAlign * kRangeAlign;
+}
+
+// (A swept table is never counted: the plan lays it out without the groups' counts.)
+bool Simulation::wants_sweep(bool one_pass) const {
+  if (!one_pass) return false;
+  switch (sweeps_setting) {
+    case Sweeps::always: return true;
+    case Sweeps::never: return false;
+    case Sweeps::by_size: break;
+  }
+  return !sums_counted() && mobile_slots_.size() >= kSweepFrom;
+}
+
+// The table laid out for a sweep by `threads` threads, all +0.0 and no pair live: the
+// table is all +0.0 between steps anyway (each one pass clears what it read), but for
+// the rows no one reads.
+void Simulation::plan_sweep(std::size_t threads) {
+  std::vector<std::size_t> cut(threads + 1);
+  for (std::size_t t = 0; t <= threads; ++t) cut[t] = slot_cut(t, threads);
+  if (sweep_.plan(list_, cut, sweep_chunk))
+    sums_.reset(sweep_.table_size(), list_.pair_count(), 0);
+  else
+    unsweep();
+}
+
+void Simulation::unsweep() {
+  if (!sweep_.active()) return;
+  sweep_.unplan(list_);
+  reset_sums();
 }
 
 void Simulation::use_reference_forces(bool on) {
@@ -242,6 +290,40 @@ void Simulation::finish_step() {
   state_.time_s = static_cast<double>(state_.step) * model_.dt_s;
 }
 
+// The one pass of runs [from, to) (when `last`, their gather and kick alone); the largest
+// |v(t+dt/2)|^2 it gives.
+template <bool kBottomFriction, bool kPredict>
+double Simulation::finish_runs(const SweepPlan::Run* from, const SweepPlan::Run* to, bool last,
+                               const stages::DiskArrays& arrays, const stages::FinishInputs& in) {
+  double fastest2 = 0.0;
+  for (const SweepPlan::Run* r = from; r != to; ++r) {
+    if (last)
+      stages::gather_kick<kBottomFriction>(arrays, hot_.data(), in.table, in.rows, in.kind, in.mass,
+                                           in.bottom, in.dt, r->begin, r->end);
+    else
+      fastest2 = std::max(fastest2, stages::finish<kPredict, kBottomFriction>(arrays, hot_.data(), in,
+                                                                              r->begin, r->end));
+  }
+  return fastest2;
+}
+
+// Thread tid's sweep (sweep_plan.hpp): its pairs a chunk at a time, each chunk followed by
+// the one pass of the groups whose last pair was in it.
+template <bool kClampAttraction, bool kBottomFriction, bool kPredict>
+double Simulation::sweep_pairs(std::size_t tid, bool last, const stages::DiskArrays& arrays,
+                               const stages::FinishInputs& in) {
+  double fastest2 = 0.0;
+  const std::size_t begin = sweep_.pair_begin(tid), end = sweep_.pair_end(tid);
+  for (std::size_t c = sweep_.first_chunk(tid); c < sweep_.last_chunk(tid); ++c) {
+    const std::size_t p0 = std::max(begin, c * sweep_.chunk());
+    const std::size_t p1 = std::min(end, (c + 1) * sweep_.chunk());
+    pair_pass_best<kClampAttraction>(model_.contact, hot_.data(), list_, p0, p1, sums_.terms(tid));
+    fastest2 = std::max(fastest2, finish_runs<kBottomFriction, kPredict>(
+                                      sweep_.runs(tid, c), sweep_.runs_end(tid, c), last, arrays, in));
+  }
+  return fastest2;
+}
+
 // `steps` velocity-Verlet steps in one parallel region. Each thread keeps a range of disks;
 // between the stages that read other threads' disks (the pair pass reads every hot line,
 // the gather every pair) the threads meet at a barrier (meet_, spin_barrier.hpp; the rare
@@ -268,17 +350,15 @@ void Simulation::run_fast(std::uint64_t steps) {
       shares_.resize(threads);
       meet_.reset(threads);
       sums_.use_sets(threads);
+      if (!wants_sweep(one_pass))
+        unsweep();
+      else if (!sweep_.active() || sweep_.threads() != threads)
+        plan_sweep(threads);
     }  // implicit barrier
     // Disk ranges by the threads' shares of the free disks (the wall disks at the end are
     // placed by the wall stage, not drifted or gathered), each starting at a multiple of
     // kRangeAlign; taken again after a rebuild renumbered them or the shares changed.
-    const auto bound = [&](std::size_t t) -> std::size_t {
-      const std::size_t m = mobile_slots_.size();
-      if (m == 0 || t == 0) return 0;
-      if (t == threads) return mobile_slots_[m - 1] + 1;
-      const auto k = static_cast<std::size_t>(static_cast<double>(m) * shares_.cut(ThreadShares::disks, t));
-      return mobile_slots_[std::min(k, m - 1)] / kRangeAlign * kRangeAlign;
-    };
+    const auto bound = [&](std::size_t t) { return slot_cut(t, threads); };
     const auto pair_bound = [&](std::size_t t, std::size_t np) -> std::size_t {
       if (t == threads) return np;
       return std::min(np, static_cast<std::size_t>(static_cast<double>(np) *
@@ -314,7 +394,10 @@ void Simulation::run_fast(std::uint64_t steps) {
       meet_.wait(tid);
       if ((first + k) % kRebalanceEvery == 0) {
 #pragma omp single
-        shares_.rebalance();  // implicit barrier
+        {
+          shares_.rebalance();
+          if (sweep_.active()) plan_sweep(threads);  // its groups by the new shares
+        }  // implicit barrier
         d0 = bound(tid);
         d1 = bound(tid + 1);
       }
@@ -356,9 +439,31 @@ void Simulation::run_fast(std::uint64_t steps) {
         {
           list_.finish_build();
           reset_sums();
+          if (wants_sweep(one_pass)) plan_sweep(threads);
         }  // implicit barrier
       }
 
+      if (sweep_.active()) {
+        // The pair pass and the one pass in one sweep; the groups another thread's pairs
+        // touch after the threads meet, and the walls then.
+        const stages::FinishInputs in{sums_.values(), sweep_.rows(), sums_.counts(),
+                                      slot_props_.kind.data(), mass,
+                                      classes_.usable() ? &classes_ : nullptr, model_.bottom, dt};
+        const bool last = k + 1 == steps;
+        busy_from = now_us();
+        fastest2 = sweep_pairs<kClampAttraction, kBottomFriction, kPredict>(tid, last, arrays, in);
+        if ((first + k) % kSortPairsEvery == 0)
+          list_.sort_blocks(sums_.terms(tid).live, sweep_.pair_begin(tid), sweep_.pair_end(tid));
+        shares_.add_busy(ThreadShares::disks, tid, now_us() - busy_from);
+        meet_.wait(tid);
+        busy_from = now_us();
+        const std::vector<SweepPlan::Run>& after = sweep_.runs_after(tid);
+        fastest2 = std::max(fastest2, finish_runs<kBottomFriction, kPredict>(
+                                          after.data(), after.data() + after.size(), last, arrays, in));
+        if (last) break;
+        moved = walls && move_wall_disks(first + k + 2);
+        continue;
+      }
       const std::size_t np = list_.pair_count();
       busy_from = now_us();
       pair_pass_best<kClampAttraction>(model_.contact, hot, list_, pair_bound(tid, np),
@@ -372,14 +477,14 @@ void Simulation::run_fast(std::uint64_t steps) {
       // The end of step k: gather and second kick; unless it is the last, the start of step
       // k + 1 (walls, first kick and drift), in one pass over the disks for a large cell.
       if (!one_pass || last)
-        stages::gather_kick<kBottomFriction>(arrays, hot, sums_.values(), list_.sum_rows().data(),
+        stages::gather_kick<kBottomFriction>(arrays, hot, sums_.values(), SumRows::packed(list_.sum_rows().data()),
                                              slot_props_.kind.data(), mass, model_.bottom, dt, d0, d1);
       if (last) break;
       moved = walls && move_wall_disks(first + k + 2);
       if (one_pass)
         fastest2 = stages::finish<kPredict, kBottomFriction>(
             arrays, hot,
-            {sums_.values(), list_.sum_rows().data(), sums_.counts(), slot_props_.kind.data(),
+            {sums_.values(), SumRows::packed(list_.sum_rows().data()), sums_.counts(), slot_props_.kind.data(),
              mass, classes_.usable() ? &classes_ : nullptr, model_.bottom, dt},
             d0, d1);
       else

@@ -19,6 +19,7 @@
 #include "model.hpp"
 #include "neighbour_list.hpp"
 #include "spin_barrier.hpp"
+#include "sweep_plan.hpp"
 #include "state.hpp"
 #include "thread_shares.hpp"
 #include "walls.hpp"
@@ -38,6 +39,11 @@ inline constexpr std::size_t kOnePassFromAvx2 = 10000;  // with the AVX2 or scal
 // pass or the two (tests, bench --passes). From one thread between steps.
 enum class Passes { by_size, one, two };
 void set_passes(Passes p);
+// Whether the one pass sweeps (sweep_plan.hpp): by the cell's size, from kSweepFrom free
+// disks (simulation.cpp) when its table is not sparse; or always, or never (tests, bench
+// --passes), in chunks of `chunk` pairs. From one thread between steps.
+enum class Sweeps { by_size, always, never };
+void set_sweeps(Sweeps s, std::size_t chunk = SweepPlan::kChunk);
 // Whether a cell of this many free disks takes the one pass under the current setting.
 bool takes_one_pass(std::size_t free_disks);
 
@@ -77,6 +83,9 @@ class Simulation {
   // the groups of the sum table that hold some (chosen at each rebuild: when few listed
   // pairs touch; speed only, never bits).
   bool sums_counted() const { return sums_.counts().count != nullptr; }
+  // Whether the last advance left the step swept (sweep_plan.hpp), and how.
+  bool swept() const { return sweep_.active(); }
+  SweepPlan::Counts sweep_counts() const { return sweep_.counts(); }
   // Whether the one pass picks the disks' masses by class (mass_classes.hpp): the slots
   // take at most MassClasses::kMax distinct values.
   bool masses_by_class() const { return classes_.usable(); }
@@ -124,6 +133,17 @@ class Simulation {
   void restore_id_order();
   void renumber_slots(const std::vector<std::uint32_t>& from);
   void reset_sums();
+  // The first slot of thread t's free disks, of `threads`, by the threads' shares.
+  std::size_t slot_cut(std::size_t t, std::size_t threads) const;
+  bool wants_sweep(bool one_pass) const;
+  void plan_sweep(std::size_t threads);  // or back to the list's layout when it cannot
+  void unsweep();
+  template <bool kClampAttraction, bool kBottomFriction, bool kPredict>
+  double sweep_pairs(std::size_t tid, bool last, const stages::DiskArrays& arrays,
+                     const stages::FinishInputs& in);
+  template <bool kBottomFriction, bool kPredict>
+  double finish_runs(const SweepPlan::Run* from, const SweepPlan::Run* to, bool last,
+                     const stages::DiskArrays& arrays, const stages::FinishInputs& in);
 
   Model model_;
   DiskProperties props_;      // by id
@@ -142,7 +162,8 @@ class Simulation {
   NeighbourList list_;
   void (Simulation::*run_fn_)(std::uint64_t) = nullptr;  // the fast steps for this model's terms, chosen once
   HotLines hot_;
-  SumTable sums_;  // of the list (sum_table.hpp)
+  SumTable sums_;  // of the list (sum_table.hpp), or laid out by sweep_
+  SweepPlan sweep_;
   std::vector<std::uint8_t> moved_;  // per-thread flags, one cache line apart
   std::vector<double> reach_;        // per thread, a line apart: fastest |v|^2, farthest^2
   ThreadShares shares_;  // the threads' split of the step's work: speed only, never bits

@@ -30,6 +30,7 @@ double fastest_us(int reps, F&& stage) {
 Simulation::StageTimes Simulation::time_stages(int reps) const {
   Simulation sim = *this;
   sim.advance(1);  // the hot lines, the list and the table as a step leaves them
+  sim.unsweep();   // the stages as the unswept step runs them
   const stages::DiskArrays arrays = sim.disk_arrays();
   const std::size_t n = sim.mobile_slots_.empty() ? 0 : sim.mobile_slots_.back() + 1;
   const double dt = model_.dt_s;
@@ -41,11 +42,11 @@ Simulation::StageTimes Simulation::time_stages(int reps) const {
   // The next two change velocities and positions by a step's worth each time: the same work.
   t.gather_kick_us = fastest_us(reps, [&] {
     if (model_.bottom.enabled())
-      stages::gather_kick<true>(arrays, hot, sim.sums_.values(), list.sum_rows().data(),
+      stages::gather_kick<true>(arrays, hot, sim.sums_.values(), SumRows::packed(list.sum_rows().data()),
                                 sim.slot_props_.kind.data(), sim.slot_props_.mass_kg.data(),
                                 model_.bottom, dt, 0, n);
     else
-      stages::gather_kick<false>(arrays, hot, sim.sums_.values(), list.sum_rows().data(),
+      stages::gather_kick<false>(arrays, hot, sim.sums_.values(), SumRows::packed(list.sum_rows().data()),
                                  sim.slot_props_.kind.data(), sim.slot_props_.mass_kg.data(),
                                  model_.bottom, dt, 0, n);
   });

@@ -61,6 +61,17 @@ struct GroupCounts {
   }
 };
 
+// Where a reader of the table finds each group's rows: group g's are rows first[g] ..
+// end[g] - 1. The list's layout puts them one after another (packed: first is the list's
+// sum_rows, end the same array one on); a sweep (sweep_plan.hpp) puts them where it reuses
+// rows, and has the reader clear them (+0.0) once it has added them up.
+struct SumRows {
+  const std::uint32_t* first;
+  const std::uint32_t* end;
+  bool clear;
+  static SumRows packed(const std::uint32_t* rows) { return {rows, rows + 1, false}; }
+};
+
 class SumTable {
  public:
   // All +0.0, no pair live: for a new list of `pairs` pairs and `values` table entries,
@@ -90,6 +101,7 @@ class SumTable {
     return {value_.front().v, live_.data(), counted() ? count_.data() + set * stride_ : nullptr};
   }
   const double* values() const { return value_.front().v; }
+  double* values() { return value_.front().v; }
   GroupCounts counts() const {
     return {counted() ? count_.data() : nullptr, groups_, stride_, sets_};
   }

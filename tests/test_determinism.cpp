@@ -213,24 +213,26 @@ TEST_CASE("bench prints its columns, and 1 and 2 threads end in the same state",
 
 namespace {
 
-// bench on the small cell with `options` naming two variants: exit 0, a header line for
-// each (`first` above `second`), two rows ending in the same state hash; and with `bad`
-// instead, exit status 2 and a message containing `complaint`.
-void check_bench_variants(const std::string& options, const std::string& first,
-                          const std::string& second, const std::vector<std::string>& bad,
-                          const std::string& complaint) {
+// bench on the small cell with `options` naming variants: exit 0, a header line for each
+// (in the order of `headers`), one row each, all ending in the same state hash; and with
+// `bad` instead, exit status 2 and a message containing `complaint`.
+void check_bench_variants(const std::string& options, const std::vector<std::string>& headers,
+                          const std::vector<std::string>& bad, const std::string& complaint) {
   const test::CliResult r = run_process("bench '" + test::source_path("tests/data/small_cell.toml") +
                                         "' --steps 300 --warmup 0.05 " + options);
   INFO(r.out);
   REQUIRE(r.status == 0);
-  const std::size_t a = r.out.find(first), b = r.out.find(second);
-  REQUIRE(a != std::string::npos);
-  REQUIRE(b != std::string::npos);
-  CHECK(a < b);
+  std::size_t after = 0;
+  for (const std::string& header : headers) {
+    const std::size_t at = r.out.find(header);
+    REQUIRE(at != std::string::npos);
+    CHECK(at >= after);
+    after = at;
+  }
   const std::vector<std::string> hashes = bench_hashes(r.out);
-  REQUIRE(hashes.size() == 2);
+  REQUIRE(hashes.size() == headers.size());
   CHECK(hashes[0].size() == 16);
-  CHECK(hashes[0] == hashes[1]);
+  for (const std::string& h : hashes) CHECK(h == hashes[0]);
   std::vector<std::string> args = {"bench", test::source_path("tests/data/small_cell.toml"),
                                    "--steps", "10"};
   args.insert(args.end(), bad.begin(), bad.end());
@@ -245,16 +247,16 @@ TEST_CASE("bench times each kernel set it is asked for, and all end in the same 
           "[determinism]") {
   // Scalar and AVX2 run on every machine CI runs on (AVX-512 where there is one: the
   // [forces] test holds it to the others).
-  check_bench_variants("--threads 1 --kernels scalar,avx2", "# scalar kernels", "# avx2 kernels",
+  check_bench_variants("--threads 1 --kernels scalar,avx2", {"# scalar kernels", "# avx2 kernels"},
                        {"--kernels", "sse"}, "'sse' is not a kernel set");
 }
 
-TEST_CASE("bench times the one pass and the two passes it is asked for, to the same state",
+TEST_CASE("bench times the one pass, swept or not, and the two passes, to the same state",
           "[determinism]") {
-  // The small cell takes two passes by its size: asked for, it takes the one pass too.
-  check_bench_variants("--threads 2 --passes one,two", " kernels, one pass\n",
-                       " kernels, two passes\n", {"--passes", "three"},
-                       "'three' is not a step (one, two)");
+  // The small cell takes two passes by its size: asked for, it takes the others too.
+  check_bench_variants("--threads 2 --passes one,swept,two",
+                       {" kernels, one\n", " kernels, swept\n", " kernels, two\n"},
+                       {"--passes", "three"}, "'three' is not a step (one, swept, two)");
 }
 
 TEST_CASE("bench times a run directory from its newest checkpoint", "[determinism]") {

@@ -321,6 +321,56 @@ TEST_CASE("the one pass writes every position back before a rebuild the wheel ca
   omp_set_num_threads(2);
 }
 
+TEST_CASE("the swept step gives the one pass's bits, through rebuilds, re-plans and a restore",
+          "[forces]") {
+  // The small cell sheared fast (the wheel at 2 rev/s) rebuilds its list every 40-50 steps,
+  // and each rebuild plans the sweep again; on 3 threads so does every rebalancing of the
+  // threads' shares (every 128 steps), and the groups at the cuts wait for the threads to
+  // meet. Chunks of 64 pairs give small rings that wrap around.
+  const Config c = load_config(test::source_path("tests/data/small_cell.toml"), {"shear.omega=2"});
+  each_kernel_set_on_1_and_3_threads([&](Kernels set, int threads) {
+    Scenario start = build_scenario(c);
+    enter_phase(start.sim, 0, start.plan[0]);
+    const std::uint64_t compressed = start.plan[start.plan.size() - 2].end_step;
+    run_plan(start.sim, start.plan, compressed);
+    set_passes(Passes::one);
+    struct Variant {
+      Sweeps sweeps;
+      std::size_t chunk;
+    };
+    std::vector<std::uint64_t> hashes;
+    std::vector<SweepPlan::Counts> counts;
+    std::uint64_t resumed_hash = 0, rebuilds = 0;
+    for (const Variant v : {Variant{Sweeps::never, SweepPlan::kChunk}, Variant{Sweeps::always, 64},
+                            Variant{Sweeps::always, SweepPlan::kChunk}}) {
+      set_sweeps(v.sweeps, v.chunk);
+      Scenario sc = start;
+      std::optional<Simulation> resumed;  // from the state half-way, as a restore builds it
+      for (int k = 1; k <= 4; ++k) {  // in four advances
+        run_plan(sc.sim, sc.plan, compressed + 1250 * static_cast<std::uint64_t>(k));
+        if (resumed) resumed->advance(1250);
+        if (k == 2 && v.chunk == 64)
+          resumed.emplace(sc.sim.model(), sc.sim.properties(), sc.sim.wall_geometry(), sc.sim.state());
+      }
+      CHECK(sc.sim.swept() == (v.sweeps == Sweeps::always));
+      hashes.push_back(state_hash(sc.sim.state(), sc.sim.properties()));
+      counts.push_back(sc.sim.sweep_counts());
+      if (resumed) resumed_hash = state_hash(resumed->state(), resumed->properties());
+      rebuilds = sc.sim.neighbours().rebuilds() - start.sim.neighbours().rebuilds();
+    }
+    set_passes(Passes::by_size);
+    set_sweeps(Sweeps::by_size);
+    INFO(kernels_name(set) << " kernels, " << threads << " threads");
+    CHECK(rebuilds > 100);
+    CHECK(hashes[1] == hashes[0]);
+    CHECK(hashes[2] == hashes[0]);
+    CHECK(resumed_hash == hashes[0]);
+    CHECK(counts[1].ring_groups > 100);
+    CHECK(counts[2].ring_groups > 100);
+    if (threads > 1) CHECK(counts[1].own_groups > 0);  // the groups at the cuts
+  });
+}
+
 TEST_CASE("the one pass picks the disks' masses by class, or from the arrays, with the same bits",
           "[forces]") {
   // The random cluster takes three classes (two species and the fixed disks' zeros); with

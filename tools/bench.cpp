@@ -52,25 +52,33 @@ std::vector<Kernels> kernel_sets(const BenchOptions& o) {
   return sets;
 }
 
+// A step as --passes names it: the passes, and whether the one pass sweeps.
+struct StepChoice {
+  Passes passes;
+  Sweeps sweeps;
+};
+
 // The steps --passes names; by the cell's size when none.
-std::vector<Passes> pass_sets(const BenchOptions& o) {
-  std::vector<Passes> sets;
+std::vector<StepChoice> pass_sets(const BenchOptions& o) {
+  std::vector<StepChoice> sets;
   for (const std::string& name : o.passes) {
     if (name == "one")
-      sets.push_back(Passes::one);
+      sets.push_back({Passes::one, Sweeps::never});
+    else if (name == "swept")
+      sets.push_back({Passes::one, Sweeps::always});
     else if (name == "two")
-      sets.push_back(Passes::two);
+      sets.push_back({Passes::two, Sweeps::never});
     else
-      throw InputError("--passes: '" + name + "' is not a step (one, two)");
+      throw InputError("--passes: '" + name + "' is not a step (one, swept, two)");
   }
-  if (sets.empty()) sets.push_back(Passes::by_size);
+  if (sets.empty()) sets.push_back({Passes::by_size, Sweeps::by_size});
   return sets;
 }
 
 // A kernel set and step, as bench names them.
 struct Variant {
   const char* kernels;
-  bool one_pass;
+  const char* step;  // one, swept or two: as the timed steps took it
 };
 
 // What one timing of `steps` steps from a state measured.
@@ -81,6 +89,7 @@ struct Timing {
   std::uint64_t rebuilds = 0, contacts = 0;
   std::size_t pairs = 0;
   std::string hash;
+  bool swept = false;  // the steps ended swept (sweep_plan.hpp)
 };
 
 // `steps` steps of a copy of `start` on `threads` threads.
@@ -94,6 +103,7 @@ Timing time_steps(const Simulation& start, int threads, unsigned long long steps
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   Timing t;
   t.threads = threads;
+  t.swept = sim.swept();
   t.us = 1e6 * wall / static_cast<double>(steps);
   t.per_rotation = omega > 0 ? 2 * M_PI / (omega * dt) * wall / static_cast<double>(steps) : 0.0;
   t.contacts = contact_stats(sim.properties(), sim.state().disks, sim.listed_pairs()).contacts;
@@ -120,7 +130,7 @@ void report(const BenchOptions& o, std::size_t n, const Variant& v, const Timing
                      .add("contacts", t.contacts)
                      .add("state_hash", t.hash)
                      .add("kernels", std::string(v.kernels))
-                     .add("passes", std::string(v.one_pass ? "one" : "two"))
+                     .add("passes", std::string(v.step))
                      .add("commit", build::commit)
                      .str()
               << "\n";
@@ -133,7 +143,7 @@ void report(const BenchOptions& o, std::size_t n, const Variant& v, const Timing
   // The sets column: the --set overrides, and the kernels and step when asked for by name.
   std::vector<std::string> parts = o.sets;
   if (!o.kernels.empty()) parts.push_back(std::string("kernels=") + v.kernels);
-  if (!o.passes.empty()) parts.push_back(std::string("passes=") + (v.one_pass ? "one" : "two"));
+  if (!o.passes.empty()) parts.push_back(std::string("passes=") + v.step);
   std::string sets_text;
   for (const std::string& part : parts) sets_text += (sets_text.empty() ? "" : ";") + part;
   std::ofstream csv(o.csv_path, std::ios::app);
@@ -169,7 +179,7 @@ Scenario bench_scenario(const std::string& path, std::vector<std::string> sets, 
 
 int run_bench(const BenchOptions& o) {
   const std::vector<Kernels> sets = kernel_sets(o);
-  const std::vector<Passes> pass_list = pass_sets(o);
+  const std::vector<StepChoice> pass_list = pass_sets(o);
   Config config;
   Scenario sc = bench_scenario(o.config_path, o.sets, o.warmup_s + 1e6, config);
 
@@ -189,23 +199,27 @@ int run_bench(const BenchOptions& o) {
     std::printf("%8s %12s %16s %16s %10s %10s %10s %18s\n", "threads", "us/step",
                 "particle-steps/s", "s/rotation", "rebuilds", "pairs", "contacts", "state_hash");
   double first_us = 0.0;
-  std::vector<std::pair<Kernels, Passes>> variants;
+  std::vector<std::pair<Kernels, StepChoice>> variants;
   for (const Kernels set : sets)
-    for (const Passes pass : pass_list) variants.emplace_back(set, pass);
+    for (const StepChoice pass : pass_list) variants.emplace_back(set, pass);
   for (const auto& [set, pass] : variants) {
     limit_kernels(set);
-    set_passes(pass);
-    const Variant v{kernels_name(set), takes_one_pass(sc.sim.mobile_ids().size())};
-    if (!o.json && (sets.size() > 1 || !o.kernels.empty() || !o.passes.empty()))
-      std::printf("# %s kernels, %s\n", v.kernels, v.one_pass ? "one pass" : "two passes");
-    for (const int t : o.threads) {
-      const Timing timing = time_steps(sc.sim, t, o.steps, omega, config.model.dt_s);
+    set_passes(pass.passes);
+    set_sweeps(pass.sweeps);
+    Variant v{kernels_name(set), "two"};
+    for (std::size_t k = 0; k < o.threads.size(); ++k) {
+      const Timing timing = time_steps(sc.sim, o.threads[k], o.steps, omega, config.model.dt_s);
       if (first_us == 0.0) first_us = timing.us;
+      // The step the timed steps took (a sweep waits for a table that is not sparse).
+      v.step = timing.swept ? "swept" : takes_one_pass(sc.sim.mobile_ids().size()) ? "one" : "two";
+      if (k == 0 && !o.json && (sets.size() > 1 || !o.kernels.empty() || !o.passes.empty()))
+        std::printf("# %s kernels, %s\n", v.kernels, v.step);
       report(o, n, v, timing);
     }
   }
   limit_kernels(Kernels::avx512);  // the widest again, and the step by size, for what follows
   set_passes(Passes::by_size);
+  set_sweeps(Sweeps::by_size);
   if (o.stages > 0) {
     if (config.model.integrator == Integrator::gear5)
       throw InputError(

@@ -1,0 +1,196 @@
+#include "sweep_plan.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <stdexcept>
+
+namespace shearcell {
+namespace {
+
+constexpr std::uint32_t kNoPair = std::numeric_limits<std::uint32_t>::max();
+
+// Row counts rounded up to an even number: two rows are three cache lines, so that each
+// region of the table starts on a line and no two threads' regions share one.
+std::size_t even(std::size_t rows) { return (rows + 1) / 2 * 2; }
+
+// Gives the groups `order` (by their first chunk) rows in a ring of `ring` rows from
+// `base`: a group's rows are free when the one that held them last was read in an earlier
+// chunk than the group's first. False when some group finds its rows still held.
+bool fit_ring(const std::vector<std::uint32_t>& order, const std::uint32_t* rows,
+              const std::vector<std::uint32_t>& fc, const std::vector<std::uint32_t>& lc,
+              std::size_t base, std::size_t ring, std::vector<std::uint32_t>& first) {
+  std::vector<std::int64_t> held_until(ring, -1);  // the chunk whose end frees each row
+  std::size_t at = 0;
+  for (const std::uint32_t g : order) {
+    const std::size_t count = rows[g + 1] - rows[g];
+    if (count > ring) return false;
+    if (at + count > ring) at = 0;
+    for (std::size_t r = at; r < at + count; ++r) {
+      if (held_until[r] >= static_cast<std::int64_t>(fc[g])) return false;
+      held_until[r] = lc[g];
+    }
+    first[g] = static_cast<std::uint32_t>(base + at);
+    at += count;
+  }
+  return true;
+}
+
+}  // namespace
+
+SweepPlan::Layout SweepPlan::packed_layout(const NeighbourList& list) const {
+  const std::vector<std::uint32_t>& rows = list.sum_rows();
+  Layout l;
+  l.first.assign(rows.begin(), rows.end() - (rows.empty() ? 0 : 1));
+  l.pair_cut = {0, list.pair_count()};
+  l.free_groups = l.first.size();
+  return l;
+}
+
+void SweepPlan::move_terms(NeighbourList& list, const Layout& from, const Layout& to) {
+  const std::uint32_t* pi = list.pair_i().data();
+  const std::uint32_t* pj = list.pair_j().data();
+  std::uint32_t* at = list.sum_places();
+  const auto base = [](const Layout& l, std::size_t g, std::size_t t) -> std::uint32_t {
+    return g >= l.free_groups && !l.dump.empty() ? l.dump[t] : l.first[g];
+  };
+  std::size_t t_from = 0, t_to = 0;
+  for (std::size_t p = 0; p < list.pair_count(); ++p) {
+    while (p >= from.pair_cut[t_from + 1]) ++t_from;
+    while (p >= to.pair_cut[t_to + 1]) ++t_to;
+    for (std::size_t side = 0; side < 2; ++side) {
+      const std::size_t g = (side == 0 ? pi[p] : pj[p]) / kSumLanes;
+      // Unsigned arithmetic wraps: the place moves by the difference of the bases.
+      at[2 * p + side] += (base(to, g, t_to) - base(from, g, t_from)) * static_cast<std::uint32_t>(kSumRow);
+    }
+  }
+}
+
+bool SweepPlan::plan(NeighbourList& list, const std::vector<std::size_t>& cut, std::size_t chunk) {
+  if (chunk == 0 || chunk % NeighbourList::kPairBlock != 0)
+    throw std::invalid_argument("a sweep's chunk must be a multiple of the pair blocks");
+  const std::size_t threads = cut.size() - 1, np = list.pair_count(), groups = list.sum_groups();
+  const std::uint32_t* rows = list.sum_rows().data();
+  const std::uint32_t* pi = list.pair_i().data();
+  const std::uint32_t* pj = list.pair_j().data();
+  const std::size_t free_groups = (cut[threads] + kSumLanes - 1) / kSumLanes;
+
+  // Each thread's pairs: those of its free disks.
+  std::vector<std::size_t> pair_cut(threads + 1, 0);
+  pair_cut[threads] = np;
+  for (std::size_t t = 1; t < threads; ++t)
+    pair_cut[t] = std::max(pair_cut[t - 1], list.pairs_from(cut[t]));
+
+  // Each free group's thread, its first and last chunk, and whether another thread's
+  // pairs touch it.
+  std::vector<std::uint32_t> owner(free_groups), fc(free_groups, kNoPair), lc(free_groups, 0);
+  std::vector<std::uint8_t> shared(free_groups, 0);
+  for (std::size_t t = 0; t < threads; ++t)
+    for (std::size_t g = cut[t] / kSumLanes; g < std::min(free_groups, (cut[t + 1] + kSumLanes - 1) / kSumLanes); ++g)
+      owner[g] = static_cast<std::uint32_t>(t);
+  for (std::size_t t = 0; t < threads; ++t)
+    for (std::size_t p = pair_cut[t]; p < pair_cut[t + 1]; ++p)
+      for (const std::uint32_t d : {pi[p], pj[p]}) {
+        const std::size_t g = d / kSumLanes;
+        if (g >= free_groups) continue;
+        shared[g] |= owner[g] != t ? 1 : 0;
+        const auto c = static_cast<std::uint32_t>(p / chunk);
+        fc[g] = std::min(fc[g], c);
+        lc[g] = std::max(lc[g], c);
+      }
+  enum Kind : std::uint8_t { ring, own, after };
+  std::vector<std::uint8_t> kind(free_groups);
+  for (std::size_t g = 0; g < free_groups; ++g)
+    kind[g] = shared[g] || fc[g] == kNoPair ? after : lc[g] - fc[g] > kSpan ? own : ring;
+
+  // Rows: the groups with their own, then each thread's ring, then each thread's rows
+  // that take the wall disks' terms.
+  Layout to;
+  to.first.assign(groups, 0);
+  to.free_groups = free_groups;
+  to.pair_cut = pair_cut;
+  std::vector<std::uint32_t> end(groups, 0);
+  std::size_t next = 0;
+  Counts counts{0, 0, 0};
+  for (std::size_t g = 0; g < free_groups; ++g)
+    if (kind[g] != ring) {
+      to.first[g] = static_cast<std::uint32_t>(next);
+      next += rows[g + 1] - rows[g];
+      ++counts.own_groups;
+    }
+  next = even(next);
+  for (std::size_t t = 0; t < threads; ++t) {
+    std::vector<std::uint32_t> order;
+    for (std::size_t g = 0; g < free_groups; ++g)
+      if (owner[g] == t && kind[g] == ring) order.push_back(static_cast<std::uint32_t>(g));
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::uint32_t a, std::uint32_t b) { return fc[a] < fc[b]; });
+    std::size_t ring_rows = 64;
+    while (!fit_ring(order, rows, fc, lc, next, ring_rows, to.first))
+      if ((ring_rows *= 2) > kMaxRingRows) return false;
+    next += ring_rows;
+    counts.ring_groups += order.size();
+    counts.ring_rows += ring_rows;
+  }
+  std::size_t wall_rows = 0;
+  for (std::size_t g = free_groups; g < groups; ++g)
+    wall_rows = std::max<std::size_t>(wall_rows, rows[g + 1] - rows[g]);
+  for (std::size_t t = 0; t < threads; ++t) {
+    to.dump.push_back(static_cast<std::uint32_t>(next));
+    next = even(next + wall_rows);
+  }
+  for (std::size_t g = 0; g < free_groups; ++g) end[g] = to.first[g] + rows[g + 1] - rows[g];
+
+  // Each thread's groups, in runs of consecutive ones: after the chunk of their last pair,
+  // or after the threads meet.
+  std::vector<std::vector<std::uint32_t>> run_at(threads);
+  std::vector<Run> runs;
+  std::vector<std::vector<Run>> runs_after(threads);
+  const auto add = [&](std::vector<Run>& to_runs, std::size_t g) {
+    const auto b = static_cast<std::uint32_t>(g * kSumLanes);
+    const auto e = static_cast<std::uint32_t>(std::min((g + 1) * kSumLanes, cut[threads]));
+    if (!to_runs.empty() && to_runs.back().end == b)
+      to_runs.back().end = e;
+    else
+      to_runs.push_back({b, e});
+  };
+  for (std::size_t t = 0; t < threads; ++t) {
+    const std::size_t c0 = pair_cut[t] / chunk, c1 = (pair_cut[t + 1] + chunk - 1) / chunk;
+    std::vector<std::vector<std::uint32_t>> by_chunk(c1 - c0);
+    for (std::size_t g = cut[t] / kSumLanes; g < free_groups && g * kSumLanes < cut[t + 1]; ++g) {
+      if (kind[g] == after)
+        add(runs_after[t], g);
+      else
+        by_chunk[lc[g] - c0].push_back(static_cast<std::uint32_t>(g));
+    }
+    run_at[t].push_back(static_cast<std::uint32_t>(runs.size()));
+    for (const auto& groups_done : by_chunk) {
+      std::vector<Run> chunk_runs;
+      for (const std::uint32_t g : groups_done) add(chunk_runs, g);
+      runs.insert(runs.end(), chunk_runs.begin(), chunk_runs.end());
+      run_at[t].push_back(static_cast<std::uint32_t>(runs.size()));
+    }
+  }
+
+  move_terms(list, active_ ? Layout{first_, dump_, pair_cut_, free_groups_} : packed_layout(list), to);
+  first_ = std::move(to.first);
+  end_ = std::move(end);
+  dump_ = std::move(to.dump);
+  pair_cut_ = std::move(pair_cut);
+  free_groups_ = free_groups;
+  rows_total_ = next;
+  run_at_ = std::move(run_at);
+  runs_ = std::move(runs);
+  after_ = std::move(runs_after);
+  counts_ = counts;
+  chunk_ = chunk;
+  active_ = true;
+  return true;
+}
+
+void SweepPlan::unplan(NeighbourList& list) {
+  if (!active_) return;
+  move_terms(list, Layout{first_, dump_, pair_cut_, free_groups_}, packed_layout(list));
+  active_ = false;
+}
+
+}  // namespace shearcell
