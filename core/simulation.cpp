@@ -150,8 +150,7 @@ void Simulation::restore_id_order() {
 // A table for the list just built: +0.0 in the rows' unused lanes, which no pair writes.
 void Simulation::reset_sums() {
   sweep_.forget();
-  const bool sparse = list_.touching_at_build() * kSparseSums < list_.pair_count();
-  sums_.reset(list_.sum_table_size(), list_.pair_count(), sparse ? list_.sum_groups() : 0);
+  sums_.reset(list_.sum_table_size(), list_.pair_count(), sparse_sums() ? list_.sum_groups() : 0);
 }
 
 std::size_t Simulation::slot_cut(std::size_t t, std::size_t threads) const {
@@ -170,19 +169,27 @@ bool Simulation::wants_sweep(bool one_pass) const {
     case Sweeps::never: return false;
     case Sweeps::by_size: break;
   }
-  return !sums_counted() && mobile_slots_.size() >= kSweepFrom;
+  return !sparse_sums() && mobile_slots_.size() >= kSweepFrom;
 }
 
-// The table laid out for a sweep by `threads` threads, all +0.0 and no pair live: the
-// table is all +0.0 between steps anyway (each one pass clears what it read), but for
-// the rows no one reads.
+bool Simulation::sparse_sums() const {
+  return list_.touching_at_build() * kSparseSums < list_.pair_count();
+}
+
+// The table laid out for a sweep by `threads` threads by their shares, all +0.0 and no
+// pair live (the table is all +0.0 between steps anyway, each one pass clearing what it
+// read, but for the rows no one reads); nothing to do when it is laid out so already.
+// Where it cannot be, the list's own layout.
 void Simulation::plan_sweep(std::size_t threads) {
   std::vector<std::size_t> cut(threads + 1);
   for (std::size_t t = 0; t <= threads; ++t) cut[t] = slot_cut(t, threads);
-  if (sweep_.plan(list_, cut, sweep_chunk))
+  if (sweep_.active() && sweep_.slot_cut() == cut) return;
+  if (sweep_.plan(list_, cut, sweep_chunk)) {
     sums_.reset(sweep_.table_size(), list_.pair_count(), 0);
-  else
-    unsweep();
+  } else {
+    sweep_.unplan(list_);
+    reset_sums();
+  }
 }
 
 void Simulation::unsweep() {
@@ -352,7 +359,7 @@ void Simulation::run_fast(std::uint64_t steps) {
       sums_.use_sets(threads);
       if (!wants_sweep(one_pass))
         unsweep();
-      else if (!sweep_.active() || sweep_.threads() != threads)
+      else
         plan_sweep(threads);
     }  // implicit barrier
     // Disk ranges by the threads' shares of the free disks (the wall disks at the end are
@@ -438,8 +445,11 @@ void Simulation::run_fast(std::uint64_t steps) {
 #pragma omp single
         {
           list_.finish_build();
-          reset_sums();
-          if (wants_sweep(one_pass)) plan_sweep(threads);
+          sweep_.forget();  // the list's own layout again
+          if (wants_sweep(one_pass))
+            plan_sweep(threads);
+          else
+            reset_sums();
         }  // implicit barrier
       }
 

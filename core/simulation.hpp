@@ -135,6 +135,7 @@ class Simulation {
   void reset_sums();
   // The first slot of thread t's free disks, of `threads`, by the threads' shares.
   std::size_t slot_cut(std::size_t t, std::size_t threads) const;
+  bool sparse_sums() const;  // whether the pair pass counts the groups' live terms
   bool wants_sweep(bool one_pass) const;
   void plan_sweep(std::size_t threads);  // or back to the list's layout when it cannot
   void unsweep();

@@ -176,6 +176,7 @@ bool SweepPlan::plan(NeighbourList& list, const std::vector<std::size_t>& cut, s
   end_ = std::move(end);
   dump_ = std::move(to.dump);
   pair_cut_ = std::move(pair_cut);
+  slot_cut_ = cut;
   free_groups_ = free_groups;
   rows_total_ = next;
   run_at_ = std::move(run_at);

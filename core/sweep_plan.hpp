@@ -30,7 +30,7 @@ namespace shearcell {
 
 class SweepPlan {
  public:
-  static constexpr std::size_t kChunk = 512;  // pairs
+  static constexpr std::size_t kChunk = 1024;  // pairs
   static constexpr std::uint32_t kSpan = 4;   // chunks a group may hold its ring rows
 
   struct Run {  // slots [begin, end): whole groups, clipped to the free disks
@@ -38,7 +38,8 @@ class SweepPlan {
   };
 
   bool active() const { return active_; }
-  std::size_t threads() const { return pair_cut_.empty() ? 0 : pair_cut_.size() - 1; }
+  // The threads' free disks it was made for (plan's `cut`).
+  const std::vector<std::size_t>& slot_cut() const { return slot_cut_; }
 
   // Lays the table out for threads whose free disks are slots [cut[t], cut[t + 1]) (cut[0]
   // = 0, each a multiple of 2 kSumLanes, the last the end of the free disks) and moves the
@@ -91,7 +92,7 @@ class SweepPlan {
   std::size_t chunk_ = kChunk;
   std::vector<std::uint32_t> first_, end_;  // each group's rows
   std::vector<std::uint32_t> dump_;
-  std::vector<std::size_t> pair_cut_;
+  std::vector<std::size_t> pair_cut_, slot_cut_;
   std::size_t free_groups_ = 0, rows_total_ = 0;
   std::vector<std::vector<std::uint32_t>> run_at_;  // per thread, per chunk: into runs_
   std::vector<Run> runs_;

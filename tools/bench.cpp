@@ -89,7 +89,8 @@ struct Timing {
   std::uint64_t rebuilds = 0, contacts = 0;
   std::size_t pairs = 0;
   std::string hash;
-  bool swept = false;  // the steps ended swept (sweep_plan.hpp)
+  bool swept = false;  // the steps ended swept (sweep_plan.hpp), so:
+  SweepPlan::Counts sweep{};
 };
 
 // `steps` steps of a copy of `start` on `threads` threads.
@@ -104,6 +105,7 @@ Timing time_steps(const Simulation& start, int threads, unsigned long long steps
   Timing t;
   t.threads = threads;
   t.swept = sim.swept();
+  t.sweep = sim.sweep_counts();
   t.us = 1e6 * wall / static_cast<double>(steps);
   t.per_rotation = omega > 0 ? 2 * M_PI / (omega * dt) * wall / static_cast<double>(steps) : 0.0;
   t.contacts = contact_stats(sim.properties(), sim.state().disks, sim.listed_pairs()).contacts;
@@ -215,6 +217,12 @@ int run_bench(const BenchOptions& o) {
       if (k == 0 && !o.json && (sets.size() > 1 || !o.kernels.empty() || !o.passes.empty()))
         std::printf("# %s kernels, %s\n", v.kernels, v.step);
       report(o, n, v, timing);
+      if (timing.swept && k == 0 && !o.json)
+        std::printf("# swept: %zu groups in rings of %zu rows (%.0f KB) in all, %zu with rows of "
+                    "their own\n",
+                    timing.sweep.ring_groups, timing.sweep.ring_rows,
+                    static_cast<double>(timing.sweep.ring_rows * kSumRow * sizeof(double)) / 1024.0,
+                    timing.sweep.own_groups);
     }
   }
   limit_kernels(Kernels::avx512);  // the widest again, and the step by size, for what follows
