@@ -371,7 +371,8 @@ TEST_CASE("the swept step gives the one pass's bits, through rebuilds, re-plans 
   });
 }
 
-TEST_CASE("the one pass picks the disks' masses by class, or from the arrays, with the same bits",
+TEST_CASE("the one pass, swept or not, picks the disks' masses by class, or from the arrays, with the "
+          "same bits",
           "[forces]") {
   // The random cluster takes three classes (two species and the fixed disks' zeros); with
   // five masses for its free disks, seven, more than a register's four lanes hold.
@@ -380,18 +381,22 @@ TEST_CASE("the one pass picks the disks' masses by class, or from the arrays, wi
     if (many)
       for (DiskRecord& d : disks) d.mass *= 1.0 + 0.1 * static_cast<double>(d.id % 5);
     each_kernel_set_on_1_and_3_threads([&](Kernels set, int threads) {
-      std::uint64_t hashes[2];
-      for (const bool one_pass : {false, true}) {
-        set_passes(one_pass ? Passes::one : Passes::two);
+      std::uint64_t hashes[3];  // two passes, one pass, one pass swept (its fixed disks among the free)
+      for (const int step : {0, 1, 2}) {
+        set_passes(step == 0 ? Passes::two : Passes::one);
+        set_sweeps(step == 2 ? Sweeps::always : Sweeps::never, 64);
         Simulation sim = build_particles(disks, cluster_model());
         CHECK(sim.masses_by_class() == !many);
         sim.advance(1500);
-        hashes[one_pass] = state_hash(sim.state(), sim.properties());
+        CHECK(sim.swept() == (step == 2));
+        hashes[step] = state_hash(sim.state(), sim.properties());
       }
       set_passes(Passes::by_size);
+      set_sweeps(Sweeps::by_size);
       INFO(kernels_name(set) << " kernels, " << threads << " threads, " << (many ? "seven" : "three")
                              << " classes");
       CHECK(hashes[0] == hashes[1]);
+      CHECK(hashes[0] == hashes[2]);
     });
   }
 }
