@@ -107,7 +107,7 @@ bool SweepPlan::plan(NeighbourList& list, const std::vector<std::size_t>& cut, s
   Layout to;
   to.first.assign(groups, 0);
   to.free_groups = free_groups;
-  to.pair_cut = pair_cut;
+  to.pair_cut = std::move(pair_cut);
   std::vector<std::uint32_t> end(groups, 0);
   std::size_t next = 0;
   Counts counts{0, 0, 0};
@@ -154,7 +154,7 @@ bool SweepPlan::plan(NeighbourList& list, const std::vector<std::size_t>& cut, s
       to_runs.push_back({b, e});
   };
   for (std::size_t t = 0; t < threads; ++t) {
-    const std::size_t c0 = pair_cut[t] / chunk, c1 = (pair_cut[t + 1] + chunk - 1) / chunk;
+    const std::size_t c0 = to.pair_cut[t] / chunk, c1 = (to.pair_cut[t + 1] + chunk - 1) / chunk;
     std::vector<std::vector<std::uint32_t>> by_chunk(c1 - c0);
     for (std::size_t g = cut[t] / kSumLanes; g < free_groups && g * kSumLanes < cut[t + 1]; ++g) {
       if (kind[g] == after)
@@ -171,13 +171,10 @@ bool SweepPlan::plan(NeighbourList& list, const std::vector<std::size_t>& cut, s
     }
   }
 
-  move_terms(list, active_ ? Layout{first_, dump_, pair_cut_, free_groups_} : packed_layout(list), to);
-  first_ = std::move(to.first);
+  move_terms(list, active_ ? layout_ : packed_layout(list), to);
+  layout_ = std::move(to);
   end_ = std::move(end);
-  dump_ = std::move(to.dump);
-  pair_cut_ = std::move(pair_cut);
   slot_cut_ = cut;
-  free_groups_ = free_groups;
   rows_total_ = next;
   run_at_ = std::move(run_at);
   runs_ = std::move(runs);
@@ -190,7 +187,7 @@ bool SweepPlan::plan(NeighbourList& list, const std::vector<std::size_t>& cut, s
 
 void SweepPlan::unplan(NeighbourList& list) {
   if (!active_) return;
-  move_terms(list, Layout{first_, dump_, pair_cut_, free_groups_}, packed_layout(list));
+  move_terms(list, layout_, packed_layout(list));
   active_ = false;
 }
 

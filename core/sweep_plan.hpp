@@ -53,16 +53,16 @@ class SweepPlan {
   void forget() { active_ = false; }
 
   std::size_t table_size() const { return rows_total_ * kSumRow; }  // doubles
-  SumRows rows() const { return {first_.data(), end_.data(), true}; }
+  SumRows rows() const { return {layout_.first.data(), end_.data(), true}; }
 
   // Thread t's pairs [pair_begin(t), pair_end(t)), in chunks c = first_chunk(t) ..
   // last_chunk(t) - 1 (pairs [c chunk(), (c + 1) chunk()) of its range), each followed by
   // runs(t, c); then, after the threads meet, runs_after(t).
   std::size_t chunk() const { return chunk_; }
-  std::size_t pair_begin(std::size_t t) const { return pair_cut_[t]; }
-  std::size_t pair_end(std::size_t t) const { return pair_cut_[t + 1]; }
-  std::size_t first_chunk(std::size_t t) const { return pair_cut_[t] / chunk_; }
-  std::size_t last_chunk(std::size_t t) const { return (pair_cut_[t + 1] + chunk_ - 1) / chunk_; }
+  std::size_t pair_begin(std::size_t t) const { return layout_.pair_cut[t]; }
+  std::size_t pair_end(std::size_t t) const { return layout_.pair_cut[t + 1]; }
+  std::size_t first_chunk(std::size_t t) const { return pair_begin(t) / chunk_; }
+  std::size_t last_chunk(std::size_t t) const { return (pair_end(t) + chunk_ - 1) / chunk_; }
   const Run* runs(std::size_t t, std::size_t c) const { return runs_.data() + run_at_[t][c - first_chunk(t)]; }
   const Run* runs_end(std::size_t t, std::size_t c) const {
     return runs_.data() + run_at_[t][c - first_chunk(t) + 1];
@@ -90,10 +90,10 @@ class SweepPlan {
 
   bool active_ = false;
   std::size_t chunk_ = kChunk;
-  std::vector<std::uint32_t> first_, end_;  // each group's rows
-  std::vector<std::uint32_t> dump_;
-  std::vector<std::size_t> pair_cut_, slot_cut_;
-  std::size_t free_groups_ = 0, rows_total_ = 0;
+  Layout layout_;                    // when active
+  std::vector<std::uint32_t> end_;   // each group's rows end (layout_.first: where they start)
+  std::vector<std::size_t> slot_cut_;
+  std::size_t rows_total_ = 0;
   std::vector<std::vector<std::uint32_t>> run_at_;  // per thread, per chunk: into runs_
   std::vector<Run> runs_;
   std::vector<std::vector<Run>> after_;
