@@ -20,6 +20,7 @@ add_library(shearcell_core
   profile_stats.cpp
   ring_profiles.cpp
   simulation.cpp
+  simulation_serial.cpp
   stage_timing.cpp
   state_hash.cpp
   walls.cpp
