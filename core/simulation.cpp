@@ -33,10 +33,14 @@ constexpr std::uint64_t kSortPairsEvery = 64;
 // where they are, when fewer than one listed pair in kSparseSums touched at the rebuild:
 // a packing mostly at rest (a large cell far from its wheel). Speed only, never bits.
 constexpr std::size_t kSparseSums = 20;
-// Cells from this many free disks take the swept step (sweep_plan.hpp) when their table is
-// not sparse: the table, about 120 bytes a disk, then far outgrows the last-level cache.
-// Speed only, never bits.
-constexpr std::size_t kSweepFrom = 100000;
+// Cells from this many free disks per thread of the step take the swept step
+// (sweep_plan.hpp) when their table is not sparse: a thread's part of the table, about 120
+// bytes a disk, then outgrows what this project's VM caches for it. Speed only, never bits.
+// Measured there at rest (configs/scaling/*_slow.toml; bench, swept/one pass, twice each):
+// 1 thread, 29,210 free disks 1.05, 1.08, 0.99, 1.01; 58,420 0.94, 0.95, 0.88, 0.82; 97,367
+// 0.70, 0.72; 292,100 0.77 on 2 threads, but 97,367 on 2 threads (48,700 each) 1.05, 1.05
+// and 58,420 1.07, 1.16: two threads each have a cache of their own.
+constexpr std::size_t kSweepFromPerThread = 55000;
 
 Passes passes_setting = Passes::by_size;
 Sweeps sweeps_setting = Sweeps::by_size;
@@ -162,14 +166,14 @@ std::size_t Simulation::slot_cut(std::size_t t, std::size_t threads) const {
 }
 
 // (A swept table is never counted: the plan lays it out without the groups' counts.)
-bool Simulation::wants_sweep(bool one_pass) const {
+bool Simulation::wants_sweep(bool one_pass, std::size_t threads) const {
   if (!one_pass) return false;
   switch (sweeps_setting) {
     case Sweeps::always: return true;
     case Sweeps::never: return false;
     case Sweeps::by_size: break;
   }
-  return !sparse_sums() && mobile_slots_.size() >= kSweepFrom;
+  return !sparse_sums() && mobile_slots_.size() >= kSweepFromPerThread * threads;
 }
 
 bool Simulation::sparse_sums() const {
@@ -343,7 +347,7 @@ void Simulation::run_fast(std::uint64_t steps) {
       shares_.resize(threads);
       meet_.reset(threads);
       sums_.use_sets(threads);
-      if (!wants_sweep(one_pass))
+      if (!wants_sweep(one_pass, threads))
         unsweep();
       else
         plan_sweep(threads);
@@ -432,7 +436,7 @@ void Simulation::run_fast(std::uint64_t steps) {
         {
           list_.finish_build();
           sweep_.forget();  // the list's own layout again
-          if (wants_sweep(one_pass))
+          if (wants_sweep(one_pass, threads))
             plan_sweep(threads);
           else
             reset_sums();

@@ -39,9 +39,9 @@ inline constexpr std::size_t kOnePassFromAvx2 = 10000;  // with the AVX2 or scal
 // pass or the two (tests, bench --passes). From one thread between steps.
 enum class Passes { by_size, one, two };
 void set_passes(Passes p);
-// Whether the one pass sweeps (sweep_plan.hpp): by the cell's size, from kSweepFrom free
-// disks (simulation.cpp) when its table is not sparse; or always, or never (tests, bench
-// --passes), in chunks of `chunk` pairs. From one thread between steps.
+// Whether the one pass sweeps (sweep_plan.hpp): by the cell's size, from kSweepFromPerThread
+// free disks per thread (simulation.cpp) when its table is not sparse; or always, or never
+// (tests, bench --passes), in chunks of `chunk` pairs. From one thread between steps.
 enum class Sweeps { by_size, always, never };
 void set_sweeps(Sweeps s, std::size_t chunk = SweepPlan::kChunk);
 // Whether a cell of this many free disks takes the one pass under the current setting.
@@ -136,7 +136,7 @@ class Simulation {
   // The first slot of thread t's free disks, of `threads`, by the threads' shares.
   std::size_t slot_cut(std::size_t t, std::size_t threads) const;
   bool sparse_sums() const;  // whether the pair pass counts the groups' live terms
-  bool wants_sweep(bool one_pass) const;
+  bool wants_sweep(bool one_pass, std::size_t threads) const;
   void plan_sweep(std::size_t threads);  // or back to the list's layout when it cannot
   void unsweep();
   template <bool kClampAttraction, bool kBottomFriction, bool kPredict>
