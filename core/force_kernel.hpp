@@ -2,8 +2,8 @@
 // The fast force kernel's stages, shared by the step (simulation.cpp) and by
 // fast_forces() (forces.cpp), which the tests hold against the reference loop.
 //
-// Layout: the pair pass reads 48 bytes per disk (HotDisk: position, the velocities the
-// forces see, radius) and writes each listed pair's terms into the sum
+// Layout: the pair pass reads 40 bytes per disk (HotDisk: position, the velocities the
+// forces see; the radii by class, neighbour_list.hpp) and writes each listed pair's terms into the sum
 // table (sum_table.hpp), where the gather adds each disk's terms in ascending partner id.
 
 #include <cstdint>
@@ -17,14 +17,14 @@
 
 namespace shearcell {
 
-// Three 16-byte halves, (x, y), (vx, vy), (spin, radius), each on 16 bytes of one cache
-// line: the vector passes load them a half at a time. 48 bytes, not a padded 64: a large
-// cell's step streams these lines three times (pair pass, kick, drift), and the bytes it
-// moves are what bound it.
-struct alignas(16) HotDisk {
-  double x, y, vx, vy, spin, radius;
+// The vector passes load it 16 bytes at a time: (x, y), (vx, vy) and (vy, spin). 40 bytes,
+// no radius (PairRadii): a large cell's step moves each disk's hot line across memory
+// twice (fetched by the pair pass, written back after the one pass), and its time follows
+// the bytes it moves (README, Speed, round 12).
+struct HotDisk {
+  double x, y, vx, vy, spin;
 };
-static_assert(sizeof(HotDisk) == 48);
+static_assert(sizeof(HotDisk) == 40);
 using HotLines = std::vector<HotDisk, LineAligned<HotDisk>>;
 
 // Pair p's terms: the force on its i at table[at[2p]] (fx), + kSumFy, and its torque at
@@ -89,14 +89,14 @@ inline void prefetch_positions(SumTerms out, const std::uint32_t* at, std::size_
 template <bool kClampAttraction, bool kCount>
 inline void pair_pass(const ContactLaw& law, const HotDisk* __restrict hot,
                       const std::uint32_t* __restrict pi, const std::uint32_t* __restrict pj,
-                      const std::uint32_t* __restrict at, std::size_t begin, std::size_t end,
-                      SumTerms out) {
+                      const std::uint32_t* __restrict at, PairRadii radii, std::size_t begin,
+                      std::size_t end, SumTerms out) {
   for (std::size_t p = begin; p < end; ++p) {
     const HotDisk& a = hot[pi[p]];
     const HotDisk& b = hot[pj[p]];
     PairForce f;
-    if (contact_force<kClampAttraction>(law, {a.x, a.y, a.vx, a.vy, a.spin, a.radius},
-                                        {b.x, b.y, b.vx, b.vy, b.spin, b.radius}, f)) {
+    if (contact_force<kClampAttraction>(law, {a.x, a.y, a.vx, a.vy, a.spin, radii.of_i(p, pi[p])},
+                                        {b.x, b.y, b.vx, b.vy, b.spin, radii.of_j(p, pj[p])}, f)) {
       store_terms(out.value, at, p, f.fx, f.fy, f.torque_i, f.torque_j);
       if (kCount && !out.live[p]) count_live(out, pi[p], pj[p], 0, 1);
       out.live[p] = 1;
@@ -128,19 +128,19 @@ inline bool cpu_has_avx2() { return kernels() >= Kernels::avx2; }
 inline bool cpu_has_avx512() { return kernels() >= Kernels::avx512; }
 template <bool kClampAttraction, bool kCount>
 void pair_pass_avx(const ContactLaw& law, const HotDisk* hot, const std::uint32_t* pi,
-                   const std::uint32_t* pj, const std::uint32_t* at, std::size_t begin,
-                   std::size_t end, SumTerms out);
+                   const std::uint32_t* pj, const std::uint32_t* at, PairRadii radii,
+                   std::size_t begin, std::size_t end, SumTerms out);
 template <bool kClampAttraction, bool kCount>
 void pair_pass_avx512(const ContactLaw& law, const HotDisk* hot, const std::uint32_t* pi,
-                      const std::uint32_t* pj, const std::uint32_t* at, std::size_t begin,
-                      std::size_t end, SumTerms out);
+                      const std::uint32_t* pj, const std::uint32_t* at, PairRadii radii,
+                      std::size_t begin, std::size_t end, SumTerms out);
 
 // The explicit instantiations of a vector pass, in its file: the attraction clamp on or
 // off, the counts kept or not.
 #define SHEARCELL_PAIR_PASS_INSTANCE(name, C, K)                                             \
   template void name<C, K>(const ContactLaw&, const HotDisk*, const std::uint32_t*,         \
-                           const std::uint32_t*, const std::uint32_t*, std::size_t,          \
-                           std::size_t, SumTerms);
+                           const std::uint32_t*, const std::uint32_t*, PairRadii,            \
+                           std::size_t, std::size_t, SumTerms);
 #define SHEARCELL_PAIR_PASS_INSTANCES(name)   \
   SHEARCELL_PAIR_PASS_INSTANCE(name, true, true)   \
   SHEARCELL_PAIR_PASS_INSTANCE(name, true, false)  \
@@ -153,13 +153,14 @@ inline void pair_pass_kernel(const ContactLaw& law, const HotDisk* hot, const Ne
                              std::size_t begin, std::size_t end, SumTerms out) {
   const std::uint32_t *pi = list.pair_i().data(), *pj = list.pair_j().data();
   const std::uint32_t* at = list.sum_at().data();
+  const PairRadii radii = list.radii();
   switch (kernels()) {
     case Kernels::avx512:
-      return pair_pass_avx512<kClampAttraction, kCount>(law, hot, pi, pj, at, begin, end, out);
+      return pair_pass_avx512<kClampAttraction, kCount>(law, hot, pi, pj, at, radii, begin, end, out);
     case Kernels::avx2:
-      return pair_pass_avx<kClampAttraction, kCount>(law, hot, pi, pj, at, begin, end, out);
+      return pair_pass_avx<kClampAttraction, kCount>(law, hot, pi, pj, at, radii, begin, end, out);
     case Kernels::scalar:
-      return pair_pass<kClampAttraction, kCount>(law, hot, pi, pj, at, begin, end, out);
+      return pair_pass<kClampAttraction, kCount>(law, hot, pi, pj, at, radii, begin, end, out);
   }
 }
 

@@ -17,8 +17,8 @@ namespace shearcell::stages::lanes {
 // Two adjacent fields of disks d .. d+3 (`first` and the one after it), a register each.
 SHEARCELL_AVX inline void load_pairs(const HotDisk* hot, std::size_t d, double HotDisk::*first,
                                      __m256d& a, __m256d& b) {
-  const __m128d r0 = _mm_load_pd(&(hot[d].*first)), r1 = _mm_load_pd(&(hot[d + 1].*first));
-  const __m128d r2 = _mm_load_pd(&(hot[d + 2].*first)), r3 = _mm_load_pd(&(hot[d + 3].*first));
+  const __m128d r0 = _mm_loadu_pd(&(hot[d].*first)), r1 = _mm_loadu_pd(&(hot[d + 1].*first));
+  const __m128d r2 = _mm_loadu_pd(&(hot[d + 2].*first)), r3 = _mm_loadu_pd(&(hot[d + 3].*first));
   const __m256d lo = _mm256_insertf128_pd(_mm256_castpd128_pd256(r0), r2, 1);  // a0 b0 a2 b2
   const __m256d hi = _mm256_insertf128_pd(_mm256_castpd128_pd256(r1), r3, 1);  // a1 b1 a3 b3
   a = _mm256_unpacklo_pd(lo, hi);  // a0 a1 a2 a3

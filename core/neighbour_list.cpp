@@ -1,6 +1,7 @@
 #include "neighbour_list.hpp"
 
 #include <algorithm>
+#include <cstring>
 
 #include "sum_table.hpp"
 #include <cmath>
@@ -30,6 +31,23 @@ void NeighbourList::begin_build(const DiskProperties& props, const DiskState& di
   anchor_x_ = disks.x;
   anchor_y_ = disks.y;
   ++rebuilds_;
+  // The radii by class when few (first seen first: the order changes no value).
+  radius_ = props.radius_m;
+  radius_table_.clear();
+  radius_class_.resize(radius_.size());
+  for (std::size_t d = 0; d < radius_.size(); ++d) {
+    const double r = radius_[d];
+    std::size_t c = 0;
+    while (c < radius_table_.size() && std::memcmp(&radius_table_[c], &r, sizeof r) != 0) ++c;
+    if (c == radius_table_.size()) {
+      if (c == PairRadii::kClasses) {
+        radius_table_.clear();
+        break;
+      }
+      radius_table_.push_back(r);
+    }
+    radius_class_[d] = static_cast<std::uint8_t>(c);
+  }
   part_i_.resize(parts);
   part_j_.resize(parts);
   part_touch_.resize(parts);
@@ -184,6 +202,7 @@ void NeighbourList::finish_build() {
   slot.resize(np);
   pair_i_.resize(np);
   pair_j_.resize(np);
+  pair_class_.resize(radius_table_.empty() ? 0 : np);
   for (std::size_t b = 0; b < np; b += kBlock) {
     const std::size_t e = std::min(b + kBlock, np);
     std::size_t at = b;
@@ -193,6 +212,8 @@ void NeighbourList::finish_build() {
           slot[p] = static_cast<std::uint32_t>(at);
           pair_i_[at] = si[p];
           pair_j_[at] = sj[p];
+          if (!radius_table_.empty())
+            pair_class_[at] = static_cast<std::uint8_t>(radius_class_[si[p]] | radius_class_[sj[p]] << 4);
           ++at;
         }
   }
@@ -260,6 +281,8 @@ std::size_t NeighbourList::sum_table_size() const {
 void NeighbourList::sort_blocks(std::uint8_t* live, std::size_t begin, std::size_t end) {
   constexpr std::size_t kBlock = kPairBlock;
   std::uint32_t pi[kBlock], pj[kBlock], at[2 * kBlock];
+  std::uint8_t cls[kBlock];
+  const bool classes = !pair_class_.empty();
   for (std::size_t b = (begin + kBlock - 1) / kBlock * kBlock; b + kBlock <= end; b += kBlock) {
     std::size_t q = b;
     while (q < b + kBlock && live[q] != 0) ++q;
@@ -273,6 +296,7 @@ void NeighbourList::sort_blocks(std::uint8_t* live, std::size_t begin, std::size
           pj[n] = pair_j_[p];
           at[2 * n] = sum_at_[2 * p];
           at[2 * n + 1] = sum_at_[2 * p + 1];
+          if (classes) cls[n] = pair_class_[p];
           ++n;
         }
       if (pass == 1) live_count = n;
@@ -280,6 +304,7 @@ void NeighbourList::sort_blocks(std::uint8_t* live, std::size_t begin, std::size
     std::copy(pi, pi + kBlock, pair_i_.begin() + static_cast<std::ptrdiff_t>(b));
     std::copy(pj, pj + kBlock, pair_j_.begin() + static_cast<std::ptrdiff_t>(b));
     std::copy(at, at + 2 * kBlock, sum_at_.begin() + static_cast<std::ptrdiff_t>(2 * b));
+    if (classes) std::copy(cls, cls + kBlock, pair_class_.begin() + static_cast<std::ptrdiff_t>(b));
     std::fill(live + b, live + b + live_count, std::uint8_t{1});
     std::fill(live + b + live_count, live + b + kBlock, std::uint8_t{0});
   }

@@ -25,15 +25,15 @@ struct Lanes {
 SHEARCELL_AVX inline void load_field_pair(const double* d0, const double* d1, const double* d2,
                                           const double* d3, std::size_t field, __m256d& a,
                                           __m256d& b) {
-  const __m256d r02 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_load_pd(d0 + field)),
-                                           _mm_load_pd(d2 + field), 1);  // a0 b0 a2 b2
-  const __m256d r13 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_load_pd(d1 + field)),
-                                           _mm_load_pd(d3 + field), 1);  // a1 b1 a3 b3
+  const __m256d r02 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(d0 + field)),
+                                           _mm_loadu_pd(d2 + field), 1);  // a0 b0 a2 b2
+  const __m256d r13 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(d1 + field)),
+                                           _mm_loadu_pd(d3 + field), 1);  // a1 b1 a3 b3
   a = _mm256_unpacklo_pd(r02, r13);
   b = _mm256_unpackhi_pd(r02, r13);
 }
 
-// Fields of four disks, one lane each.
+// Fields of four disks, one lane each (the radius apart: radii4).
 SHEARCELL_AVX inline Lanes load4(const HotDisk* hot, const std::uint32_t* ids) {
   const double* d0 = &hot[ids[0]].x;
   const double* d1 = &hot[ids[1]].x;
@@ -42,8 +42,18 @@ SHEARCELL_AVX inline Lanes load4(const HotDisk* hot, const std::uint32_t* ids) {
   Lanes l;
   load_field_pair(d0, d1, d2, d3, 0, l.x, l.y);
   load_field_pair(d0, d1, d2, d3, 2, l.vx, l.vy);
-  load_field_pair(d0, d1, d2, d3, 4, l.spin, l.radius);
+  __m256d vy_again;
+  load_field_pair(d0, d1, d2, d3, 3, vy_again, l.spin);  // (vy, spin): the line's last 16 bytes
   return l;
+}
+
+// The radii of pairs p .. p+3's i into a, their j's into b (PairRadii).
+SHEARCELL_AVX inline void radii4(const PairRadii& radii, const std::uint32_t* pi,
+                                 const std::uint32_t* pj, std::size_t p, Lanes& a, Lanes& b) {
+  a.radius = _mm256_setr_pd(radii.of_i(p, pi[p]), radii.of_i(p + 1, pi[p + 1]),
+                            radii.of_i(p + 2, pi[p + 2]), radii.of_i(p + 3, pi[p + 3]));
+  b.radius = _mm256_setr_pd(radii.of_j(p, pj[p]), radii.of_j(p + 1, pj[p + 1]),
+                            radii.of_j(p + 2, pj[p + 2]), radii.of_j(p + 3, pj[p + 3]));
 }
 
 // Lane q's (fx, fy) and torque to table + at[2 q]: the pair (fx, fy) in one store.
@@ -66,8 +76,8 @@ SHEARCELL_AVX inline void store_lanes(double* __restrict table, const std::uint3
 template <bool kClampAttraction, bool kCount>
 SHEARCELL_AVX void pass(const ContactLaw& law, const HotDisk* __restrict hot,
                         const std::uint32_t* __restrict pi, const std::uint32_t* __restrict pj,
-                        const std::uint32_t* __restrict at, std::size_t begin, std::size_t end,
-                        SumTerms out) {
+                        const std::uint32_t* __restrict at, PairRadii radii, std::size_t begin,
+                        std::size_t end, SumTerms out) {
   double* __restrict table = out.value;
   const __m256d k = _mm256_set1_pd(law.k_n_N_m), gn = _mm256_set1_pd(law.gamma_n_kg_s);
   const __m256d neg_gt = _mm256_set1_pd(-law.gamma_t_kg_s), mu = _mm256_set1_pd(law.mu);
@@ -76,7 +86,8 @@ SHEARCELL_AVX void pass(const ContactLaw& law, const HotDisk* __restrict hot,
   std::size_t p = begin;
   for (; p + 4 <= end; p += 4) {
     if constexpr (kCount) prefetch_positions<4>(out, at, p, end);
-    const Lanes a = load4(hot, pi + p), b = load4(hot, pj + p);
+    Lanes a = load4(hot, pi + p), b = load4(hot, pj + p);
+    radii4(radii, pi, pj, p, a, b);
     const __m256d dx = _mm256_sub_pd(a.x, b.x), dy = _mm256_sub_pd(a.y, b.y);
     const __m256d reach = _mm256_add_pd(a.radius, b.radius);
     const __m256d dist2 = _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
@@ -129,7 +140,7 @@ SHEARCELL_AVX void pass(const ContactLaw& law, const HotDisk* __restrict hot,
     store_lanes(table, at + 2 * p, fx, fy, ti);
     store_lanes(table, at + 2 * p + 1, _mm256_xor_pd(fx, sign), _mm256_xor_pd(fy, sign), tj);
   }
-  pair_pass<kClampAttraction, kCount>(law, hot, pi, pj, at, p, end, out);  // the last 0-3 pairs
+  pair_pass<kClampAttraction, kCount>(law, hot, pi, pj, at, radii, p, end, out);  // the last 0-3 pairs
 }
 
 }  // namespace
@@ -153,9 +164,9 @@ void limit_kernels(Kernels widest) { widest_allowed = widest; }
 
 template <bool kClampAttraction, bool kCount>
 void pair_pass_avx(const ContactLaw& law, const HotDisk* hot, const std::uint32_t* pi,
-                   const std::uint32_t* pj, const std::uint32_t* at, std::size_t begin,
-                   std::size_t end, SumTerms out) {
-  pass<kClampAttraction, kCount>(law, hot, pi, pj, at, begin, end, out);
+                   const std::uint32_t* pj, const std::uint32_t* at, PairRadii radii,
+                   std::size_t begin, std::size_t end, SumTerms out) {
+  pass<kClampAttraction, kCount>(law, hot, pi, pj, at, radii, begin, end, out);
 }
 
 SHEARCELL_PAIR_PASS_INSTANCES(pair_pass_avx)

@@ -28,10 +28,10 @@ struct Lanes {
 
 // The 16 bytes at `field` of disks first, first + 2, first + 4, first + 6.
 SHEARCELL_AVX512 inline __m512d halves(const double* const* d, int first, std::size_t field) {
-  __m512d r = _mm512_castpd128_pd512(_mm_load_pd(d[first] + field));
-  r = _mm512_insertf64x2(r, _mm_load_pd(d[first + 2] + field), 1);
-  r = _mm512_insertf64x2(r, _mm_load_pd(d[first + 4] + field), 2);
-  return _mm512_insertf64x2(r, _mm_load_pd(d[first + 6] + field), 3);
+  __m512d r = _mm512_castpd128_pd512(_mm_loadu_pd(d[first] + field));
+  r = _mm512_insertf64x2(r, _mm_loadu_pd(d[first + 2] + field), 1);
+  r = _mm512_insertf64x2(r, _mm_loadu_pd(d[first + 4] + field), 2);
+  return _mm512_insertf64x2(r, _mm_loadu_pd(d[first + 6] + field), 3);
 }
 
 // Two adjacent fields (a, b) of eight disks, one lane each: the disks' 16-byte halves in
@@ -44,14 +44,48 @@ SHEARCELL_AVX512 inline void load_field_pair(const double* const* d, std::size_t
   b = _mm512_unpackhi_pd(even, odd);
 }
 
+// Fields of eight disks, one lane each (the radius apart: radii8).
 SHEARCELL_AVX512 inline Lanes load8(const HotDisk* hot, const std::uint32_t* ids) {
   const double* d[8];
   for (int q = 0; q < 8; ++q) d[q] = &hot[ids[q]].x;
   Lanes l;
   load_field_pair(d, 0, l.x, l.y);
   load_field_pair(d, 2, l.vx, l.vy);
-  load_field_pair(d, 4, l.spin, l.radius);
+  __m512d vy_again;
+  load_field_pair(d, 3, vy_again, l.spin);  // (vy, spin): the line's last 16 bytes
   return l;
+}
+
+// The radii of pairs p .. p+7's i into a, their j's into b (PairRadii): by class, the
+// sixteen radii in two registers and one two-source permute per side; else by slot.
+struct RadiusTable {
+  __m512d lo, hi;
+};
+SHEARCELL_AVX512 inline RadiusTable radius_table(const PairRadii& radii) {
+  alignas(64) double t[PairRadii::kClasses] = {};
+  if (radii.pair_class != nullptr)
+    for (std::size_t c = 0; c < PairRadii::kClasses; ++c) t[c] = radii.table[c];
+  return {_mm512_load_pd(t), _mm512_load_pd(t + 8)};
+}
+SHEARCELL_AVX512 inline void radii8(const PairRadii& radii, const RadiusTable& table,
+                                    const std::uint32_t* pi, const std::uint32_t* pj,
+                                    std::size_t p, Lanes& a, Lanes& b) {
+  if (radii.pair_class != nullptr) {
+    std::uint64_t bytes;
+    std::memcpy(&bytes, radii.pair_class + p, sizeof bytes);
+    const __m512i c = _mm512_cvtepu8_epi64(_mm_cvtsi64_si128(static_cast<long long>(bytes)));
+    const __m512i ci = _mm512_and_si512(c, _mm512_set1_epi64(15)), cj = _mm512_srli_epi64(c, 4);
+    a.radius = _mm512_permutex2var_pd(table.lo, ci, table.hi);
+    b.radius = _mm512_permutex2var_pd(table.lo, cj, table.hi);
+  } else {
+    alignas(64) double ri[8], rj[8];
+    for (std::size_t q = 0; q < 8; ++q) {
+      ri[q] = radii.slot[pi[p + q]];
+      rj[q] = radii.slot[pj[p + q]];
+    }
+    a.radius = _mm512_load_pd(ri);
+    b.radius = _mm512_load_pd(rj);
+  }
 }
 
 // 128-bit part K of v.
@@ -91,8 +125,9 @@ SHEARCELL_AVX512 inline void store_lanes(double* __restrict table, const std::ui
 template <bool kClampAttraction, bool kCount>
 SHEARCELL_AVX512 void pass(const ContactLaw& law, const HotDisk* __restrict hot,
                            const std::uint32_t* __restrict pi, const std::uint32_t* __restrict pj,
-                           const std::uint32_t* __restrict at, std::size_t begin, std::size_t end,
-                           SumTerms out) {
+                           const std::uint32_t* __restrict at, PairRadii radii, std::size_t begin,
+                           std::size_t end, SumTerms out) {
+  const RadiusTable radius_lanes = radius_table(radii);
   double* __restrict table = out.value;
   const __m512d k = _mm512_set1_pd(law.k_n_N_m), gn = _mm512_set1_pd(law.gamma_n_kg_s);
   const __m512d neg_gt = _mm512_set1_pd(-law.gamma_t_kg_s), mu = _mm512_set1_pd(law.mu);
@@ -101,7 +136,8 @@ SHEARCELL_AVX512 void pass(const ContactLaw& law, const HotDisk* __restrict hot,
   std::size_t p = begin;
   for (; p + 8 <= end; p += 8) {
     if constexpr (kCount) prefetch_positions<8>(out, at, p, end);
-    const Lanes a = load8(hot, pi + p), b = load8(hot, pj + p);
+    Lanes a = load8(hot, pi + p), b = load8(hot, pj + p);
+    radii8(radii, radius_lanes, pi, pj, p, a, b);
     const __m512d dx = _mm512_sub_pd(a.x, b.x), dy = _mm512_sub_pd(a.y, b.y);
     const __m512d reach = _mm512_add_pd(a.radius, b.radius);
     const __m512d dist2 = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
@@ -153,16 +189,16 @@ SHEARCELL_AVX512 void pass(const ContactLaw& law, const HotDisk* __restrict hot,
     store_lanes(table, at + 2 * p, fx, fy, ti);
     store_lanes(table, at + 2 * p + 1, _mm512_xor_pd(fx, sign), _mm512_xor_pd(fy, sign), tj);
   }
-  pair_pass_avx<kClampAttraction, kCount>(law, hot, pi, pj, at, p, end, out);  // the last 0-7 pairs
+  pair_pass_avx<kClampAttraction, kCount>(law, hot, pi, pj, at, radii, p, end, out);  // the last 0-7 pairs
 }
 
 }  // namespace
 
 template <bool kClampAttraction, bool kCount>
 void pair_pass_avx512(const ContactLaw& law, const HotDisk* hot, const std::uint32_t* pi,
-                      const std::uint32_t* pj, const std::uint32_t* at, std::size_t begin,
-                      std::size_t end, SumTerms out) {
-  pass<kClampAttraction, kCount>(law, hot, pi, pj, at, begin, end, out);
+                      const std::uint32_t* pj, const std::uint32_t* at, PairRadii radii,
+                      std::size_t begin, std::size_t end, SumTerms out) {
+  pass<kClampAttraction, kCount>(law, hot, pi, pj, at, radii, begin, end, out);
 }
 
 SHEARCELL_PAIR_PASS_INSTANCES(pair_pass_avx512)

@@ -90,7 +90,7 @@ Simulation::Simulation(Model model, DiskProperties props, WallGeometry walls, St
   const DiskState& s = state_.disks;
   hot_.resize(n);
   for (std::size_t d = 0; d < n; ++d)
-    hot_[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d], slot_props_.radius_m[d]};
+    hot_[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d]};
   // The slots in space from the start, as after a rebuild: a state restored from a
   // checkpoint (by id) would otherwise be stepped with its neighbours scattered in memory
   // until its first rebuild (at 300k, a hundred steps or more). gear5 keeps id order.
@@ -256,7 +256,7 @@ bool Simulation::move_wall_disks(std::uint64_t next_step) {
   const auto refresh = [&](const std::vector<std::uint32_t>& ids) {
     bool moved = false;
     for (const std::uint32_t d : ids) {
-      hot_[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d], slot_props_.radius_m[d]};
+      hot_[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d]};
       moved |= list_.moved_far(d, s.x[d], s.y[d]);
     }
     return moved;

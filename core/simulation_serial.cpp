@@ -79,13 +79,13 @@ void Simulation::step_gear() {
       r[1] = r[1] + 4.0 * r[2] + 10.0 * r[3];
       r[2] = r[2] + 5.0 * r[3];
     }
-    hot_[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d], slot_props_.radius_m[d]};
+    hot_[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d]};
     stale |= list_.moved_far(d, s.x[d], s.y[d]);
   }
   move_walls();
   for (const auto* ids : {&walls_.wheel_ids, &walls_.ring_ids})
     for (const std::uint32_t d : *ids) {
-      hot_[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d], slot_props_.radius_m[d]};
+      hot_[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d]};
       stale |= list_.moved_far(d, s.x[d], s.y[d]);
     }
   if (stale) {

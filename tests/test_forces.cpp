@@ -197,6 +197,33 @@ TEST_CASE("the fast step rebuilds the list at the steps a test of every disk at 
   omp_set_num_threads(2);
 }
 
+TEST_CASE("the pair pass takes the radii by class, or by slot when there are more than 16: "
+          "the reference loop's bits either way, on every kernel set",
+          "[forces]") {
+  // The random cluster as it is (two radii) and with 40 radii (masses as d^2): stepped
+  // with the fast kernel and with the reference loop, through rebuilds.
+  std::vector<DiskRecord> many = random_cluster();
+  for (std::size_t k = 0; k < many.size(); ++k) {
+    many[k].diameter = 7.0e-3 + 5e-5 * static_cast<double>(k % 40);
+    many[k].mass = 0.275e-3 * std::pow(many[k].diameter / 7.42e-3, 2);
+  }
+  for (const bool by_class : {true, false}) {
+    const std::vector<DiskRecord> disks = by_class ? random_cluster() : many;
+    Simulation ref = build_particles(disks, cluster_model());
+    ref.use_reference_forces(true);
+    ref.advance(2000);
+    each_kernel_set_on_1_and_3_threads([&](Kernels set, int threads) {
+      INFO((by_class ? "2 radii" : "40 radii") << ", kernel set " << static_cast<int>(set) << ", "
+                                                << threads << " threads");
+      Simulation fast = build_particles(disks, cluster_model());
+      CHECK((fast.neighbours().radii().pair_class != nullptr) == by_class);
+      fast.advance(2000);
+      CHECK(fast.neighbours().rebuilds() > 1);
+      CHECK(state_hash(fast.state(), fast.properties()) == state_hash(ref.state(), ref.properties()));
+    });
+  }
+}
+
 TEST_CASE("the kernels of every processor give the same bits: scalar, AVX2, AVX-512",
           "[forces]") {
   // The Couette cell and the particles scene (fixed disks among free ones): every stage of
