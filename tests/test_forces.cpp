@@ -217,6 +217,17 @@ TEST_CASE("the pair pass takes the radii by class, or by slot when there are mor
                                                 << threads << " threads");
       Simulation fast = build_particles(disks, cluster_model());
       CHECK((fast.neighbours().radii().pair_class != nullptr) == by_class);
+      // One step's forces first: a wrong radius fails here, before the cluster blows up.
+      DiskState kernel = fast.state().disks, loop = kernel;
+      NeighbourList list(cluster_model().skin_m);
+      list.build(fast.properties(), kernel);
+      CHECK((list.radii().pair_class != nullptr) == by_class);
+      fast_forces(cluster_model(), fast.properties(), list, kernel);
+      reference_forces(cluster_model(), fast.properties(), loop);
+      REQUIRE(contact_stats(fast.properties(), kernel, fast.listed_pairs()).contacts > 0);
+      REQUIRE(same_bits(kernel.fx, loop.fx));
+      REQUIRE(same_bits(kernel.fy, loop.fy));
+      REQUIRE(same_bits(kernel.torque, loop.torque));
       fast.advance(2000);
       CHECK(fast.neighbours().rebuilds() > 1);
       CHECK(state_hash(fast.state(), fast.properties()) == state_hash(ref.state(), ref.properties()));
