@@ -197,8 +197,8 @@ TEST_CASE("the fast step rebuilds the list at the steps a test of every disk at 
   omp_set_num_threads(2);
 }
 
-TEST_CASE("the pair pass takes the radii by class, or by slot when there are more than 16: "
-          "the reference loop's bits either way, on every kernel set",
+TEST_CASE("the pair pass takes the radii by class, or by slot beyond 16 radii, with the "
+          "reference loop's bits on every kernel set",
           "[forces]") {
   // The random cluster as it is (two radii) and with 40 radii (masses as d^2): stepped
   // with the fast kernel and with the reference loop, through rebuilds.
