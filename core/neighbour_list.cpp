@@ -31,17 +31,20 @@ void NeighbourList::begin_build(const DiskProperties& props, const DiskState& di
   anchor_x_ = disks.x;
   anchor_y_ = disks.y;
   ++rebuilds_;
-  // The radii by class when few (first seen first: the order changes no value).
-  radius_ = props.radius_m;
+  // The radii by class when few (first seen first: the order changes no value); else a
+  // copy by slot.
+  const DiskDoubles& radius = props.radius_m;
   radius_table_.clear();
-  radius_class_.resize(radius_.size());
-  for (std::size_t d = 0; d < radius_.size(); ++d) {
-    const double r = radius_[d];
+  radius_class_.resize(radius.size());
+  radius_.clear();
+  for (std::size_t d = 0; d < radius.size(); ++d) {
+    const double r = radius[d];
     std::size_t c = 0;
     while (c < radius_table_.size() && std::memcmp(&radius_table_[c], &r, sizeof r) != 0) ++c;
     if (c == radius_table_.size()) {
       if (c == PairRadii::kClasses) {
         radius_table_.clear();
+        radius_ = radius;
         break;
       }
       radius_table_.push_back(r);

@@ -19,7 +19,7 @@
 namespace shearcell {
 
 // Where the pair pass finds its disks' radii, which the hot lines do not carry: when the
-// slots take at most kRadiusClasses distinct radii, pair p's i has radius
+// slots take at most kClasses distinct radii, pair p's i has radius
 // table[pair_class[p] & 15] and its j table[pair_class[p] >> 4] (the same doubles as the
 // slots'); otherwise pair_class is null and the radii are read by slot.
 struct PairRadii {
@@ -96,12 +96,12 @@ class NeighbourList {
   // must not, picks by ids.
   static constexpr std::size_t kPairBlock = 64;
   const std::vector<std::uint32_t>& pair_i() const { return pair_i_; }
+  const std::vector<std::uint32_t>& pair_j() const { return pair_j_; }
   // The pairs' radii (PairRadii), as the last build found them.
   PairRadii radii() const {
     return {radius_.data(), radius_table_.empty() ? nullptr : pair_class_.data(),
             radius_table_.data()};
   }
-  const std::vector<std::uint32_t>& pair_j() const { return pair_j_; }
   // The first pair, in the build's order, whose first free slot is `slot` or later: pairs
   // [pairs_from(a), pairs_from(b)) are those of the free disks in slots [a, b), give or
   // take the pairs that sort_blocks moved within a block.
@@ -136,7 +136,7 @@ class NeighbourList {
   const std::uint32_t* id_ = nullptr;  // of the build in progress
   DiskDoubles anchor_x_, anchor_y_;
   std::vector<std::uint32_t> pair_i_, pair_j_;
-  DiskDoubles radius_;                      // by slot, as built
+  DiskDoubles radius_;                      // by slot, as built, when not by class
   std::vector<double> radius_table_;        // the distinct radii, or empty: too many
   std::vector<std::uint8_t> radius_class_;  // by slot: into radius_table_
   std::vector<std::uint8_t> pair_class_;    // per pair: i's class | j's class << 4
