@@ -21,6 +21,7 @@ add_library(shearcell_core
   ring_profiles.cpp
   simulation.cpp
   simulation_serial.cpp
+  simulation_paired.cpp
   stage_timing.cpp
   state_hash.cpp
   walls.cpp

@@ -6,6 +6,7 @@
 // forces see; the radii by class, neighbour_list.hpp) and writes each listed pair's terms into the sum
 // table (sum_table.hpp), where the gather adds each disk's terms in ascending partner id.
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <vector>
@@ -98,6 +99,7 @@ inline void pair_pass(const ContactLaw& law, const HotDisk* __restrict hot,
     if (contact_force<kClampAttraction>(law, {a.x, a.y, a.vx, a.vy, a.spin, radii.of_i(p, pi[p])},
                                         {b.x, b.y, b.vx, b.vy, b.spin, radii.of_j(p, pj[p])}, f)) {
       store_terms(out.value, at, p, f.fx, f.fy, f.torque_i, f.torque_j);
+      if (out.deepest != nullptr) *out.deepest = std::max(*out.deepest, f.overlap_m);
       if (kCount && !out.live[p]) count_live(out, pi[p], pj[p], 0, 1);
       out.live[p] = 1;
     } else {

@@ -83,6 +83,7 @@ SHEARCELL_AVX void pass(const ContactLaw& law, const HotDisk* __restrict hot,
   const __m256d neg_gt = _mm256_set1_pd(-law.gamma_t_kg_s), mu = _mm256_set1_pd(law.mu);
   const __m256d half = _mm256_set1_pd(0.5), one = _mm256_set1_pd(1.0), zero = _mm256_setzero_pd();
   const __m256d sign = _mm256_set1_pd(-0.0);
+  __m256d deepest = zero;  // the largest overlap of the touching lanes (out.deepest)
   std::size_t p = begin;
   for (; p + 4 <= end; p += 4) {
     if constexpr (kCount) prefetch_positions<4>(out, at, p, end);
@@ -109,6 +110,7 @@ SHEARCELL_AVX void pass(const ContactLaw& law, const HotDisk* __restrict hot,
     const __m256d inv = _mm256_div_pd(one, dist);
     const __m256d nx = _mm256_mul_pd(dx, inv), ny = _mm256_mul_pd(dy, inv);
     const __m256d overlap = _mm256_sub_pd(reach, dist);
+    deepest = _mm256_max_pd(_mm256_and_pd(overlap, touch), deepest);  // +0.0 where apart
     const __m256d dvx = _mm256_sub_pd(a.vx, b.vx), dvy = _mm256_sub_pd(a.vy, b.vy);
     const __m256d rate =
         _mm256_xor_pd(_mm256_add_pd(_mm256_mul_pd(dvx, nx), _mm256_mul_pd(dvy, ny)), sign);
@@ -139,6 +141,11 @@ SHEARCELL_AVX void pass(const ContactLaw& law, const HotDisk* __restrict hot,
     // (store_terms' values: -f is the sign flipped, as the xor does).
     store_lanes(table, at + 2 * p, fx, fy, ti);
     store_lanes(table, at + 2 * p + 1, _mm256_xor_pd(fx, sign), _mm256_xor_pd(fy, sign), tj);
+  }
+  if (out.deepest != nullptr) {
+    alignas(32) double lane[4];
+    _mm256_store_pd(lane, deepest);
+    for (const double d : lane) *out.deepest = std::max(*out.deepest, d);
   }
   pair_pass<kClampAttraction, kCount>(law, hot, pi, pj, at, radii, p, end, out);  // the last 0-3 pairs
 }

@@ -13,6 +13,7 @@
 #endif
 #include <immintrin.h>
 
+#include <algorithm>
 #include <cstring>
 
 #include "force_kernel.hpp"
@@ -133,6 +134,7 @@ SHEARCELL_AVX512 void pass(const ContactLaw& law, const HotDisk* __restrict hot,
   const __m512d neg_gt = _mm512_set1_pd(-law.gamma_t_kg_s), mu = _mm512_set1_pd(law.mu);
   const __m512d half = _mm512_set1_pd(0.5), one = _mm512_set1_pd(1.0), zero = _mm512_setzero_pd();
   const __m512d sign = _mm512_set1_pd(-0.0);
+  __m512d deepest = zero;  // the largest overlap of the touching lanes (out.deepest)
   std::size_t p = begin;
   for (; p + 8 <= end; p += 8) {
     if constexpr (kCount) prefetch_positions<8>(out, at, p, end);
@@ -158,6 +160,7 @@ SHEARCELL_AVX512 void pass(const ContactLaw& law, const HotDisk* __restrict hot,
     const __m512d inv = _mm512_div_pd(one, dist);
     const __m512d nx = _mm512_mul_pd(dx, inv), ny = _mm512_mul_pd(dy, inv);
     const __m512d overlap = _mm512_sub_pd(reach, dist);
+    deepest = _mm512_mask_max_pd(deepest, touch, overlap, deepest);
     const __m512d dvx = _mm512_sub_pd(a.vx, b.vx), dvy = _mm512_sub_pd(a.vy, b.vy);
     const __m512d rate =
         _mm512_xor_pd(_mm512_add_pd(_mm512_mul_pd(dvx, nx), _mm512_mul_pd(dvy, ny)), sign);
@@ -189,6 +192,7 @@ SHEARCELL_AVX512 void pass(const ContactLaw& law, const HotDisk* __restrict hot,
     store_lanes(table, at + 2 * p, fx, fy, ti);
     store_lanes(table, at + 2 * p + 1, _mm512_xor_pd(fx, sign), _mm512_xor_pd(fy, sign), tj);
   }
+  if (out.deepest != nullptr) *out.deepest = std::max(*out.deepest, _mm512_reduce_max_pd(deepest));
   pair_pass_avx<kClampAttraction, kCount>(law, hot, pi, pj, at, radii, p, end, out);  // the last 0-7 pairs
 }
 

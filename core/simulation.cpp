@@ -97,6 +97,7 @@ Simulation::Simulation(Model model, DiskProperties props, WallGeometry walls, St
   if (model_.integrator != Integrator::gear5) renumber_in_space();
   list_.build(slot_props_, state_.disks, order_.id.data());
   reset_sums();
+  note_partners();
 }
 
 const State& Simulation::state() const {
@@ -149,6 +150,7 @@ void Simulation::restore_id_order() {
                                             order_.slot.begin() + static_cast<std::ptrdiff_t>(renumbered_)));
   list_.build(slot_props_, state_.disks, order_.id.data());
   reset_sums();
+  note_partners();
 }
 
 // A table for the list just built: +0.0 in the rows' unused lanes, which no pair writes.
@@ -190,6 +192,7 @@ void Simulation::plan_sweep(std::size_t threads) {
   if (sweep_.active() && sweep_.slot_cut() == cut) return;
   if (sweep_.plan(list_, cut, sweep_chunk)) {
     sums_.reset(sweep_.table_size(), list_.pair_count(), 0);
+    sums_b_.reset(sweep_.pairs_steps() ? sweep_.table_size() : 0, 0, 0);
   } else {
     sweep_.unplan(list_);
     reset_sums();
@@ -303,18 +306,29 @@ double Simulation::finish_runs(const SweepPlan::Run* from, const SweepPlan::Run*
   }
   return fastest2;
 }
+template double Simulation::finish_runs<false, false>(const SweepPlan::Run*, const SweepPlan::Run*, bool,
+                                                      const stages::DiskArrays&, const stages::FinishInputs&);
+template double Simulation::finish_runs<false, true>(const SweepPlan::Run*, const SweepPlan::Run*, bool,
+                                                     const stages::DiskArrays&, const stages::FinishInputs&);
+template double Simulation::finish_runs<true, false>(const SweepPlan::Run*, const SweepPlan::Run*, bool,
+                                                     const stages::DiskArrays&, const stages::FinishInputs&);
+template double Simulation::finish_runs<true, true>(const SweepPlan::Run*, const SweepPlan::Run*, bool,
+                                                    const stages::DiskArrays&, const stages::FinishInputs&);
 
 // Thread tid's sweep (sweep_plan.hpp): its pairs a chunk at a time, each chunk followed by
-// the one pass of the groups whose last pair was in it.
+// the one pass of the groups whose last pair was in it; deepest (or null): raised to the
+// deepest overlap.
 template <bool kClampAttraction, bool kBottomFriction, bool kPredict>
 double Simulation::sweep_pairs(std::size_t tid, bool last, const stages::DiskArrays& arrays,
-                               const stages::FinishInputs& in) {
+                               const stages::FinishInputs& in, double* deepest) {
   double fastest2 = 0.0;
   const std::size_t begin = sweep_.pair_begin(tid), end = sweep_.pair_end(tid);
+  SumTerms terms = sums_.terms(tid);
+  terms.deepest = deepest;
   for (std::size_t c = sweep_.first_chunk(tid); c < sweep_.last_chunk(tid); ++c) {
     const std::size_t p0 = std::max(begin, c * sweep_.chunk());
     const std::size_t p1 = std::min(end, (c + 1) * sweep_.chunk());
-    pair_pass_best<kClampAttraction>(model_.contact, hot_.data(), list_, p0, p1, sums_.terms(tid));
+    pair_pass_best<kClampAttraction>(model_.contact, hot_.data(), list_, p0, p1, terms);
     fastest2 = std::max(fastest2, finish_runs<kBottomFriction, kPredict>(
                                       sweep_.runs(tid, c), sweep_.runs_end(tid, c), last, arrays, in));
   }
@@ -351,7 +365,13 @@ void Simulation::run_fast(std::uint64_t steps) {
         unsweep();
       else
         plan_sweep(threads);
+      if (threads == 1 && step_pairs())
+        start_bound();
+      else
+        bound_.forget();
     }  // implicit barrier
+    // One thread bounds each step's drift (step_bound.hpp), so that a sweep may take two.
+    const bool bounded = threads == 1 && step_pairs();
     // Disk ranges by the threads' shares of the free disks (the wall disks at the end are
     // placed by the wall stage, not drifted or gathered), each starting at a multiple of
     // kRangeAlign; taken again after a rebuild renumbered them or the shares changed.
@@ -435,6 +455,7 @@ void Simulation::run_fast(std::uint64_t steps) {
 #pragma omp single
         {
           list_.finish_build();
+          note_partners();
           sweep_.forget();  // the list's own layout again
           if (wants_sweep(one_pass, threads))
             plan_sweep(threads);
@@ -451,7 +472,33 @@ void Simulation::run_fast(std::uint64_t steps) {
                                       classes_.usable() ? &classes_ : nullptr, model_.bottom, dt};
         const bool last = k + 1 == steps;
         busy_from = now_us();
-        fastest2 = sweep_pairs<kClampAttraction, kBottomFriction, kPredict>(tid, last, arrays, in);
+        if (bounded) bound_.begin_step(std::sqrt(all_fastest2));
+        if (bounded && !last && sweep_.pairs_steps() && (first + k + 1) % kRebalanceEvery != 0 &&
+            travel + bound_.drift() <= kMeasureAt * half_skin && stage_second_walls(first + k + 2)) {
+          // Steps k and k + 1 in one sweep (simulation_paired.cpp): no disk can have moved
+          // half the skin by the end of step k, so step k + 1 needs no rebuild.
+          const stages::FinishInputs in_b{sums_b_.values(), sweep_.rows(), sums_b_.counts(), in.kind,
+                                          in.mass, in.classes, in.bottom, dt};
+          PairedSweep two;
+          const bool last_b = k + 2 == steps;
+          sweep_two<kClampAttraction, kBottomFriction, kPredict>(last_b, arrays, in, in_b, two);
+          bound_.end_step(two.deepest_a);
+          bound_.begin_step(std::sqrt(two.fastest_a));
+          bound_.end_step(two.deepest_b);
+          travel += dt * std::sqrt(two.fastest_a);
+          if ((first + k) % kSortPairsEvery == 0 || (first + k + 1) % kSortPairsEvery == 0)
+            list_.sort_blocks(sums_.terms(tid).live, sweep_.pair_begin(tid), sweep_.pair_end(tid));
+          paired_ += 2;
+          ++k;
+          fastest2 = two.fastest_b;
+          if (last_b) break;
+          moved = walls && move_wall_disks(first + k + 2);
+          continue;
+        }
+        double deepest = 0.0;
+        fastest2 = sweep_pairs<kClampAttraction, kBottomFriction, kPredict>(tid, last, arrays, in,
+                                                                           bounded ? &deepest : nullptr);
+        if (bounded) bound_.end_step(deepest);
         if ((first + k) % kSortPairsEvery == 0)
           list_.sort_blocks(sums_.terms(tid).live, sweep_.pair_begin(tid), sweep_.pair_end(tid));
         shares_.add_busy(ThreadShares::disks, tid, now_us() - busy_from);
@@ -466,8 +513,15 @@ void Simulation::run_fast(std::uint64_t steps) {
       }
       const std::size_t np = list_.pair_count();
       busy_from = now_us();
+      double deepest = 0.0;
+      SumTerms terms = sums_.terms(tid);
+      if (bounded) {
+        bound_.begin_step(std::sqrt(all_fastest2));
+        terms.deepest = &deepest;
+      }
       pair_pass_best<kClampAttraction>(model_.contact, hot, list_, pair_bound(tid, np),
-                                       pair_bound(tid + 1, np), sums_.terms(tid));
+                                       pair_bound(tid + 1, np), terms);
+      if (bounded) bound_.end_step(deepest);
       if ((first + k) % kSortPairsEvery == 0)
         list_.sort_blocks(sums_.terms(tid).live, pair_bound(tid, np), pair_bound(tid + 1, np));
       shares_.add_busy(ThreadShares::pairs, tid, now_us() - busy_from);

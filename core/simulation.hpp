@@ -21,6 +21,7 @@
 #include "spin_barrier.hpp"
 #include "sweep_plan.hpp"
 #include "state.hpp"
+#include "step_bound.hpp"
 #include "thread_shares.hpp"
 #include "walls.hpp"
 
@@ -46,6 +47,10 @@ enum class Sweeps { by_size, always, never };
 void set_sweeps(Sweeps s, std::size_t chunk = SweepPlan::kChunk);
 // Whether a cell of this many free disks takes the one pass under the current setting.
 bool takes_one_pass(std::size_t free_disks);
+// Whether a cell swept by one thread may take two steps in one sweep (simulation_paired.cpp;
+// default on): the same bits either way (tests, bench --passes). From one thread between steps.
+void set_step_pairs(bool on);
+bool step_pairs();
 
 class Simulation {
  public:
@@ -86,6 +91,8 @@ class Simulation {
   // Whether the last advance left the step swept (sweep_plan.hpp), and how.
   bool swept() const { return sweep_.active(); }
   SweepPlan::Counts sweep_counts() const { return sweep_.counts(); }
+  // How many steps so far were taken two in one sweep (simulation_paired.cpp).
+  std::uint64_t paired_steps() const { return paired_; }
   // Whether the one pass picks the disks' masses by class (mass_classes.hpp): the slots
   // take at most MassClasses::kMax distinct values.
   bool masses_by_class() const { return classes_.usable(); }
@@ -141,7 +148,18 @@ class Simulation {
   void unsweep();
   template <bool kClampAttraction, bool kBottomFriction, bool kPredict>
   double sweep_pairs(std::size_t tid, bool last, const stages::DiskArrays& arrays,
-                     const stages::FinishInputs& in);
+                     const stages::FinishInputs& in, double* deepest);
+  // Two steps in one sweep (simulation_paired.cpp): what they measured.
+  struct PairedSweep {
+    double fastest_a = 0.0, fastest_b = 0.0;  // each step's largest |v(t+dt/2)|^2
+    double deepest_a = 0.0, deepest_b = 0.0;  // each step's deepest overlap
+  };
+  void start_bound();
+  void note_partners();
+  bool stage_second_walls(std::uint64_t next_step);
+  template <bool kClampAttraction, bool kBottomFriction, bool kPredict>
+  void sweep_two(bool last, const stages::DiskArrays& arrays, const stages::FinishInputs& in_a,
+                 const stages::FinishInputs& in_b, PairedSweep& out);
   template <bool kBottomFriction, bool kPredict>
   double finish_runs(const SweepPlan::Run* from, const SweepPlan::Run* to, bool last,
                      const stages::DiskArrays& arrays, const stages::FinishInputs& in);
@@ -165,6 +183,9 @@ class Simulation {
   HotLines hot_;
   SumTable sums_;  // of the list (sum_table.hpp), or laid out by sweep_
   SweepPlan sweep_;
+  SumTable sums_b_;    // the second step's table when two steps share a sweep (its layout)
+  StepBound bound_;    // how far the next step can drift (one thread)
+  std::uint64_t paired_ = 0;
   std::vector<std::uint8_t> moved_;  // per-thread flags, one cache line apart
   std::vector<double> reach_;        // per thread, a line apart: fastest |v|^2, farthest^2
   ThreadShares shares_;  // the threads' split of the step's work: speed only, never bits

@@ -34,11 +34,14 @@ inline constexpr std::uint32_t kLiveBytes[16] = {
 // possible); and the count of live terms per group, in this writer's set of counts. A
 // group's true count is the sum over the sets (a pair may turn live in one thread's pass
 // and apart in another's, after the threads' shares moved), so one set's count may be
-// negative; the sum is never. count: null when the terms are not counted.
+// negative; the sum is never. count: null when the terms are not counted. deepest: when
+// not null, raised to the largest overlap of the pairs that touch (the step's bound on how
+// far the disks can drift, step_bound.hpp; never a bit of the state).
 struct SumTerms {
   double* value;
   std::uint8_t* live;
   std::int32_t* count;
+  double* deepest = nullptr;
 };
 
 // Pair p's live flag from `was` to `now` (0 or 1): the counts of its disks' groups follow.
@@ -98,7 +101,7 @@ class SumTable {
   }
   // What pair-pass thread `set` writes.
   SumTerms terms(std::size_t set = 0) {
-    return {value_.front().v, live_.data(), counted() ? count_.data() + set * stride_ : nullptr};
+    return {value_.front().v, live_.data(), counted() ? count_.data() + set * stride_ : nullptr, nullptr};
   }
   const double* values() const { return value_.front().v; }
   double* values() { return value_.front().v; }

@@ -171,6 +171,11 @@ bool SweepPlan::plan(NeighbourList& list, const std::vector<std::size_t>& cut, s
     }
   }
 
+  if (threads == 1)
+    plan_pairs(list, cut[threads], lc, chunk);
+  else
+    ready_.clear();
+
   move_terms(list, active_ ? layout_ : packed_layout(list), to);
   layout_ = std::move(to);
   end_ = std::move(end);
@@ -183,6 +188,47 @@ bool SweepPlan::plan(NeighbourList& list, const std::vector<std::size_t>& cut, s
   chunk_ = chunk;
   active_ = true;
   return true;
+}
+
+// For each chunk, the last chunk of the disks its pairs read: of a free disk, its group's
+// last (lc, as planned); of a wall disk (from free_end on), that of its own last pair.
+void SweepPlan::plan_pairs(const NeighbourList& list, std::size_t free_end,
+                           const std::vector<std::uint32_t>& lc, std::size_t chunk) {
+  const std::size_t np = list.pair_count(), chunks = (np + chunk - 1) / chunk;
+  const std::uint32_t* pi = list.pair_i().data();
+  const std::uint32_t* pj = list.pair_j().data();
+  const std::size_t free_groups = lc.size();
+  std::vector<std::uint32_t> wall_last;
+  for (std::size_t p = 0; p < np; ++p)
+    for (const std::uint32_t d : {pi[p], pj[p]})
+      if (d >= free_end) {
+        if (d - free_end >= wall_last.size()) wall_last.resize(d - free_end + 1, kNoPair);
+        wall_last[d - free_end] = static_cast<std::uint32_t>(p / chunk);
+      }
+  const auto last_of = [&](std::uint32_t d) -> std::size_t {
+    const std::size_t g = d / kSumLanes;
+    std::size_t c = g < free_groups ? lc[g] : 0;
+    if (d >= free_end) c = std::max<std::size_t>(c, wall_last[d - free_end]);
+    return c;
+  };
+  ready_.assign(chunks, 0);
+  for (std::size_t p = 0; p < np; ++p) {
+    std::size_t& r = ready_[p / chunk];
+    r = std::max({r, last_of(pi[p]), last_of(pj[p])});
+  }
+  for (std::size_t c = 1; c < chunks; ++c) ready_[c] = std::max(ready_[c], ready_[c - 1]);
+  // The wall disks by the chunk after which their hot lines take the second step's place
+  // (the last free group's one pass passes over its wall lanes: no later write of theirs).
+  std::vector<std::vector<std::uint32_t>> by_chunk(chunks);
+  for (std::size_t w = 0; w < wall_last.size(); ++w)
+    if (wall_last[w] != kNoPair)
+      by_chunk[last_of(static_cast<std::uint32_t>(free_end + w))].push_back(static_cast<std::uint32_t>(free_end + w));
+  walls_.clear();
+  wall_at_.assign(1, 0);
+  for (const auto& w : by_chunk) {
+    walls_.insert(walls_.end(), w.begin(), w.end());
+    wall_at_.push_back(static_cast<std::uint32_t>(walls_.size()));
+  }
 }
 
 void SweepPlan::unplan(NeighbourList& list) {

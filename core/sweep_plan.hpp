@@ -69,6 +69,17 @@ class SweepPlan {
   }
   const std::vector<Run>& runs_after(std::size_t t) const { return after_[t]; }
 
+  // Two steps in one sweep (simulation_paired.cpp), for one thread's plan: the second
+  // step's chunk c may run once the first step has run chunk ready(c) (every disk its pairs
+  // read has then been moved by the first: the groups after the chunk of their last pair,
+  // the wall disks' hot lines, walls_after(c), after the chunk of theirs); nondecreasing.
+  bool pairs_steps() const { return !ready_.empty(); }
+  std::size_t ready(std::size_t c) const { return ready_[c - first_chunk(0)]; }
+  const std::uint32_t* walls_after(std::size_t c) const { return walls_.data() + wall_at_[c - first_chunk(0)]; }
+  const std::uint32_t* walls_after_end(std::size_t c) const {
+    return walls_.data() + wall_at_[c - first_chunk(0) + 1];
+  }
+
   // How many groups have ring rows, rows of their own, and how many rows the rings hold.
   struct Counts {
     std::size_t ring_groups, own_groups, ring_rows;
@@ -97,6 +108,11 @@ class SweepPlan {
   std::vector<std::vector<std::uint32_t>> run_at_;  // per thread, per chunk: into runs_
   std::vector<Run> runs_;
   std::vector<std::vector<Run>> after_;
+  std::vector<std::size_t> ready_;       // per chunk of thread 0, when one thread sweeps
+  std::vector<std::uint32_t> walls_;     // wall slots by the chunk of their last pair
+  std::vector<std::uint32_t> wall_at_;   // per chunk: into walls_
+  void plan_pairs(const NeighbourList& list, std::size_t free_end, const std::vector<std::uint32_t>& lc,
+                  std::size_t chunk);
   Counts counts_{};
 };
 

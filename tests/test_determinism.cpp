@@ -217,9 +217,10 @@ namespace {
 // (in the order of `headers`), one row each, all ending in the same state hash; and with
 // `bad` instead, exit status 2 and a message containing `complaint`.
 void check_bench_variants(const std::string& options, const std::vector<std::string>& headers,
-                          const std::vector<std::string>& bad, const std::string& complaint) {
+                          const std::vector<std::string>& bad, const std::string& complaint,
+                          const std::string& warmup = "0.05") {
   const test::CliResult r = run_process("bench '" + test::source_path("tests/data/small_cell.toml") +
-                                        "' --steps 300 --warmup 0.05 " + options);
+                                        "' --steps 300 --warmup " + warmup + " " + options);
   INFO(r.out);
   REQUIRE(r.status == 0);
   std::size_t after = 0;
@@ -253,10 +254,12 @@ TEST_CASE("bench times each kernel set it is asked for, and all end in the same 
 
 TEST_CASE("bench times the one pass, swept or not, and the two passes, to the same state",
           "[determinism]") {
-  // The small cell takes two passes by its size: asked for, it takes the others too.
-  check_bench_variants("--threads 2 --passes one,swept,two",
-                       {" kernels, one\n", " kernels, swept\n", " kernels, two\n"},
-                       {"--passes", "three"}, "'three' is not a step (one, swept, two)");
+  // The small cell takes two passes by its size: asked for, it takes the others too; one
+  // thread's sweep, allowed to, takes steps two at a time ("paired") once the ring stands
+  // (from t = 1.1 s).
+  check_bench_variants("--threads 1 --passes one,swept,paired,two",
+                       {" kernels, one\n", " kernels, swept\n", " kernels, paired\n", " kernels, two\n"},
+                       {"--passes", "three"}, "'three' is not a step (one, swept, paired, two)", "1.2");
 }
 
 TEST_CASE("bench times a run directory from its newest checkpoint", "[determinism]") {

@@ -52,10 +52,12 @@ std::vector<Kernels> kernel_sets(const BenchOptions& o) {
   return sets;
 }
 
-// A step as --passes names it: the passes, and whether the one pass sweeps.
+// A step as --passes names it: the passes, whether the one pass sweeps, and whether one
+// thread's sweep may take two steps.
 struct StepChoice {
   Passes passes;
   Sweeps sweeps;
+  bool pairs = true;
 };
 
 // The steps --passes names; by the cell's size when none.
@@ -65,11 +67,13 @@ std::vector<StepChoice> pass_sets(const BenchOptions& o) {
     if (name == "one")
       sets.push_back({Passes::one, Sweeps::never});
     else if (name == "swept")
-      sets.push_back({Passes::one, Sweeps::always});
+      sets.push_back({Passes::one, Sweeps::always, false});
+    else if (name == "paired")
+      sets.push_back({Passes::one, Sweeps::always, true});
     else if (name == "two")
       sets.push_back({Passes::two, Sweeps::never});
     else
-      throw InputError("--passes: '" + name + "' is not a step (one, swept, two)");
+      throw InputError("--passes: '" + name + "' is not a step (one, swept, paired, two)");
   }
   if (sets.empty()) sets.push_back({Passes::by_size, Sweeps::by_size});
   return sets;
@@ -88,6 +92,7 @@ struct Timing {
   double per_rotation = 0.0;  // wall seconds per wheel rotation (0 when the wheel stands)
   std::uint64_t rebuilds = 0, contacts = 0;
   std::size_t pairs = 0;
+  std::uint64_t paired = 0;  // steps taken two in one sweep
   std::string hash;
   bool swept = false;  // the steps ended swept (sweep_plan.hpp), so:
   SweepPlan::Counts sweep{};
@@ -98,7 +103,7 @@ Timing time_steps(const Simulation& start, int threads, unsigned long long steps
                   double dt) {
   omp_set_num_threads(threads);
   Simulation sim = start;
-  const std::uint64_t rebuilds0 = sim.neighbours().rebuilds();
+  const std::uint64_t rebuilds0 = sim.neighbours().rebuilds(), paired0 = sim.paired_steps();
   const auto t0 = std::chrono::steady_clock::now();
   sim.advance(steps);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -112,6 +117,7 @@ Timing time_steps(const Simulation& start, int threads, unsigned long long steps
   t.hash = hash_hex(state_hash(sim.state(), sim.properties()));
   t.rebuilds = sim.neighbours().rebuilds() - rebuilds0;
   t.pairs = sim.neighbours().pair_count();
+  t.paired = sim.paired_steps() - paired0;
   return t;
 }
 
@@ -208,12 +214,16 @@ int run_bench(const BenchOptions& o) {
     limit_kernels(set);
     set_passes(pass.passes);
     set_sweeps(pass.sweeps);
+    set_step_pairs(pass.pairs);
     Variant v{kernels_name(set), "two"};
     for (std::size_t k = 0; k < o.threads.size(); ++k) {
       const Timing timing = time_steps(sc.sim, o.threads[k], o.steps, omega, config.model.dt_s);
       if (first_us == 0.0) first_us = timing.us;
       // The step the timed steps took (a sweep waits for a table that is not sparse).
-      v.step = timing.swept ? "swept" : takes_one_pass(sc.sim.mobile_ids().size()) ? "one" : "two";
+      v.step = timing.paired > 0 ? "paired"
+               : timing.swept    ? "swept"
+               : takes_one_pass(sc.sim.mobile_ids().size()) ? "one"
+                                                            : "two";
       if (k == 0 && !o.json && (sets.size() > 1 || !o.kernels.empty() || !o.passes.empty()))
         std::printf("# %s kernels, %s\n", v.kernels, v.step);
       report(o, n, v, timing);
@@ -223,11 +233,15 @@ int run_bench(const BenchOptions& o) {
                     timing.sweep.ring_groups, timing.sweep.ring_rows,
                     static_cast<double>(timing.sweep.ring_rows * kSumRow * sizeof(double)) / 1024.0,
                     timing.sweep.own_groups);
+      if (timing.paired > 0 && k == 0 && !o.json)
+        std::printf("# paired: %llu of %llu steps two in one sweep\n",
+                    static_cast<unsigned long long>(timing.paired), o.steps);
     }
   }
   limit_kernels(Kernels::avx512);  // the widest again, and the step by size, for what follows
   set_passes(Passes::by_size);
   set_sweeps(Sweeps::by_size);
+  set_step_pairs(true);
   if (o.stages > 0) {
     if (config.model.integrator == Integrator::gear5)
       throw InputError(
