@@ -192,7 +192,8 @@ void Simulation::plan_sweep(std::size_t threads) {
   if (sweep_.active() && sweep_.slot_cut() == cut) return;
   if (sweep_.plan(list_, cut, sweep_chunk)) {
     sums_.reset(sweep_.table_size(), list_.pair_count(), 0);
-    sums_b_.reset(sweep_.pairs_steps() ? sweep_.table_size() : 0, 0, 0);
+    tables_.resize(kSweepSteps - 1);
+    for (SumTable& t : tables_) t.reset(sweep_.pairs_steps() ? sweep_.table_size() : 0, 0, 0);
   } else {
     sweep_.unplan(list_);
     reset_sums();
@@ -473,25 +474,34 @@ void Simulation::run_fast(std::uint64_t steps) {
         const bool last = k + 1 == steps;
         busy_from = now_us();
         if (bounded) bound_.begin_step(std::sqrt(all_fastest2));
-        if (bounded && !last && sweep_.pairs_steps() && (first + k + 1) % kRebalanceEvery != 0 &&
-            travel + bound_.drift() <= kMeasureAt * half_skin && stage_second_walls(first + k + 2)) {
-          // Steps k and k + 1 in one sweep (simulation_paired.cpp): no disk can have moved
-          // half the skin by the end of step k, so step k + 1 needs no rebuild.
-          const stages::FinishInputs in_b{sums_b_.values(), sweep_.rows(), sums_b_.counts(), in.kind,
-                                          in.mass, in.classes, in.bottom, dt};
-          PairedSweep two;
-          const bool last_b = k + 2 == steps;
-          sweep_two<kClampAttraction, kBottomFriction, kPredict>(last_b, arrays, in, in_b, two);
-          bound_.end_step(two.deepest_a);
-          bound_.begin_step(std::sqrt(two.fastest_a));
-          bound_.end_step(two.deepest_b);
-          travel += dt * std::sqrt(two.fastest_a);
-          if ((first + k) % kSortPairsEvery == 0 || (first + k + 1) % kSortPairsEvery == 0)
-            list_.sort_blocks(sums_.terms(tid).live, sweep_.pair_begin(tid), sweep_.pair_end(tid));
-          paired_ += 2;
-          ++k;
-          fastest2 = two.fastest_b;
-          if (last_b) break;
+        // Up to kSweepSteps steps in this sweep (simulation_paired.cpp), as many as no disk
+        // can move half the skin before the last of them and no rebalancing falls within.
+        SweptSteps several;
+        several.count = 1;
+        if (bounded && !last && sweep_.pairs_steps()) {
+          const auto most = static_cast<int>(std::min<std::uint64_t>(kSweepSteps, steps - k));
+          while (several.count < most && (first + k + static_cast<std::uint64_t>(several.count)) % kRebalanceEvery != 0 &&
+                 travel + bound_.drifts(several.count) <= kMeasureAt * half_skin)
+            ++several.count;
+          if (several.count > 1) several.count = 1 + stage_walls(first + k + 2, several.count - 1);
+        }
+        if (several.count > 1) {
+          const int m = several.count;
+          const bool last_m = k + static_cast<std::uint64_t>(m) == steps;
+          sweep_steps<kClampAttraction, kBottomFriction, kPredict>(last_m, arrays, in, several);
+          bool sort = false;
+          for (int j = 0; j < m; ++j) {
+            bound_.end_step(several.deepest[j]);
+            sort |= (first + k + static_cast<std::uint64_t>(j)) % kSortPairsEvery == 0;
+            if (j + 1 == m) break;
+            bound_.begin_step(std::sqrt(several.fastest[j]));
+            travel += dt * std::sqrt(several.fastest[j]);
+          }
+          if (sort) list_.sort_blocks(sums_.terms(tid).live, sweep_.pair_begin(tid), sweep_.pair_end(tid));
+          paired_ += static_cast<std::uint64_t>(m);
+          k += static_cast<std::uint64_t>(m - 1);
+          fastest2 = several.fastest[m - 1];
+          if (last_m) break;
           moved = walls && move_wall_disks(first + k + 2);
           continue;
         }

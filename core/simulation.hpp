@@ -47,8 +47,8 @@ enum class Sweeps { by_size, always, never };
 void set_sweeps(Sweeps s, std::size_t chunk = SweepPlan::kChunk);
 // Whether a cell of this many free disks takes the one pass under the current setting.
 bool takes_one_pass(std::size_t free_disks);
-// Whether a cell swept by one thread may take two steps in one sweep (simulation_paired.cpp;
-// default on): the same bits either way (tests, bench --passes). From one thread between steps.
+// Whether a cell swept by one thread may take several steps in one sweep
+// (simulation_paired.cpp; default on): the same bits either way (tests, bench --passes). From one thread between steps.
 void set_step_pairs(bool on);
 bool step_pairs();
 
@@ -91,7 +91,7 @@ class Simulation {
   // Whether the last advance left the step swept (sweep_plan.hpp), and how.
   bool swept() const { return sweep_.active(); }
   SweepPlan::Counts sweep_counts() const { return sweep_.counts(); }
-  // How many steps so far were taken two in one sweep (simulation_paired.cpp).
+  // How many steps so far were taken several in one sweep (simulation_paired.cpp).
   std::uint64_t paired_steps() const { return paired_; }
   // Whether the one pass picks the disks' masses by class (mass_classes.hpp): the slots
   // take at most MassClasses::kMax distinct values.
@@ -149,17 +149,23 @@ class Simulation {
   template <bool kClampAttraction, bool kBottomFriction, bool kPredict>
   double sweep_pairs(std::size_t tid, bool last, const stages::DiskArrays& arrays,
                      const stages::FinishInputs& in, double* deepest);
-  // Two steps in one sweep (simulation_paired.cpp): what they measured.
-  struct PairedSweep {
-    double fastest_a = 0.0, fastest_b = 0.0;  // each step's largest |v(t+dt/2)|^2
-    double deepest_a = 0.0, deepest_b = 0.0;  // each step's deepest overlap
+  // Up to kSweepSteps steps in one sweep (simulation_paired.cpp): how many, what they
+  // measured. Each step after the first costs about 0.7 of the first at 300k disks (bench,
+  // 1 thread, ms/step: swept 5.83 and 5.69; up to 2 a sweep 4.94 and 5.08, 3 4.71 and 4.70,
+  // 4 4.59 and 4.61); per_particle, 300k against the 3k cell in one process: up to 4
+  // 1.428, up to 8 1.373. Each step in flight holds a table (a few hundred KB at 300k).
+  static constexpr int kSweepSteps = 8;
+  struct SweptSteps {
+    int count = 0;
+    double fastest[kSweepSteps] = {};  // each step's largest |v(t+dt/2)|^2
+    double deepest[kSweepSteps] = {};  // each step's deepest overlap
   };
   void start_bound();
   void note_partners();
-  bool stage_second_walls(std::uint64_t next_step);
+  int stage_walls(std::uint64_t next_step, int extra);
   template <bool kClampAttraction, bool kBottomFriction, bool kPredict>
-  void sweep_two(bool last, const stages::DiskArrays& arrays, const stages::FinishInputs& in_a,
-                 const stages::FinishInputs& in_b, PairedSweep& out);
+  void sweep_steps(bool last, const stages::DiskArrays& arrays, const stages::FinishInputs& in,
+                   SweptSteps& out);
   template <bool kBottomFriction, bool kPredict>
   double finish_runs(const SweepPlan::Run* from, const SweepPlan::Run* to, bool last,
                      const stages::DiskArrays& arrays, const stages::FinishInputs& in);
@@ -183,8 +189,9 @@ class Simulation {
   HotLines hot_;
   SumTable sums_;  // of the list (sum_table.hpp), or laid out by sweep_
   SweepPlan sweep_;
-  SumTable sums_b_;    // the second step's table when two steps share a sweep (its layout)
-  StepBound bound_;    // how far the next step can drift (one thread)
+  std::vector<SumTable> tables_;  // the later steps' tables when steps share a sweep (its layout)
+  std::vector<HotDisk> staged_;   // the wall disks' hot lines for those steps
+  StepBound bound_;               // how far the next steps can drift (one thread)
   std::uint64_t paired_ = 0;
   std::vector<std::uint8_t> moved_;  // per-thread flags, one cache line apart
   std::vector<double> reach_;        // per thread, a line apart: fastest |v|^2, farthest^2

@@ -1,19 +1,21 @@
-// Two steps in one sweep, for a cell swept by one thread (sweep_plan.hpp): the first step
-// runs its chunks as the swept step does; behind it, the second step runs each chunk as
-// soon as the first has moved every disk the chunk's pairs read (SweepPlan::ready). Each
-// disk's arrays and hot line are then read by the second step while the first has just
-// left them in cache, instead of crossing memory again the next step.
+// Several steps in one sweep, for a cell swept by one thread (sweep_plan.hpp): the first
+// step runs its chunks as the swept step does; behind it, each later step runs a chunk as
+// soon as the step before has moved every disk the chunk's pairs read (SweepPlan::ready).
+// Each disk's arrays and hot line are then read by the later steps while the first has
+// just left them in cache, instead of crossing memory again at each step.
 //
-// The same operations in the same order for every disk and pair, so the same bits as two
-// swept steps: the second step's terms go to a table of their own (sums_b_, the same
-// layout); the pairs' live flags are shared, each pair being computed first by the first
-// step, then by the second. What cannot wait for the first step to end is the test of
-// the list between the two steps: it is answered before, by a bound on the first step's
-// drift (step_bound.hpp), and the wheel's disks for the second step are placed before too,
-// each moved into its hot line once the first step has read it last.
+// The same operations in the same order for every disk and pair, so the same bits as one
+// swept step after the other: each later step's terms go to a table of its own (tables_,
+// the same layout); the pairs' live flags are shared, each pair being computed by one step
+// after the other. What cannot wait for a step to end is the test of the list before the
+// next: it is answered before the sweep, by a bound on the steps' drifts (step_bound.hpp),
+// and the wheel's disks for the later steps are placed before too, each moved into its
+// hot line once the step before has read it last.
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <vector>
 
 #include "simulation.hpp"
 
@@ -61,71 +63,87 @@ void Simulation::note_partners() {
   bound_.limits().partners = most;
 }
 
-// The wheel's disks for step `next_step` into the state's arrays (not their hot lines:
-// sweep_two moves each there once the first step has read it last), the walls' state to
-// that step. False, and the walls' state unchanged, when the ring moves (its disks would
-// need two places too) or a wheel disk would have moved half the skin since the build.
-bool Simulation::stage_second_walls(std::uint64_t next_step) {
-  if (walls_.empty()) return true;
-  WallState w = state_.walls;
-  advance_walls(w, next_step, model_.dt_s);
-  const double ring[2] = {w.ring_radius_m, w.ring_velocity_m_s};
-  if (!ring_in_hot_ || std::memcmp(ring, ring_hot_, sizeof ring) != 0) return false;
+// The wheel's disks for the `extra` steps from `next_step` on, each step's wall disks' hot
+// lines kept in staged_ (sweep_steps moves each into its hot line once the step before
+// has read it last), the walls' state to the last staged step. How many were staged: fewer
+// when the ring moves (its disks would need places of their own too) or a wheel disk would
+// have moved half the skin since the build.
+int Simulation::stage_walls(std::uint64_t next_step, int extra) {
+  if (walls_.empty()) return extra;
+  const std::size_t from = sweep_.slot_cut().back(), n = hot_.size();
+  staged_.resize(static_cast<std::size_t>(kSweepSteps - 1) * (n - from));
   DiskState& s = state_.disks;
-  place_wheel_disks(walls_, w, s);  // what move_wall_disks places again when this fails
-  for (const std::uint32_t d : walls_.wheel_ids)
-    if (list_.moved_far(d, s.x[d], s.y[d])) return false;
-  state_.walls = w;
-  return true;
+  WallState w = state_.walls;
+  for (int j = 0; j < extra; ++j) {
+    advance_walls(w, next_step + static_cast<std::uint64_t>(j), model_.dt_s);
+    const double ring[2] = {w.ring_radius_m, w.ring_velocity_m_s};
+    if (!ring_in_hot_ || std::memcmp(ring, ring_hot_, sizeof ring) != 0) return j;
+    place_wheel_disks(walls_, w, s);  // what move_wall_disks places again after the sweep
+    for (const std::uint32_t d : walls_.wheel_ids)
+      if (list_.moved_far(d, s.x[d], s.y[d])) return j;
+    HotDisk* line = staged_.data() + static_cast<std::size_t>(j) * (n - from);
+    for (std::size_t d = from; d < n; ++d) line[d - from] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d]};
+    state_.walls = w;
+  }
+  return extra;
 }
 
 template <bool kClampAttraction, bool kBottomFriction, bool kPredict>
-void Simulation::sweep_two(bool last, const stages::DiskArrays& arrays, const stages::FinishInputs& in_a,
-                           const stages::FinishInputs& in_b, PairedSweep& out) {
+void Simulation::sweep_steps(bool last, const stages::DiskArrays& arrays, const stages::FinishInputs& in0,
+                             SweptSteps& out) {
+  const int m = out.count;
   const std::size_t begin = sweep_.pair_begin(0), end = sweep_.pair_end(0);
   const std::size_t c0 = sweep_.first_chunk(0), c1 = sweep_.last_chunk(0), chunk = sweep_.chunk();
-  SumTerms terms_a = sums_.terms(0);
-  terms_a.deepest = &out.deepest_a;
-  SumTerms terms_b = sums_b_.terms(0);
-  terms_b.live = terms_a.live;
-  terms_b.deepest = &out.deepest_b;
-  const DiskState& s = state_.disks;
-  const auto pairs_of = [&](std::size_t c, SumTerms terms) {
-    pair_pass_best<kClampAttraction>(model_.contact, hot_.data(), list_, std::max(begin, c * chunk),
-                                     std::min(end, (c + 1) * chunk), terms);
-  };
-  std::size_t cb = c0;  // the second step's next chunk
-  for (std::size_t ca = c0; ca < c1; ++ca) {
-    pairs_of(ca, terms_a);
-    out.fastest_a = std::max(out.fastest_a, finish_runs<kBottomFriction, kPredict>(
-                                                sweep_.runs(0, ca), sweep_.runs_end(0, ca), false, arrays, in_a));
-    for (const std::uint32_t* w = sweep_.walls_after(ca); w != sweep_.walls_after_end(ca); ++w)
-      hot_[*w] = {s.x[*w], s.y[*w], s.vx[*w], s.vy[*w], s.spin[*w]};
-    for (; cb < c1 && sweep_.ready(cb) <= ca; ++cb) {
-      pairs_of(cb, terms_b);
-      out.fastest_b = std::max(out.fastest_b, finish_runs<kBottomFriction, kPredict>(
-                                                  sweep_.runs(0, cb), sweep_.runs_end(0, cb), last, arrays, in_b));
-    }
+  const std::size_t from = sweep_.slot_cut().back(), walls = hot_.size() - from;
+  SumTerms terms[kSweepSteps];
+  std::vector<stages::FinishInputs> in(static_cast<std::size_t>(m), in0);
+  for (int j = 0; j < m; ++j) {
+    terms[j] = j == 0 ? sums_.terms(0) : tables_[static_cast<std::size_t>(j - 1)].terms(0);
+    terms[j].live = sums_.terms(0).live;  // each pair computed by one step after the other
+    terms[j].deepest = &out.deepest[j];
+    in[static_cast<std::size_t>(j)].table = j == 0 ? sums_.values() : tables_[static_cast<std::size_t>(j - 1)].values();
   }
-  // The groups without pairs: the first step's one pass, then the second's.
+  // Step j's chunk c: its pairs, the one pass of its groups done, the wall disks it read
+  // last to the next step's places.
+  const auto run = [&](int j, std::size_t c) {
+    pair_pass_best<kClampAttraction>(model_.contact, hot_.data(), list_, std::max(begin, c * chunk),
+                                     std::min(end, (c + 1) * chunk), terms[j]);
+    out.fastest[j] = std::max(out.fastest[j], finish_runs<kBottomFriction, kPredict>(
+                                                  sweep_.runs(0, c), sweep_.runs_end(0, c), last && j + 1 == m,
+                                                  arrays, in[static_cast<std::size_t>(j)]));
+    if (j + 1 < m) {
+      const HotDisk* next = staged_.data() + static_cast<std::size_t>(j) * walls;
+      for (const std::uint32_t* w = sweep_.walls_after(c); w != sweep_.walls_after_end(c); ++w)
+        hot_[*w] = next[*w - from];
+    }
+  };
+  std::size_t front[kSweepSteps];  // each step's next chunk
+  std::fill(front, front + kSweepSteps, c0);
+  for (std::size_t c = c0; c < c1; ++c) {
+    run(0, c);
+    front[0] = c + 1;
+    for (int j = 1; j < m; ++j)
+      for (; front[j] < c1 && sweep_.ready(front[j]) < front[j - 1]; ++front[j]) run(j, front[j]);
+  }
+  // The groups without pairs: each step's one pass in turn.
   const std::vector<SweepPlan::Run>& after = sweep_.runs_after(0);
-  out.fastest_a = std::max(out.fastest_a, finish_runs<kBottomFriction, kPredict>(
-                                              after.data(), after.data() + after.size(), false, arrays, in_a));
-  out.fastest_b = std::max(out.fastest_b, finish_runs<kBottomFriction, kPredict>(
-                                              after.data(), after.data() + after.size(), last, arrays, in_b));
+  for (int j = 0; j < m; ++j)
+    out.fastest[j] = std::max(out.fastest[j], finish_runs<kBottomFriction, kPredict>(
+                                                  after.data(), after.data() + after.size(), last && j + 1 == m,
+                                                  arrays, in[static_cast<std::size_t>(j)]));
 }
 
-#define SHEARCELL_SWEEP_TWO(C, B, P)                                                                  \
-  template void Simulation::sweep_two<C, B, P>(bool, const stages::DiskArrays&, const stages::FinishInputs&, \
-                                               const stages::FinishInputs&, PairedSweep&);
-SHEARCELL_SWEEP_TWO(false, false, false)
-SHEARCELL_SWEEP_TWO(false, false, true)
-SHEARCELL_SWEEP_TWO(false, true, false)
-SHEARCELL_SWEEP_TWO(false, true, true)
-SHEARCELL_SWEEP_TWO(true, false, false)
-SHEARCELL_SWEEP_TWO(true, false, true)
-SHEARCELL_SWEEP_TWO(true, true, false)
-SHEARCELL_SWEEP_TWO(true, true, true)
-#undef SHEARCELL_SWEEP_TWO
+#define SHEARCELL_SWEEP_STEPS(C, B, P)                                                        \
+  template void Simulation::sweep_steps<C, B, P>(bool, const stages::DiskArrays&, \
+                                                 const stages::FinishInputs&, SweptSteps&);
+SHEARCELL_SWEEP_STEPS(false, false, false)
+SHEARCELL_SWEEP_STEPS(false, false, true)
+SHEARCELL_SWEEP_STEPS(false, true, false)
+SHEARCELL_SWEEP_STEPS(false, true, true)
+SHEARCELL_SWEEP_STEPS(true, false, false)
+SHEARCELL_SWEEP_STEPS(true, false, true)
+SHEARCELL_SWEEP_STEPS(true, true, false)
+SHEARCELL_SWEEP_STEPS(true, true, true)
+#undef SHEARCELL_SWEEP_STEPS
 
 }  // namespace shearcell

@@ -1,10 +1,10 @@
 #pragma once
-// How far a free disk can drift in the step about to run, before its forces are computed:
-// what lets one sweep take two steps (simulation_paired.cpp). The second step's pair pass
-// starts while the first step is still moving disks, so the test of the list that would
-// run between them (has some disk moved half the skin?) must be answered before the first
-// step runs: by the distance the disks have travelled since the build plus a bound on the
-// first step's drift.
+// How far a free disk can drift in the steps about to run, before their forces are
+// computed: what lets one sweep take several steps (simulation_paired.cpp). A later step's
+// pair pass starts while the earlier ones are still moving disks, so the test of the list
+// that would run between them (has some disk moved half the skin?) must be answered before
+// the sweep: by the distance the disks have travelled since the build plus a bound on the
+// drifts of the steps before the last.
 //
 // The bound, from what the last steps measured (pure arithmetic, no state):
 // - the drift of step k is dt |v(k+1/2)|, and v(k+1/2) = v(k-1/2) + dt F(k)/m;
@@ -55,24 +55,33 @@ class StepBound {
     fastest_ = fastest;
     vstar_ = fastest + (limits_.predict ? 0.5 * limits_.dt * push_ : 0.0);
   }
-  // A bound on this step's drift, dt |v(t+dt/2)|, for every free disk.
-  double drift() const {
+  // A bound on the sum of the next `count` steps' drifts, dt |v(t+dt/2)| each, for every
+  // free disk: this step's and the count - 1 after it, each step's forces bounded from the
+  // bounds of the one before.
+  double drifts(int count) const {
     const ForceLimits& l = limits_;
-    const double deepest = deepest_ + l.dt * (fastest_ + std::max(fastest_, l.wall_speed));
-    return l.dt * (fastest_ + l.dt * acceleration(deepest));
+    double fastest = fastest_, vstar = vstar_, deepest = deepest_, total = 0.0;
+    for (int i = 0; i < count; ++i) {
+      deepest += l.dt * (fastest + std::max(fastest, l.wall_speed));
+      const double a = acceleration(deepest, vstar);
+      fastest += l.dt * a;  // |v(t+dt/2)| of this step's drift
+      total += l.dt * fastest;
+      vstar = fastest + (l.predict ? 0.5 * l.dt * a : 0.0);
+    }
+    return total;
   }
   // After the pair pass: the deepest overlap it measured (0 when none touch).
   void end_step(double deepest) {
     deepest_ = deepest;
-    push_ = acceleration(deepest);
+    push_ = acceleration(deepest, vstar_);
   }
 
  private:
   // The largest |F|/m over the free disks for overlaps up to `deepest` and velocities v*
-  // up to vstar_, with a relative margin for the rounding of these few operations.
-  double acceleration(double deepest) const {
+  // up to `vstar`, with a relative margin for the rounding of these few operations.
+  double acceleration(double deepest, double vstar) const {
     const ForceLimits& l = limits_;
-    const double closing = vstar_ + std::max(vstar_, l.wall_speed);
+    const double closing = vstar + std::max(vstar, l.wall_speed);
     const double pair = l.k_n * std::max(deepest, 0.0) + l.gamma_n * closing;
     const double a = static_cast<double>(l.partners) * (1.0 + l.mu) * pair * l.inv_mass + l.bottom;
     return a * (1.0 + 1e-9);

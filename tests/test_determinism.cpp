@@ -255,7 +255,7 @@ TEST_CASE("bench times each kernel set it is asked for, and all end in the same 
 TEST_CASE("bench times the one pass, swept or not, and the two passes, to the same state",
           "[determinism]") {
   // The small cell takes two passes by its size: asked for, it takes the others too; one
-  // thread's sweep, allowed to, takes steps two at a time ("paired") once the ring stands
+  // thread's sweep, allowed to, takes steps several at a time ("paired") once the ring stands
   // (from t = 1.1 s).
   check_bench_variants("--threads 1 --passes one,swept,paired,two",
                        {" kernels, one\n", " kernels, swept\n", " kernels, paired\n", " kernels, two\n"},

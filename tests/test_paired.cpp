@@ -1,10 +1,11 @@
-// Two steps in one sweep (core/simulation_paired.cpp): the bits of one step per sweep, and
-// the drift bound that lets the second step go without testing the list (core/step_bound.hpp)
-// held against the exact motion of a collision.
+// Several steps in one sweep (core/simulation_paired.cpp): the bits of one step per sweep,
+// and the drift bound that lets the later steps go without testing the list
+// (core/step_bound.hpp) held against the exact motion of a collision.
 #include <omp.h>
 
 #include <catch2/catch.hpp>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -57,7 +58,7 @@ void each_kernel_set(F f) {
 
 }  // namespace
 
-TEST_CASE("two steps in one sweep give one step per sweep's bits, through collisions and rebuilds",
+TEST_CASE("steps taken several in one sweep give one step per sweep's bits, through collisions and rebuilds",
           "[forces]") {
   // The small cell sheared fast (the wheel at 2 rev/s: its disks move 0.1 m/s, the list is
   // rebuilt every 40-50 steps) after its compression, in advances of 1,250 steps; and 150
@@ -108,7 +109,8 @@ TEST_CASE("the drift bound holds at every step of a collision that speeds a ligh
   // ((1 + e) M/(M + m) v), so
   // the fastest speed grows during the contact and the bound must see it coming. At each
   // step, before its pair pass: the bound on the drift to the next positions against the
-  // drift that happened, stepped as the step does (begin_step, drift, end_step).
+  // drifts that happened over the next one to four steps, stepped as the step does
+  // (begin_step, drifts, end_step).
   constexpr double kHeavy = 4.9e-3;
   for (const bool bottom : {false, true}) {
     for (const double v : {0.05, 0.5, 3.0}) {
@@ -149,17 +151,15 @@ TEST_CASE("the drift bound holds at every step of a collision that speeds a ligh
       DiskState s1 = state_of();
       double grew = 0.0, tightest = 1e300;
       int touching = 0;
-      for (int k = 0; k < 4000; ++k) {
+      constexpr int kSteps = 4000, kAhead = 4;
+      std::vector<std::array<double, kAhead + 1>> limits(kSteps);  // before step k: the next c drifts
+      std::vector<std::array<double, 2>> drifts(kSteps);            // step k's, per disk
+      for (int k = 0; k < kSteps; ++k) {
         bound.begin_step(half_speed(s0));
-        const double limit = bound.drift();  // on the drift from s1 to s2
+        for (int c = 1; c <= kAhead; ++c) limits[k][c] = bound.drifts(c);  // from s1 on
         sim.advance(1);
         const DiskState s2 = state_of();
-        for (std::size_t d = 0; d < 2; ++d) {
-          const double drift = std::hypot(s2.x[d] - s1.x[d], s2.y[d] - s1.y[d]);
-          INFO("v = " << v << ", step " << k << ", disk " << d);
-          REQUIRE(drift <= limit);
-          if (k > 0) tightest = std::min(tightest, limit / std::max(drift, 1e-300));
-        }
+        for (std::size_t d = 0; d < 2; ++d) drifts[k][d] = std::hypot(s2.x[d] - s1.x[d], s2.y[d] - s1.y[d]);
         const double gap = std::hypot(s1.x[0] - s1.x[1], s1.y[0] - s1.y[1]);
         const double overlap = 0.5 * (8.99e-3 + 7.42e-3) - gap;
         touching += overlap > 0 ? 1 : 0;
@@ -168,6 +168,22 @@ TEST_CASE("the drift bound holds at every step of a collision that speeds a ligh
         s0 = s1;
         s1 = s2;
       }
+      // Each disk's drifts over the next c steps, summed, within what the bound said.
+      int beyond = 0, first_beyond = -1;
+      for (int k = 0; k + kAhead <= kSteps; ++k)
+        for (std::size_t d = 0; d < 2; ++d) {
+          double sum = 0.0;
+          for (int c = 1; c <= kAhead; ++c) {
+            sum += drifts[k + c - 1][d];
+            if (sum > limits[k][c]) {
+              ++beyond;
+              if (first_beyond < 0) first_beyond = k;
+            }
+            if (c == 1) tightest = std::min(tightest, limits[k][1] / std::max(sum, 1e-300));
+          }
+        }
+      INFO("first beyond at step " << first_beyond);
+      CHECK(beyond == 0);
       INFO("v = " << v << (bottom ? ", bottom friction" : ""));
       CHECK(touching > 20);  // a whole contact, 50 steps per t_c
       if (!bottom || v >= 0.5) CHECK(grew > 1.05);  // the small disk left faster than the large one came

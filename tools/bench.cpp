@@ -234,7 +234,7 @@ int run_bench(const BenchOptions& o) {
                     static_cast<double>(timing.sweep.ring_rows * kSumRow * sizeof(double)) / 1024.0,
                     timing.sweep.own_groups);
       if (timing.paired > 0 && k == 0 && !o.json)
-        std::printf("# paired: %llu of %llu steps two in one sweep\n",
+        std::printf("# paired: %llu of %llu steps several in one sweep\n",
                     static_cast<unsigned long long>(timing.paired), o.steps);
     }
   }
