@@ -82,21 +82,21 @@ SHEARCELL_AVX inline MassLanes masses_by_class(const ClassLanes& c, const std::u
 // Then, when rows.clear says so, each row +0.0 again.
 SHEARCELL_AVX inline void sum_group(double* __restrict table, const SumRows& rows, std::size_t g,
                                     __m256d& fx, __m256d& fy, __m256d& torque) {
-  __m256d a = _mm256_setzero_pd(), b = a, c = a;
+  const __m256d zero = _mm256_setzero_pd();
+  __m256d a = zero, b = a, c = a;
+  // Each row cleared as soon as it is read: a loop of stores alone would become a call to
+  // memset for a few hundred bytes (4 % of a swept 300k step).
   for (std::uint32_t r = rows.first[g]; r < rows.end[g]; ++r) {
-    const double* row = table + r * kSumRow;
+    double* row = table + r * kSumRow;
     a = _mm256_add_pd(a, _mm256_load_pd(row));
     b = _mm256_add_pd(b, _mm256_load_pd(row + 4));
     c = _mm256_add_pd(c, _mm256_load_pd(row + 8));
-  }
-  if (rows.clear)
-    for (std::uint32_t r = rows.first[g]; r < rows.end[g]; ++r) {
-      double* row = table + r * kSumRow;
-      const __m256d zero = _mm256_setzero_pd();
+    if (rows.clear) {
       _mm256_store_pd(row, zero);
       _mm256_store_pd(row + 4, zero);
       _mm256_store_pd(row + 8, zero);
     }
+  }
   // fx = a0 a3 b2 c1, fy = a1 b0 b3 c2, torque = a2 b1 c0 c3 (blends pick the lanes, a
   // permute orders them)
   fx = _mm256_permute4x64_pd(_mm256_blend_pd(_mm256_blend_pd(a, b, 0b0100), c, 0b0010),
