@@ -366,13 +366,13 @@ void Simulation::run_fast(std::uint64_t steps) {
         unsweep();
       else
         plan_sweep(threads);
-      if (threads == 1 && step_pairs())
+      if (takes_several(threads))
         start_bound();
       else
         bound_.forget();
     }  // implicit barrier
     // One thread bounds each step's drift (step_bound.hpp), so that a sweep may take two.
-    const bool bounded = threads == 1 && step_pairs();
+    const bool bounded = takes_several(threads);
     // Disk ranges by the threads' shares of the free disks (the wall disks at the end are
     // placed by the wall stage, not drifted or gathered), each starting at a multiple of
     // kRangeAlign; taken again after a rebuild renumbered them or the shares changed.

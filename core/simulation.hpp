@@ -47,10 +47,12 @@ enum class Sweeps { by_size, always, never };
 void set_sweeps(Sweeps s, std::size_t chunk = SweepPlan::kChunk);
 // Whether a cell of this many free disks takes the one pass under the current setting.
 bool takes_one_pass(std::size_t free_disks);
-// Whether a cell swept by one thread may take several steps in one sweep
-// (simulation_paired.cpp; default on): the same bits either way (tests, bench --passes). From one thread between steps.
-void set_step_pairs(bool on);
-bool step_pairs();
+// Whether a cell swept by one thread takes several steps in one sweep (simulation_paired.cpp):
+// by the cell's size, from kSeveralFrom free disks (simulation_paired.cpp); or always when it
+// sweeps, or never (tests, bench --passes). The same bits either way. From one thread
+// between steps.
+enum class StepPairs { by_size, always, never };
+void set_step_pairs(StepPairs p);
 
 class Simulation {
  public:
@@ -160,6 +162,7 @@ class Simulation {
     double fastest[kSweepSteps] = {};  // each step's largest |v(t+dt/2)|^2
     double deepest[kSweepSteps] = {};  // each step's deepest overlap
   };
+  bool takes_several(std::size_t threads) const;  // whether a sweep may take several steps
   void start_bound();
   void note_partners();
   int stage_walls(std::uint64_t next_step, int extra);

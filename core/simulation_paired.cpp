@@ -21,11 +21,27 @@
 
 namespace shearcell {
 namespace {
-bool pairs_setting = true;
+// From how many free disks one thread's sweep takes several steps: measured on this
+// project's VM at rest (bench, 1 thread, ms/step, against one step per sweep): 292,100 free
+// disks 0.77-0.81 (ab_steps against the last commit without it: 0.774); 97,367 0.99-1.03
+// (ab_steps 0.986); 58,420 1.02-1.13 (and up to 8 steps worse than up to 2). Each step in
+// flight holds a sum table of its own, and in a cell that the cache nearly holds they crowd
+// it out.
+constexpr std::size_t kSeveralFrom = 200000;
+StepPairs pairs_setting = StepPairs::by_size;
 }  // namespace
 
-void set_step_pairs(bool on) { pairs_setting = on; }
-bool step_pairs() { return pairs_setting; }
+void set_step_pairs(StepPairs p) { pairs_setting = p; }
+
+bool Simulation::takes_several(std::size_t threads) const {
+  if (threads != 1) return false;
+  switch (pairs_setting) {
+    case StepPairs::always: return true;
+    case StepPairs::never: return false;
+    case StepPairs::by_size: break;
+  }
+  return mobile_slots_.size() >= kSeveralFrom;
+}
 
 // The limits that do not change during an advance: the law, the lightest free disk, the
 // fastest wall disk, the most partners; and the forces the first kick adds, from the state.

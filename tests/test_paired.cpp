@@ -32,12 +32,12 @@ Ended swept_run(Simulation start, int threads, bool pairs, Advance advance) {
   omp_set_num_threads(threads);
   set_passes(Passes::one);
   set_sweeps(Sweeps::always, 64);
-  set_step_pairs(pairs);
+  set_step_pairs(pairs ? StepPairs::always : StepPairs::never);
   const std::uint64_t built = start.neighbours().rebuilds();
   advance(start);
   set_passes(Passes::by_size);
   set_sweeps(Sweeps::by_size);
-  set_step_pairs(true);
+  set_step_pairs(StepPairs::by_size);
   omp_set_num_threads(2);
   return {state_hash(start.state(), start.properties()), start.paired_steps(),
           start.neighbours().rebuilds() - built};

@@ -57,7 +57,7 @@ std::vector<Kernels> kernel_sets(const BenchOptions& o) {
 struct StepChoice {
   Passes passes;
   Sweeps sweeps;
-  bool pairs = true;
+  StepPairs pairs = StepPairs::by_size;
 };
 
 // The steps --passes names; by the cell's size when none.
@@ -67,9 +67,9 @@ std::vector<StepChoice> pass_sets(const BenchOptions& o) {
     if (name == "one")
       sets.push_back({Passes::one, Sweeps::never});
     else if (name == "swept")
-      sets.push_back({Passes::one, Sweeps::always, false});
+      sets.push_back({Passes::one, Sweeps::always, StepPairs::never});
     else if (name == "paired")
-      sets.push_back({Passes::one, Sweeps::always, true});
+      sets.push_back({Passes::one, Sweeps::always, StepPairs::always});
     else if (name == "two")
       sets.push_back({Passes::two, Sweeps::never});
     else
@@ -241,7 +241,7 @@ int run_bench(const BenchOptions& o) {
   limit_kernels(Kernels::avx512);  // the widest again, and the step by size, for what follows
   set_passes(Passes::by_size);
   set_sweeps(Sweeps::by_size);
-  set_step_pairs(true);
+  set_step_pairs(StepPairs::by_size);
   if (o.stages > 0) {
     if (config.model.integrator == Integrator::gear5)
       throw InputError(

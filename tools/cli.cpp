@@ -408,7 +408,7 @@ int cli_main(const std::vector<std::string>& args) {
   bench->add_option("--passes", bench_opts.passes,
                     "steps to time, e.g. --passes one,swept,paired,two: each disk's step ended "
                     "and the next begun in one pass over the disks, that pass swept with the pair "
-                    "pass (a large cell's), the same with two steps in a sweep when one thread "
+                    "pass (a large cell's), the same with several steps a sweep when one thread "
                     "sweeps, or in two passes (default: by the cell's size, as a run does); all "
                     "give the same bits")
       ->delimiter(',');
