@@ -47,12 +47,7 @@ bool Simulation::takes_several(std::size_t threads) const {
 // fastest wall disk, the most partners; and the forces the first kick adds, from the state.
 void Simulation::start_bound() {
   ForceLimits& l = bound_.limits();
-  l.dt = model_.dt_s;
-  l.k_n = model_.contact.k_n_N_m;
-  l.gamma_n = model_.contact.gamma_n_kg_s;
-  l.mu = model_.contact.mu;
-  l.bottom = model_.bottom.enabled() ? model_.bottom.mu_b * model_.bottom.g_m_s2 : 0.0;
-  l.predict = model_.integrator == Integrator::verlet;
+  l = law_limits(model_);
   const DiskState& s = state_.disks;
   double inv_mass = 0.0, push = 0.0, wall2 = 0.0;
   for (const std::uint32_t d : mobile_slots_) {

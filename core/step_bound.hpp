@@ -21,6 +21,8 @@
 #include <cstddef>
 #include <limits>
 
+#include "model.hpp"
+
 namespace shearcell {
 
 struct ForceLimits {
@@ -33,11 +35,23 @@ struct ForceLimits {
   bool predict = true;         // the forces see v* = v(t+dt/2) + dt/2 F/m
 };
 
+// The limits the model sets (the law, bottom friction, the integrator); the disks' and the
+// walls' are the caller's to fill in.
+inline ForceLimits law_limits(const Model& m) {
+  ForceLimits l;
+  l.dt = m.dt_s;
+  l.k_n = m.contact.k_n_N_m;
+  l.gamma_n = m.contact.gamma_n_kg_s;
+  l.mu = m.contact.mu;
+  l.bottom = m.bottom.enabled() ? m.bottom.mu_b * m.bottom.g_m_s2 : 0.0;
+  l.predict = m.integrator == Integrator::verlet;
+  return l;
+}
+
 class StepBound {
  public:
   static constexpr double kUnknown = std::numeric_limits<double>::infinity();
 
-  void set_limits(const ForceLimits& l) { limits_ = l; }
   ForceLimits& limits() { return limits_; }
   // Nothing known: the next bound is infinite until a step has been measured.
   void forget() {

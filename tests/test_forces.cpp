@@ -18,6 +18,7 @@
 #include "run_driver.hpp"
 #include "scene_setup.hpp"
 #include "state_hash.hpp"
+#include "engine_fixtures.hpp"
 #include "test_support.hpp"
 #include "thread_shares.hpp"
 
@@ -50,11 +51,7 @@ std::pair<std::uint64_t, std::uint64_t> scene_hashes(long long n, std::uint64_t 
   Scenario sc = build_scenario(c);
   enter_phase(sc.sim, 0, sc.plan[0]);
   run_plan(sc.sim, sc.plan, steps_for(1.2, c.model.dt_s));
-  std::vector<DiskRecord> disks;
-  for (long long id = 0; id < n; ++id)
-    disks.push_back({id, 0.1 * uniform01(rng), 0.1 * uniform01(rng), uniform01(rng) - 0.5,
-                     uniform01(rng) - 0.5, 10 * (uniform01(rng) - 0.5), id % 3 ? 7.42e-3 : 8.99e-3,
-                     id % 3 ? 0.275e-3 : 0.49e-3, id % 17 == 0});
+  const std::vector<DiskRecord> disks = test::random_disks(n, rng);
   Model model;
   model.dt_s = 4e-5;
   model.skin_m = 1e-3;
@@ -67,16 +64,12 @@ std::pair<std::uint64_t, std::uint64_t> scene_hashes(long long n, std::uint64_t 
 // widest set and 2 threads again.
 template <typename F>
 void each_kernel_set_on_1_and_3_threads(F f) {
-  limit_kernels(Kernels::avx512);
-  const Kernels widest = kernels();
-  for (const Kernels set : {Kernels::avx512, Kernels::avx2, Kernels::scalar})
+  test::each_kernel_set([&](Kernels set) {
     for (const int threads : {1, 3}) {
-      if (set > widest) continue;
-      limit_kernels(set);
       omp_set_num_threads(threads);
       f(set, threads);
     }
-  limit_kernels(Kernels::avx512);
+  });
   omp_set_num_threads(2);
 }
 
@@ -99,18 +92,7 @@ TEST_CASE("the fast force kernel equals the reference loop on a compressed Couet
 namespace {
 
 // A dense random cluster of 150 disks, some fixed, flying apart and colliding.
-std::vector<DiskRecord> random_cluster() {
-  std::vector<DiskRecord> disks;
-  std::uint64_t rng = 7;
-  for (long long id = 0; id < 150; ++id) {
-    const double x = 0.1 * uniform01(rng), y = 0.1 * uniform01(rng);
-    const double diameter = id % 3 == 0 ? 8.99e-3 : 7.42e-3;
-    disks.push_back({id, x, y, uniform01(rng) - 0.5, uniform01(rng) - 0.5,
-                     10 * (uniform01(rng) - 0.5), diameter, id % 3 == 0 ? 0.49e-3 : 0.275e-3,
-                     id % 17 == 0});
-  }
-  return disks;
-}
+std::vector<DiskRecord> random_cluster() { return test::random_disks(150, 7); }
 
 Model cluster_model() {
   Model model;
@@ -365,12 +347,10 @@ TEST_CASE("the swept step gives the one pass's bits, through rebuilds, re-plans 
   // and each rebuild plans the sweep again; on 3 threads so does every rebalancing of the
   // threads' shares (every 128 steps), and the groups at the cuts wait for the threads to
   // meet. Chunks of 64 pairs give small rings that wrap around.
-  const Config c = load_config(test::source_path("tests/data/small_cell.toml"), {"shear.omega=2"});
   each_kernel_set_on_1_and_3_threads([&](Kernels set, int threads) {
-    Scenario start = build_scenario(c);
-    enter_phase(start.sim, 0, start.plan[0]);
-    const std::uint64_t compressed = start.plan[start.plan.size() - 2].end_step;
-    run_plan(start.sim, start.plan, compressed);
+    test::CompressedCell cell = test::compressed_small_cell({"shear.omega=2"});
+    const Scenario& start = cell.sc;
+    const std::uint64_t compressed = cell.compressed_step;
     set_passes(Passes::one);
     struct Variant {
       Sweeps sweeps;

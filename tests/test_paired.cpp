@@ -16,6 +16,7 @@
 #include "scene_setup.hpp"
 #include "state_hash.hpp"
 #include "step_bound.hpp"
+#include "engine_fixtures.hpp"
 #include "test_support.hpp"
 
 using namespace shearcell;
@@ -43,19 +44,6 @@ Ended swept_run(Simulation start, int threads, bool pairs, Advance advance) {
           start.neighbours().rebuilds() - built};
 }
 
-// Every kernel set this processor runs.
-template <typename F>
-void each_kernel_set(F f) {
-  limit_kernels(Kernels::avx512);
-  const Kernels widest = kernels();
-  for (const Kernels set : {Kernels::avx512, Kernels::avx2, Kernels::scalar}) {
-    if (set > widest) continue;
-    limit_kernels(set);
-    f(set);
-  }
-  limit_kernels(Kernels::avx512);
-}
-
 }  // namespace
 
 TEST_CASE("steps taken several in one sweep give one step per sweep's bits, through collisions and rebuilds",
@@ -63,30 +51,21 @@ TEST_CASE("steps taken several in one sweep give one step per sweep's bits, thro
   // The small cell sheared fast (the wheel at 2 rev/s: its disks move 0.1 m/s, the list is
   // rebuilt every 40-50 steps) after its compression, in advances of 1,250 steps; and 150
   // random disks flying apart at up to 0.7 m/s and colliding, some fixed.
-  const Config c = load_config(test::source_path("tests/data/small_cell.toml"), {"shear.omega=2"});
-  Scenario cell = build_scenario(c);
-  enter_phase(cell.sim, 0, cell.plan[0]);
-  const std::uint64_t compressed = cell.plan[cell.plan.size() - 2].end_step;
-  run_plan(cell.sim, cell.plan, compressed);
-  std::vector<DiskRecord> disks;
-  std::uint64_t rng = 11;
-  for (long long id = 0; id < 150; ++id)
-    disks.push_back({id, 0.1 * uniform01(rng), 0.1 * uniform01(rng), uniform01(rng) - 0.5,
-                     uniform01(rng) - 0.5, 10 * (uniform01(rng) - 0.5), id % 3 ? 7.42e-3 : 8.99e-3,
-                     id % 3 ? 0.275e-3 : 0.49e-3, id % 17 == 0});
+  const test::CompressedCell cell = test::compressed_small_cell({"shear.omega=2"});
+  const std::uint64_t compressed = cell.compressed_step;
   Model model;
   model.dt_s = 4e-5;
   model.skin_m = 1e-3;
-  const Simulation cluster = build_particles(disks, model);
+  const Simulation cluster = build_particles(test::random_disks(150, 11), model);
   const auto cell_steps = [&](Simulation& sim) {
-    for (int k = 1; k <= 4; ++k) run_plan(sim, cell.plan, compressed + 1250 * static_cast<std::uint64_t>(k));
+    for (int k = 1; k <= 4; ++k) run_plan(sim, cell.sc.plan, compressed + 1250 * static_cast<std::uint64_t>(k));
   };
   const auto cluster_steps = [](Simulation& sim) { sim.advance(3000); };
-  each_kernel_set([&](Kernels set) {
+  test::each_kernel_set([&](Kernels set) {
     INFO(kernels_name(set) << " kernels");
-    const Ended one = swept_run(cell.sim, 1, false, cell_steps);
-    const Ended two = swept_run(cell.sim, 1, true, cell_steps);
-    const Ended three_threads = swept_run(cell.sim, 3, true, cell_steps);
+    const Ended one = swept_run(cell.sc.sim, 1, false, cell_steps);
+    const Ended two = swept_run(cell.sc.sim, 1, true, cell_steps);
+    const Ended three_threads = swept_run(cell.sc.sim, 3, true, cell_steps);
     CHECK(one.rebuilds > 100);
     CHECK(two.rebuilds == one.rebuilds);  // the bound is tight enough to rebuild no earlier
     CHECK(one.paired == 0);
@@ -106,11 +85,10 @@ TEST_CASE("the drift bound holds at every step of a collision that speeds a ligh
           "[forces]") {
   // A heavy disk (4.9 g, ten times a large one) at speed v hits a small one (0.275 g) at
   // rest, off centre, both spinning: the small one leaves faster than the heavy one came
-  // ((1 + e) M/(M + m) v), so
-  // the fastest speed grows during the contact and the bound must see it coming. At each
-  // step, before its pair pass: the bound on the drift to the next positions against the
-  // drifts that happened over the next one to four steps, stepped as the step does
-  // (begin_step, drifts, end_step).
+  // ((1 + e) M/(M + m) v), so the fastest speed grows during the contact and the bound must
+  // see it coming. At each step, before its pair pass: the bound on the drifts to the next
+  // positions against the drifts that happened over the next one to four steps, stepped as
+  // the step does (begin_step, drifts, end_step).
   constexpr double kHeavy = 4.9e-3;
   for (const bool bottom : {false, true}) {
     for (const double v : {0.05, 0.5, 3.0}) {
@@ -125,11 +103,7 @@ TEST_CASE("the drift bound holds at every step of a collision that speeds a ligh
       omp_set_num_threads(1);
       StepBound bound;
       ForceLimits& l = bound.limits();
-      l.dt = model.dt_s;
-      l.k_n = model.contact.k_n_N_m;
-      l.gamma_n = model.contact.gamma_n_kg_s;
-      l.mu = model.contact.mu;
-      l.bottom = model.bottom.enabled() ? model.bottom.mu_b * model.bottom.g_m_s2 : 0.0;
+      l = law_limits(model);
       l.inv_mass = 1.0 / 0.275e-3;
       l.partners = 1;
       const auto state_of = [&] { return sim.state().disks; };
