@@ -193,7 +193,7 @@ void Simulation::plan_sweep(std::size_t threads) {
   if (sweep_.plan(list_, cut, sweep_chunk)) {
     sums_.reset(sweep_.table_size(), list_.pair_count(), 0);
     tables_.resize(kSweepSteps - 1);
-    for (SumTable& t : tables_) t.reset(sweep_.pairs_steps() ? sweep_.table_size() : 0, 0, 0);
+    for (SumTable& t : tables_) t.reset(sweep_.pairs_steps() && takes_several(threads) ? sweep_.table_size() : 0, 0, 0);
   } else {
     sweep_.unplan(list_);
     reset_sums();
@@ -371,7 +371,7 @@ void Simulation::run_fast(std::uint64_t steps) {
       else
         bound_.forget();
     }  // implicit barrier
-    // One thread bounds each step's drift (step_bound.hpp), so that a sweep may take two.
+    // One thread bounds each step's drift (step_bound.hpp), so that a sweep may take several.
     const bool bounded = takes_several(threads);
     // Disk ranges by the threads' shares of the free disks (the wall disks at the end are
     // placed by the wall stage, not drifted or gathered), each starting at a multiple of

@@ -78,20 +78,25 @@ void Simulation::note_partners() {
 // lines kept in staged_ (sweep_steps moves each into its hot line once the step before
 // has read it last), the walls' state to the last staged step. How many were staged: fewer
 // when the ring moves (its disks would need places of their own too) or a wheel disk would
-// have moved half the skin since the build.
+// have moved half the skin since the build (the state's wheel disks then back where the
+// walls' state has them).
 int Simulation::stage_walls(std::uint64_t next_step, int extra) {
   if (walls_.empty()) return extra;
   const std::size_t from = sweep_.slot_cut().back(), n = hot_.size();
   staged_.resize(static_cast<std::size_t>(kSweepSteps - 1) * (n - from));
   DiskState& s = state_.disks;
   WallState w = state_.walls;
+  const auto stop = [&](int staged) {
+    place_wheel_disks(walls_, state_.walls, s);
+    return staged;
+  };
   for (int j = 0; j < extra; ++j) {
     advance_walls(w, next_step + static_cast<std::uint64_t>(j), model_.dt_s);
     const double ring[2] = {w.ring_radius_m, w.ring_velocity_m_s};
-    if (!ring_in_hot_ || std::memcmp(ring, ring_hot_, sizeof ring) != 0) return j;
-    place_wheel_disks(walls_, w, s);  // what move_wall_disks places again after the sweep
+    if (!ring_in_hot_ || std::memcmp(ring, ring_hot_, sizeof ring) != 0) return stop(j);
+    place_wheel_disks(walls_, w, s);
     for (const std::uint32_t d : walls_.wheel_ids)
-      if (list_.moved_far(d, s.x[d], s.y[d])) return j;
+      if (list_.moved_far(d, s.x[d], s.y[d])) return stop(j);
     HotDisk* line = staged_.data() + static_cast<std::size_t>(j) * (n - from);
     for (std::size_t d = from; d < n; ++d) line[d - from] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d]};
     state_.walls = w;

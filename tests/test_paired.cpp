@@ -60,6 +60,12 @@ TEST_CASE("steps taken several in one sweep give one step per sweep's bits, thro
   const auto cell_steps = [&](Simulation& sim) {
     for (int k = 1; k <= 4; ++k) run_plan(sim, cell.sc.plan, compressed + 1250 * static_cast<std::uint64_t>(k));
   };
+  // The same in advances of 7 steps: a sweep often takes an advance's last step, whose one
+  // pass ends with the kick (the next step's first kick and drift come with the next
+  // advance).
+  const auto short_steps = [&](Simulation& sim) {
+    for (std::uint64_t k = 1; k <= 500; ++k) run_plan(sim, cell.sc.plan, compressed + 7 * k);
+  };
   const auto cluster_steps = [](Simulation& sim) { sim.advance(3000); };
   test::each_kernel_set([&](Kernels set) {
     INFO(kernels_name(set) << " kernels");
@@ -73,6 +79,10 @@ TEST_CASE("steps taken several in one sweep give one step per sweep's bits, thro
     CHECK(two.hash == one.hash);
     CHECK(three_threads.paired == 0);  // one thread's sweep alone pairs its steps
     CHECK(three_threads.hash == one.hash);
+    const Ended short_one = swept_run(cell.sc.sim, 1, false, short_steps);
+    const Ended short_several = swept_run(cell.sc.sim, 1, true, short_steps);
+    CHECK(short_several.paired > 2000);
+    CHECK(short_several.hash == short_one.hash);
     const Ended apart = swept_run(cluster, 1, false, cluster_steps);
     const Ended paired = swept_run(cluster, 1, true, cluster_steps);
     CHECK(apart.rebuilds > 50);
