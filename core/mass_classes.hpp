@@ -5,11 +5,12 @@
 // streaming three doubles per disk from memory. A class holds the exact bits of its disks'
 // values, so picking them changes no result.
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
-#include <cstring>
 #include <vector>
 
+#include "bit_classes.hpp"
 #include "state.hpp"
 
 namespace shearcell {
@@ -21,34 +22,18 @@ struct MassClasses {
 
   bool usable() const { return !of.empty(); }
 
-  // The classes of p's slots, in order of first appearance.
+  // The classes of p's slots, in order of first appearance (bit_classes.hpp).
   void assign(const DiskProperties& p) {
-    const std::size_t n = p.size();
-    std::size_t classes = 0;
-    of.assign(n, 0);
-    for (std::size_t d = 0; d < n; ++d) {
-      const double v[3] = {p.mass_kg[d], p.inv_mass[d], p.inv_inertia[d]};
-      std::size_t c = 0;
-      while (c < classes && !same_bits(c, v)) ++c;
-      if (c == classes) {
-        if (classes == kMax) {
-          of.clear();
-          return;
-        }
-        mass[c] = v[0];
-        inv_mass[c] = v[1];
-        inv_inertia[c] = v[2];
-        ++classes;
-      }
-      of[d] = static_cast<std::uint8_t>(c);
+    std::vector<std::array<double, 3>> distinct;
+    const auto values = [&](std::size_t d) {
+      return std::array<double, 3>{p.mass_kg[d], p.inv_mass[d], p.inv_inertia[d]};
+    };
+    if (!classes_by_bits<3>(p.size(), kMax, values, distinct, of)) return;
+    for (std::size_t c = 0; c < distinct.size(); ++c) {
+      mass[c] = distinct[c][0];
+      inv_mass[c] = distinct[c][1];
+      inv_inertia[c] = distinct[c][2];
     }
-  }
-
- private:
-  bool same_bits(std::size_t c, const double (&v)[3]) const {
-    return std::memcmp(&mass[c], &v[0], sizeof(double)) == 0 &&
-           std::memcmp(&inv_mass[c], &v[1], sizeof(double)) == 0 &&
-           std::memcmp(&inv_inertia[c], &v[2], sizeof(double)) == 0;
   }
 };
 

@@ -1,11 +1,13 @@
 #include "neighbour_list.hpp"
 
 #include <algorithm>
-#include <cstring>
-
-#include "sum_table.hpp"
+#include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
+
+#include "bit_classes.hpp"
+#include "sum_table.hpp"
 
 namespace shearcell {
 
@@ -34,23 +36,14 @@ void NeighbourList::begin_build(const DiskProperties& props, const DiskState& di
   // The radii by class when few (first seen first: the order changes no value); else a
   // copy by slot.
   const DiskDoubles& radius = props.radius_m;
+  std::vector<std::array<double, 1>> distinct;
   radius_table_.clear();
-  radius_class_.resize(radius.size());
   radius_.clear();
-  for (std::size_t d = 0; d < radius.size(); ++d) {
-    const double r = radius[d];
-    std::size_t c = 0;
-    while (c < radius_table_.size() && std::memcmp(&radius_table_[c], &r, sizeof r) != 0) ++c;
-    if (c == radius_table_.size()) {
-      if (c == PairRadii::kClasses) {
-        radius_table_.clear();
-        radius_ = radius;
-        break;
-      }
-      radius_table_.push_back(r);
-    }
-    radius_class_[d] = static_cast<std::uint8_t>(c);
-  }
+  if (classes_by_bits<1>(radius.size(), PairRadii::kClasses, [&](std::size_t d) { return std::array<double, 1>{radius[d]}; },
+                         distinct, radius_class_))
+    for (const auto& r : distinct) radius_table_.push_back(r[0]);
+  else
+    radius_ = radius;
   part_i_.resize(parts);
   part_j_.resize(parts);
   part_touch_.resize(parts);
