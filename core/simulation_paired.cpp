@@ -22,11 +22,11 @@
 namespace shearcell {
 namespace {
 // From how many free disks one thread's sweep takes several steps: measured on this
-// project's VM at rest (bench, 1 thread, ms/step, against one step per sweep): 292,100 free
-// disks 0.77-0.81 (ab_steps against the last commit without it: 0.774); 97,367 0.99-1.03
-// (ab_steps 0.986); 58,420 1.02-1.13 (and up to 8 steps worse than up to 2). Each step in
-// flight holds a sum table of its own, and in a cell that the cache nearly holds they crowd
-// it out.
+// project's VM at rest (bench, 1 thread, up to 8 steps a sweep against one): 292,100 free
+// disks 0.77-0.82 (ab_steps against the last commit without it: 0.774); 97,367 0.98 and
+// 0.98 in turn in one bench, 0.96 and 1.12 in separate runs; 58,420 in separate runs 1.10
+// and 1.16 (up to 4: 1.07 and 1.13; up to 2: 0.97 and 1.06). Each step in flight holds a
+// sum table of its own, and in a cell that the cache nearly holds they crowd it out.
 constexpr std::size_t kSeveralFrom = 200000;
 StepPairs pairs_setting = StepPairs::by_size;
 }  // namespace
