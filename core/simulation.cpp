@@ -184,16 +184,17 @@ bool Simulation::sparse_sums() const {
 
 // The table laid out for a sweep by `threads` threads by their shares, all +0.0 and no
 // pair live (the table is all +0.0 between steps anyway, each one pass clearing what it
-// read, but for the rows no one reads); nothing to do when it is laid out so already.
-// Where it cannot be, the list's own layout.
+// read, but for the rows no one reads); nothing to do when it is laid out so already (for
+// as many steps a sweep). Where it cannot be, the list's own layout.
 void Simulation::plan_sweep(std::size_t threads) {
   std::vector<std::size_t> cut(threads + 1);
   for (std::size_t t = 0; t <= threads; ++t) cut[t] = slot_cut(t, threads);
-  if (sweep_.active() && sweep_.slot_cut() == cut) return;
-  if (sweep_.plan(list_, cut, sweep_chunk)) {
+  const bool several = takes_several(threads);
+  if (sweep_.active() && sweep_.slot_cut() == cut && sweep_.pairs_steps() == several) return;
+  if (sweep_.plan(list_, cut, sweep_chunk, several)) {
     sums_.reset(sweep_.table_size(), list_.pair_count(), 0);
-    tables_.resize(kSweepSteps - 1);
-    for (SumTable& t : tables_) t.reset(sweep_.pairs_steps() && takes_several(threads) ? sweep_.table_size() : 0, 0, 0);
+    tables_.resize(sweep_.pairs_steps() ? kSweepSteps - 1 : 0);
+    for (SumTable& t : tables_) t.reset(sweep_.table_size(), 0, 0);
   } else {
     sweep_.unplan(list_);
     reset_sums();
@@ -268,14 +269,21 @@ bool Simulation::move_wall_disks(std::uint64_t next_step) {
   advance_walls(state_.walls, next_step, model_.dt_s);
   place_wheel_disks(walls_, state_.walls, s);
   bool moved = refresh(walls_.wheel_ids);
-  const double ring[2] = {state_.walls.ring_radius_m, state_.walls.ring_velocity_m_s};
-  if (!ring_in_hot_ || std::memcmp(ring, ring_hot_, sizeof ring) != 0) {  // bits, also of 0.0
+  if (!ring_in_hot(state_.walls)) {
     place_ring_disks(walls_, state_.walls, s);
     moved |= refresh(walls_.ring_ids);
-    std::memcpy(ring_hot_, ring, sizeof ring);
+    ring_hot_[0] = state_.walls.ring_radius_m;
+    ring_hot_[1] = state_.walls.ring_velocity_m_s;
     ring_in_hot_ = true;
   }
   return moved;
+}
+
+// Whether the ring's disks and hot lines hold the ring `w` places: its radius and velocity,
+// by their bits (also those of 0.0).
+bool Simulation::ring_in_hot(const WallState& w) const {
+  const double ring[2] = {w.ring_radius_m, w.ring_velocity_m_s};
+  return ring_in_hot_ && std::memcmp(ring, ring_hot_, sizeof ring) == 0;
 }
 
 stages::DiskArrays Simulation::disk_arrays() {

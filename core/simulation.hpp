@@ -136,6 +136,7 @@ class Simulation {
   void select_step(bool bottom_friction);
   void move_walls();
   bool move_wall_disks(std::uint64_t next_step);
+  bool ring_in_hot(const WallState& w) const;
   void finish_step();
   stages::DiskArrays disk_arrays();  // the step's per-disk arrays, by slot
   void renumber_in_space();

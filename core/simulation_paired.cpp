@@ -14,7 +14,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <vector>
 
 #include "simulation.hpp"
@@ -92,8 +91,7 @@ int Simulation::stage_walls(std::uint64_t next_step, int extra) {
   };
   for (int j = 0; j < extra; ++j) {
     advance_walls(w, next_step + static_cast<std::uint64_t>(j), model_.dt_s);
-    const double ring[2] = {w.ring_radius_m, w.ring_velocity_m_s};
-    if (!ring_in_hot_ || std::memcmp(ring, ring_hot_, sizeof ring) != 0) return stop(j);
+    if (!ring_in_hot(w)) return stop(j);
     place_wheel_disks(walls_, w, s);
     for (const std::uint32_t d : walls_.wheel_ids)
       if (list_.moved_far(d, s.x[d], s.y[d])) return stop(j);

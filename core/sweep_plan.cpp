@@ -65,7 +65,8 @@ void SweepPlan::move_terms(NeighbourList& list, const Layout& from, const Layout
   }
 }
 
-bool SweepPlan::plan(NeighbourList& list, const std::vector<std::size_t>& cut, std::size_t chunk) {
+bool SweepPlan::plan(NeighbourList& list, const std::vector<std::size_t>& cut, std::size_t chunk,
+                     bool several) {
   if (chunk == 0 || chunk % NeighbourList::kPairBlock != 0)
     throw std::invalid_argument("a sweep's chunk must be a multiple of the pair blocks");
   const std::size_t threads = cut.size() - 1, np = list.pair_count(), groups = list.sum_groups();
@@ -171,7 +172,8 @@ bool SweepPlan::plan(NeighbourList& list, const std::vector<std::size_t>& cut, s
     }
   }
 
-  if (threads == 1)
+  several_ = several && threads == 1;
+  if (several_)
     plan_pairs(list, cut[threads], lc, chunk);
   else
     ready_.clear();

@@ -45,8 +45,9 @@ class SweepPlan {
   // = 0, each a multiple of 2 kSumLanes, the last the end of the free disks) and moves the
   // list's terms there. False, and the layout left as it was, when the rings would not fit
   // in kMaxRingRows. `chunk`: pairs, a multiple of kPairBlock (sort_blocks then keeps each
-  // pair in its chunk).
-  bool plan(NeighbourList& list, const std::vector<std::size_t>& cut, std::size_t chunk = kChunk);
+  // pair in its chunk). `several`: one thread's sweep will take several steps (pairs_steps).
+  bool plan(NeighbourList& list, const std::vector<std::size_t>& cut, std::size_t chunk = kChunk,
+            bool several = false);
   // Moves the list's terms back to where the list put them (when active).
   void unplan(NeighbourList& list);
   // The list was rebuilt: its terms are where it put them.
@@ -69,11 +70,11 @@ class SweepPlan {
   }
   const std::vector<Run>& runs_after(std::size_t t) const { return after_[t]; }
 
-  // Two steps in one sweep (simulation_paired.cpp), for one thread's plan: the second
-  // step's chunk c may run once the first step has run chunk ready(c) (every disk its pairs
-  // read has then been moved by the first: the groups after the chunk of their last pair,
+  // Several steps in one sweep (simulation_paired.cpp), when planned for them (one thread):
+  // a step's chunk c may run once the step before has run chunk ready(c) (every disk its
+  // pairs read has then been moved by it: the groups after the chunk of their last pair,
   // the wall disks' hot lines, walls_after(c), after the chunk of theirs); nondecreasing.
-  bool pairs_steps() const { return !ready_.empty(); }
+  bool pairs_steps() const { return several_; }
   std::size_t ready(std::size_t c) const { return ready_[c - first_chunk(0)]; }
   const std::uint32_t* walls_after(std::size_t c) const { return walls_.data() + wall_at_[c - first_chunk(0)]; }
   const std::uint32_t* walls_after_end(std::size_t c) const {
@@ -108,7 +109,8 @@ class SweepPlan {
   std::vector<std::vector<std::uint32_t>> run_at_;  // per thread, per chunk: into runs_
   std::vector<Run> runs_;
   std::vector<std::vector<Run>> after_;
-  std::vector<std::size_t> ready_;       // per chunk of thread 0, when one thread sweeps
+  bool several_ = false;
+  std::vector<std::size_t> ready_;       // per chunk of thread 0, when several_
   std::vector<std::uint32_t> walls_;     // wall slots by the chunk of their last pair
   std::vector<std::uint32_t> wall_at_;   // per chunk: into walls_
   void plan_pairs(const NeighbourList& list, std::size_t free_end, const std::vector<std::uint32_t>& lc,

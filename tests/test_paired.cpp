@@ -79,6 +79,16 @@ TEST_CASE("steps taken several in one sweep give one step per sweep's bits, thro
     CHECK(two.hash == one.hash);
     CHECK(three_threads.paired == 0);  // one thread's sweep alone pairs its steps
     CHECK(three_threads.hash == one.hash);
+    // Stopped half-way and restored from its state, as a resume builds it, then on: the
+    // same hash as the run that did not stop.
+    const Ended resumed = swept_run(cell.sc.sim, 1, true, [&](Simulation& sim) {
+      run_plan(sim, cell.sc.plan, compressed + 2500);
+      Simulation again(sim.model(), sim.properties(), sim.wall_geometry(), sim.state());
+      run_plan(again, cell.sc.plan, compressed + 5000);
+      sim = again;
+    });
+    CHECK(resumed.hash == one.hash);
+    CHECK(resumed.paired > 2000);  // (counted since the restore)
     const Ended short_one = swept_run(cell.sc.sim, 1, false, short_steps);
     const Ended short_several = swept_run(cell.sc.sim, 1, true, short_steps);
     CHECK(short_several.paired > 2000);
