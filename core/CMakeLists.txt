@@ -1,5 +1,6 @@
 add_library(shearcell_core
   collision_probe.cpp
+  cpu_features.cpp
   elementary.cpp
   couette_scene.cpp
   energy_probe.cpp

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "contact_law.hpp"
+#include "cpu_features.hpp"
 #include "neighbour_list.hpp"
 #include "state.hpp"
 #include "sum_table.hpp"
@@ -108,26 +109,9 @@ inline void pair_pass(const ContactLaw& law, const HotDisk* __restrict hot,
   }
 }
 
-// The same pass four pairs at a time with AVX2, and eight at a time with AVX-512,
-// bit-identical (pair_pass_avx.cpp, pair_pass_avx512.cpp). The kernels that run are the
-// widest this processor has, at most the set limit_kernels() allows (tests: the narrower
-// kernels another processor runs must give the same bits; call it between steps, from
-// one thread). cpu_has_avx2(): the AVX2 kernels (or wider) run; the gather's
-// de-interleave needs AVX2. cpu_has_avx512(): the AVX-512 pair pass runs (AVX-512 F and
-// DQ, with the operating system saving the registers).
-enum class Kernels { scalar, avx2, avx512 };
-void limit_kernels(Kernels widest);
-Kernels kernels();
-inline const char* kernels_name(Kernels k) {
-  switch (k) {
-    case Kernels::avx512: return "avx512";
-    case Kernels::avx2: return "avx2";
-    case Kernels::scalar: break;
-  }
-  return "scalar";
-}
-inline bool cpu_has_avx2() { return kernels() >= Kernels::avx2; }
-inline bool cpu_has_avx512() { return kernels() >= Kernels::avx512; }
+// The same pass four pairs at a time with AVX2, and eight at a time with AVX-512
+// (pair_pass_avx.cpp, pair_pass_avx512.cpp): the law of lanes/law.inl at each width, so the
+// same bits. Which runs: kernels() (cpu_features.hpp).
 template <bool kClampAttraction, bool kCount>
 void pair_pass_avx(const ContactLaw& law, const HotDisk* hot, const std::uint32_t* pi,
                    const std::uint32_t* pj, const std::uint32_t* at, PairRadii radii,

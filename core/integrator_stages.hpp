@@ -36,26 +36,23 @@ struct DiskArrays {
 template <bool kPredict>
 inline double kick_drift(const DiskArrays& s, HotDisk* __restrict hot, double dt,
                          std::size_t begin, std::size_t end) {
+  using namespace lanes::scalar;
   const double half = 0.5 * dt;
   double fastest2 = 0.0;
   for (std::size_t d = begin; d < end; ++d) {
-    const double ax = half * s.fx[d] * s.inv_mass[d];
-    const double ay = half * s.fy[d] * s.inv_mass[d];
-    const double aw = half * s.torque[d] * s.inv_inertia[d];
-    const double vx = s.vx[d] + ax, vy = s.vy[d] + ay, w = s.spin[d] + aw;
-    const double x = s.x[d] + dt * vx, y = s.y[d] + dt * vy;
-    s.vx[d] = vx;
-    s.vy[d] = vy;
-    s.spin[d] = w;
-    s.x[d] = x;
-    s.y[d] = y;
-    s.angle[d] += dt * w;
-    hot[d].x = x;
-    hot[d].y = y;
-    hot[d].vx = kPredict ? vx + ax : vx;
-    hot[d].vy = kPredict ? vy + ay : vy;
-    hot[d].spin = kPredict ? w + aw : w;
-    fastest2 = std::max(fastest2, vx * vx + vy * vy);
+    const Drift<double> m =
+        drift<kPredict>(dt, s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d], s.angle[d],
+                        half_kick(half, s.fx[d], s.inv_mass[d]),
+                        half_kick(half, s.fy[d], s.inv_mass[d]),
+                        half_kick(half, s.torque[d], s.inv_inertia[d]));
+    s.vx[d] = m.vx;
+    s.vy[d] = m.vy;
+    s.spin[d] = m.spin;
+    s.x[d] = m.x;
+    s.y[d] = m.y;
+    s.angle[d] = m.angle;
+    hot[d] = {m.x, m.y, m.seen_vx, m.seen_vy, m.seen_spin};
+    fastest2 = std::max(fastest2, m.speed2);
   }
   return fastest2;
 }
@@ -83,8 +80,8 @@ inline double kick_drift_best(const DiskArrays& s, HotDisk* hot, double dt, std:
 
 // The per-disk end of the step for disks [begin, begin + count), given their contact sums
 // c_fx, c_fy, c_torque (indexed from 0): bottom friction added, F stored, v += dt/2 F/m.
-// Non-free disks keep F and v. Scalar here; four disks at a time with AVX in
-// kick_avx.cpp, each lane the same operations in the same order (no FMA), so the same bits.
+// Non-free disks keep F and v. Width 1 here; four and eight disks at a time in
+// kick_avx.cpp and kick_avx512.cpp, the same law (lanes/law.inl), so the same bits.
 template <bool kBottomFriction>
 inline void finish_kick(const DiskArrays& s, const HotDisk* __restrict hot,
                         const double* __restrict c_fx, const double* __restrict c_fy,
@@ -105,9 +102,9 @@ inline void finish_kick(const DiskArrays& s, const HotDisk* __restrict hot,
     s.fx[d] = fx;
     s.fy[d] = fy;
     s.torque[d] = c_torque[q];
-    s.vx[d] += half * fx * s.inv_mass[d];
-    s.vy[d] += half * fy * s.inv_mass[d];
-    s.spin[d] += half * c_torque[q] * s.inv_inertia[d];
+    s.vx[d] = s.vx[d] + lanes::scalar::half_kick(half, fx, s.inv_mass[d]);
+    s.vy[d] = s.vy[d] + lanes::scalar::half_kick(half, fy, s.inv_mass[d]);
+    s.spin[d] = s.spin[d] + lanes::scalar::half_kick(half, c_torque[q], s.inv_inertia[d]);
   }
 }
 

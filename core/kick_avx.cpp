@@ -1,6 +1,6 @@
-// gather_kick (integrator_stages.hpp) four disks at a time with AVX. Every lane does the
-// scalar loop's operations in the same order — no FMA, IEEE sqrt and division — so the
-// results are bit-identical to it; non-free lanes store back what they read.
+// gather_kick, kick_drift and the one pass (integrator_stages.hpp) four disks at a time with
+// AVX2: the kick and the drift of lanes/law.inl at width 4, so the bits of width 1;
+// non-free lanes store back what they read. Compiled for AVX2 (kick_lanes.hpp's region).
 
 #include <immintrin.h>
 
@@ -8,17 +8,18 @@
 
 #include "kick_lanes.hpp"
 
+SHEARCELL_TARGET_BEGIN("avx2")
 namespace shearcell::stages {
 namespace {
 
-using namespace lanes;
+using namespace four;
 
 // gather_kick of the four disks d .. d+3, a group of the table; their forces also in
 // fx, fy, torque (a non-free lane: the force it keeps). kStoreForce: store them too (the
 // two-pass step's kick_drift reads them back; the one pass's next kick takes them from
 // the registers, and the last step of an advance stores them).
 template <bool kBottomFriction, bool kStoreForce = true>
-SHEARCELL_AVX inline void kick_group(const DiskArrays& s, const HotDisk* __restrict hot,
+inline void kick_group(const DiskArrays& s, const HotDisk* __restrict hot,
                                      double* __restrict table, const SumRows& rows,
                                      const DiskKind* __restrict kind, const MassLanes& m,
                                      const DriftConstants& k, std::size_t d, __m256d& fx,
@@ -45,7 +46,7 @@ SHEARCELL_AVX inline void kick_group(const DiskArrays& s, const HotDisk* __restr
 }
 
 template <bool kBottomFriction>
-SHEARCELL_AVX void kick4(const DiskArrays& s, const HotDisk* __restrict hot,
+void kick4(const DiskArrays& s, const HotDisk* __restrict hot,
                          double* __restrict table, const SumRows& rows,
                          const DiskKind* __restrict kind, const double* __restrict mass,
                          const BottomFriction& bottom, double dt, std::size_t begin,
@@ -72,16 +73,13 @@ SHEARCELL_AVX void kick4(const DiskArrays& s, const HotDisk* __restrict hot,
 // there (the one pass: s.x and s.y are brought up to date by sync_positions); else from
 // and to s.x and s.y as well. Returns the lanes' |v(t+dt/2)|^2.
 template <bool kPredict, bool kInHot = false>
-SHEARCELL_AVX inline __m256d drift_group(const DiskArrays& s, HotDisk* __restrict hot,
+inline __m256d drift_group(const DiskArrays& s, HotDisk* __restrict hot,
                                          const DriftConstants& k, const MassLanes& m,
                                          std::size_t d, __m256d fx, __m256d fy, __m256d torque) {
-  const __m256d half = k.half, step = k.step;
-  const __m256d ax = _mm256_mul_pd(_mm256_mul_pd(half, fx), m.inv_mass);
-  const __m256d ay = _mm256_mul_pd(_mm256_mul_pd(half, fy), m.inv_mass);
-  const __m256d aw = _mm256_mul_pd(_mm256_mul_pd(half, torque), m.inv_inertia);
-  const __m256d vx = _mm256_add_pd(_mm256_loadu_pd(s.vx + d), ax);
-  const __m256d vy = _mm256_add_pd(_mm256_loadu_pd(s.vy + d), ay);
-  const __m256d w = _mm256_add_pd(_mm256_loadu_pd(s.spin + d), aw);
+  using namespace lanes::avx2;
+  const F64x4 ax = half_kick<F64x4>(k.half, fx, m.inv_mass);
+  const F64x4 ay = half_kick<F64x4>(k.half, fy, m.inv_mass);
+  const F64x4 aw = half_kick<F64x4>(k.half, torque, m.inv_inertia);
   __m256d x0, y0;
   if constexpr (kInHot) {
     load_pairs(hot, d, &HotDisk::x, x0, y0);
@@ -89,19 +87,19 @@ SHEARCELL_AVX inline __m256d drift_group(const DiskArrays& s, HotDisk* __restric
     x0 = _mm256_loadu_pd(s.x + d);
     y0 = _mm256_loadu_pd(s.y + d);
   }
-  const __m256d x = _mm256_add_pd(x0, _mm256_mul_pd(step, vx));
-  const __m256d y = _mm256_add_pd(y0, _mm256_mul_pd(step, vy));
-  _mm256_storeu_pd(s.vx + d, vx);
-  _mm256_storeu_pd(s.vy + d, vy);
-  _mm256_storeu_pd(s.spin + d, w);
+  const Drift<F64x4> r = drift<kPredict, F64x4>(
+      k.step, x0, y0, _mm256_loadu_pd(s.vx + d), _mm256_loadu_pd(s.vy + d),
+      _mm256_loadu_pd(s.spin + d), _mm256_loadu_pd(s.angle + d), ax, ay, aw);
+  _mm256_storeu_pd(s.vx + d, r.vx);
+  _mm256_storeu_pd(s.vy + d, r.vy);
+  _mm256_storeu_pd(s.spin + d, r.spin);
   if constexpr (!kInHot) {
-    _mm256_storeu_pd(s.x + d, x);
-    _mm256_storeu_pd(s.y + d, y);
+    _mm256_storeu_pd(s.x + d, r.x);
+    _mm256_storeu_pd(s.y + d, r.y);
   }
-  _mm256_storeu_pd(s.angle + d, _mm256_add_pd(_mm256_loadu_pd(s.angle + d), _mm256_mul_pd(step, w)));
-  __m256d r0 = x, r1 = y, r2 = kPredict ? _mm256_add_pd(vx, ax) : vx;
-  __m256d r3 = kPredict ? _mm256_add_pd(vy, ay) : vy;
-  const __m256d ws = kPredict ? _mm256_add_pd(w, aw) : w;
+  _mm256_storeu_pd(s.angle + d, r.angle);
+  __m256d r0 = r.x, r1 = r.y, r2 = r.seen_vx, r3 = r.seen_vy;
+  const __m256d ws = r.seen_spin;
   // columns (x, y, vx, vy) of four disks in, rows out: the same transpose either way
   const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
   const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
@@ -118,12 +116,12 @@ SHEARCELL_AVX inline __m256d drift_group(const DiskArrays& s, HotDisk* __restric
   _mm_storeh_pd(&hot[d + 1].spin, w01);
   _mm_storel_pd(&hot[d + 2].spin, w23);
   _mm_storeh_pd(&hot[d + 3].spin, w23);
-  return _mm256_add_pd(_mm256_mul_pd(vx, vx), _mm256_mul_pd(vy, vy));
+  return r.speed2;
 }
 
 // The largest of `fastest`'s lanes and `tail` (max_pd(a, b) is b where either is NaN: a
 // NaN lane is passed over, as std::max(m, NaN) passes it over).
-SHEARCELL_AVX inline double largest(__m256d fastest, double tail) {
+inline double largest(__m256d fastest, double tail) {
   alignas(32) double lane[4];
   _mm256_store_pd(lane, fastest);
   for (const double v : lane) tail = std::max(tail, v);
@@ -132,7 +130,7 @@ SHEARCELL_AVX inline double largest(__m256d fastest, double tail) {
 
 // kick_drift of disks [begin, end): four at a time, then the last 0-3 the scalar way.
 template <bool kPredict>
-SHEARCELL_AVX double drift4(const DiskArrays& s, HotDisk* __restrict hot, double dt,
+double drift4(const DiskArrays& s, HotDisk* __restrict hot, double dt,
                             std::size_t begin, std::size_t end) {
   const DriftConstants k = drift_constants(dt, BottomFriction{});
   __m256d fastest = _mm256_setzero_pd();
@@ -153,7 +151,7 @@ SHEARCELL_AVX double drift4(const DiskArrays& s, HotDisk* __restrict hot, double
 // as the hardware prefetcher streams it.
 // kByClass: the masses by the disks' classes (in.classes), else from the arrays.
 template <bool kPredict, bool kBottomFriction, bool kSparse, bool kByClass>
-SHEARCELL_AVX void finish_groups(const DiskArrays& s, HotDisk* __restrict hot,
+void finish_groups(const DiskArrays& s, HotDisk* __restrict hot,
                                  const FinishInputs& in, const DriftConstants& k, std::size_t& d,
                                  std::size_t end, __m256d& fastest) {
   const GroupCounts counts = in.counts;
@@ -174,7 +172,7 @@ SHEARCELL_AVX void finish_groups(const DiskArrays& s, HotDisk* __restrict hot,
 // group at a time; the last 1-3 disks the range stages' way. The table is read the
 // sparse way when the pair pass counts the groups' live terms (sum_table.hpp).
 template <bool kPredict, bool kBottomFriction>
-SHEARCELL_AVX double finish4(const DiskArrays& s, HotDisk* __restrict hot, const FinishInputs& in,
+double finish4(const DiskArrays& s, HotDisk* __restrict hot, const FinishInputs& in,
                              std::size_t begin, std::size_t end) {
   const DriftConstants k = drift_constants(in.dt, in.bottom);
   __m256d fastest = _mm256_setzero_pd();
@@ -234,3 +232,4 @@ double finish_avx(const DiskArrays& s, HotDisk* hot, const FinishInputs& in, std
 SHEARCELL_FINISH_INSTANCES(finish_avx)
 
 }  // namespace shearcell::stages
+SHEARCELL_TARGET_END

@@ -1,6 +1,6 @@
 // kick_drift (integrator_stages.hpp) and the one pass (finish) eight disks at a time with
-// AVX-512: each lane does the scalar loop's operations in the same order — no FMA, IEEE
-// sqrt and division — as the four-lane stages (kick_avx.cpp) do, so the same bits.
+// AVX-512: the kick and the drift of lanes/law.inl at width 8, so the bits of every other
+// width. Compiled for AVX-512; runs only where cpu_features.cpp finds it.
 
 // GCC 12's AVX-512 intrinsics (unpack, sqrt, insert, widen) pass an undefined register
 // through, which its -W(maybe-)uninitialized reports in every caller (GCC bug 105593,
@@ -12,15 +12,18 @@
 #include <immintrin.h>
 
 #include "kick_lanes.hpp"
+#include "lanes/law_avx512.hpp"
 
+SHEARCELL_TARGET_BEGIN("avx512f,avx512dq")
 namespace shearcell::stages {
 namespace {
 
-#define SHEARCELL_AVX512 __attribute__((target("avx512f,avx512dq")))
+using lanes::F64x8;
+using lanes::Mask8;
 
 // Lane part H (disks 4H .. 4H + 3) of v.
 template <int H>
-SHEARCELL_AVX512 inline __m256d quarter(__m512d v) {
+inline __m256d quarter(__m512d v) {
   if constexpr (H == 0)
     return _mm512_castpd512_pd256(v);
   else
@@ -30,7 +33,7 @@ SHEARCELL_AVX512 inline __m256d quarter(__m512d v) {
 // Disks d .. d+3's hot lines from lanes 4H .. 4H + 3: x, y, vx, vy (the velocities the
 // forces see) by a 4x4 transpose, spin one by one.
 template <int H>
-SHEARCELL_AVX512 inline void store_hot(HotDisk* __restrict hot, std::size_t d, __m512d x8,
+inline void store_hot(HotDisk* __restrict hot, std::size_t d, __m512d x8,
                                        __m512d y8, __m512d vx8, __m512d vy8, __m512d spin8) {
   const __m256d r0 = quarter<H>(x8), r1 = quarter<H>(y8), r2 = quarter<H>(vx8), r3 = quarter<H>(vy8);
   const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
@@ -48,59 +51,49 @@ SHEARCELL_AVX512 inline void store_hot(HotDisk* __restrict hot, std::size_t d, _
 }
 
 struct Constants {
-  __m512d half, step;
+  F64x8 half, step;
 };
 
-// The end of the drift of the eight disks d .. d+7 from their new velocities v(t+dt/2)
-// (vx, vy, w), positions (x, y) and the half-step changes (ax, ay, aw): the velocities and
-// the angle into the arrays; into the hot lines the positions and the velocities the forces
-// see (v + the change again when kPredict). Returns the lanes' |v(t+dt/2)|^2.
-template <bool kPredict>
-SHEARCELL_AVX512 inline __m512d end_drift8(const DiskArrays& s, HotDisk* __restrict hot,
-                                           __m512d step, std::size_t d, __m512d x, __m512d y,
-                                           __m512d vx, __m512d vy, __m512d w, __m512d ax,
-                                           __m512d ay, __m512d aw) {
-  _mm512_storeu_pd(s.vx + d, vx);
-  _mm512_storeu_pd(s.vy + d, vy);
-  _mm512_storeu_pd(s.spin + d, w);
-  _mm512_storeu_pd(s.angle + d, _mm512_add_pd(_mm512_loadu_pd(s.angle + d), _mm512_mul_pd(step, w)));
-  const __m512d vsx = kPredict ? _mm512_add_pd(vx, ax) : vx;
-  const __m512d vsy = kPredict ? _mm512_add_pd(vy, ay) : vy;
-  const __m512d ws = kPredict ? _mm512_add_pd(w, aw) : w;
-  store_hot<0>(hot, d, x, y, vsx, vsy, ws);
-  store_hot<1>(hot, d + 4, x, y, vsx, vsy, ws);
-  return _mm512_add_pd(_mm512_mul_pd(vx, vx), _mm512_mul_pd(vy, vy));
+// The drift's results of the eight disks d .. d+7 (lanes/law.inl): the velocities and the
+// angle into the arrays; into the hot lines the positions and the velocities the forces
+// see. Returns the lanes' |v(t+dt/2)|^2.
+inline __m512d store_drift8(const DiskArrays& s, HotDisk* __restrict hot, std::size_t d,
+                            const lanes::avx512::Drift<F64x8>& r) {
+  _mm512_storeu_pd(s.vx + d, r.vx);
+  _mm512_storeu_pd(s.vy + d, r.vy);
+  _mm512_storeu_pd(s.spin + d, r.spin);
+  _mm512_storeu_pd(s.angle + d, r.angle);
+  store_hot<0>(hot, d, r.x, r.y, r.seen_vx, r.seen_vy, r.seen_spin);
+  store_hot<1>(hot, d + 4, r.x, r.y, r.seen_vx, r.seen_vy, r.seen_spin);
+  return r.speed2;
 }
 
 // kick_drift of the eight disks d .. d+7, as drift_group (kick_avx.cpp) does for four.
 // Returns the lanes' |v(t+dt/2)|^2.
 template <bool kPredict>
-SHEARCELL_AVX512 inline __m512d drift8(const DiskArrays& s, HotDisk* __restrict hot,
-                                       const Constants& k, std::size_t d) {
-  const __m512d half = k.half, step = k.step;
-  const __m512d ax = _mm512_mul_pd(_mm512_mul_pd(half, _mm512_loadu_pd(s.fx + d)),
-                                   _mm512_loadu_pd(s.inv_mass + d));
-  const __m512d ay = _mm512_mul_pd(_mm512_mul_pd(half, _mm512_loadu_pd(s.fy + d)),
-                                   _mm512_loadu_pd(s.inv_mass + d));
-  const __m512d aw = _mm512_mul_pd(_mm512_mul_pd(half, _mm512_loadu_pd(s.torque + d)),
-                                   _mm512_loadu_pd(s.inv_inertia + d));
-  const __m512d vx = _mm512_add_pd(_mm512_loadu_pd(s.vx + d), ax);
-  const __m512d vy = _mm512_add_pd(_mm512_loadu_pd(s.vy + d), ay);
-  const __m512d w = _mm512_add_pd(_mm512_loadu_pd(s.spin + d), aw);
-  const __m512d x = _mm512_add_pd(_mm512_loadu_pd(s.x + d), _mm512_mul_pd(step, vx));
-  const __m512d y = _mm512_add_pd(_mm512_loadu_pd(s.y + d), _mm512_mul_pd(step, vy));
-  _mm512_storeu_pd(s.x + d, x);
-  _mm512_storeu_pd(s.y + d, y);
-  return end_drift8<kPredict>(s, hot, step, d, x, y, vx, vy, w, ax, ay, aw);
+inline __m512d drift8(const DiskArrays& s, HotDisk* __restrict hot, const Constants& k,
+                      std::size_t d) {
+  using namespace lanes::avx512;
+  const F64x8 ax = half_kick<F64x8>(k.half, _mm512_loadu_pd(s.fx + d), _mm512_loadu_pd(s.inv_mass + d));
+  const F64x8 ay = half_kick<F64x8>(k.half, _mm512_loadu_pd(s.fy + d), _mm512_loadu_pd(s.inv_mass + d));
+  const F64x8 aw =
+      half_kick<F64x8>(k.half, _mm512_loadu_pd(s.torque + d), _mm512_loadu_pd(s.inv_inertia + d));
+  const Drift<F64x8> r = drift<kPredict, F64x8>(
+      k.step, _mm512_loadu_pd(s.x + d), _mm512_loadu_pd(s.y + d), _mm512_loadu_pd(s.vx + d),
+      _mm512_loadu_pd(s.vy + d), _mm512_loadu_pd(s.spin + d), _mm512_loadu_pd(s.angle + d), ax,
+      ay, aw);
+  _mm512_storeu_pd(s.x + d, r.x);
+  _mm512_storeu_pd(s.y + d, r.y);
+  return store_drift8(s, hot, d, r);
 }
 
 // kick_drift of disks [begin, end): eight at a time, then the last 0-7 by the four-lane
 // drift; the largest |v(t+dt/2)|^2 (max_pd(a, b) is b where either is NaN: a NaN lane is
 // passed over, as the scalar loop passes it over).
 template <bool kPredict>
-SHEARCELL_AVX512 double drift(const DiskArrays& s, HotDisk* __restrict hot, double dt,
+double drift_range(const DiskArrays& s, HotDisk* __restrict hot, double dt,
                               std::size_t begin, std::size_t end) {
-  const Constants k{_mm512_set1_pd(0.5 * dt), _mm512_set1_pd(dt)};
+  const Constants k{F64x8(0.5 * dt), F64x8(dt)};
   __m512d fastest = _mm512_setzero_pd();
   std::size_t d = begin;
   for (; d + 8 <= end; d += 8) fastest = _mm512_max_pd(drift8<kPredict>(s, hot, k, d), fastest);
@@ -112,7 +105,7 @@ SHEARCELL_AVX512 double drift(const DiskArrays& s, HotDisk* __restrict hot, doub
 }
 
 // Lanes 0-3 from lo, 4-7 from hi.
-SHEARCELL_AVX512 inline __m512d join(__m256d lo, __m256d hi) {
+inline __m512d join(__m256d lo, __m256d hi) {
   return _mm512_insertf64x4(_mm512_castpd256_pd512(lo), hi, 1);
 }
 
@@ -121,27 +114,27 @@ SHEARCELL_AVX512 inline __m512d join(__m256d lo, __m256d hi) {
 // bottom friction a group at a time, the kick and the drift in eight lanes. d ends at the
 // first slot not done.
 template <bool kPredict, bool kBottomFriction, bool kSparse, bool kByClass>
-SHEARCELL_AVX512 void finish_pairs(const DiskArrays& s, HotDisk* __restrict hot,
+void finish_pairs(const DiskArrays& s, HotDisk* __restrict hot,
                                    const FinishInputs& in, std::size_t& d, std::size_t end,
                                    __m512d& fastest) {
-  const lanes::DriftConstants k4 = lanes::drift_constants(in.dt, in.bottom);
-  const __m512d half = _mm512_set1_pd(0.5 * in.dt), step = _mm512_set1_pd(in.dt);
-  const lanes::ClassLanes classes = kByClass ? lanes::class_lanes(*in.classes) : lanes::ClassLanes{};
+  const four::DriftConstants k4 = four::drift_constants(in.dt, in.bottom);
+  const F64x8 half(0.5 * in.dt), step(in.dt);
+  const four::ClassLanes classes = kByClass ? four::class_lanes(*in.classes) : four::ClassLanes{};
   const std::uint8_t* of = kByClass ? in.classes->of.data() : nullptr;
   for (; d + 2 * kSumLanes <= end; d += 2 * kSumLanes) {
     const std::size_t g = d / kSumLanes;
     if constexpr (kSparse) {
-      lanes::prefetch_live_rows(in, g + lanes::kRowsAhead);
-      lanes::prefetch_live_rows(in, g + 1 + lanes::kRowsAhead);
+      four::prefetch_live_rows(in, g + four::kRowsAhead);
+      four::prefetch_live_rows(in, g + 1 + four::kRowsAhead);
     }
-    const lanes::MassLanes m0 = kByClass ? lanes::masses_by_class(classes, of, d)
-                                         : lanes::masses_of(s, in.mass, d);
-    const lanes::MassLanes m1 = kByClass ? lanes::masses_by_class(classes, of, d + kSumLanes)
-                                         : lanes::masses_of(s, in.mass, d + kSumLanes);
+    const four::MassLanes m0 = kByClass ? four::masses_by_class(classes, of, d)
+                                         : four::masses_of(s, in.mass, d);
+    const four::MassLanes m1 = kByClass ? four::masses_by_class(classes, of, d + kSumLanes)
+                                         : four::masses_of(s, in.mass, d + kSumLanes);
     __m256d fx0, fy0, t0, fx1, fy1, t1;
-    lanes::group_forces<kBottomFriction>(hot, in.table, in.rows, m0.mass, k4, d,
+    four::group_forces<kBottomFriction>(hot, in.table, in.rows, m0.mass, k4, d,
                                          !kSparse || in.counts.live(g), fx0, fy0, t0);
-    lanes::group_forces<kBottomFriction>(hot, in.table, in.rows, m1.mass, k4, d + kSumLanes,
+    four::group_forces<kBottomFriction>(hot, in.table, in.rows, m1.mass, k4, d + kSumLanes,
                                          !kSparse || in.counts.live(g + 1), fx1, fy1, t1);
     __m512d fx = join(fx0, fx1), fy = join(fy0, fy1), torque = join(t0, t1);
     // DiskKind::free is 0; a non-free lane keeps the force it has.
@@ -158,26 +151,26 @@ SHEARCELL_AVX512 void finish_pairs(const DiskArrays& s, HotDisk* __restrict hot,
     const __m512d inv_inertia = join(m0.inv_inertia, m1.inv_inertia);
     // The kick of the free lanes, then the next step's kick and drift of every lane, each
     // by the same half-step change.
-    const __m512d ax = _mm512_mul_pd(_mm512_mul_pd(half, fx), inv_mass);
-    const __m512d ay = _mm512_mul_pd(_mm512_mul_pd(half, fy), inv_mass);
-    const __m512d aw = _mm512_mul_pd(_mm512_mul_pd(half, torque), inv_inertia);
-    const __m512d vx0 = _mm512_loadu_pd(s.vx + d), vy0 = _mm512_loadu_pd(s.vy + d);
-    const __m512d w0 = _mm512_loadu_pd(s.spin + d);
-    const __m512d vx = _mm512_add_pd(_mm512_mask_add_pd(vx0, free, vx0, ax), ax);
-    const __m512d vy = _mm512_add_pd(_mm512_mask_add_pd(vy0, free, vy0, ay), ay);
-    const __m512d w = _mm512_add_pd(_mm512_mask_add_pd(w0, free, w0, aw), aw);
+    using namespace lanes::avx512;
+    const F64x8 ax = half_kick<F64x8>(half, fx, inv_mass);
+    const F64x8 ay = half_kick<F64x8>(half, fy, inv_mass);
+    const F64x8 aw = half_kick<F64x8>(half, torque, inv_inertia);
+    const Mask8 is_free{free};
+    const F64x8 vx0 = _mm512_loadu_pd(s.vx + d), vy0 = _mm512_loadu_pd(s.vy + d);
+    const F64x8 w0 = _mm512_loadu_pd(s.spin + d);
     __m256d xa, ya, xb, yb;
-    lanes::load_pairs(hot, d, &HotDisk::x, xa, ya);
-    lanes::load_pairs(hot, d + kSumLanes, &HotDisk::x, xb, yb);
-    const __m512d x = _mm512_add_pd(join(xa, xb), _mm512_mul_pd(step, vx));
-    const __m512d y = _mm512_add_pd(join(ya, yb), _mm512_mul_pd(step, vy));
-    fastest = _mm512_max_pd(end_drift8<kPredict>(s, hot, step, d, x, y, vx, vy, w, ax, ay, aw),
-                            fastest);
+    four::load_pairs(hot, d, &HotDisk::x, xa, ya);
+    four::load_pairs(hot, d + kSumLanes, &HotDisk::x, xb, yb);
+    const Drift<F64x8> r = drift<kPredict, F64x8>(
+        step, join(xa, xb), join(ya, yb), select(is_free, vx0 + ax, vx0),
+        select(is_free, vy0 + ay, vy0), select(is_free, w0 + aw, w0), _mm512_loadu_pd(s.angle + d),
+        ax, ay, aw);
+    fastest = _mm512_max_pd(store_drift8(s, hot, d, r), fastest);
   }
 }
 
 template <bool kPredict, bool kBottomFriction>
-SHEARCELL_AVX512 double finish8(const DiskArrays& s, HotDisk* __restrict hot, const FinishInputs& in,
+double finish8(const DiskArrays& s, HotDisk* __restrict hot, const FinishInputs& in,
                                 std::size_t begin, std::size_t end) {
   __m512d fastest = _mm512_setzero_pd();
   std::size_t d = begin;
@@ -211,7 +204,7 @@ SHEARCELL_FINISH_INSTANCES(finish_avx512)
 template <bool kPredict>
 double kick_drift_avx512(const DiskArrays& s, HotDisk* hot, double dt, std::size_t begin,
                          std::size_t end) {
-  return drift<kPredict>(s, hot, dt, begin, end);
+  return drift_range<kPredict>(s, hot, dt, begin, end);
 }
 
 template double kick_drift_avx512<true>(const DiskArrays&, HotDisk*, double, std::size_t,
@@ -220,3 +213,4 @@ template double kick_drift_avx512<false>(const DiskArrays&, HotDisk*, double, st
                                          std::size_t);
 
 }  // namespace shearcell::stages
+SHEARCELL_TARGET_END

@@ -1,21 +1,24 @@
 #pragma once
 // The four-lane pieces of the one pass and the kicks (kick_avx.cpp), shared with the
 // eight-lane one pass (kick_avx512.cpp), which takes a disk group's sums, masses and
-// bottom friction four lanes at a time as these do and joins two groups' lanes: the same
-// operations on the same inputs, so the same bits.
+// bottom friction four lanes at a time as these do and joins two groups' lanes. The
+// arithmetic is the law's (lanes/law.inl); what is here is how the lanes are loaded and
+// stored. Compiled for AVX2: included by the x86-64 kernels alone.
 
 #include <immintrin.h>
 
 #include <cstring>
 
 #include "integrator_stages.hpp"
+#include "lanes/law_avx2.hpp"
 
-namespace shearcell::stages::lanes {
+SHEARCELL_TARGET_BEGIN("avx2")
+namespace shearcell::stages::four {
 
-#define SHEARCELL_AVX __attribute__((target("avx2")))
+using lanes::F64x4;
 
 // Two adjacent fields of disks d .. d+3 (`first` and the one after it), a register each.
-SHEARCELL_AVX inline void load_pairs(const HotDisk* hot, std::size_t d, double HotDisk::*first,
+inline void load_pairs(const HotDisk* hot, std::size_t d, double HotDisk::*first,
                                      __m256d& a, __m256d& b) {
   const __m128d r0 = _mm_loadu_pd(&(hot[d].*first)), r1 = _mm_loadu_pd(&(hot[d + 1].*first));
   const __m128d r2 = _mm_loadu_pd(&(hot[d + 2].*first)), r3 = _mm_loadu_pd(&(hot[d + 3].*first));
@@ -26,15 +29,14 @@ SHEARCELL_AVX inline void load_pairs(const HotDisk* hot, std::size_t d, double H
 }
 
 // p[d .. d+3] = v where the lane is free.
-SHEARCELL_AVX inline void store_free(double* p, std::size_t d, __m256d v, __m256d free) {
+inline void store_free(double* p, std::size_t d, __m256d v, __m256d free) {
   _mm256_storeu_pd(p + d, _mm256_blendv_pd(_mm256_loadu_pd(p + d), v, free));
 }
 
 // v[d .. d+3] += half f inv where the lane is free.
-SHEARCELL_AVX inline void kick_free(double* v, __m256d inv, std::size_t d, __m256d half,
+inline void kick_free(double* v, __m256d inv, std::size_t d, __m256d half,
                                     __m256d f, __m256d free) {
-  store_free(v, d, _mm256_add_pd(_mm256_loadu_pd(v + d), _mm256_mul_pd(_mm256_mul_pd(half, f), inv)),
-             free);
+  store_free(v, d, F64x4(_mm256_loadu_pd(v + d)) + lanes::avx2::half_kick<F64x4>(half, f, inv), free);
 }
 
 // The masses of four disks, a register each.
@@ -43,7 +45,7 @@ struct MassLanes {
 };
 
 // Disks d .. d+3's masses from the per-disk arrays (mass null: the drift's, without it).
-SHEARCELL_AVX inline MassLanes masses_of(const DiskArrays& s, const double* __restrict mass,
+inline MassLanes masses_of(const DiskArrays& s, const double* __restrict mass,
                                          std::size_t d) {
   return {mass != nullptr ? _mm256_loadu_pd(mass + d) : _mm256_setzero_pd(),
           _mm256_loadu_pd(s.inv_mass + d), _mm256_loadu_pd(s.inv_inertia + d)};
@@ -54,18 +56,18 @@ struct ClassLanes {
   __m256d mass, inv_mass, inv_inertia;
 };
 
-SHEARCELL_AVX inline ClassLanes class_lanes(const MassClasses& c) {
+inline ClassLanes class_lanes(const MassClasses& c) {
   return {_mm256_loadu_pd(c.mass), _mm256_loadu_pd(c.inv_mass), _mm256_loadu_pd(c.inv_inertia)};
 }
 
 // The doubles of v that `halves` names by their 32-bit halves (2c, 2c + 1 for lane c).
-SHEARCELL_AVX inline __m256d pick(__m256d v, __m256i halves) {
+inline __m256d pick(__m256d v, __m256i halves) {
   return _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(v), halves));
 }
 
 // Disks d .. d+3's masses by their class bytes: lane q takes lane of[d + q] of each class
 // register (one cross-lane permute per value).
-SHEARCELL_AVX inline MassLanes masses_by_class(const ClassLanes& c, const std::uint8_t* __restrict of,
+inline MassLanes masses_by_class(const ClassLanes& c, const std::uint8_t* __restrict of,
                                                std::size_t d) {
   std::int32_t bytes;
   std::memcpy(&bytes, of + d, sizeof bytes);
@@ -80,7 +82,7 @@ SHEARCELL_AVX inline MassLanes masses_by_class(const ClassLanes& c, const std::u
 //   a = fx0 fy0 t0 fx1,  b = fy1 t1 fx2 fy2,  c = t2 fx3 fy3 t3,
 // each summed down the rows; then one de-interleave gives the lanes' fx, fy and torque.
 // Then, when rows.clear says so, each row +0.0 again.
-SHEARCELL_AVX inline void sum_group(double* __restrict table, const SumRows& rows, std::size_t g,
+inline void sum_group(double* __restrict table, const SumRows& rows, std::size_t g,
                                     __m256d& fx, __m256d& fy, __m256d& torque) {
   const __m256d zero = _mm256_setzero_pd();
   __m256d a = zero, b = a, c = a;
@@ -109,37 +111,31 @@ SHEARCELL_AVX inline void sum_group(double* __restrict table, const SumRows& row
 
 // The constants of the kick and the drift, in registers.
 struct DriftConstants {
-  __m256d half, step, mu_b, g, v_reg, sign;
+  F64x4 half, step;
+  lanes::avx2::BottomLanes<F64x4> bottom;
 };
 
-SHEARCELL_AVX inline DriftConstants drift_constants(double dt, const BottomFriction& bottom) {
-  return {_mm256_set1_pd(0.5 * dt),     _mm256_set1_pd(dt),
-          _mm256_set1_pd(bottom.mu_b),  _mm256_set1_pd(bottom.g_m_s2),
-          _mm256_set1_pd(bottom.v_reg_m_s), _mm256_set1_pd(-0.0)};
+inline DriftConstants drift_constants(double dt, const BottomFriction& bottom) {
+  return {F64x4(0.5 * dt), F64x4(dt), lanes::avx2::bottom_lanes<F64x4>(bottom)};
 }
 
-// bottom_friction_force of disks d .. d+3 at the velocity the forces see, from their hot
-// lines: speed, scale = mu_b m g / max(speed, v_reg), f = -scale v*; max_pd(v_reg, speed)
-// is (speed < v_reg) ? v_reg : speed, and -scale v is (-scale) v.
-SHEARCELL_AVX inline void bottom_group(const HotDisk* __restrict hot, __m256d mass,
-                                       const DriftConstants& k, std::size_t d, __m256d& bx,
-                                       __m256d& by) {
+// The bottom friction of disks d .. d+3 (lanes/law.inl) at the velocity the forces see,
+// from their hot lines.
+inline void bottom_group(const HotDisk* __restrict hot, __m256d mass, const DriftConstants& k,
+                         std::size_t d, __m256d& bx, __m256d& by) {
   __m256d vsx, vsy;
   load_pairs(hot, d, &HotDisk::vx, vsx, vsy);
-  const __m256d speed =
-      _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(vsx, vsx), _mm256_mul_pd(vsy, vsy)));
-  const __m256d scale =
-      _mm256_div_pd(_mm256_mul_pd(_mm256_mul_pd(k.mu_b, mass), k.g), _mm256_max_pd(k.v_reg, speed));
-  const __m256d neg_scale = _mm256_xor_pd(scale, k.sign);
-  bx = _mm256_mul_pd(neg_scale, vsx);
-  by = _mm256_mul_pd(neg_scale, vsy);
+  F64x4 fx, fy;
+  lanes::avx2::bottom_force<F64x4>(k.bottom, mass, vsx, vsy, fx, fy);
+  bx = fx;
+  by = fy;
 }
 
 // The forces of the four disks d .. d+3 (a group of the table) before the kick: their
 // contact sums (+0.0 when the group has no live terms: what its rows would sum to,
 // sum_table.hpp, GroupCounts), plus the bottom friction when kBottomFriction.
 template <bool kBottomFriction>
-SHEARCELL_AVX inline void group_forces(const HotDisk* __restrict hot, double* __restrict table,
+inline void group_forces(const HotDisk* __restrict hot, double* __restrict table,
                                        const SumRows& rows, __m256d mass,
                                        const DriftConstants& k, std::size_t d, bool live,
                                        __m256d& fx, __m256d& fy, __m256d& torque) {
@@ -167,4 +163,5 @@ inline void prefetch_live_rows(const FinishInputs& in, std::size_t g) {
   for (; from < to; from += 64) _mm_prefetch(from, _MM_HINT_T0);
 }
 
-}  // namespace shearcell::stages::lanes
+}  // namespace shearcell::stages::four
+SHEARCELL_TARGET_END

@@ -9,7 +9,6 @@
 // change a bit of the state. A thread that waits long yields the processor, and one of
 // more threads than processors yields at once, so that every thread makes progress.
 
-#include <immintrin.h>
 #include <omp.h>
 
 #include <atomic>
@@ -17,6 +16,8 @@
 #include <cstdint>
 #include <memory>
 #include <thread>
+
+#include "cpu_features.hpp"
 
 namespace shearcell {
 
@@ -49,7 +50,7 @@ class SpinBarrier {
       if (t == tid) continue;
       for (std::uint32_t spins = 0; reached_[t].n.load(std::memory_order_acquire) < mine;)
         if (++spins < spins_before_yield_)
-          _mm_pause();
+          spin_pause();
         else
           std::this_thread::yield();
     }

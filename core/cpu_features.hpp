@@ -1,0 +1,38 @@
+#pragma once
+// Which kernel set the step runs: the widest this processor runs (the one place that asks
+// the processor, cpu_features.cpp), at most the set limit_kernels() allows (tests and
+// bench: the narrower sets another processor runs must give the same bits; call it
+// between steps, from one thread). Every set gives the same bits (lanes/law.inl).
+//   scalar  width 1, every processor (the only set off x86-64)
+//   avx2    width 4: AVX2
+//   avx512  width 8: AVX-512 F and DQ, with the operating system saving the registers
+
+namespace shearcell {
+
+enum class Kernels { scalar, avx2, avx512 };
+void limit_kernels(Kernels widest);
+Kernels kernels();
+Kernels widest_kernels();  // the widest this processor runs, whatever the limit
+inline const char* kernels_name(Kernels k) {
+  switch (k) {
+    case Kernels::avx512: return "avx512";
+    case Kernels::avx2: return "avx2";
+    case Kernels::scalar: break;
+  }
+  return "scalar";
+}
+inline bool cpu_has_avx2() { return kernels() >= Kernels::avx2; }
+inline bool cpu_has_avx512() { return kernels() >= Kernels::avx512; }
+
+// Hints of the hardware, which change no bit: a spin-wait's pause, and a prefetch of the
+// cache line at p for reading.
+inline void spin_pause() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#elif defined(__aarch64__)
+  asm volatile("yield");
+#endif
+}
+inline void prefetch_line(const void* p) { __builtin_prefetch(p, 0, 3); }
+
+}  // namespace shearcell
