@@ -3,7 +3,8 @@ cmake_minimum_required(VERSION 3.20)
 # same sources give the same bits with GCC and Clang (ctest same_bits), and Clang's step is
 # 1.2-1.3x faster on the paper's cell (README, "Speed": GCC spills registers in the pair pass,
 # and libgomp's barriers cost more than libomp's).
-if(NOT DEFINED CMAKE_CXX_COMPILER AND NOT DEFINED ENV{CXX} AND NOT DEFINED ENV{CC})
+if(NOT DEFINED CMAKE_CXX_COMPILER AND NOT DEFINED ENV{CXX} AND NOT DEFINED ENV{CC} AND
+   NOT DEFINED CMAKE_TOOLCHAIN_FILE)
   find_program(SHEARCELL_CLANGXX NAMES clang++ clang++-14)
   find_program(SHEARCELL_CLANG NAMES clang clang-14)
   file(GLOB SHEARCELL_LIBOMP /usr/lib/llvm-*/lib/libomp.so /usr/lib/x86_64-linux-gnu/libomp.so*)
@@ -27,11 +28,17 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-# Determinism contract (SPEC.md §3): IEEE arithmetic exactly as written.
-# -O3 for speed, never fast-math, no floating-point contraction into FMAs.
+# -O3 for speed. The determinism contract (SPEC.md §3: IEEE arithmetic exactly as written,
+# never fast-math, no contraction into FMAs) is a PUBLIC property of the core target
+# (core/CMakeLists.txt): whatever links the engine compiles with it, and core/fp_contract.hpp
+# refuses a build that defines it away.
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
-add_compile_options(-ffp-contract=off -fno-fast-math -Wall -Wextra -Wpedantic -Wshadow
-                    -Wconversion -Wno-sign-conversion)
+set(SHEARCELL_FP_FLAGS -ffp-contract=off -fno-fast-math)
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+
+# The engine alone (core, the config reader and tests/aarch64's scene-hash driver), for a
+# cross build with no HDF5, zstd or CLI of the target's own (tests/aarch64/check_aarch64.sh).
+option(SHEARCELL_ENGINE_ONLY "Build the engine and the scene-hash driver only" OFF)
 
 # AddressSanitizer + UndefinedBehaviorSanitizer, for the fuzzer (tests/fuzz.py): a build of its
 # own, e.g. cmake -B build-asan -DSHEARCELL_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo.
@@ -42,12 +49,40 @@ if(SHEARCELL_SANITIZE)
 endif()
 
 find_package(OpenMP REQUIRED COMPONENTS CXX)
-find_package(tomlplusplus REQUIRED)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+if(SHEARCELL_ENGINE_ONLY)
+  # The host's header-only toml++ and xxHash (inlined), without the host's /usr/include.
+  set(host_headers ${CMAKE_BINARY_DIR}/host_headers)
+  file(MAKE_DIRECTORY ${host_headers})
+  file(CREATE_LINK /usr/include/toml++ ${host_headers}/toml++ SYMBOLIC)
+  file(CREATE_LINK /usr/include/xxhash.h ${host_headers}/xxhash.h SYMBOLIC)
+  add_library(shearcell_host_headers INTERFACE)
+  target_include_directories(shearcell_host_headers SYSTEM INTERFACE ${host_headers})
+  add_library(tomlplusplus::tomlplusplus ALIAS shearcell_host_headers)
+  # xxHash's implementation from its header, compiled for the target (its own code: -w).
+  file(WRITE ${host_headers}/xxhash_impl.c
+       "#define XXH_STATIC_LINKING_ONLY\n#define XXH_IMPLEMENTATION\n#include \"xxhash.h\"\n")
+  add_library(shearcell_xxhash STATIC ${host_headers}/xxhash_impl.c)
+  target_compile_options(shearcell_xxhash PRIVATE -w)
+  target_link_libraries(shearcell_xxhash PUBLIC shearcell_host_headers)
+  add_library(PkgConfig::XXHASH ALIAS shearcell_xxhash)
+else()
+  find_package(tomlplusplus REQUIRED)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+endif()
 
-# Build identity recorded in run outputs and checkpoints: SPEC.md §3.6. Version, compiler
-# and flags are fixed at configure time; the commit is read at every build.
+# Build identity recorded in run outputs and checkpoints: SPEC.md §3.6. Version, compiler,
+# build type and the flags the engine really compiles with are fixed at configure time; the
+# commit is read at every build.
+string(TOUPPER "${CMAKE_BUILD_TYPE}" build_type_upper)
+list(JOIN SHEARCELL_FP_FLAGS " " fp_flags)
+string(STRIP "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type_upper}} ${fp_flags}" SHEARCELL_BUILD_FLAGS)
+string(REGEX REPLACE " +" " " SHEARCELL_BUILD_FLAGS "${SHEARCELL_BUILD_FLAGS}")
+if(CMAKE_BUILD_TYPE)
+  set(SHEARCELL_BUILD_TYPE ${CMAKE_BUILD_TYPE})
+else()
+  set(SHEARCELL_BUILD_TYPE "no build type")
+endif()
 configure_file(core/build_info.hpp.in ${CMAKE_BINARY_DIR}/generated/build_info.hpp @ONLY)
 add_custom_target(build_commit
   COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR}
@@ -57,6 +92,10 @@ add_custom_target(build_commit
   COMMENT "Reading the sources' commit")
 
 add_subdirectory(core)
+if(SHEARCELL_ENGINE_ONLY)
+  add_subdirectory(tests/aarch64)
+  return()
+endif()
 add_subdirectory(io)
 add_subdirectory(replay)
 add_subdirectory(tools)

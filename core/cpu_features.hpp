@@ -7,6 +7,13 @@
 //   avx2    width 4: AVX2
 //   avx512  width 8: AVX-512 F and DQ, with the operating system saving the registers
 
+// Whether this build holds the x86-64 kernels (core/CMakeLists.txt compiles them there only).
+#if defined(__x86_64__)
+#define SHEARCELL_X86_KERNELS 1
+#else
+#define SHEARCELL_X86_KERNELS 0
+#endif
+
 namespace shearcell {
 
 enum class Kernels { scalar, avx2, avx512 };

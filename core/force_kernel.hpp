@@ -140,14 +140,16 @@ inline void pair_pass_kernel(const ContactLaw& law, const HotDisk* hot, const Ne
   const std::uint32_t *pi = list.pair_i().data(), *pj = list.pair_j().data();
   const std::uint32_t* at = list.sum_at().data();
   const PairRadii radii = list.radii();
+#if SHEARCELL_X86_KERNELS
   switch (kernels()) {
     case Kernels::avx512:
       return pair_pass_avx512<kClampAttraction, kCount>(law, hot, pi, pj, at, radii, begin, end, out);
     case Kernels::avx2:
       return pair_pass_avx<kClampAttraction, kCount>(law, hot, pi, pj, at, radii, begin, end, out);
-    case Kernels::scalar:
-      return pair_pass<kClampAttraction, kCount>(law, hot, pi, pj, at, radii, begin, end, out);
+    case Kernels::scalar: break;
   }
+#endif
+  pair_pass<kClampAttraction, kCount>(law, hot, pi, pj, at, radii, begin, end, out);
 }
 
 template <bool kClampAttraction>

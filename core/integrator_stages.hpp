@@ -70,11 +70,13 @@ double kick_drift_avx512(const DiskArrays& s, HotDisk* hot, double dt, std::size
 template <bool kPredict>
 inline double kick_drift_best(const DiskArrays& s, HotDisk* hot, double dt, std::size_t begin,
                               std::size_t end) {
+#if SHEARCELL_X86_KERNELS
   switch (kernels()) {
     case Kernels::avx512: return kick_drift_avx512<kPredict>(s, hot, dt, begin, end);
     case Kernels::avx2: return kick_drift_avx<kPredict>(s, hot, dt, begin, end);
     case Kernels::scalar: break;
   }
+#endif
   return kick_drift<kPredict>(s, hot, dt, begin, end);
 }
 
@@ -125,9 +127,11 @@ inline void gather_kick(const DiskArrays& s, const HotDisk* __restrict hot,
                         const DiskKind* __restrict kind, const double* __restrict mass,
                         const BottomFriction& bottom, double dt, std::size_t begin,
                         std::size_t end) {
+#if SHEARCELL_X86_KERNELS
   if (cpu_has_avx2())
     return gather_kick_avx<kBottomFriction>(s, hot, table, rows, kind, mass, bottom, dt, begin,
                                             end);
+#endif
   constexpr std::size_t kBlock = 64;
   static_assert(kBlock % kSumLanes == 0);
   for (std::size_t b = begin; b < end; b += kBlock) {
@@ -190,8 +194,10 @@ double finish_avx512(const DiskArrays& s, HotDisk* hot, const FinishInputs& in,
 template <bool kPredict, bool kBottomFriction>
 inline double finish(const DiskArrays& s, HotDisk* hot, const FinishInputs& in,
                      std::size_t begin, std::size_t end) {
+#if SHEARCELL_X86_KERNELS
   if (cpu_has_avx512()) return finish_avx512<kPredict, kBottomFriction>(s, hot, in, begin, end);
   if (cpu_has_avx2()) return finish_avx<kPredict, kBottomFriction>(s, hot, in, begin, end);
+#endif
   gather_kick<kBottomFriction>(s, hot, in.table, in.rows, in.kind, in.mass, in.bottom, in.dt, begin,
                                end);
   return kick_drift<kPredict>(s, hot, in.dt, begin, end);

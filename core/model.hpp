@@ -2,6 +2,8 @@
 // The physical model a scene runs with: contact laws and time stepping (SPEC.md §1).
 // Pure configuration: nothing here changes while a run steps.
 
+#include "fp_contract.hpp"  // refuses a fast-math build of anything that includes the model
+
 namespace shearcell {
 
 // Linear spring-dashpot normal force and viscous tangential force with a Coulomb cap

@@ -32,4 +32,23 @@ void enter_phase(Simulation& sim, std::uint32_t index, const PhaseSpec& phase) {
   if (phase.ring_ramp) sim.start_ring_ramp(phase.ring_to_m, phase.ring_ramp_steps);
 }
 
+void run_plan(Simulation& sim, const PhasePlan& plan, std::uint64_t stop_step,
+              const PhaseEvent& on_phase) {
+  while (sim.state().phase < plan.size()) {
+    const std::uint32_t ph = sim.state().phase;
+    if (sim.state().step >= plan[ph].end_step) {
+      if (on_phase) on_phase("phase_finished", plan[ph].name);
+      if (ph + 1 == plan.size()) {
+        sim.set_phase(ph + 1);
+        return;
+      }
+      enter_phase(sim, ph + 1, plan[ph + 1]);
+      if (on_phase) on_phase("phase_started", plan[ph + 1].name);
+      continue;
+    }
+    if (sim.state().step >= stop_step) return;
+    sim.advance(std::min(plan[ph].end_step, stop_step) - sim.state().step);
+  }
+}
+
 }  // namespace shearcell

@@ -3,6 +3,7 @@
 // starts. The plan is derived from the config; the current phase index is state.
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -47,5 +48,12 @@ PhasePlan particles_plan();
 
 // Apply a phase's wall settings at its start.
 void enter_phase(Simulation& sim, std::uint32_t index, const PhaseSpec& phase);
+
+// Step through the plan from the current state to `stop_step`, entering phases as they
+// come (for tools and tests that need no run directory).
+using PhaseEvent = std::function<void(const std::string& type, const std::string& phase)>;
+void run_plan(Simulation& sim, const PhasePlan& plan, std::uint64_t stop_step,
+              const PhaseEvent& on_phase = {});
+
 
 }  // namespace shearcell

@@ -93,7 +93,7 @@ bool SweepPlan::plan(NeighbourList& list, const std::vector<std::size_t>& cut, s
       for (const std::uint32_t d : {pi[p], pj[p]}) {
         const std::size_t g = d / kSumLanes;
         if (g >= free_groups) continue;
-        shared[g] |= owner[g] != t ? 1 : 0;
+        shared[g] = static_cast<std::uint8_t>(shared[g] | (owner[g] != t ? 1u : 0u));
         const auto c = static_cast<std::uint32_t>(p / chunk);
         fc[g] = std::min(fc[g], c);
         lc[g] = std::max(lc[g], c);

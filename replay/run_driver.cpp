@@ -160,25 +160,6 @@ void require_fresh_run_dir(const std::string& out_dir) {
   require_only_lock_in(out_dir);
 }
 
-void run_plan(Simulation& sim, const PhasePlan& plan, std::uint64_t stop_step,
-              const PhaseEvent& on_phase) {
-  while (sim.state().phase < plan.size()) {
-    const std::uint32_t ph = sim.state().phase;
-    if (sim.state().step >= plan[ph].end_step) {
-      if (on_phase) on_phase("phase_finished", plan[ph].name);
-      if (ph + 1 == plan.size()) {
-        sim.set_phase(ph + 1);
-        return;
-      }
-      enter_phase(sim, ph + 1, plan[ph + 1]);
-      if (on_phase) on_phase("phase_started", plan[ph + 1].name);
-      continue;
-    }
-    if (sim.state().step >= stop_step) return;
-    sim.advance(std::min(plan[ph].end_step, stop_step) - sim.state().step);
-  }
-}
-
 Run::Run(Config config, Scenario scenario, std::string dir, RunOptions options)
     : config_(std::move(config)),
       config_toml_(resolved_toml(config_)),

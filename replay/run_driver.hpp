@@ -90,10 +90,4 @@ class Run {
   std::string notes_;
 };
 
-// Step through the plan from the current state to `stop_step`, entering phases as they
-// come (for tools and tests that need no run directory).
-using PhaseEvent = std::function<void(const std::string& type, const std::string& phase)>;
-void run_plan(Simulation& sim, const PhasePlan& plan, std::uint64_t stop_step,
-              const PhaseEvent& on_phase = {});
-
 }  // namespace shearcell

@@ -75,3 +75,15 @@ set_tests_properties(same_bits PROPERTIES TIMEOUT 1200)
 add_test(NAME disk_full
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_disk_full.sh $<TARGET_FILE:shearcell>
                  ${CMAKE_CURRENT_SOURCE_DIR}/data/small_cell.toml)
+# The engine's flags keep a*b + c two roundings (core/fp_contract.hpp): skipped, and said
+# so, on a processor without FMA.
+add_subdirectory(aarch64)  # scene_hashes, natively too: the aarch64 entry holds it to `run`
+add_executable(fp_probe fp_probe.cpp)
+target_link_libraries(fp_probe PRIVATE shearcell_core)
+add_test(NAME fp_contract COMMAND fp_probe)
+set_tests_properties(fp_contract PROPERTIES SKIP_RETURN_CODE 77)
+# Same bits on ARM64: the engine cross-compiled with g++-aarch64-linux-gnu and run under
+# qemu-aarch64 gives tests/data/reference_hashes.txt (about 1 min the first time).
+add_test(NAME aarch64_same_bits COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/aarch64/check_aarch64.sh
+                                        ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(aarch64_same_bits PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)

@@ -8,7 +8,8 @@ packages=(build-essential cmake ninja-build pkg-config git
           libeigen3-dev libhdf5-dev hdf5-tools libzstd-dev catch2
           libtomlplusplus-dev libcli11-dev libfmt-dev libxxhash-dev
           python3-numpy python3-matplotlib python3-h5py python3-vtk9
-          slurm-wlm munge clang libomp-dev)
+          slurm-wlm munge clang libomp-dev
+          g++-aarch64-linux-gnu qemu-user)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
