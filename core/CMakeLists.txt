@@ -19,8 +19,10 @@ add_library(shearcell_core
   ring_profiles.cpp
   simulation.cpp
   simulation_serial.cpp
+  simulation_fast.cpp
   simulation_paired.cpp
   stage_timing.cpp
+  step_plan.cpp
   state_hash.cpp
   walls.cpp
   watchdog.cpp

@@ -1,11 +1,7 @@
 #include "cpu_features.hpp"
 
-#include <algorithm>
-
 namespace shearcell {
 namespace {
-
-Kernels widest_allowed = Kernels::avx512;
 
 Kernels widest_supported() {
 #if defined(__x86_64__)
@@ -21,9 +17,5 @@ Kernels widest_kernels() {
   static const Kernels supported = widest_supported();
   return supported;
 }
-
-Kernels kernels() { return std::min(widest_kernels(), widest_allowed); }
-
-void limit_kernels(Kernels widest) { widest_allowed = widest; }
 
 }  // namespace shearcell

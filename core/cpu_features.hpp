@@ -1,8 +1,7 @@
 #pragma once
-// Which kernel set the step runs: the widest this processor runs (the one place that asks
-// the processor, cpu_features.cpp), at most the set limit_kernels() allows (tests and
-// bench: the narrower sets another processor runs must give the same bits; call it
-// between steps, from one thread). Every set gives the same bits (lanes/law.inl).
+// The kernel sets of the fast step, and the one place that asks the processor which it
+// runs (cpu_features.cpp). Every set gives the same bits (lanes/law.inl); which one a step
+// runs is its plan's (step_plan.hpp): the widest the processor runs, at most the tuning's.
 //   scalar  width 1, every processor (the only set off x86-64)
 //   avx2    width 4: AVX2
 //   avx512  width 8: AVX-512 F and DQ, with the operating system saving the registers
@@ -17,9 +16,7 @@
 namespace shearcell {
 
 enum class Kernels { scalar, avx2, avx512 };
-void limit_kernels(Kernels widest);
-Kernels kernels();
-Kernels widest_kernels();  // the widest this processor runs, whatever the limit
+Kernels widest_kernels();  // the widest this processor runs
 inline const char* kernels_name(Kernels k) {
   switch (k) {
     case Kernels::avx512: return "avx512";
@@ -28,8 +25,6 @@ inline const char* kernels_name(Kernels k) {
   }
   return "scalar";
 }
-inline bool cpu_has_avx2() { return kernels() >= Kernels::avx2; }
-inline bool cpu_has_avx512() { return kernels() >= Kernels::avx512; }
 
 // Hints of the hardware, which change no bit: a spin-wait's pause, and a prefetch of the
 // cache line at p for reading.

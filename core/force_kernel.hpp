@@ -135,40 +135,45 @@ void pair_pass_avx512(const ContactLaw& law, const HotDisk* hot, const std::uint
 
 // The fastest pass this processor runs, over the list's pairs [begin, end).
 template <bool kClampAttraction, bool kCount>
-inline void pair_pass_kernel(const ContactLaw& law, const HotDisk* hot, const NeighbourList& list,
-                             std::size_t begin, std::size_t end, SumTerms out) {
+inline void pair_pass_kernel(Kernels kernels, const ContactLaw& law, const HotDisk* hot,
+                             const NeighbourList& list, std::size_t begin, std::size_t end,
+                             SumTerms out) {
   const std::uint32_t *pi = list.pair_i().data(), *pj = list.pair_j().data();
   const std::uint32_t* at = list.sum_at().data();
   const PairRadii radii = list.radii();
 #if SHEARCELL_X86_KERNELS
-  switch (kernels()) {
+  switch (kernels) {
     case Kernels::avx512:
       return pair_pass_avx512<kClampAttraction, kCount>(law, hot, pi, pj, at, radii, begin, end, out);
     case Kernels::avx2:
       return pair_pass_avx<kClampAttraction, kCount>(law, hot, pi, pj, at, radii, begin, end, out);
     case Kernels::scalar: break;
   }
+#else
+  (void)kernels;  // the scalar set alone off x86-64
 #endif
   pair_pass<kClampAttraction, kCount>(law, hot, pi, pj, at, radii, begin, end, out);
 }
 
+// The pass of kernel set `kernels` over the list's pairs [begin, end).
 template <bool kClampAttraction>
-inline void pair_pass_best(const ContactLaw& law, const HotDisk* hot, const NeighbourList& list,
-                           std::size_t begin, std::size_t end, SumTerms out) {
+inline void pair_pass_best(Kernels kernels, const ContactLaw& law, const HotDisk* hot,
+                           const NeighbourList& list, std::size_t begin, std::size_t end,
+                           SumTerms out) {
   if (out.count != nullptr)
-    pair_pass_kernel<kClampAttraction, true>(law, hot, list, begin, end, out);
+    pair_pass_kernel<kClampAttraction, true>(kernels, law, hot, list, begin, end, out);
   else
-    pair_pass_kernel<kClampAttraction, false>(law, hot, list, begin, end, out);
+    pair_pass_kernel<kClampAttraction, false>(kernels, law, hot, list, begin, end, out);
 }
 
 // The same over all the list's pairs, the attraction clamp as `law` has it, chosen at run
 // time: for passes outside the step's loop (which has it compiled in).
-inline void pair_pass_all(const ContactLaw& law, const HotDisk* hot, const NeighbourList& list,
-                          SumTerms out) {
+inline void pair_pass_all(Kernels kernels, const ContactLaw& law, const HotDisk* hot,
+                          const NeighbourList& list, SumTerms out) {
   if (law.clamp_attraction)
-    pair_pass_best<true>(law, hot, list, 0, list.pair_count(), out);
+    pair_pass_best<true>(kernels, law, hot, list, 0, list.pair_count(), out);
   else
-    pair_pass_best<false>(law, hot, list, 0, list.pair_count(), out);
+    pair_pass_best<false>(kernels, law, hot, list, 0, list.pair_count(), out);
 }
 
 // Sums of the disks of groups [g0, g1) from the table, lane by lane: out[4 (g - g0) + lane].

@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "cpu_features.hpp"
 #include "model.hpp"
 #include "neighbour_list.hpp"
 #include "state.hpp"
@@ -23,9 +24,10 @@ struct ForceStats {
 };
 
 // The fast kernel's pair pass and gather on `disks` (positions and the velocities the
-// forces see), writing fx, fy, torque. Forces of non-free disks are set to 0.
+// forces see), writing fx, fy, torque, with the kernel set `kernels` (the widest this
+// processor runs unless said). Forces of non-free disks are set to 0.
 void fast_forces(const Model& model, const DiskProperties& props, const NeighbourList& list,
-                 DiskState& disks);
+                 DiskState& disks, Kernels kernels = widest_kernels());
 
 // Plain O(N^2) loop over all pairs: the test oracle for the fast kernel.
 void reference_forces(const Model& model, const DiskProperties& props, DiskState& disks);

@@ -68,14 +68,16 @@ double kick_drift_avx512(const DiskArrays& s, HotDisk* hot, double dt, std::size
                          std::size_t end);
 
 template <bool kPredict>
-inline double kick_drift_best(const DiskArrays& s, HotDisk* hot, double dt, std::size_t begin,
-                              std::size_t end) {
+inline double kick_drift_best(Kernels kernels, const DiskArrays& s, HotDisk* hot, double dt,
+                              std::size_t begin, std::size_t end) {
 #if SHEARCELL_X86_KERNELS
-  switch (kernels()) {
+  switch (kernels) {
     case Kernels::avx512: return kick_drift_avx512<kPredict>(s, hot, dt, begin, end);
     case Kernels::avx2: return kick_drift_avx<kPredict>(s, hot, dt, begin, end);
     case Kernels::scalar: break;
   }
+#else
+  (void)kernels;  // the scalar set alone off x86-64
 #endif
   return kick_drift<kPredict>(s, hot, dt, begin, end);
 }
@@ -122,15 +124,17 @@ void gather_kick_avx(const DiskArrays& s, const HotDisk* hot, double* table,
 // then the second half kick, in blocks of disks: first each block's sums, then finish_kick
 // on the block. `begin` is the first slot of a group of the table.
 template <bool kBottomFriction>
-inline void gather_kick(const DiskArrays& s, const HotDisk* __restrict hot,
+inline void gather_kick(Kernels kernels, const DiskArrays& s, const HotDisk* __restrict hot,
                         double* __restrict table, const SumRows& rows,
                         const DiskKind* __restrict kind, const double* __restrict mass,
                         const BottomFriction& bottom, double dt, std::size_t begin,
                         std::size_t end) {
 #if SHEARCELL_X86_KERNELS
-  if (cpu_has_avx2())
+  if (kernels >= Kernels::avx2)
     return gather_kick_avx<kBottomFriction>(s, hot, table, rows, kind, mass, bottom, dt, begin,
                                             end);
+#else
+  (void)kernels;  // the scalar set alone off x86-64
 #endif
   constexpr std::size_t kBlock = 64;
   static_assert(kBlock % kSumLanes == 0);
@@ -192,13 +196,13 @@ double finish_avx512(const DiskArrays& s, HotDisk* hot, const FinishInputs& in,
                      std::size_t begin, std::size_t end);
 
 template <bool kPredict, bool kBottomFriction>
-inline double finish(const DiskArrays& s, HotDisk* hot, const FinishInputs& in,
+inline double finish(Kernels kernels, const DiskArrays& s, HotDisk* hot, const FinishInputs& in,
                      std::size_t begin, std::size_t end) {
 #if SHEARCELL_X86_KERNELS
-  if (cpu_has_avx512()) return finish_avx512<kPredict, kBottomFriction>(s, hot, in, begin, end);
-  if (cpu_has_avx2()) return finish_avx<kPredict, kBottomFriction>(s, hot, in, begin, end);
+  if (kernels >= Kernels::avx512) return finish_avx512<kPredict, kBottomFriction>(s, hot, in, begin, end);
+  if (kernels >= Kernels::avx2) return finish_avx<kPredict, kBottomFriction>(s, hot, in, begin, end);
 #endif
-  gather_kick<kBottomFriction>(s, hot, in.table, in.rows, in.kind, in.mass, in.bottom, in.dt, begin,
+  gather_kick<kBottomFriction>(kernels, s, hot, in.table, in.rows, in.kind, in.mass, in.bottom, in.dt, begin,
                                end);
   return kick_drift<kPredict>(s, hot, in.dt, begin, end);
 }

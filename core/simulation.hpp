@@ -7,6 +7,7 @@
 // it is built and at neighbour-list rebuilds; what this class gives out (state(),
 // properties(), ids) is by disk id, as the scene made it.
 
+#include <cmath>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -19,6 +20,7 @@
 #include "model.hpp"
 #include "neighbour_list.hpp"
 #include "spin_barrier.hpp"
+#include "step_plan.hpp"
 #include "sweep_plan.hpp"
 #include "state.hpp"
 #include "step_bound.hpp"
@@ -26,33 +28,6 @@
 #include "walls.hpp"
 
 namespace shearcell {
-
-// From how many free disks the step ends each disk's step and starts its next in one pass
-// over the disks (stages::finish) instead of two (gather_kick, then kick_drift): the same
-// bits either way. Measured on this project's 2-core VM, one pass/two passes, in process
-// (tools/ab_steps): since the one pass takes eight disks at a time with AVX-512 (README,
-// Speed, round 10), at 3k disks 1.003 and 0.994 on 1 thread, 0.930 and 0.907 on 2; at 30k
-// and 300k the one pass was already the faster (round 7: 0.81-0.96). With the AVX2
-// kernels alone, 1.02 at 3k disks, 0.92-0.94 at 30k, 0.88 at 300k: from 10,000 there.
-inline constexpr std::size_t kOnePassFrom = 2000;
-inline constexpr std::size_t kOnePassFromAvx2 = 10000;  // with the AVX2 or scalar kernels
-// Which step the fast path takes: by the cell's size (kOnePassFrom), or always the one
-// pass or the two (tests, bench --passes). From one thread between steps.
-enum class Passes { by_size, one, two };
-void set_passes(Passes p);
-// Whether the one pass sweeps (sweep_plan.hpp): by the cell's size, from kSweepFromPerThread
-// free disks per thread (simulation.cpp) when its table is not sparse; or always, or never
-// (tests, bench --passes), in chunks of `chunk` pairs. From one thread between steps.
-enum class Sweeps { by_size, always, never };
-void set_sweeps(Sweeps s, std::size_t chunk = SweepPlan::kChunk);
-// Whether a cell of this many free disks takes the one pass under the current setting.
-bool takes_one_pass(std::size_t free_disks);
-// Whether a cell swept by one thread takes several steps in one sweep (simulation_paired.cpp):
-// by the cell's size, from kSeveralFrom free disks (simulation_paired.cpp); or always when it
-// sweeps, or never (tests, bench --passes). The same bits either way. From one thread
-// between steps.
-enum class StepPairs { by_size, always, never };
-void set_step_pairs(StepPairs p);
 
 class Simulation {
  public:
@@ -86,6 +61,12 @@ class Simulation {
   // The listed pairs as ids (i, j), i < j, in the list's order.
   std::vector<std::pair<std::uint32_t, std::uint32_t>> listed_pairs() const;
   const std::vector<std::uint32_t>& mobile_ids() const { return mobile_; }
+  // How the fast step is scheduled (step_plan.hpp): the forced modes and the thresholds
+  // it is chosen by. Set between steps; changes no bit.
+  const EngineTuning& tuning() const { return tuning_; }
+  void set_tuning(const EngineTuning& tuning);
+  // The plan an advance on `threads` threads would take now (step_plan.hpp).
+  StepPlan plan(std::size_t threads) const;
   // Whether the pair pass counts each group's live terms, so that the one pass reads only
   // the groups of the sum table that hold some (chosen at each rebuild: when few listed
   // pairs touch; speed only, never bits).
@@ -128,8 +109,23 @@ class Simulation {
   void force_bottom_friction_term();
 
  private:
+  // The fast path's advance and its stages (simulation_fast.cpp).
+  struct Worker;
   template <bool kClampAttraction, bool kBottomFriction, bool kPredict>
   void run_fast(std::uint64_t steps);
+  void begin_advance(std::size_t threads);
+  void take_range(Worker& w) const;
+  std::size_t pair_cut(std::size_t t, std::size_t threads) const;
+  void meet_after_drift(Worker& w);
+  void rebalance(Worker& w);
+  bool list_stale(Worker& w, double& all_fastest2);
+  void rebuild(Worker& w);
+  stages::FinishInputs finish_inputs(const SumRows& rows);
+  template <bool kClampAttraction, bool kBottomFriction, bool kPredict>
+  void unswept_step(Worker& w, std::uint64_t step, bool last, double all_fastest2);
+  template <bool kClampAttraction, bool kBottomFriction, bool kPredict>
+  std::uint64_t swept_step(Worker& w, std::uint64_t step, std::uint64_t left, double all_fastest2);
+  double half_skin() const { return std::sqrt(list_.limit2()); }
   void step_reference();
   void step_gear();
   void start_gear();
@@ -145,8 +141,6 @@ class Simulation {
   void reset_sums();
   // The first slot of thread t's free disks, of `threads`, by the threads' shares.
   std::size_t slot_cut(std::size_t t, std::size_t threads) const;
-  bool sparse_sums() const;  // whether the pair pass counts the groups' live terms
-  bool wants_sweep(bool one_pass, std::size_t threads) const;
   void plan_sweep(std::size_t threads);  // or back to the list's layout when it cannot
   void unsweep();
   template <bool kClampAttraction, bool kBottomFriction, bool kPredict>
@@ -163,18 +157,21 @@ class Simulation {
     double fastest[kSweepSteps] = {};  // each step's largest |v(t+dt/2)|^2
     double deepest[kSweepSteps] = {};  // each step's deepest overlap
   };
-  bool takes_several(std::size_t threads) const;  // whether a sweep may take several steps
   void start_bound();
   void note_partners();
   int stage_walls(std::uint64_t next_step, int extra);
   template <bool kClampAttraction, bool kBottomFriction, bool kPredict>
   void sweep_steps(bool last, const stages::DiskArrays& arrays, const stages::FinishInputs& in,
                    SweptSteps& out);
+  template <bool kClampAttraction, bool kBottomFriction, bool kPredict>
+  std::uint64_t several_steps(Worker& w, std::uint64_t step, std::uint64_t left, SweptSteps& several);
   template <bool kBottomFriction, bool kPredict>
   double finish_runs(const SweepPlan::Run* from, const SweepPlan::Run* to, bool last,
                      const stages::DiskArrays& arrays, const stages::FinishInputs& in);
 
   Model model_;
+  EngineTuning tuning_;
+  StepPlan plan_;  // the running advance's (chosen at its start and at each rebuild)
   DiskProperties props_;      // by id
   WallGeometry walls_;        // wall disks: their slots are their ids
   State state_;               // disks by slot

@@ -19,29 +19,6 @@
 #include "simulation.hpp"
 
 namespace shearcell {
-namespace {
-// From how many free disks one thread's sweep takes several steps: measured on this
-// project's VM at rest (bench, 1 thread, up to 8 steps a sweep against one): 292,100 free
-// disks 0.77-0.82 (ab_steps against the last commit without it: 0.774); 97,367 0.98 and
-// 0.98 in turn in one bench, 0.96 and 1.12 in separate runs; 58,420 in separate runs 1.10
-// and 1.16 (up to 4: 1.07 and 1.13; up to 2: 0.97 and 1.06). Each step in flight holds a
-// sum table of its own, and in a cell that the cache nearly holds they crowd it out.
-constexpr std::size_t kSeveralFrom = 200000;
-StepPairs pairs_setting = StepPairs::by_size;
-}  // namespace
-
-void set_step_pairs(StepPairs p) { pairs_setting = p; }
-
-bool Simulation::takes_several(std::size_t threads) const {
-  if (threads != 1) return false;
-  switch (pairs_setting) {
-    case StepPairs::always: return true;
-    case StepPairs::never: return false;
-    case StepPairs::by_size: break;
-  }
-  return mobile_slots_.size() >= kSeveralFrom;
-}
-
 // The limits that do not change during an advance: the law, the lightest free disk, the
 // fastest wall disk, the most partners; and the forces the first kick adds, from the state.
 void Simulation::start_bound() {
@@ -120,7 +97,7 @@ void Simulation::sweep_steps(bool last, const stages::DiskArrays& arrays, const 
   // Step j's chunk c: its pairs, the one pass of its groups done, the wall disks it read
   // last to the next step's places.
   const auto run = [&](int j, std::size_t c) {
-    pair_pass_best<kClampAttraction>(model_.contact, hot_.data(), list_, std::max(begin, c * chunk),
+    pair_pass_best<kClampAttraction>(plan_.kernels, model_.contact, hot_.data(), list_, std::max(begin, c * chunk),
                                      std::min(end, (c + 1) * chunk), terms[j]);
     out.fastest[j] = std::max(out.fastest[j], finish_runs<kBottomFriction, kPredict>(
                                                   sweep_.runs(0, c), sweep_.runs_end(0, c), last && j + 1 == m,

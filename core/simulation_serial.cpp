@@ -92,7 +92,7 @@ void Simulation::step_gear() {
     list_.build(slot_props_, s);
     reset_sums();
   }
-  pair_pass_all(model_.contact, hot_.data(), list_, sums_.terms());
+  pair_pass_all(plan(1).kernels, model_.contact, hot_.data(), list_, sums_.terms());
   constexpr double kC0 = 3.0 / 16.0, kC1 = 251.0 / 360.0, kC3 = 11.0 / 18.0, kC4 = 1.0 / 6.0,
                    kC5 = 1.0 / 60.0;
   for (const std::uint32_t d : mobile_slots_) {

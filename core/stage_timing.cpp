@@ -37,24 +37,25 @@ Simulation::StageTimes Simulation::time_stages(int reps) const {
   HotDisk* hot = sim.hot_.data();
   const NeighbourList& list = sim.list_;
   StageTimes t;
+  const Kernels k = sim.plan(1).kernels;
   // The pair pass leaves the table as it found it: the same positions give the same terms.
-  t.pair_pass_us = fastest_us(reps, [&] { pair_pass_all(model_.contact, hot, list, sim.sums_.terms()); });
+  t.pair_pass_us = fastest_us(reps, [&] { pair_pass_all(k, model_.contact, hot, list, sim.sums_.terms()); });
   // The next two change velocities and positions by a step's worth each time: the same work.
   t.gather_kick_us = fastest_us(reps, [&] {
     if (model_.bottom.enabled())
-      stages::gather_kick<true>(arrays, hot, sim.sums_.values(), SumRows::packed(list.sum_rows().data()),
+      stages::gather_kick<true>(k, arrays, hot, sim.sums_.values(), SumRows::packed(list.sum_rows().data()),
                                 sim.slot_props_.kind.data(), sim.slot_props_.mass_kg.data(),
                                 model_.bottom, dt, 0, n);
     else
-      stages::gather_kick<false>(arrays, hot, sim.sums_.values(), SumRows::packed(list.sum_rows().data()),
+      stages::gather_kick<false>(k, arrays, hot, sim.sums_.values(), SumRows::packed(list.sum_rows().data()),
                                  sim.slot_props_.kind.data(), sim.slot_props_.mass_kg.data(),
                                  model_.bottom, dt, 0, n);
   });
   t.kick_drift_us = fastest_us(reps, [&] {
     if (model_.integrator == Integrator::verlet)
-      stages::kick_drift_best<true>(arrays, hot, dt, 0, n);
+      stages::kick_drift_best<true>(k, arrays, hot, dt, 0, n);
     else
-      stages::kick_drift_best<false>(arrays, hot, dt, 0, n);
+      stages::kick_drift_best<false>(k, arrays, hot, dt, 0, n);
   });
   std::uint64_t step = sim.state_.step;
   t.walls_us = fastest_us(reps, [&] { sim.move_wall_disks(++step); });

@@ -1,6 +1,8 @@
 #pragma once
 // Scenes the engine's tests share: random disks, the small cell after its compression, and
 // a loop over the kernel sets this processor runs.
+#include <omp.h>
+
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -11,6 +13,7 @@
 #include "rng.hpp"
 #include "run_driver.hpp"
 #include "scene_setup.hpp"
+#include "step_plan.hpp"
 #include "test_support.hpp"
 
 namespace shearcell::test {
@@ -42,17 +45,63 @@ inline CompressedCell compressed_small_cell(const std::vector<std::string>& over
   return cell;
 }
 
-// f(set) for every kernel set this processor runs, widest first; then the widest again.
+// The tuning the engine tests give each Simulation they build (tuned), set for a scope by
+// a TuningScope, which puts the one before back however the scope ends (a failed
+// REQUIRE too), so that no forced mode outlives its test.
+inline EngineTuning& current_tuning() {
+  static EngineTuning tuning;
+  return tuning;
+}
+class TuningScope {
+ public:
+  explicit TuningScope(const EngineTuning& t) : saved_(current_tuning()) { current_tuning() = t; }
+  ~TuningScope() { current_tuning() = saved_; }
+  TuningScope(const TuningScope&) = delete;
+  TuningScope& operator=(const TuningScope&) = delete;
+
+ private:
+  EngineTuning saved_;
+};
+// The current tuning with one change, e.g. forcing(&EngineTuning::passes, Passes::one).
+template <typename T>
+EngineTuning forcing(T EngineTuning::*field, T value) {
+  EngineTuning t = current_tuning();
+  t.*field = value;
+  return t;
+}
+inline Simulation tuned(Simulation sim) {
+  sim.set_tuning(current_tuning());
+  return sim;
+}
+inline Scenario tuned(Scenario sc) {
+  sc.sim.set_tuning(current_tuning());
+  return sc;
+}
+
+// The threads OpenMP gives a parallel region, for a scope.
+class ThreadsScope {
+ public:
+  explicit ThreadsScope(int threads) : saved_(omp_get_max_threads()) { omp_set_num_threads(threads); }
+  ~ThreadsScope() { omp_set_num_threads(saved_); }
+  ThreadsScope(const ThreadsScope&) = delete;
+  ThreadsScope& operator=(const ThreadsScope&) = delete;
+
+ private:
+  int saved_;
+};
+
+// f(set) for every kernel set this processor runs, widest first, each in a TuningScope
+// that allows it; a set the processor cannot run is named in the output as not run.
 template <typename F>
 void each_kernel_set(F f) {
-  limit_kernels(Kernels::avx512);
-  const Kernels widest = kernels();
   for (const Kernels set : {Kernels::avx512, Kernels::avx2, Kernels::scalar}) {
-    if (set > widest) continue;
-    limit_kernels(set);
+    if (set > widest_kernels()) {
+      WARN("kernel set " << kernels_name(set) << " not run: this processor does not run it");
+      continue;
+    }
+    TuningScope scope(forcing(&EngineTuning::widest, set));
     f(set);
   }
-  limit_kernels(Kernels::avx512);
 }
 
 }  // namespace shearcell::test

@@ -48,14 +48,14 @@ void require_kernels_agree(const Simulation& sim) {
 std::pair<std::uint64_t, std::uint64_t> scene_hashes(long long n, std::uint64_t rng) {
   const Config c =
       load_config(test::source_path("tests/data/small_cell.toml"), {"shear.until=1.2"});
-  Scenario sc = build_scenario(c);
+  Scenario sc = test::tuned(build_scenario(c));
   enter_phase(sc.sim, 0, sc.plan[0]);
   run_plan(sc.sim, sc.plan, steps_for(1.2, c.model.dt_s));
   const std::vector<DiskRecord> disks = test::random_disks(n, rng);
   Model model;
   model.dt_s = 4e-5;
   model.skin_m = 1e-3;
-  Simulation p = build_particles(disks, model);
+  Simulation p = test::tuned(build_particles(disks, model));
   p.advance(2000);
   return {state_hash(sc.sim.state(), sc.sim.properties()), state_hash(p.state(), p.properties())};
 }
@@ -66,11 +66,10 @@ template <typename F>
 void each_kernel_set_on_1_and_3_threads(F f) {
   test::each_kernel_set([&](Kernels set) {
     for (const int threads : {1, 3}) {
-      omp_set_num_threads(threads);
+      test::ThreadsScope scope(threads);
       f(set, threads);
     }
   });
-  omp_set_num_threads(2);
 }
 
 }  // namespace
@@ -164,9 +163,9 @@ TEST_CASE("the fast step rebuilds the list at the steps a test of every disk at 
   REQUIRE(rebuilds_at.back() > 10);
   for (const bool one_pass : {false, true})
     for (const int threads : {1, 3}) {
-      set_passes(one_pass ? Passes::one : Passes::two);
-      omp_set_num_threads(threads);
-      Simulation fast = build_particles(random_cluster(), cluster_model());
+      test::TuningScope tuning(test::forcing(&EngineTuning::passes, one_pass ? Passes::one : Passes::two));
+      test::ThreadsScope scope(threads);
+      Simulation fast = test::tuned(build_particles(random_cluster(), cluster_model()));
       const std::uint64_t built = fast.neighbours().rebuilds();
       for (int chunk = 0; chunk < 30; ++chunk) {
         fast.advance(chunk % 3 == 0 ? 100 : 1);
@@ -175,8 +174,6 @@ TEST_CASE("the fast step rebuilds the list at the steps a test of every disk at 
       }
       CHECK(state_hash(fast.state(), fast.properties()) == state_hash(ref.state(), ref.properties()));
     }
-  set_passes(Passes::by_size);
-  omp_set_num_threads(2);
 }
 
 TEST_CASE("the pair pass takes the radii by class, or by slot beyond 16 radii, with the "
@@ -197,14 +194,14 @@ TEST_CASE("the pair pass takes the radii by class, or by slot beyond 16 radii, w
     each_kernel_set_on_1_and_3_threads([&](Kernels set, int threads) {
       INFO((by_class ? "2 radii" : "40 radii") << ", kernel set " << static_cast<int>(set) << ", "
                                                 << threads << " threads");
-      Simulation fast = build_particles(disks, cluster_model());
+      Simulation fast = test::tuned(build_particles(disks, cluster_model()));
       CHECK((fast.neighbours().radii().pair_class != nullptr) == by_class);
       // One step's forces first: a wrong radius fails here, before the cluster blows up.
       DiskState kernel = fast.state().disks, loop = kernel;
       NeighbourList list(cluster_model().skin_m);
       list.build(fast.properties(), kernel);
       CHECK((list.radii().pair_class != nullptr) == by_class);
-      fast_forces(cluster_model(), fast.properties(), list, kernel);
+      fast_forces(cluster_model(), fast.properties(), list, kernel, set);
       reference_forces(cluster_model(), fast.properties(), loop);
       REQUIRE(contact_stats(fast.properties(), kernel, fast.listed_pairs()).contacts > 0);
       REQUIRE(same_bits(kernel.fx, loop.fx));
@@ -221,17 +218,8 @@ TEST_CASE("the kernels of every processor give the same bits: scalar, AVX2, AVX-
           "[forces]") {
   // The Couette cell and the particles scene (fixed disks among free ones): every stage of
   // the step, on 2 threads, with each kernel set this machine runs.
-  const Kernels sets[] = {Kernels::scalar, Kernels::avx2, Kernels::avx512};
   std::vector<std::pair<std::uint64_t, std::uint64_t>> hashes;
-  for (const Kernels set : sets) {
-    limit_kernels(set);
-    if (kernels() != set) {
-      WARN("this processor does not run the kernel set " << static_cast<int>(set));
-      continue;
-    }
-    hashes.push_back(scene_hashes(150, 11));
-  }
-  limit_kernels(Kernels::avx512);
+  test::each_kernel_set([&](Kernels) { hashes.push_back(scene_hashes(150, 11)); });
   REQUIRE(hashes.size() >= 2);  // scalar and AVX2 at least: every x86-64 machine CI runs on
   for (std::size_t k = 1; k < hashes.size(); ++k) {
     INFO("kernel set " << k << " against the scalar kernels");
@@ -299,10 +287,9 @@ TEST_CASE("the one pass of a large cell's step gives the two passes' bits", "[fo
   each_kernel_set_on_1_and_3_threads([](Kernels set, int threads) {
     std::pair<std::uint64_t, std::uint64_t> hashes[2];
     for (const bool one_pass : {false, true}) {
-      set_passes(one_pass ? Passes::one : Passes::two);
+      test::TuningScope tuning(test::forcing(&EngineTuning::passes, one_pass ? Passes::one : Passes::two));
       hashes[one_pass] = scene_hashes(151, 13);
     }
-    set_passes(Passes::by_size);
     INFO(kernels_name(set) << " kernels, " << threads << " threads");
     CHECK(hashes[0].first == hashes[1].first);
     CHECK(hashes[0].second == hashes[1].second);
@@ -319,26 +306,24 @@ TEST_CASE("the one pass writes every position back before a rebuild the wheel ca
   const Config c = load_config(test::source_path("tests/data/small_cell.toml"),
                                {"shear.omega=2"});
   for (const int threads : {1, 3}) {
-    omp_set_num_threads(threads);
+    test::ThreadsScope scope(threads);
     std::uint64_t hashes[2], rebuilds[2];
     for (const bool one_pass : {false, true}) {
       Scenario sc = build_scenario(c);
       enter_phase(sc.sim, 0, sc.plan[0]);
       const std::uint64_t compressed = sc.plan[sc.plan.size() - 2].end_step;
       run_plan(sc.sim, sc.plan, compressed);
-      set_passes(one_pass ? Passes::one : Passes::two);
+      sc.sim.set_tuning(test::forcing(&EngineTuning::passes, one_pass ? Passes::one : Passes::two));
       const std::uint64_t built = sc.sim.neighbours().rebuilds();
       run_plan(sc.sim, sc.plan, compressed + 5000);  // in one advance
       rebuilds[one_pass] = sc.sim.neighbours().rebuilds() - built;
       hashes[one_pass] = state_hash(sc.sim.state(), sc.sim.properties());
     }
-    set_passes(Passes::by_size);
     INFO(threads << " threads");
     CHECK(rebuilds[0] > 100);
     CHECK(rebuilds[1] == rebuilds[0]);
     CHECK(hashes[1] == hashes[0]);
   }
-  omp_set_num_threads(2);
 }
 
 TEST_CASE("the swept step gives the one pass's bits, through rebuilds, re-plans and a restore",
@@ -351,7 +336,6 @@ TEST_CASE("the swept step gives the one pass's bits, through rebuilds, re-plans 
     test::CompressedCell cell = test::compressed_small_cell({"shear.omega=2"});
     const Scenario& start = cell.sc;
     const std::uint64_t compressed = cell.compressed_step;
-    set_passes(Passes::one);
     struct Variant {
       Sweeps sweeps;
       std::size_t chunk;
@@ -361,14 +345,19 @@ TEST_CASE("the swept step gives the one pass's bits, through rebuilds, re-plans 
     std::uint64_t resumed_hash = 0, rebuilds = 0;
     for (const Variant v : {Variant{Sweeps::never, SweepPlan::kChunk}, Variant{Sweeps::always, 64},
                             Variant{Sweeps::always, SweepPlan::kChunk}}) {
-      set_sweeps(v.sweeps, v.chunk);
+      EngineTuning tuning = test::forcing(&EngineTuning::passes, Passes::one);
+      tuning.sweeps = v.sweeps;
+      tuning.sweep_chunk = v.chunk;
       Scenario sc = start;
+      sc.sim.set_tuning(tuning);
       std::optional<Simulation> resumed;  // from the state half-way, as a restore builds it
       for (int k = 1; k <= 4; ++k) {  // in four advances
         run_plan(sc.sim, sc.plan, compressed + 1250 * static_cast<std::uint64_t>(k));
         if (resumed) resumed->advance(1250);
-        if (k == 2 && v.chunk == 64)
+        if (k == 2 && v.chunk == 64) {
           resumed.emplace(sc.sim.model(), sc.sim.properties(), sc.sim.wall_geometry(), sc.sim.state());
+          resumed->set_tuning(tuning);
+        }
       }
       CHECK(sc.sim.swept() == (v.sweeps == Sweeps::always));
       hashes.push_back(state_hash(sc.sim.state(), sc.sim.properties()));
@@ -376,8 +365,6 @@ TEST_CASE("the swept step gives the one pass's bits, through rebuilds, re-plans 
       if (resumed) resumed_hash = state_hash(resumed->state(), resumed->properties());
       rebuilds = sc.sim.neighbours().rebuilds() - start.sim.neighbours().rebuilds();
     }
-    set_passes(Passes::by_size);
-    set_sweeps(Sweeps::by_size);
     INFO(kernels_name(set) << " kernels, " << threads << " threads");
     CHECK(rebuilds > 100);
     CHECK(hashes[1] == hashes[0]);
@@ -401,16 +388,16 @@ TEST_CASE("the one pass, swept or not, picks the disks' masses by class, or from
     each_kernel_set_on_1_and_3_threads([&](Kernels set, int threads) {
       std::uint64_t hashes[3];  // two passes, one pass, one pass swept (its fixed disks among the free)
       for (const int step : {0, 1, 2}) {
-        set_passes(step == 0 ? Passes::two : Passes::one);
-        set_sweeps(step == 2 ? Sweeps::always : Sweeps::never, 64);
-        Simulation sim = build_particles(disks, cluster_model());
+        EngineTuning tuning = test::forcing(&EngineTuning::passes, step == 0 ? Passes::two : Passes::one);
+        tuning.sweeps = step == 2 ? Sweeps::always : Sweeps::never;
+        tuning.sweep_chunk = 64;
+        test::TuningScope scope(tuning);
+        Simulation sim = test::tuned(build_particles(disks, cluster_model()));
         CHECK(sim.masses_by_class() == !many);
         sim.advance(1500);
         CHECK(sim.swept() == (step == 2));
         hashes[step] = state_hash(sim.state(), sim.properties());
       }
-      set_passes(Passes::by_size);
-      set_sweeps(Sweeps::by_size);
       INFO(kernels_name(set) << " kernels, " << threads << " threads, " << (many ? "seven" : "three")
                              << " classes");
       CHECK(hashes[0] == hashes[1]);
@@ -442,21 +429,23 @@ TEST_CASE("the one pass reading only the sum table's live groups gives the two p
     std::uint64_t hashes[2], resumed_hash = 0;
     int counted = 0, touching = 0;  // of the one pass's 20 advances
     for (const bool one_pass : {false, true}) {
-      set_passes(one_pass ? Passes::one : Passes::two);
-      Simulation sim = build_particles(disks, model);
+      test::TuningScope tuning(test::forcing(&EngineTuning::passes, one_pass ? Passes::one : Passes::two));
+      Simulation sim = test::tuned(build_particles(disks, model));
       std::optional<Simulation> resumed;  // built from the state at step 1,000, as a restore does
       for (int k = 0; k < 20; ++k) {
         sim.advance(100);
         if (!one_pass) continue;
         if (resumed) resumed->advance(100);
-        if (k == 9) resumed.emplace(sim.model(), sim.properties(), sim.wall_geometry(), sim.state());
+        if (k == 9) {
+          resumed.emplace(sim.model(), sim.properties(), sim.wall_geometry(), sim.state());
+          resumed->set_tuning(sim.tuning());
+        }
         counted += sim.sums_counted() ? 1 : 0;
         touching += contact_stats(sim.properties(), sim.state().disks, sim.listed_pairs()).contacts > 0;
       }
       hashes[one_pass] = state_hash(sim.state(), sim.properties());
       if (resumed) resumed_hash = state_hash(resumed->state(), resumed->properties());
     }
-    set_passes(Passes::by_size);
     INFO(kernels_name(set) << " kernels, " << threads << " threads");
     CHECK(counted >= 10);
     CHECK(counted < 20);

@@ -30,16 +30,14 @@ struct Ended {
 };
 template <typename Advance>
 Ended swept_run(Simulation start, int threads, bool pairs, Advance advance) {
-  omp_set_num_threads(threads);
-  set_passes(Passes::one);
-  set_sweeps(Sweeps::always, 64);
-  set_step_pairs(pairs ? StepPairs::always : StepPairs::never);
+  test::ThreadsScope scope(threads);
+  EngineTuning tuning = test::forcing(&EngineTuning::passes, Passes::one);
+  tuning.sweeps = Sweeps::always;
+  tuning.sweep_chunk = 64;
+  tuning.step_pairs = pairs ? StepPairs::always : StepPairs::never;
+  start.set_tuning(tuning);
   const std::uint64_t built = start.neighbours().rebuilds();
   advance(start);
-  set_passes(Passes::by_size);
-  set_sweeps(Sweeps::by_size);
-  set_step_pairs(StepPairs::by_size);
-  omp_set_num_threads(2);
   return {state_hash(start.state(), start.properties()), start.paired_steps(),
           start.neighbours().rebuilds() - built};
 }
@@ -84,6 +82,7 @@ TEST_CASE("steps taken several in one sweep give one step per sweep's bits, thro
     const Ended resumed = swept_run(cell.sc.sim, 1, true, [&](Simulation& sim) {
       run_plan(sim, cell.sc.plan, compressed + 2500);
       Simulation again(sim.model(), sim.properties(), sim.wall_geometry(), sim.state());
+      again.set_tuning(sim.tuning());
       run_plan(again, cell.sc.plan, compressed + 5000);
       sim = again;
     });

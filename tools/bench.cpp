@@ -32,8 +32,7 @@ std::string until_key(const Config& c) {
 
 // The kernel sets --kernels names, each one this processor runs; the widest when none.
 std::vector<Kernels> kernel_sets(const BenchOptions& o) {
-  limit_kernels(Kernels::avx512);
-  const Kernels widest = kernels();
+  const Kernels widest = widest_kernels();
   std::vector<Kernels> sets;
   for (const std::string& name : o.kernels) {
     Kernels k = Kernels::scalar;
@@ -211,10 +210,12 @@ int run_bench(const BenchOptions& o) {
   for (const Kernels set : sets)
     for (const StepChoice pass : pass_list) variants.emplace_back(set, pass);
   for (const auto& [set, pass] : variants) {
-    limit_kernels(set);
-    set_passes(pass.passes);
-    set_sweeps(pass.sweeps);
-    set_step_pairs(pass.pairs);
+    EngineTuning tuning = sc.sim.tuning();
+    tuning.widest = set;
+    tuning.passes = pass.passes;
+    tuning.sweeps = pass.sweeps;
+    tuning.step_pairs = pass.pairs;
+    sc.sim.set_tuning(tuning);
     Variant v{kernels_name(set), "two"};
     for (std::size_t k = 0; k < o.threads.size(); ++k) {
       const Timing timing = time_steps(sc.sim, o.threads[k], o.steps, omega, config.model.dt_s);
@@ -222,8 +223,8 @@ int run_bench(const BenchOptions& o) {
       // The step the timed steps took (a sweep waits for a table that is not sparse).
       v.step = timing.paired > 0 ? "paired"
                : timing.swept    ? "swept"
-               : takes_one_pass(sc.sim.mobile_ids().size()) ? "one"
-                                                            : "two";
+               : sc.sim.plan(static_cast<std::size_t>(o.threads[k])).one_pass() ? "one"
+                                                                                 : "two";
       if (k == 0 && !o.json && (sets.size() > 1 || !o.kernels.empty() || !o.passes.empty()))
         std::printf("# %s kernels, %s\n", v.kernels, v.step);
       report(o, n, v, timing);
@@ -238,10 +239,7 @@ int run_bench(const BenchOptions& o) {
                     static_cast<unsigned long long>(timing.paired), o.steps);
     }
   }
-  limit_kernels(Kernels::avx512);  // the widest again, and the step by size, for what follows
-  set_passes(Passes::by_size);
-  set_sweeps(Sweeps::by_size);
-  set_step_pairs(StepPairs::by_size);
+  sc.sim.set_tuning(EngineTuning{});  // the widest again, and the step by size, for what follows
   if (o.stages > 0) {
     if (config.model.integrator == Integrator::gear5)
       throw InputError(
