@@ -83,7 +83,7 @@ if(CMAKE_BUILD_TYPE)
 else()
   set(SHEARCELL_BUILD_TYPE "no build type")
 endif()
-configure_file(core/build_info.hpp.in ${CMAKE_BINARY_DIR}/generated/build_info.hpp @ONLY)
+configure_file(core/model/build_info.hpp.in ${CMAKE_BINARY_DIR}/generated/build_info.hpp @ONLY)
 add_custom_target(build_commit
   COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR}
           -DOUT=${CMAKE_BINARY_DIR}/generated/build_commit.hpp

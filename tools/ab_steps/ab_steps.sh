@@ -36,7 +36,9 @@ work=$(mktemp -d /tmp/ab_steps.XXXXXX)
 trap 'rm -rf "$work"' EXIT
 fl="-O3 -DNDEBUG -std=c++20 -ffp-contract=off -fno-fast-math -w"
 libs=$(grep -A3 "^build shearcell:" "$b/build.ninja" | grep LINK_LIBRARIES | sed 's/.*LINK_LIBRARIES = //; s#tools/libshearcell_cli.a##; s#\([a-z]*/libshearcell_[a-z]*\.a\)#'"$b"'/\1#g')
-inc="-I$root/core -I$root/io -I$root/replay -I$b/generated -I/usr/include/hdf5/serial"
+# Every folder of a tree's core/ (flat before the split into model/, law/, engine/ ...).
+core_dirs() { find "$1/core" -type d -printf '-I%p '; }
+inc="$(core_dirs "$root") -I$root/io -I$root/replay -I$b/generated -I/usr/include/hdf5/serial"
 clang++ $fl -fopenmp=libomp $inc -c "$root/tools/ab_steps/driver.cpp" -o "$work/driver.o"
 clang++ $fl -fopenmp=libomp $inc -c "$root/io/fault_point_off.cpp" -o "$work/fault.o"
 
@@ -49,8 +51,8 @@ build() {
     cxx=clang++ omp=-fopenmp=libomp
     if [ "$gcc_old" = 1 ] && [ "$tree" = "$old" ]; then cxx=g++ omp=-fopenmp; fi
     mkdir -p "$work/$out.$slot"
-    for f in "$tree"/core/*.cpp "$root/tools/ab_steps/wrap.cpp"; do
-      $cxx $fl $omp -I"$tree/core" -I"$b/generated" -Dshearcell=shearcell_$slot -DTAG=$slot \
+    for f in $(find "$tree/core" -name '*.cpp') "$root/tools/ab_steps/wrap.cpp"; do
+      $cxx $fl $omp $(core_dirs "$tree") -I"$b/generated" -Dshearcell=shearcell_$slot -DTAG=$slot \
         -c "$f" -o "$work/$out.$slot/$(basename "$f" .cpp).o" &
     done
     wait
