@@ -1,8 +1,8 @@
 cmake_minimum_required(VERSION 3.20)
 # Clang when it is installed and no compiler was asked for (CC/CXX, -DCMAKE_CXX_COMPILER): the
 # same sources give the same bits with GCC and Clang (ctest same_bits), and Clang's step is
-# 1.2-1.3x faster on the paper's cell (README, "Speed": GCC spills registers in the pair pass,
-# and libgomp's barriers cost more than libomp's).
+# the faster on the paper's cell (tools/README.md: GCC spills registers in the pair pass, and
+# libgomp's barriers cost more than libomp's).
 if(NOT DEFINED CMAKE_CXX_COMPILER AND NOT DEFINED ENV{CXX} AND NOT DEFINED ENV{CC} AND
    NOT DEFINED CMAKE_TOOLCHAIN_FILE)
   find_program(SHEARCELL_CLANGXX NAMES clang++ clang++-14)

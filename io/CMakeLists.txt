@@ -5,6 +5,7 @@ pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 add_library(shearcell_io
   checkpoint.cpp
   config.cpp
+  engine_tuning.cpp
   event_log.cpp
   frames.cpp
   hdf5_file.cpp

@@ -214,11 +214,10 @@ PairTiming shortest_contact(const Config& c, const std::vector<double>& free_mas
   return best;
 }
 
-}  // namespace
-
-Config load_config(const std::string& path, const std::vector<std::string>& overrides) {
-  Config c;
-  c.path = path;
+// Every key the file and the overrides give, with where it was given. Bad TOML, an unknown
+// key or a value of the wrong type: InputError naming the file, line and key.
+using Given = std::map<std::string, std::pair<ConfigValue, std::string>>;  // value, where
+Given read_given(const std::string& path, const std::vector<std::string>& overrides) {
   if (!std::filesystem::is_regular_file(path))
     throw InputError(path + ": cannot read the config file (no such file)");
   toml::table table;
@@ -231,7 +230,7 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
 
   std::vector<std::pair<std::string, const toml::node*>> entries;
   flatten(table, "", entries);
-  std::map<std::string, std::pair<ConfigValue, std::string>> given;  // value, where
+  Given given;
   for (const auto& [key, node] : entries) {
     const std::string where = path + ":" + std::to_string(node->source().begin.line);
     const KeySpec* spec = find_key(key);
@@ -261,17 +260,26 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
     given[key] = {v, "--set " + o};
   }
 
+  return given;
+}
+
+Scene scene_of(const Given& given, std::string& scene) {
   const auto scene_it = given.find("scene");
-  const std::string scene =
+  scene =
       scene_it == given.end() ? "couette" : std::get<std::string>(scene_it->second.first);
   if (scene == "couette")
-    c.scene = Scene::couette;
+    return Scene::couette;
   else if (scene == "particles")
-    c.scene = Scene::particles;
+    return Scene::particles;
   else
     throw InputError(scene_it->second.second +
                      ": key 'scene' must be \"couette\" or \"particles\", not \"" + scene + "\"");
 
+}
+
+// Each key of the scene, given or by default, checked against its rule, into c.values.
+void check_values(Config& c, const Given& given, const std::string& scene) {
+  const std::string& path = c.path;
   for (const KeySpec& k : config_schema()) {
     const auto it = given.find(k.key);
     if (it != given.end() && !applies(k, c.scene))
@@ -299,6 +307,11 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
     c.values[k.key] = v;
   }
 
+}
+
+// The contact law, bottom friction, neighbour list, integrator, output and watchdog keys.
+void read_model(Config& c) {
+  const std::string& path = c.path;
   ContactLaw& law = c.model.contact;
   law.k_n_N_m = real(c, "contact.k_n");
   law.gamma_n_kg_s = real(c, "contact.gamma_n");
@@ -329,99 +342,109 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
   c.frame_every_s = real(c, "output.frame_every");
   c.watchdog_every = static_cast<std::uint64_t>(integer(c, "watchdog.every"));
   c.watchdog.max_speed_m_s = real(c, "watchdog.max_speed");
-  const double overlap_fraction = real(c, "watchdog.max_overlap");
 
-  std::vector<double> free_masses;
-  bool has_immovable = false;
-  if (c.scene == Scene::couette) {
-    CouetteParams& p = c.couette;
-    p.seed = static_cast<std::uint64_t>(integer(c, "seed"));
-    p.n_small = static_cast<std::uint32_t>(integer(c, "disks.n_small"));
-    p.n_large = static_cast<std::uint32_t>(integer(c, "disks.n_large"));
-    p.small = {real(c, "disks.small_diameter"), real(c, "disks.small_mass")};
-    p.large = {real(c, "disks.large_diameter"), real(c, "disks.large_mass")};
-    p.wheel_radius_m = real(c, "walls.wheel_radius");
-    p.ring_radius_m = real(c, "walls.ring_radius");
-    p.prepare_radius_m = real(c, "walls.prepare_radius");
-    p.wall_disk_diameter_m = real(c, "walls.disk_diameter");
-    p.wall_spacing_m = real(c, "walls.spacing");
-    c.protocol.compress_omega_rad_s = real(c, "compress.omega");
-    c.protocol.compress_duration_s = real(c, "compress.duration");
-    c.protocol.approach_radius_m = real(c, "compress.approach_radius");
-    c.protocol.approach_duration_s = real(c, "compress.approach_duration");
-    if (c.protocol.approach_radius_m > 0.0 &&
-        !(p.ring_radius_m < c.protocol.approach_radius_m &&
-          c.protocol.approach_radius_m < p.prepare_radius_m))
-      throw InputError(path +
-                       ": key 'compress.approach_radius' must lie between 'walls.ring_radius' and "
-                       "'walls.prepare_radius' (or be 0: no approach)");
-    if ((c.protocol.approach_radius_m > 0.0) != (c.protocol.approach_duration_s > 0.0))
-      throw InputError(path +
-                       ": keys 'compress.approach_radius' and 'compress.approach_duration' go "
-                       "together: both positive, or both 0 (no approach)");
-    c.protocol.shear_omega_rad_s = real(c, "shear.omega");
-    c.protocol.until_s = real(c, "shear.until");
-    if (p.n_small + p.n_large == 0)
-      throw InputError(
-          path + ": keys 'disks.n_small' and 'disks.n_large' are both 0: no disks to simulate");
-    if (!(p.wheel_radius_m < p.ring_radius_m && p.ring_radius_m < p.prepare_radius_m))
-      throw InputError(
-          path +
-          ": keys 'walls.wheel_radius' < 'walls.ring_radius' < 'walls.prepare_radius' must hold");
-    // A small disk must not slip through the gaps of the expanded ring.
-    const double gap =
-        p.wall_spacing_m * p.prepare_radius_m / p.ring_radius_m - p.wall_disk_diameter_m;
-    const double smallest = std::min(p.small.diameter_m, p.large.diameter_m);
-    if (gap >= smallest)
-      throw InputError(
-          path + ": key 'walls.prepare_radius': at that radius the gaps between ring disks (" +
-          fmt_double(gap) + " m) let disks of " + fmt_double(smallest) +
-          " m escape; keep it below " +
-          fmt_double(p.ring_radius_m * (smallest + p.wall_disk_diameter_m) / p.wall_spacing_m) +
-          " m");
-    const CouetteLayout L = couette_layout(p);
-    constexpr double kHexagonal = 0.9068996821171089;  // π / (2√3), densest disk packing
-    if (L.packing_fraction > kHexagonal)
-      throw InputError(path +
-                       ": keys 'disks.n_small', 'disks.n_large': more disks than fit the ring "
-                       "(packing fraction " +
-                       fmt_double(L.packing_fraction) + " above the hexagonal limit 0.9069)");
-    c.watchdog.max_overlap_m =
-        overlap_fraction * std::min(p.n_small > 0 ? p.small.diameter_m : 1.0,
-                                    p.n_large > 0 ? p.large.diameter_m : 1.0);
-    c.watchdog.annulus = true;
-    c.watchdog.inner_radius_m = p.wheel_radius_m;
-    c.watchdog.ring_margin_m = 0.5 * p.wall_disk_diameter_m;
-    if (p.n_small > 0) free_masses.push_back(p.small.mass_kg);
-    if (p.n_large > 0) free_masses.push_back(p.large.mass_kg);
-    has_immovable = true;
-  } else {
-    std::string file = std::get<std::string>(c.values.at("particles.file"));
-    if (file.empty())
-      throw InputError(path + ": key 'particles.file' is required for scene 'particles'");
-    std::filesystem::path fp(file);
-    if (fp.is_relative())
-      fp = std::filesystem::absolute(std::filesystem::path(path).parent_path() / fp);
-    c.particles_file = fp.lexically_normal().string();
-    c.values["particles.file"] = c.particles_file;
-    c.particles_until_s = real(c, "particles.until");
-    std::set<double> masses;
-    double smallest = std::numeric_limits<double>::infinity();
-    for (const DiskRecord& r : read_particles_csv(c.particles_file)) {
-      if (r.fixed) {
-        has_immovable = true;
-      } else {
-        if (r.mass > 0.0) masses.insert(r.mass);
-        smallest = std::min(smallest, r.diameter);
-      }
+}
+
+// The Couette scene's keys, checked against each other; the free disks' masses.
+void read_couette(Config& c, double overlap_fraction, std::vector<double>& free_masses,
+                  bool& has_immovable) {
+  CouetteParams& p = c.couette;
+  const std::string& path = c.path;
+  p.seed = static_cast<std::uint64_t>(integer(c, "seed"));
+  p.n_small = static_cast<std::uint32_t>(integer(c, "disks.n_small"));
+  p.n_large = static_cast<std::uint32_t>(integer(c, "disks.n_large"));
+  p.small = {real(c, "disks.small_diameter"), real(c, "disks.small_mass")};
+  p.large = {real(c, "disks.large_diameter"), real(c, "disks.large_mass")};
+  p.wheel_radius_m = real(c, "walls.wheel_radius");
+  p.ring_radius_m = real(c, "walls.ring_radius");
+  p.prepare_radius_m = real(c, "walls.prepare_radius");
+  p.wall_disk_diameter_m = real(c, "walls.disk_diameter");
+  p.wall_spacing_m = real(c, "walls.spacing");
+  c.protocol.compress_omega_rad_s = real(c, "compress.omega");
+  c.protocol.compress_duration_s = real(c, "compress.duration");
+  c.protocol.approach_radius_m = real(c, "compress.approach_radius");
+  c.protocol.approach_duration_s = real(c, "compress.approach_duration");
+  if (c.protocol.approach_radius_m > 0.0 &&
+      !(p.ring_radius_m < c.protocol.approach_radius_m &&
+        c.protocol.approach_radius_m < p.prepare_radius_m))
+    throw InputError(path +
+                     ": key 'compress.approach_radius' must lie between 'walls.ring_radius' and "
+                     "'walls.prepare_radius' (or be 0: no approach)");
+  if ((c.protocol.approach_radius_m > 0.0) != (c.protocol.approach_duration_s > 0.0))
+    throw InputError(path +
+                     ": keys 'compress.approach_radius' and 'compress.approach_duration' go "
+                     "together: both positive, or both 0 (no approach)");
+  c.protocol.shear_omega_rad_s = real(c, "shear.omega");
+  c.protocol.until_s = real(c, "shear.until");
+  if (p.n_small + p.n_large == 0)
+    throw InputError(
+        path + ": keys 'disks.n_small' and 'disks.n_large' are both 0: no disks to simulate");
+  if (!(p.wheel_radius_m < p.ring_radius_m && p.ring_radius_m < p.prepare_radius_m))
+    throw InputError(
+        path +
+        ": keys 'walls.wheel_radius' < 'walls.ring_radius' < 'walls.prepare_radius' must hold");
+  // A small disk must not slip through the gaps of the expanded ring.
+  const double gap =
+      p.wall_spacing_m * p.prepare_radius_m / p.ring_radius_m - p.wall_disk_diameter_m;
+  const double smallest = std::min(p.small.diameter_m, p.large.diameter_m);
+  if (gap >= smallest)
+    throw InputError(
+        path + ": key 'walls.prepare_radius': at that radius the gaps between ring disks (" +
+        fmt_double(gap) + " m) let disks of " + fmt_double(smallest) +
+        " m escape; keep it below " +
+        fmt_double(p.ring_radius_m * (smallest + p.wall_disk_diameter_m) / p.wall_spacing_m) +
+        " m");
+  const CouetteLayout L = couette_layout(p);
+  constexpr double kHexagonal = 0.9068996821171089;  // π / (2√3), densest disk packing
+  if (L.packing_fraction > kHexagonal)
+    throw InputError(path +
+                     ": keys 'disks.n_small', 'disks.n_large': more disks than fit the ring "
+                     "(packing fraction " +
+                     fmt_double(L.packing_fraction) + " above the hexagonal limit 0.9069)");
+  c.watchdog.max_overlap_m =
+      overlap_fraction * std::min(p.n_small > 0 ? p.small.diameter_m : 1.0,
+                                  p.n_large > 0 ? p.large.diameter_m : 1.0);
+  c.watchdog.annulus = true;
+  c.watchdog.inner_radius_m = p.wheel_radius_m;
+  c.watchdog.ring_margin_m = 0.5 * p.wall_disk_diameter_m;
+  if (p.n_small > 0) free_masses.push_back(p.small.mass_kg);
+  if (p.n_large > 0) free_masses.push_back(p.large.mass_kg);
+  has_immovable = true;
+}
+
+// The particles scene's file (relative to the config), read for its masses and sizes.
+void read_particles(Config& c, double overlap_fraction, std::vector<double>& free_masses,
+                    bool& has_immovable) {
+  const std::string& path = c.path;
+  std::string file = std::get<std::string>(c.values.at("particles.file"));
+  if (file.empty())
+    throw InputError(path + ": key 'particles.file' is required for scene 'particles'");
+  std::filesystem::path fp(file);
+  if (fp.is_relative())
+    fp = std::filesystem::absolute(std::filesystem::path(path).parent_path() / fp);
+  c.particles_file = fp.lexically_normal().string();
+  c.values["particles.file"] = c.particles_file;
+  c.particles_until_s = real(c, "particles.until");
+  std::set<double> masses;
+  double smallest = std::numeric_limits<double>::infinity();
+  for (const DiskRecord& r : read_particles_csv(c.particles_file)) {
+    if (r.fixed) {
+      has_immovable = true;
+    } else {
+      if (r.mass > 0.0) masses.insert(r.mass);
+      smallest = std::min(smallest, r.diameter);
     }
-    if (std::isfinite(smallest)) c.watchdog.max_overlap_m = overlap_fraction * smallest;
-    free_masses.assign(masses.begin(), masses.end());
-    if (free_masses.empty())
-      throw InputError(c.particles_file +
-                       ": no free disk: every row has column 'fixed' = 1 or column 'mass' <= 0");
   }
+  if (std::isfinite(smallest)) c.watchdog.max_overlap_m = overlap_fraction * smallest;
+  free_masses.assign(masses.begin(), masses.end());
+  if (free_masses.empty())
+    throw InputError(c.particles_file +
+                     ": no free disk: every row has column 'fixed' = 1 or column 'mass' <= 0");
+}
 
+// dt from time.dt or from the shortest contact, held to velocity Verlet's stability limit.
+void choose_dt(Config& c, const std::vector<double>& free_masses, bool has_immovable) {
+  const std::string& path = c.path;
   const PairTiming shortest = shortest_contact(c, free_masses, has_immovable);
   if (!std::isfinite(shortest.contact_duration_s))
     throw InputError(path +
@@ -435,6 +458,26 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
         path + ": key '" + std::string(dt_given > 0.0 ? "time.dt" : "time.steps_per_contact") +
         "': dt = " + fmt_double(c.model.dt_s) + " s is above the stability limit 2/omega_0 = " +
         fmt_double(shortest.dt_limit_s()) + " s of velocity Verlet for the stiffest pair");
+}
+
+}  // namespace
+
+Config load_config(const std::string& path, const std::vector<std::string>& overrides) {
+  Config c;
+  c.path = path;
+  const Given given = read_given(path, overrides);
+  std::string scene;
+  c.scene = scene_of(given, scene);
+  check_values(c, given, scene);
+  read_model(c);
+  const double overlap_fraction = real(c, "watchdog.max_overlap");
+  std::vector<double> free_masses;
+  bool has_immovable = false;
+  if (c.scene == Scene::couette)
+    read_couette(c, overlap_fraction, free_masses, has_immovable);
+  else
+    read_particles(c, overlap_fraction, free_masses, has_immovable);
+  choose_dt(c, free_masses, has_immovable);
   return c;
 }
 

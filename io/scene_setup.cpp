@@ -5,19 +5,33 @@
 #include <limits>
 
 #include "contact_time.hpp"
+#include "engine_tuning.hpp"
 #include "input_error.hpp"
 #include "json.hpp"
 #include "particles_csv.hpp"
 #include "scene_error.hpp"
 
 namespace shearcell {
+namespace {
+
+// The scenario's engine takes the environment's thresholds (engine_tuning.hpp).
+Scenario tuned(Scenario sc) {
+  sc.sim.set_tuning(tuning_from_environment());
+  return sc;
+}
+
+}  // namespace
+
 Scenario build_scenario(const Config& c) {
+  const EngineTuning tuning = tuning_from_environment();  // refused before anything is built
   try {
     if (c.scene == Scene::couette) {
       Simulation sim = build_couette(c.couette, c.model);
+      sim.set_tuning(tuning);
       return {std::move(sim), couette_plan(c.protocol, c.couette.ring_radius_m, c.model.dt_s)};
     }
     Simulation sim = build_particles(read_particles_csv(c.particles_file), c.model);
+    sim.set_tuning(tuning);
     return {std::move(sim), particles_plan()};
   } catch (const SceneError& e) {
     throw InputError(c.path + ": " + e.what());
@@ -30,10 +44,10 @@ Scenario restore_scenario(const Config& c, const State& state, const DiskPropert
     WallGeometry walls = couette_walls(c.couette, n_free);
     if (props.size() != n_free + walls.wheel_ids.size() + walls.ring_ids.size())
       throw InputError(c.path + ": the checkpoint's disk count does not match the config");
-    return {Simulation(c.model, props, std::move(walls), state),
-            couette_plan(c.protocol, c.couette.ring_radius_m, c.model.dt_s)};
+    return tuned({Simulation(c.model, props, std::move(walls), state),
+                  couette_plan(c.protocol, c.couette.ring_radius_m, c.model.dt_s)});
   }
-  return {Simulation(c.model, props, WallGeometry{}, state), particles_plan()};
+  return tuned({Simulation(c.model, props, WallGeometry{}, state), particles_plan()});
 }
 
 std::vector<std::pair<std::string, std::string>> check_report(const Config& c) {

@@ -218,6 +218,100 @@ std::unique_ptr<Run> Run::create_branch(const Config& config, Scenario scenario,
   return run;
 }
 
+namespace {
+
+// The checkpoint a resume continues from, and what the log keeps of its events.
+struct ResumePoint {
+  Checkpoint c;
+  fs::path file;
+  std::string rel;           // checkpoints/<name>
+  std::size_t keep = 0;      // the log's events kept: up to the checkpoint's (and its end)
+  bool logged = false;       // the log says the checkpoint was written
+  std::vector<fs::path> damaged;  // the newer checkpoints passed over: set aside as .bad
+  std::string notes;
+};
+
+// Why checkpoint `c` cannot be resumed from against the log and config.toml ("" when it
+// can); `keep` and `logged` as for ResumePoint.
+std::string why_not(const Checkpoint& c, const std::string& rel, const std::string& log_text,
+                    const LogCheck& log, const std::string& toml, std::size_t& keep, bool& logged) {
+  // The log must continue the checkpoint's own copy, and (when it got that far) say the
+  // checkpoint was written, with the same hash.
+  if (log_text.compare(0, c.events.size(), c.events) != 0 ||
+      check_event_log(c.events).events.size() > log.events.size())
+    return "events.jsonl does not continue it, " + first_difference(log_text, c.events);
+  keep = check_event_log(c.events).events.size();
+  logged = false;
+  if (keep < log.events.size() && log.events[keep].type == "checkpoint_written" &&
+      log.events[keep].payload.find("\"" + rel + "\"") != std::string::npos) {
+    if (log.events[keep].state_hash != c.state_hash) return "its hash differs from the event log's";
+    ++keep;
+    logged = true;
+    // A run that ended cleanly (finished or stopped by a signal) keeps its closing event.
+    if (keep + 1 == log.events.size() &&
+        (log.events[keep].type == "run_finished" || log.events[keep].type == "stopped"))
+      ++keep;
+  }
+  // Either config.toml was changed (then no checkpoint matches it) or this checkpoint's copy
+  // of the config was damaged (then an older one matches).
+  if (toml != c.config_toml) return "its config differs from config.toml";
+  return "";
+}
+
+// The newest checkpoint of `root` that the log and config.toml agree with, the newer ones
+// passed over with the reasons; reads, changes no file. InputError when none will do.
+ResumePoint choose_checkpoint(const fs::path& root, const std::string& log_text, const LogCheck& log,
+                              const std::string& toml) {
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(root / "checkpoints"))
+    if (e.path().extension() == ".h5") files.push_back(e.path());
+  std::sort(files.rbegin(), files.rend());
+  ResumePoint r;
+  std::string config_mismatch;  // where config.toml differs from the checkpoint's copy
+  for (const fs::path& file : files) {
+    try {
+      r.c = read_checkpoint(file.string());
+    } catch (const CheckpointError& e) {
+      if (std::string(e.what()).find("format version") != std::string::npos ||
+          std::string(e.what()).find("not a shearcell checkpoint") != std::string::npos)
+        throw InputError(e.what());
+      r.notes += "warning: skipping " + file.string() + ": " + e.what() + "\n";
+      r.damaged.push_back(file);
+      continue;
+    }
+    r.rel = "checkpoints/" + file.filename().string();
+    const std::string why = why_not(r.c, r.rel, log_text, log, toml, r.keep, r.logged);
+    if (why.empty()) {
+      r.file = file;
+      return r;
+    }
+    r.notes += "warning: skipping " + file.string() + ": " + why + "\n";
+    r.damaged.push_back(file);
+    if (why == "its config differs from config.toml" && config_mismatch.empty())
+      config_mismatch = first_difference(toml, r.c.config_toml);
+  }
+  if (!config_mismatch.empty())
+    throw InputError((root / "config.toml").string() + ": " + config_mismatch +
+                     " differs from the config the run was started with; a run's config "
+                     "cannot change on resume (branch the run instead)");
+  // The error first, then why each checkpoint was passed over.
+  std::string notes = r.notes;
+  if (!notes.empty() && notes.back() == '\n') notes.pop_back();
+  throw InputError(root.string() + ": no valid checkpoint to resume from" + (notes.empty() ? "" : "\n" + notes));
+}
+
+// The run's config, with its end moved to until_s when that is set.
+Config resumed_config(const fs::path& root, double until_s) {
+  const std::string path = (root / "config.toml").string();
+  Config config = load_config(path);
+  if (until_s <= 0.0) return config;
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", until_s);
+  return load_config(path, {std::string(config.scene == Scene::couette ? "shear.until=" : "particles.until=") + buf});
+}
+
+}  // namespace
+
 std::unique_ptr<Run> Run::resume(const std::string& dir, double until_s,
                                  const RunOptions& options) {
   const fs::path root(dir);
@@ -229,129 +323,66 @@ std::unique_ptr<Run> Run::resume(const std::string& dir, double until_s,
 
   const std::string log_text = read_file(root / "events.jsonl");
   const LogCheck log = check_event_log(log_text);
-  std::string notes;
   const std::string head_error =
       check_event_head(log, read_file(event_head_path((root / "events.jsonl").string())));
-  if (!head_error.empty()) notes += "warning: events.jsonl: " + head_error + "\n";
-  // Newest checkpoint first; a damaged one is reported and the previous one is used.
-  std::vector<fs::path> files;
+  const std::string toml = read_file(root / "config.toml");
+  ResumePoint r = choose_checkpoint(root, log_text, log, toml);
+  std::string notes = head_error.empty() ? "" : "warning: events.jsonl: " + head_error + "\n";
+  notes += r.notes;
+  const Checkpoint& c = r.c;
+  const Config config = resumed_config(root, until_s);
+  const double old_until = load_config((root / "config.toml").string()).until_s();
+  Scenario sc = restore_scenario(config, c.state, c.props);  // refuses a mismatch, changing nothing
+  if (until_s > 0.0 && steps_for(until_s, config.model.dt_s) < c.state.step)
+    throw InputError(dir + ": --until " + std::to_string(until_s) +
+                     " s is before the newest checkpoint (t = " + std::to_string(c.state.time_s) + " s)");
+  if (c.state.step >= steps_for(config.until_s(), config.model.dt_s))
+    throw RunAlreadyFinished("the run finished at t = " + std::to_string(c.state.time_s) +
+                             " s; nothing to do (resume with a later --until to go on)");
+
+  // The files the choice implies: the checkpoints passed over set aside, the log cut after
+  // the checkpoint's events, the frames after it and any half-written checkpoint removed.
+  for (const fs::path& other : r.damaged) fs::rename(other, other.string() + ".bad");
+  std::unique_ptr<Run> run(new Run(config, std::move(sc), dir, options));
+  run->lock_ = std::move(lock);
+  run->config_toml_ = toml;  // the run's config stays the one it was started with
+  std::string kept;
+  for (std::size_t k = 0; k < r.keep; ++k) kept += log.events[k].text + "\n";
+  const bool crashed = r.keep < log.events.size() || !log.error.empty() || !head_error.empty();
+  run->log_ = EventLog::continue_after((root / "events.jsonl").string(), kept);
+  remove_segments_from((root / "frames").string(), c.state.step);
   for (const auto& e : fs::directory_iterator(root / "checkpoints"))
-    if (e.path().extension() == ".h5") files.push_back(e.path());
-  std::sort(files.rbegin(), files.rend());
-  std::string config_mismatch;  // where config.toml differs from the checkpoint's copy
-  for (const fs::path& file : files) {
-    Checkpoint c;
-    try {
-      c = read_checkpoint(file.string());
-    } catch (const CheckpointError& e) {
-      if (std::string(e.what()).find("format version") != std::string::npos ||
-          std::string(e.what()).find("not a shearcell checkpoint") != std::string::npos)
-        throw InputError(e.what());
-      notes += "warning: skipping " + file.string() + ": " + e.what() + "\n";
-      continue;
-    }
-    // The log must continue the checkpoint's own copy, and (when it got that far) say the
-    // checkpoint was written, with the same hash.
-    if (log_text.compare(0, c.events.size(), c.events) != 0 ||
-        check_event_log(c.events).events.size() > log.events.size()) {
-      notes += "warning: skipping " + file.string() + ": events.jsonl does not continue it, " +
-               first_difference(log_text, c.events) + "\n";
-      continue;
-    }
-    std::size_t keep = check_event_log(c.events).events.size();
-    const std::string rel = "checkpoints/" + file.filename().string();
-    bool logged = false;
-    if (keep < log.events.size() && log.events[keep].type == "checkpoint_written" &&
-        log.events[keep].payload.find("\"" + rel + "\"") != std::string::npos) {
-      if (log.events[keep].state_hash != c.state_hash) {
-        notes += "warning: skipping " + file.string() + ": its hash differs from the event log's\n";
-        continue;
-      }
-      ++keep;
-      logged = true;
-      // A run that ended cleanly (finished or stopped by a signal) keeps its closing event.
-      if (keep + 1 == log.events.size() &&
-          (log.events[keep].type == "run_finished" || log.events[keep].type == "stopped"))
-        ++keep;
-    }
-    const std::string toml = read_file(root / "config.toml");
-    if (toml != c.config_toml) {
-      // Either config.toml was changed (then no checkpoint matches it) or this checkpoint's
-      // copy of the config was damaged (then an older one matches).
-      notes += "warning: skipping " + file.string() + ": its config differs from config.toml\n";
-      if (config_mismatch.empty()) config_mismatch = first_difference(toml, c.config_toml);
-      continue;
-    }
-    Config config = load_config((root / "config.toml").string());
-    if (until_s > 0.0) {
-      char buf[64];
-      std::snprintf(buf, sizeof buf, "%.17g", until_s);
-      config = load_config(
-          (root / "config.toml").string(),
-          {std::string(config.scene == Scene::couette ? "shear.until=" : "particles.until=") +
-           buf});
-    }
-    const double old_until = load_config((root / "config.toml").string()).until_s();
-    const PhasePlan plan = restore_scenario(config, c.state, c.props).plan;
-    if (until_s > 0.0 && steps_for(until_s, config.model.dt_s) < c.state.step)
-      throw InputError(dir + ": --until " + std::to_string(until_s) +
-                       " s is before the newest checkpoint (t = " + std::to_string(c.state.time_s) +
-                       " s)");
-    if (c.state.step >= steps_for(config.until_s(), config.model.dt_s))
-      throw RunAlreadyFinished("the run finished at t = " + std::to_string(c.state.time_s) +
-                               " s; nothing to do (resume with a later --until to go on)");
-    // Checkpoints after the one used were skipped as damaged: set them aside.
-    for (const fs::path& other : files) {
-      if (other == file) break;
-      fs::rename(other, other.string() + ".bad");
-    }
-    Scenario sc = restore_scenario(config, c.state, c.props);
-    std::unique_ptr<Run> run(new Run(config, std::move(sc), dir, options));
-    run->lock_ = std::move(lock);
-    run->config_toml_ = toml;  // the run's config stays the one it was started with
-    std::string kept;
-    for (std::size_t k = 0; k < keep; ++k) kept += log.events[k].text + "\n";
-    const bool crashed = keep < log.events.size() || !log.error.empty() || !head_error.empty();
-    run->log_ = EventLog::continue_after((root / "events.jsonl").string(), kept);
-    remove_segments_from((root / "frames").string(), c.state.step);
-    for (const auto& e : fs::directory_iterator(root / "checkpoints"))
-      if (e.path().extension() == ".tmp") fs::remove(e.path());
-    if (!logged)
-      run->event("checkpoint_written", JsonObject()
-                                           .add("file", rel)
-                                           .add("state_hash", c.state_hash)
-                                           .add("reason", "recovered on resume"));
-    run->event("resumed",
-               JsonObject()
-                   .add("checkpoint", rel)
-                   .add("checkpoint_state_hash", c.state_hash)
-                   .add("after_crash", crashed)
-                   .add("dropped_events", static_cast<std::uint64_t>(log.events.size() - keep))
-                   .add("threads", options.threads)
-                   .add("checkpoint_build", c.build_commit + " " + c.build_compiler)
-                   .add("this_build", std::string(build::commit) + " " + build::compiler));
-    if (c.build_version != build::version || c.build_commit != build::commit ||
-        c.build_compiler != build::compiler || c.build_flags != build::flags)
-      notes += "warning: the checkpoint was written by build " + c.build_version + " " +
-               c.build_commit + " (" + c.build_compiler + "); this is " + build::commit + " (" +
-               build::compiler + "): results may differ from the run that never stopped\n";
-    if (until_s > 0.0 && until_s != old_until)
-      run->event("parameter_changed",
-                 JsonObject().add("key", "until_s").add("from", old_until).add("to", until_s));
-    if (crashed)
-      notes += "resumed after an interrupted run: events after " + rel + " were dropped\n";
-    notes += "resuming from " + rel + " (step " + std::to_string(c.state.step) +
-             ", t = " + std::to_string(c.state.time_s) + " s)\n";
-    run->notes_ = notes;
-    return run;
-  }
-  if (!config_mismatch.empty())
-    throw InputError((root / "config.toml").string() + ": " + config_mismatch +
-                     " differs from the config the run was started with; a run's config "
-                     "cannot change on resume (branch the run instead)");
-  // The error first, then why each checkpoint was passed over.
-  if (!notes.empty() && notes.back() == '\n') notes.pop_back();
-  throw InputError(dir + ": no valid checkpoint to resume from" + (notes.empty() ? "" : "\n" + notes));
+    if (e.path().extension() == ".tmp") fs::remove(e.path());
+  run->log_resumed(r.rel, c, r.logged, crashed, log.events.size() - r.keep, until_s, old_until, notes);
+  return run;
+}
+
+// The resume's events (the checkpoint when the log did not say it was written, `resumed`,
+// a moved end) and what it tells the user.
+void Run::log_resumed(const std::string& rel, const Checkpoint& c, bool logged, bool crashed,
+                      std::size_t dropped, double until_s, double old_until, std::string notes) {
+  if (!logged)
+    event("checkpoint_written",
+          JsonObject().add("file", rel).add("state_hash", c.state_hash).add("reason", "recovered on resume"));
+  event("resumed", JsonObject()
+                       .add("checkpoint", rel)
+                       .add("checkpoint_state_hash", c.state_hash)
+                       .add("after_crash", crashed)
+                       .add("dropped_events", static_cast<std::uint64_t>(dropped))
+                       .add("threads", options_.threads)
+                       .add("checkpoint_build", c.build_commit + " " + c.build_compiler)
+                       .add("this_build", std::string(build::commit) + " " + build::compiler));
+  if (c.build_version != build::version || c.build_commit != build::commit ||
+      c.build_compiler != build::compiler || c.build_flags != build::flags)
+    notes += "warning: the checkpoint was written by build " + c.build_version + " " + c.build_commit + " (" +
+             c.build_compiler + "); this is " + build::commit + " (" + build::compiler +
+             "): results may differ from the run that never stopped\n";
+  if (until_s > 0.0 && until_s != old_until)
+    event("parameter_changed", JsonObject().add("key", "until_s").add("from", old_until).add("to", until_s));
+  if (crashed) notes += "resumed after an interrupted run: events after " + rel + " were dropped\n";
+  notes += "resuming from " + rel + " (step " + std::to_string(c.state.step) + ", t = " +
+           std::to_string(c.state.time_s) + " s)\n";
+  notes_ = notes;
 }
 
 bool Run::finished() const {

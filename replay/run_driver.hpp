@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "checkpoint.hpp"
 #include "config.hpp"
 #include "event_log.hpp"
 #include "frames.hpp"
@@ -73,6 +74,8 @@ class Run {
   static std::unique_ptr<Run> open_new(const Config& config, Scenario scenario,
                                        const std::string& dir, const RunOptions& options);
   void event(const std::string& type, const JsonObject& payload = {});
+  void log_resumed(const std::string& rel, const Checkpoint& c, bool logged, bool crashed,
+                   std::size_t dropped, double until_s, double old_until, std::string notes);
   void checkpoint(const std::string& why);
   void frame();
   void close_segment();

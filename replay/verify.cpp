@@ -234,65 +234,56 @@ double original_wall_s(const std::vector<std::string>& wall_times,
   return total;
 }
 
-ReplayReport replay_run(const std::string& dir, const ReplayOptions& opt) {
-  const auto t0 = std::chrono::steady_clock::now();
-  ReplayReport report;
-  const RunRecord rec = read_run_record(dir);
-  const std::string config_path = dir + "/config.toml";
-  const Config config = load_config(config_path);
-  const std::string config_toml = read_text_file(config_path);
-  const auto& events = rec.log.events;
-  std::vector<ReplayFinding> file_findings;  // listed after the replay's own at a step
-  const auto finding = [&](std::uint64_t step, double t, const std::string& item,
-                           const std::string& what) {
-    file_findings.push_back({step, t, item, what});
-  };
-  if (!rec.log.error.empty())
-    finding(events.back().step, events.back().time_s, "events.jsonl",
-            rec.log.error + " (events after it are not verified)");
+namespace {
 
-  // The files themselves: each checkpoint against its own hash, the log and the config.
-  Loaded L;
-  L.rec = &rec;
-  L.config = &config;
+// What the replay found in the files themselves, listed after its own at a step.
+struct Findings {
+  std::vector<ReplayFinding> list;
+  void add(std::uint64_t step, double t, const std::string& item, const std::string& what) {
+    list.push_back({step, t, item, what});
+  }
+};
+
+// The files themselves: each checkpoint against its own hash, the log and the config; a
+// checkpoint written by another build is a warning.
+void check_checkpoints(const std::string& dir, const RunRecord& rec, const std::string& config_toml,
+                       Loaded& L, Findings& findings, std::vector<std::string>& warnings) {
   for (const LoggedCheckpoint& lc : rec.checkpoints) {
     std::optional<Checkpoint> c;
     const std::string path = dir + "/" + lc.file;
     try {
       c = read_checkpoint(path, false);
     } catch (const CheckpointError& e) {
-      finding(lc.step, lc.time_s, lc.file, std::string("unreadable: ") + e.what());
+      findings.add(lc.step, lc.time_s, lc.file, std::string("unreadable: ") + e.what());
     }
     if (c && c->computed_hash != c->state_hash)
-      finding(lc.step, lc.time_s, lc.file,
+      findings.add(lc.step, lc.time_s, lc.file,
               "its content hashes to " + c->computed_hash + ", not its recorded " + c->state_hash);
     if (c && c->state_hash != lc.state_hash)
-      finding(lc.step, lc.time_s, lc.file,
+      findings.add(lc.step, lc.time_s, lc.file,
               "recorded hash " + c->state_hash + ", the event log says " + lc.state_hash);
     if (c && c->config_toml != config_toml)
-      finding(lc.step, lc.time_s, lc.file, "its config differs from config.toml");
+      findings.add(lc.step, lc.time_s, lc.file, "its config differs from config.toml");
     if (c && (c->build_version != build::version || c->build_commit != build::commit ||
               c->build_compiler != build::compiler || c->build_flags != build::flags)) {
       const std::string w = "written by build " + c->build_version + " " + c->build_commit + " (" +
                             c->build_compiler + ", " + c->build_flags + "); this is " +
                             build::commit + " (" + build::compiler + ", " + build::flags + ")";
-      if (std::find(report.warnings.begin(), report.warnings.end(), w) == report.warnings.end())
-        report.warnings.push_back(w);
+      if (std::find(warnings.begin(), warnings.end(), w) == warnings.end())
+        warnings.push_back(w);
     }
     // A segment starts only from a checkpoint whose content is what was logged; a damaged
     // one is still compared field by field with the replayed state, to say where.
     L.can_start.push_back(c && c->computed_hash == c->state_hash && c->state_hash == lc.state_hash);
     L.checkpoints.push_back(std::move(c));
   }
-  std::vector<Frame> frames;
-  try {
-    frames = read_frames(dir + "/frames");
-  } catch (const Hdf5Error& e) {
-    finding(0, 0.0, "frames/", std::string("unreadable: ") + e.what());
-  }
+}
 
-  // Segments: the run's first events (from the config, or the branch point), then one per
-  // checkpoint up to the next.
+// Segments: the run's first events (from the config, or the branch point), then one per
+// checkpoint up to the next, those that overlap [from, to].
+std::vector<Segment> plan_segments(const RunRecord& rec, const Loaded& L, const ReplayOptions& opt,
+                                   Findings& findings) {
+  const auto& events = rec.log.events;
   std::vector<Segment> segs;
   const std::size_t n_ck = rec.checkpoints.size();
   const auto in_window = [&](double t_begin, double t_end) {
@@ -315,14 +306,19 @@ ReplayReport replay_run(const std::string& dir, const ReplayOptions& opt) {
     s.last_event = k + 1 < n_ck ? rec.checkpoints[k + 1].event : events.size() - 1;
     s.end_checkpoint = k + 1 < n_ck ? static_cast<int>(k + 1) : -1;
     if (!L.can_start[k]) {
-      finding(rec.checkpoints[k].step, rec.checkpoints[k].time_s, rec.checkpoints[k].file,
+      findings.add(rec.checkpoints[k].step, rec.checkpoints[k].time_s, rec.checkpoints[k].file,
               "cannot start a replay from it; the segment after it is not verified");
       continue;
     }
     segs.push_back(s);
   }
-  // Frames to the segment that ends at or after them (a frame at a checkpoint's step was
-  // written before that checkpoint).
+  return segs;
+}
+
+// Frames to the segment that ends at or after them (a frame at a checkpoint's step was
+// written before that checkpoint).
+void assign_frames(const std::vector<Frame>& frames, const RunRecord& rec, std::vector<Segment>& segs) {
+  const auto& events = rec.log.events;
   for (const Frame& f : frames) {
     for (Segment& s : segs) {
       const std::uint64_t begin =
@@ -338,68 +334,70 @@ ReplayReport replay_run(const std::string& dir, const ReplayOptions& opt) {
     }
   }
 
-  // A branch's first segment: the branch point re-derived from the parent's checkpoint.
-  std::vector<SegmentResult> results(segs.size());
-  std::vector<std::size_t> todo;
-  for (std::size_t k = 0; k < segs.size(); ++k) {
-    if (segs[k].start_checkpoint != -2) {
-      todo.push_back(k);
-      continue;
-    }
-    SegmentResult& r = results[k];
-    const EventLine& b = events.front();
-    const std::string parent_path =
-        json_field(b.payload, "parent_dir") + "/" + json_field(b.payload, "parent_checkpoint");
-    const auto& c0 = L.checkpoints[0];
-    std::string derived;
-    try {
-      const Checkpoint parent = read_checkpoint(parent_path);
-      std::vector<ConfigChange> changes;
-      for (const std::string& item : json_array_items(json_field(b.payload, "changes")))
-        changes.push_back(
-            {json_field(item, "key"), json_field(item, "from"), json_field(item, "to")});
-      Scenario sc = branch_scenario(
-          config, parent, changes, std::strtod(json_field(b.payload, "perturb_d").c_str(), nullptr),
-          std::strtoull(json_field(b.payload, "perturb_seed").c_str(), nullptr, 10));
-      derived = hash_hex(state_hash(sc.sim.state(), sc.sim.properties()));
-      if (c0) {
-        const std::string d = first_difference(c0->state, sc.sim.state());
-        if (!d.empty())
-          r.findings.push_back({b.step, b.time_s, rec.checkpoints[0].file,
-                                "differs from the branch point re-derived from " + parent_path +
-                                    "; first difference: " + d});
-      }
-    } catch (const std::exception& e) {
-      report.warnings.push_back("the branch point was not re-derived from the parent (" +
-                                std::string(e.what()) + "); checked against " +
-                                rec.checkpoints[0].file + " only");
-      if (c0) derived = c0->computed_hash;
-    }
-    for (std::size_t e = segs[k].first_event; e <= segs[k].last_event; ++e) {
-      ++r.events;
-      if (!derived.empty() && events[e].state_hash != derived)
-        r.findings.push_back(
-            {events[e].step, events[e].time_s,
-             "event " + std::to_string(e) + " (" + events[e].type + ")",
-             "state hash recorded " + events[e].state_hash + ", branch point " + derived});
-    }
-    ++r.checkpoints;
-    for (const Frame* f : segs[k].frames) {
-      ++r.frames;
-      if (c0 && (f->state_hash != std::stoull(c0->state_hash, nullptr, 16) ||
-                 !frame_difference(*f, c0->state).empty()))
-        r.findings.push_back({f->step, f->time_s,
-                              "frame " + std::to_string(f->index) + " of frames/" + f->file,
-                              "differs from the branch point: " + frame_difference(*f, c0->state)});
-    }
-  }
+}
 
-  // The other segments, `jobs` at a time, each from its own checkpoint.
+// A branch's first segment: the branch point re-derived from the parent's checkpoint.
+SegmentResult replay_branch_point(const Config& config, const RunRecord& rec, const Loaded& L,
+                                  const Segment& seg, std::vector<std::string>& warnings) {
+  const auto& events = rec.log.events;
+  SegmentResult r;
+  const EventLine& b = events.front();
+  const std::string parent_path =
+      json_field(b.payload, "parent_dir") + "/" + json_field(b.payload, "parent_checkpoint");
+  const auto& c0 = L.checkpoints[0];
+  std::string derived;
+  try {
+    const Checkpoint parent = read_checkpoint(parent_path);
+    std::vector<ConfigChange> changes;
+    for (const std::string& item : json_array_items(json_field(b.payload, "changes")))
+      changes.push_back(
+          {json_field(item, "key"), json_field(item, "from"), json_field(item, "to")});
+    Scenario sc = branch_scenario(
+        config, parent, changes, std::strtod(json_field(b.payload, "perturb_d").c_str(), nullptr),
+        std::strtoull(json_field(b.payload, "perturb_seed").c_str(), nullptr, 10));
+    derived = hash_hex(state_hash(sc.sim.state(), sc.sim.properties()));
+    if (c0) {
+      const std::string d = first_difference(c0->state, sc.sim.state());
+      if (!d.empty())
+        r.findings.push_back({b.step, b.time_s, rec.checkpoints[0].file,
+                              "differs from the branch point re-derived from " + parent_path +
+                                  "; first difference: " + d});
+    }
+  } catch (const std::exception& e) {
+    warnings.push_back("the branch point was not re-derived from the parent (" +
+                              std::string(e.what()) + "); checked against " +
+                              rec.checkpoints[0].file + " only");
+    if (c0) derived = c0->computed_hash;
+  }
+  for (std::size_t e = seg.first_event; e <= seg.last_event; ++e) {
+    ++r.events;
+    if (!derived.empty() && events[e].state_hash != derived)
+      r.findings.push_back(
+          {events[e].step, events[e].time_s,
+           "event " + std::to_string(e) + " (" + events[e].type + ")",
+           "state hash recorded " + events[e].state_hash + ", branch point " + derived});
+  }
+  ++r.checkpoints;
+  for (const Frame* f : seg.frames) {
+    ++r.frames;
+    if (c0 && (f->state_hash != std::stoull(c0->state_hash, nullptr, 16) ||
+               !frame_difference(*f, c0->state).empty()))
+      r.findings.push_back({f->step, f->time_s,
+                            "frame " + std::to_string(f->index) + " of frames/" + f->file,
+                            "differs from the branch point: " + frame_difference(*f, c0->state)});
+  }
+  return r;
+}
+
+// The segments `todo`, `jobs` at a time, each from its own checkpoint; how many ran at once.
+int replay_segments(const Loaded& L, const std::vector<Segment>& segs, const std::vector<std::size_t>& todo,
+                    const ReplayOptions& opt, std::vector<SegmentResult>& results,
+                    std::vector<std::string>& errors) {
+  int jobs_used = 1;
   const int jobs =
       std::max(1, opt.jobs > 0 ? opt.jobs : static_cast<int>(std::thread::hardware_concurrency()));
-  report.jobs = std::min<int>(jobs, std::max<int>(1, static_cast<int>(todo.size())));
+  jobs_used = std::min<int>(jobs, std::max<int>(1, static_cast<int>(todo.size())));
   std::atomic<std::size_t> next{0};  // hands out work only; results do not depend on it
-  std::vector<std::string> errors(segs.size());
   const auto worker = [&] {
     for (std::size_t i = next++; i < todo.size(); i = next++) {
       try {
@@ -410,12 +408,52 @@ ReplayReport replay_run(const std::string& dir, const ReplayOptions& opt) {
     }
   };
   std::vector<std::thread> pool;
-  for (int j = 1; j < report.jobs; ++j) pool.emplace_back(worker);
+  for (int j = 1; j < jobs_used; ++j) pool.emplace_back(worker);
   worker();
   for (auto& t : pool) t.join();
 
+  return jobs_used;
+}
+
+}  // namespace
+
+ReplayReport replay_run(const std::string& dir, const ReplayOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  ReplayReport report;
+  const RunRecord rec = read_run_record(dir);
+  const std::string config_path = dir + "/config.toml";
+  const Config config = load_config(config_path);
+  const std::string config_toml = read_text_file(config_path);
+  const auto& events = rec.log.events;
+  Findings findings;
+  if (!rec.log.error.empty())
+    findings.add(events.back().step, events.back().time_s, "events.jsonl",
+                 rec.log.error + " (events after it are not verified)");
+  Loaded L;
+  L.rec = &rec;
+  L.config = &config;
+  check_checkpoints(dir, rec, config_toml, L, findings, report.warnings);
+  std::vector<Frame> frames;
+  try {
+    frames = read_frames(dir + "/frames");
+  } catch (const Hdf5Error& e) {
+    findings.add(0, 0.0, "frames/", std::string("unreadable: ") + e.what());
+  }
+  std::vector<Segment> segs = plan_segments(rec, L, opt, findings);
+  assign_frames(frames, rec, segs);
+
+  std::vector<SegmentResult> results(segs.size());
+  std::vector<std::size_t> todo;
+  for (std::size_t k = 0; k < segs.size(); ++k)
+    if (segs[k].start_checkpoint == -2)
+      results[k] = replay_branch_point(config, rec, L, segs[k], report.warnings);
+    else
+      todo.push_back(k);
+  std::vector<std::string> errors(segs.size());
+  report.jobs = replay_segments(L, segs, todo, opt, results, errors);
+
   for (std::size_t k = 0; k < segs.size(); ++k) {
-    if (!errors[k].empty()) finding(0, 0.0, "segment " + std::to_string(k), errors[k]);
+    if (!errors[k].empty()) findings.add(0, 0.0, "segment " + std::to_string(k), errors[k]);
     const SegmentResult& r = results[k];
     report.events += r.events;
     report.frames += r.frames;
@@ -424,7 +462,7 @@ ReplayReport replay_run(const std::string& dir, const ReplayOptions& opt) {
     report.findings.insert(report.findings.end(), r.findings.begin(), r.findings.end());
   }
   report.segments = segs.size();
-  report.findings.insert(report.findings.end(), file_findings.begin(), file_findings.end());
+  report.findings.insert(report.findings.end(), findings.list.begin(), findings.list.end());
   std::stable_sort(report.findings.begin(), report.findings.end(),
                    [](const ReplayFinding& a, const ReplayFinding& b) { return a.step < b.step; });
   std::vector<std::string> walls, types;

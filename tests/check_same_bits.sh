@@ -42,7 +42,7 @@ build "$other-O3" "$other_cc" "$other_cxx" Release ""
 build "$this-O0" "$(cached SHEARCELL_C_COMPILER)" "$(cached SHEARCELL_CXX_COMPILER)" None "-O0"
 
 # The lattice scene is also run through bench with the one pass and the two passes forced
-# (a run takes the one pass from core/simulation.hpp's kOnePassFrom free disks up).
+# (a run takes the one pass from EngineTuning::one_pass_from free disks up: core/engine/step_plan.hpp).
 lattice_cols=100 lattice_rows=101
 awk -v cols=$lattice_cols -v rows=$lattice_rows -f "$src/tests/data/lattice.awk" > "$work/lattice.csv"
 printf 'scene = "particles"\n[particles]\nfile = "%s"\nuntil = 0.02\n' "$work/lattice.csv" \

@@ -1,5 +1,5 @@
 // Whether the engine's own flags keep a * b + c two roundings (SPEC.md §3): product_plus
-// (core/fp_contract.cpp) is compiled with the core target's flags where the processor has
+// (core/model/fp_contract.cpp) is compiled with the core target's flags where the processor has
 // FMA, so a build with contraction on fuses it. Exit 0: not fused; 1: fused; 77: this
 // processor cannot fuse, so nothing was checked (ctest reports it as skipped).
 

@@ -2,6 +2,8 @@
 #include <catch2/catch.hpp>
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 
 #include "checkpoint.hpp"
@@ -317,4 +319,45 @@ TEST_CASE("accuracy --quick measures errors that shrink with dt; stress --quick 
   CHECK(stable[7] == "stable");
   CHECK(std::stod(broken[6]) > 2.0);  // past velocity Verlet's limit omega_0 dt < 2 ...
   CHECK(broken[7] != "stable");       // ... the watchdog stops it
+}
+
+TEST_CASE("bench --tune prints each threshold, and a threshold from the environment changes "
+          "the schedule, never the bits",
+          "[determinism]") {
+  const std::string cell = test::source_path("tests/data/small_cell.toml");
+  const test::CliResult tune = run_process("bench '" + cell + "' --tune --tune-sizes 500,1500");
+  INFO(tune.out);
+  REQUIRE(tune.status == 0);
+  for (const char* key : {"SHEARCELL_ONE_PASS_FROM=", "SHEARCELL_SWEEP_FROM_PER_THREAD=",
+                          "SHEARCELL_SEVERAL_FROM="}) {
+    const std::size_t at = tune.out.find(std::string("\n") + key);
+    REQUIRE(at != std::string::npos);
+    CHECK(std::stoull(tune.out.substr(at + 1 + std::strlen(key))) >= 500);
+  }
+  // The small cell (580 free disks) takes two passes by default; with the threshold of the
+  // scalar kernels (narrower than AVX-512) from the environment, the one pass; the same
+  // state either way.
+  const std::string bench = "bench '" + cell + "' --threads 1 --steps 300 --warmup 0.05 --kernels scalar";
+  const test::CliResult by_default = run_process(bench);
+  setenv("SHEARCELL_ONE_PASS_FROM_NARROW", "1", 1);
+  const test::CliResult tuned = run_process(bench);
+  unsetenv("SHEARCELL_ONE_PASS_FROM_NARROW");
+  INFO(by_default.out << tuned.out);
+  REQUIRE(by_default.status == 0);
+  REQUIRE(tuned.status == 0);
+  CHECK(by_default.out.find("# scalar kernels, two\n") != std::string::npos);
+  CHECK(tuned.out.find("# scalar kernels, one\n") != std::string::npos);
+  const std::vector<std::string> a = bench_hashes(by_default.out), b = bench_hashes(tuned.out);
+  REQUIRE(a.size() == 1);
+  REQUIRE(b.size() == 1);
+  CHECK(a[0] == b[0]);
+  // Not a count: refused with exit status 2, naming the variable, and nothing written.
+  test::TempDir dir;
+  const std::string out = dir / "run";
+  setenv("SHEARCELL_SEVERAL_FROM", "many", 1);
+  const auto refused = test::run_cli({"run", cell, "--out", out, "--until", "0.01"});
+  unsetenv("SHEARCELL_SEVERAL_FROM");
+  CHECK(refused.status == 2);
+  CHECK(refused.err.find("SHEARCELL_SEVERAL_FROM = 'many' is not a positive integer") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(out));
 }

@@ -1,6 +1,6 @@
-// Several steps in one sweep (core/simulation_paired.cpp): the bits of one step per sweep,
+// Several steps in one sweep (core/engine/simulation_paired.cpp): the bits of one step per sweep,
 // and the drift bound that lets the later steps go without testing the list
-// (core/step_bound.hpp) held against the exact motion of a collision.
+// (core/engine/step_bound.hpp) held against the exact motion of a collision.
 #include <omp.h>
 
 #include <catch2/catch.hpp>

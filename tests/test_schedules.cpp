@@ -1,4 +1,4 @@
-// The oracle matrix: every schedule of the fast step (core/step_plan.hpp) × every kernel
+// The oracle matrix: every schedule of the fast step (core/engine/step_plan.hpp) × every kernel
 // set this processor runs × 1 and 3 threads × the model's switches (bottom friction,
 // attraction clamp, verlet or verlet_half), each held bit for bit to the serial reference
 // step (Simulation::use_reference_forces) over enough steps to cross rebuilds of the list.

@@ -1,4 +1,4 @@
-add_library(shearcell_cli accuracy.cpp analyze.cpp bench.cpp cli.cpp export_vtk.cpp plot_script.cpp stress.cpp sweep_cmd.cpp)
+add_library(shearcell_cli accuracy.cpp analyze.cpp bench.cpp bench_tune.cpp cli.cpp export_vtk.cpp plot_script.cpp stress.cpp sweep_cmd.cpp)
 target_include_directories(shearcell_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shearcell_cli PUBLIC shearcell_replay)
 

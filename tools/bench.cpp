@@ -185,6 +185,11 @@ Scenario bench_scenario(const std::string& path, std::vector<std::string> sets, 
 }
 
 int run_bench(const BenchOptions& o) {
+  if (o.tune) {
+    const fs::path dir(o.config_path);
+    return run_bench_tune(o, load_config(fs::is_directory(dir) ? (dir / "config.toml").string() : o.config_path,
+                                         o.sets));
+  }
   const std::vector<Kernels> sets = kernel_sets(o);
   const std::vector<StepChoice> pass_list = pass_sets(o);
   Config config;

@@ -24,9 +24,13 @@ struct BenchOptions {
   // Steps to time (one, two: the one pass or the two over the disks); empty: by the
   // cell's size, as a run takes it.
   std::vector<std::string> passes;
+  // --tune: measure the engine's size thresholds instead (bench_tune.cpp), at these sizes.
+  bool tune = false;
+  std::vector<std::size_t> tune_sizes;
 };
 
 int run_bench(const BenchOptions& options);
+int run_bench_tune(const BenchOptions& options, const Config& config);
 
 // The state bench times: the scene of a config built, or a run directory's newest
 // checkpoint restored under its config.toml; either way with `until` moved to until_s and

@@ -7,7 +7,9 @@
 #include <csignal>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 #include "accuracy.hpp"
@@ -236,6 +238,235 @@ int cmd_log(const std::string& dir, bool json) {
   return 0;
 }
 
+// A command of the command line: its subcommand, and what running it does once parsed.
+struct Command {
+  CLI::App* sub;
+  std::function<int()> action;
+};
+using Commands = std::vector<Command>;
+
+// What run, resume and check share: a config, overrides, an end time, threads.
+struct RunArgs {
+  std::string config_path, out_dir, run_dir;
+  std::vector<std::string> sets;
+  double until = 0.0;
+  int threads = omp_get_max_threads();
+};
+
+void add_check(CLI::App& app, Commands& commands) {
+  auto a = std::make_shared<RunArgs>();
+  auto* check = app.add_subcommand("check", "validate a config and print what it implies; writes nothing");
+  check->add_option("CONFIG", a->config_path, "scene config (TOML)")->required();
+  check->add_option("--set", a->sets, "override a config key, key=value (repeatable)");
+  commands.push_back({check, [a] { return cmd_check(a->config_path, a->sets); }});
+}
+
+void add_run(CLI::App& app, Commands& commands) {
+  auto a = std::make_shared<RunArgs>();
+  auto* run = app.add_subcommand("run", "run a scene into a new run directory");
+  run->add_option("CONFIG", a->config_path, "scene config (TOML)")->required();
+  run->add_option("--out", a->out_dir, "run directory to create (must not exist or be empty)")->required();
+  run->add_option("--until", a->until, "simulated time to stop at, s (sets shear.until / particles.until)");
+  run->add_option("--threads", a->threads, "threads of the force loop (results do not depend on it)");
+  run->add_option("--set", a->sets, "override a config key, key=value (repeatable)");
+  commands.push_back({run, [a] {
+                        if (a->until < 0.0) throw InputError("--until must not be negative");
+                        return cmd_run(a->config_path, a->out_dir, a->until, a->threads, a->sets);
+                      }});
+}
+
+void add_resume(CLI::App& app, Commands& commands) {
+  auto a = std::make_shared<RunArgs>();
+  auto* resume = app.add_subcommand("resume", "continue a run from its newest valid checkpoint");
+  resume->add_option("DIR", a->run_dir, "run directory")->required();
+  resume->add_option("--until", a->until, "simulated time to stop at, s (later than the run's end: go on)");
+  resume->add_option("--threads", a->threads, "threads of the force loop (results do not depend on it)");
+  commands.push_back({resume, [a] {
+                        if (a->until < 0.0) throw InputError("--until must not be negative");
+                        return cmd_resume(a->run_dir, a->until, a->threads);
+                      }});
+}
+
+void add_branch(CLI::App& app, Commands& commands) {
+  auto rq = std::make_shared<BranchRequest>();
+  auto threads = std::make_shared<int>(omp_get_max_threads());
+  auto* branch = app.add_subcommand(
+      "branch", "start a new run from a run's checkpoint, with changed keys or a perturbation");
+  branch->add_option("DIR", rq->parent_dir, "the parent run directory")->required();
+  branch->add_option("--at", rq->at, "simulated time, s: the newest checkpoint at or before it ('end': the newest)")
+      ->required();
+  branch->add_option("--out", rq->out_dir, "run directory to create (must not exist or be empty)")->required();
+  branch->add_option("--set", rq->sets,
+                     "change a key, key=value (shear.omega, shear.until, contact.mu, bottom.mu, "
+                     "output.*, watchdog.*, neighbours.skin)");
+  branch->add_option("--until", rq->until_s, "simulated time to stop at, s");
+  branch->add_option("--perturb", rq->perturb_d,
+                     "displace every free disk by this many small diameters d, in random directions");
+  branch->add_option("--perturb-seed", rq->perturb_seed, "seed of the perturbation's directions");
+  branch->add_option("--threads", *threads, "threads of the force loop (results do not depend on it)");
+  commands.push_back({branch, [rq, threads] {
+                        if (rq->until_s < 0.0) throw InputError("--until must not be negative");
+                        return cmd_branch(*rq, *threads);
+                      }});
+}
+
+void add_replay(CLI::App& app, Commands& commands) {
+  auto o = std::make_shared<ReplayOptions>();
+  auto dir = std::make_shared<std::string>();
+  auto* replay =
+      app.add_subcommand("replay", "re-execute a run from its checkpoints and verify every recorded state hash");
+  replay->add_option("DIR", *dir, "run directory")->required();
+  replay->add_option("--from", o->from_s, "verify from this simulated time, s");
+  replay->add_option("--to", o->to_s, "verify up to this simulated time, s");
+  replay->add_option("--threads", o->threads, "threads per job (default 1)");
+  replay->add_option("--jobs", o->jobs, "segments replayed at once, each from its own checkpoint (default: one per core)");
+  commands.push_back({replay, [o, dir] { return cmd_replay(*dir, *o); }});
+}
+
+void add_diff(CLI::App& app, Commands& commands) {
+  struct Args {
+    std::string a, b, csv, plot;
+  };
+  auto d = std::make_shared<Args>();
+  auto* diff = app.add_subcommand("diff", "compare two runs of the same scene frame by frame");
+  diff->add_option("DIR_A", d->a, "first run directory")->required();
+  diff->add_option("DIR_B", d->b, "second run directory")->required();
+  diff->add_option("--csv", d->csv, "the table of one row per common frame (default diff.csv)");
+  diff->add_option("--plot", d->plot, "draw the separation against time (PNG)");
+  commands.push_back({diff, [d] { return cmd_diff(d->a, d->b, d->csv, d->plot); }});
+}
+
+void add_analyze(CLI::App& app, Commands& commands) {
+  auto o = std::make_shared<AnalyzeOptions>();
+  auto no_plots = std::make_shared<bool>(false);
+  auto* analyze =
+      app.add_subcommand("analyze", "profiles, distributions, shear band and flow regime of runs, with figures");
+  analyze->add_option("DIR", o->dirs, "run directories")->required();
+  analyze->add_option("--window", o->window, "T0:T1, simulated s (default 180:360, clipped to the run)");
+  analyze->add_option("--bin", o->bin_d, "radial bin width, in small diameters d");
+  analyze->add_option("--threads", o->threads, "threads over frames");
+  analyze->add_option("--compare", o->compare_out, "with several runs: OUT/summary.csv and one figure per profile");
+  analyze->add_flag("--no-plots", *no_plots, "numbers only, no figures");
+  commands.push_back({analyze, [o, no_plots] {
+                        o->plots = !*no_plots;
+                        return run_analyze(*o);
+                      }});
+}
+
+void add_export(CLI::App& app, Commands& commands) {
+  auto o = std::make_shared<ExportOptions>();
+  auto* exp = app.add_subcommand("export", "frames for ParaView: VTK .vtp files and a .pvd series");
+  exp->add_option("DIR", o->dir, "run directory")->required();
+  exp->add_option("--vtk", o->out_dir, "directory to write (must not exist or be empty)")->required();
+  exp->add_option("--every", o->every, "export every K-th frame");
+  commands.push_back({exp, [o] { return run_export_vtk(*o); }});
+}
+
+void add_sweep(CLI::App& app, Commands& commands) {
+  auto c = std::make_shared<SweepCommand>();
+  auto* sweep =
+      app.add_subcommand("sweep", "many runs (Table II, Omega scans): locally J at a time or as a Slurm job array");
+  sweep->add_option("TARGET", c->target, "SWEEP.toml, or a sweep DIR with --status/--summary")->required();
+  sweep->add_option("--out", c->out_dir, "the sweep's directory");
+  sweep->add_option("--jobs", c->jobs, "members at a time (default: cores / threads per job)");
+  sweep->add_option("--threads-per-job", c->threads_per_job, "threads of each member");
+  sweep->add_flag("--retry-failed", c->retry_failed, "run failed members again");
+  sweep->add_flag("--status", c->status, "one line per member, from its event log");
+  sweep->add_flag("--summary", c->summary, "analyze finished members: summary.csv, figures");
+  sweep->add_option("--member", c->member, "run or resume this member (a Slurm task)");
+  sweep->add_flag("--check", c->check, "with --member: exit 0 when it has nothing left to do");
+  sweep->add_flag("--slurm", c->slurm, "write DIR/sweep.sbatch and submit it with sbatch");
+  sweep->add_flag("--dry-run", c->dry_run, "with --slurm: write the script, do not submit");
+  sweep->add_option("--partition", c->partition, "Slurm partition");
+  sweep->add_option("--time", c->time_limit, "Slurm time limit per task, HH:MM:SS");
+  sweep->add_option("--signal-before", c->signal_before_s,
+                    "seconds before the limit at which a task checkpoints and requeues");
+  sweep->add_option("--sbatch-arg", c->sbatch_args, "extra #SBATCH line (repeatable)");
+  commands.push_back({sweep, [c] { return run_sweep_command(*c); }});
+}
+
+void add_log(CLI::App& app, Commands& commands) {
+  auto dir = std::make_shared<std::string>();
+  auto json = std::make_shared<bool>(false);
+  auto* log = app.add_subcommand("log", "print a run's lineage and events, check the hash chain");
+  log->add_option("DIR", *dir, "run directory")->required();
+  log->add_flag("--json", *json, "the events as JSON lines, for scripts");
+  commands.push_back({log, [dir, json] { return cmd_log(*dir, *json); }});
+}
+
+void add_accuracy(CLI::App& app, Commands& commands) {
+  auto acc = std::make_shared<AccuracyOptions>();
+  auto* accuracy = app.add_subcommand("accuracy", "run time against error for each integrator and time step");
+  accuracy->add_option("--config", acc->config_path, "couette scene to measure the shear-cell errors on");
+  accuracy->add_option("--out", acc->out_dir, "directory for accuracy.csv (must not exist or be empty)");
+  accuracy->add_option("--horizon", acc->horizon_s, "time after which positions are compared, s");
+  accuracy->add_option("--window", acc->window_s, "time over which the velocity profile is compared, s");
+  accuracy->add_flag("--quick", acc->quick,
+                     "velocity Verlet at t_c/20 and t_c/50 on the small test cell, horizon "
+                     "0.01 s, window 0.02 s (about ten seconds)");
+  commands.push_back({accuracy, [acc, accuracy] {
+                        if (acc->quick) {
+                          if (accuracy->count("--config") == 0)
+                            acc->config_path = std::string(SHEARCELL_TOOLS_DIR) + "/../tests/data/small_cell.toml";
+                          if (accuracy->count("--horizon") == 0) acc->horizon_s = 0.01;
+                          if (accuracy->count("--window") == 0) acc->window_s = 0.02;
+                        }
+                        return run_accuracy(*acc);
+                      }});
+}
+
+void add_stress(CLI::App& app, Commands& commands) {
+  auto o = std::make_shared<StressOptions>();
+  auto* stress = app.add_subcommand("stress", "raise dt, k_n, Omega and density until runs break (run from the source tree)");
+  stress->add_option("--shear", o->shear_s, "simulated shear per run after compression, s");
+  stress->add_flag("--quick", o->quick, "two runs only: dt = t_c/50 (stable) and t_c/1.4 (past the limit)");
+  commands.push_back({stress, [o] { return run_stress(*o); }});
+}
+
+void add_keys(CLI::App& app, Commands& commands) {
+  auto* keys = app.add_subcommand("keys", "print the reference of every config key (Markdown)");
+  commands.push_back({keys, [] {
+                        std::cout << schema_markdown();
+                        return 0;
+                      }});
+}
+
+void add_bench(CLI::App& app, Commands& commands) {
+  auto o = std::make_shared<BenchOptions>();
+  auto* bench = app.add_subcommand("bench", "time a scene: us per step, wall time per rotation");
+  bench->add_option("CONFIG", o->config_path,
+                    "scene config (TOML), or a run directory: timed from its newest checkpoint")
+      ->required();
+  bench->add_option("--threads", o->threads, "thread counts to time, e.g. --threads 1 2")->delimiter(',');
+  bench->add_option("--steps", o->steps, "timed steps per thread count");
+  bench->add_option("--warmup", o->warmup_s,
+                    "run to this simulated time before timing, s (from a run directory: "
+                    "nothing when its checkpoint is later)");
+  bench->add_option("--set", o->sets, "override a config key, key=value (repeatable)");
+  bench->add_option("--csv", o->csv_path, "append the results to this CSV file");
+  bench->add_flag("--json", o->json, "one JSON object per thread count");
+  bench->add_flag("--output", o->output, "also time checkpoint and frame writes");
+  bench->add_option("--kernels", o->kernels,
+                    "kernel sets to time, e.g. --kernels avx512,avx2,scalar (default: the "
+                    "widest this processor runs); all give the same bits")
+      ->delimiter(',');
+  bench->add_option("--passes", o->passes,
+                    "steps to time, e.g. --passes one,swept,paired,two: each disk's step ended "
+                    "and the next begun in one pass over the disks, that pass swept with the pair "
+                    "pass (a large cell's), the same with several steps a sweep when one thread "
+                    "sweeps, or in two passes (default: by the cell's size, as a run does); all "
+                    "give the same bits")
+      ->delimiter(',');
+  bench->add_flag("--tune", o->tune,
+                  "measure the engine's size thresholds on this machine (CONFIG's model) and "
+                  "print them as environment variables; they change no bit");
+  bench->add_option("--tune-sizes", o->tune_sizes, "disk counts --tune measures at")->delimiter(',');
+  bench->add_option("--stages", o->stages,
+                    "also time each stage of the step alone (1 thread), the fastest of N runs")
+      ->check(CLI::Range(1, 1000000));
+  commands.push_back({bench, [o] { return run_bench(*o); }});
+}
+
 }  // namespace
 
 int cli_main(const std::vector<std::string>& args) {
@@ -243,178 +474,10 @@ int cli_main(const std::vector<std::string>& args) {
                "shearcell"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "shearcell 0.1.0");
-
-  std::string config_path, out_dir;
-  std::vector<std::string> sets;
-  double until = 0.0;
-  int threads = omp_get_max_threads();
-
-  auto* check =
-      app.add_subcommand("check", "validate a config and print what it implies; writes nothing");
-  check->add_option("CONFIG", config_path, "scene config (TOML)")->required();
-  check->add_option("--set", sets, "override a config key, key=value (repeatable)");
-
-  auto* run = app.add_subcommand("run", "run a scene into a new run directory");
-  run->add_option("CONFIG", config_path, "scene config (TOML)")->required();
-  run->add_option("--out", out_dir, "run directory to create (must not exist or be empty)")
-      ->required();
-  run->add_option("--until", until,
-                  "simulated time to stop at, s (sets shear.until / particles.until)");
-  run->add_option("--threads", threads, "threads of the force loop (results do not depend on it)");
-  run->add_option("--set", sets, "override a config key, key=value (repeatable)");
-
-  std::string run_dir;
-  auto* resume = app.add_subcommand("resume", "continue a run from its newest valid checkpoint");
-  resume->add_option("DIR", run_dir, "run directory")->required();
-  resume->add_option("--until", until,
-                     "simulated time to stop at, s (later than the run's end: go on)");
-  resume->add_option("--threads", threads,
-                     "threads of the force loop (results do not depend on it)");
-
-  BranchRequest branch_rq;
-  auto* branch = app.add_subcommand(
-      "branch", "start a new run from a run's checkpoint, with changed keys or a perturbation");
-  branch->add_option("DIR", branch_rq.parent_dir, "the parent run directory")->required();
-  branch
-      ->add_option("--at", branch_rq.at,
-                   "simulated time, s: the newest checkpoint at or before it ('end': the newest)")
-      ->required();
-  branch
-      ->add_option("--out", branch_rq.out_dir,
-                   "run directory to create (must not exist or be empty)")
-      ->required();
-  branch->add_option("--set", branch_rq.sets,
-                     "change a key, key=value (shear.omega, shear.until, contact.mu, bottom.mu, "
-                     "output.*, watchdog.*, neighbours.skin)");
-  branch->add_option("--until", branch_rq.until_s, "simulated time to stop at, s");
-  branch->add_option(
-      "--perturb", branch_rq.perturb_d,
-      "displace every free disk by this many small diameters d, in random directions");
-  branch->add_option("--perturb-seed", branch_rq.perturb_seed,
-                     "seed of the perturbation's directions");
-  branch->add_option("--threads", threads,
-                     "threads of the force loop (results do not depend on it)");
-
-  ReplayOptions replay_opts;
-  auto* replay = app.add_subcommand(
-      "replay", "re-execute a run from its checkpoints and verify every recorded state hash");
-  replay->add_option("DIR", run_dir, "run directory")->required();
-  replay->add_option("--from", replay_opts.from_s, "verify from this simulated time, s");
-  replay->add_option("--to", replay_opts.to_s, "verify up to this simulated time, s");
-  replay->add_option("--threads", replay_opts.threads, "threads per job (default 1)");
-  replay->add_option(
-      "--jobs", replay_opts.jobs,
-      "segments replayed at once, each from its own checkpoint (default: one per core)");
-
-  std::string diff_b, diff_csv, diff_plot;
-  auto* diff = app.add_subcommand("diff", "compare two runs of the same scene frame by frame");
-  diff->add_option("DIR_A", run_dir, "first run directory")->required();
-  diff->add_option("DIR_B", diff_b, "second run directory")->required();
-  diff->add_option("--csv", diff_csv, "the table of one row per common frame (default diff.csv)");
-  diff->add_option("--plot", diff_plot, "draw the separation against time (PNG)");
-
-  AnalyzeOptions analyze_opts;
-  auto* analyze = app.add_subcommand(
-      "analyze", "profiles, distributions, shear band and flow regime of runs, with figures");
-  analyze->add_option("DIR", analyze_opts.dirs, "run directories")->required();
-  analyze->add_option("--window", analyze_opts.window,
-                      "T0:T1, simulated s (default 180:360, clipped to the run)");
-  analyze->add_option("--bin", analyze_opts.bin_d, "radial bin width, in small diameters d");
-  analyze->add_option("--threads", analyze_opts.threads, "threads over frames");
-  analyze->add_option("--compare", analyze_opts.compare_out,
-                      "with several runs: OUT/summary.csv and one figure per profile");
-  bool no_plots = false;
-  analyze->add_flag("--no-plots", no_plots, "numbers only, no figures");
-
-  ExportOptions export_opts;
-  auto* exp = app.add_subcommand("export", "frames for ParaView: VTK .vtp files and a .pvd series");
-  exp->add_option("DIR", export_opts.dir, "run directory")->required();
-  exp->add_option("--vtk", export_opts.out_dir, "directory to write (must not exist or be empty)")
-      ->required();
-  exp->add_option("--every", export_opts.every, "export every K-th frame");
-
-  SweepCommand sweep_cmd;
-  auto* sweep = app.add_subcommand(
-      "sweep", "many runs (Table II, Omega scans): locally J at a time or as a Slurm job array");
-  sweep
-      ->add_option("TARGET", sweep_cmd.target, "SWEEP.toml, or a sweep DIR with --status/--summary")
-      ->required();
-  sweep->add_option("--out", sweep_cmd.out_dir, "the sweep's directory");
-  sweep->add_option("--jobs", sweep_cmd.jobs,
-                    "members at a time (default: cores / threads per job)");
-  sweep->add_option("--threads-per-job", sweep_cmd.threads_per_job, "threads of each member");
-  sweep->add_flag("--retry-failed", sweep_cmd.retry_failed, "run failed members again");
-  sweep->add_flag("--status", sweep_cmd.status, "one line per member, from its event log");
-  sweep->add_flag("--summary", sweep_cmd.summary, "analyze finished members: summary.csv, figures");
-  sweep->add_option("--member", sweep_cmd.member, "run or resume this member (a Slurm task)");
-  sweep->add_flag("--check", sweep_cmd.check,
-                  "with --member: exit 0 when it has nothing left to do");
-  sweep->add_flag("--slurm", sweep_cmd.slurm, "write DIR/sweep.sbatch and submit it with sbatch");
-  sweep->add_flag("--dry-run", sweep_cmd.dry_run, "with --slurm: write the script, do not submit");
-  sweep->add_option("--partition", sweep_cmd.partition, "Slurm partition");
-  sweep->add_option("--time", sweep_cmd.time_limit, "Slurm time limit per task, HH:MM:SS");
-  sweep->add_option("--signal-before", sweep_cmd.signal_before_s,
-                    "seconds before the limit at which a task checkpoints and requeues");
-  sweep->add_option("--sbatch-arg", sweep_cmd.sbatch_args, "extra #SBATCH line (repeatable)");
-
-  auto* log = app.add_subcommand("log", "print a run's lineage and events, check the hash chain");
-  log->add_option("DIR", run_dir, "run directory")->required();
-  bool log_json = false;
-  log->add_flag("--json", log_json, "the events as JSON lines, for scripts");
-
-  AccuracyOptions acc;
-  auto* accuracy =
-      app.add_subcommand("accuracy", "run time against error for each integrator and time step");
-  accuracy->add_option("--config", acc.config_path,
-                       "couette scene to measure the shear-cell errors on");
-  accuracy->add_option("--out", acc.out_dir,
-                       "directory for accuracy.csv (must not exist or be empty)");
-  accuracy->add_option("--horizon", acc.horizon_s, "time after which positions are compared, s");
-  accuracy->add_option("--window", acc.window_s,
-                       "time over which the velocity profile is compared, s");
-  accuracy->add_flag("--quick", acc.quick,
-                     "velocity Verlet at t_c/20 and t_c/50 on the small test cell, horizon "
-                     "0.01 s, window 0.02 s (about ten seconds)");
-
-  StressOptions stress_opts;
-  auto* stress = app.add_subcommand(
-      "stress", "raise dt, k_n, Omega and density until runs break (run from the source tree)");
-  stress->add_option("--shear", stress_opts.shear_s,
-                     "simulated shear per run after compression, s");
-  stress->add_flag("--quick", stress_opts.quick,
-                   "two runs only: dt = t_c/50 (stable) and t_c/1.4 (past the limit)");
-
-  auto* keys = app.add_subcommand("keys", "print the reference of every config key (Markdown)");
-
-  BenchOptions bench_opts;
-  auto* bench = app.add_subcommand("bench", "time a scene: us per step, wall time per rotation");
-  bench->add_option("CONFIG", bench_opts.config_path,
-                    "scene config (TOML), or a run directory: timed from its newest checkpoint")
-      ->required();
-  bench->add_option("--threads", bench_opts.threads, "thread counts to time, e.g. --threads 1 2")
-      ->delimiter(',');
-  bench->add_option("--steps", bench_opts.steps, "timed steps per thread count");
-  bench->add_option("--warmup", bench_opts.warmup_s,
-                    "run to this simulated time before timing, s (from a run directory: "
-                    "nothing when its checkpoint is later)");
-  bench->add_option("--set", bench_opts.sets, "override a config key, key=value (repeatable)");
-  bench->add_option("--csv", bench_opts.csv_path, "append the results to this CSV file");
-  bench->add_flag("--json", bench_opts.json, "one JSON object per thread count");
-  bench->add_flag("--output", bench_opts.output, "also time checkpoint and frame writes");
-  bench->add_option("--kernels", bench_opts.kernels,
-                    "kernel sets to time, e.g. --kernels avx512,avx2,scalar (default: the "
-                    "widest this processor runs); all give the same bits")
-      ->delimiter(',');
-  bench->add_option("--passes", bench_opts.passes,
-                    "steps to time, e.g. --passes one,swept,paired,two: each disk's step ended "
-                    "and the next begun in one pass over the disks, that pass swept with the pair "
-                    "pass (a large cell's), the same with several steps a sweep when one thread "
-                    "sweeps, or in two passes (default: by the cell's size, as a run does); all "
-                    "give the same bits")
-      ->delimiter(',');
-  bench->add_option("--stages", bench_opts.stages,
-                    "also time each stage of the step alone (1 thread), the fastest of N runs")
-      ->check(CLI::Range(1, 1000000));
+  Commands commands;
+  for (const auto add : {add_check, add_run, add_resume, add_branch, add_replay, add_diff, add_analyze,
+                         add_export, add_sweep, add_log, add_accuracy, add_stress, add_keys, add_bench})
+    add(app, commands);
 
   std::vector<std::string> argv_rev(args.rbegin(), args.rend());
   try {
@@ -429,47 +492,9 @@ int cli_main(const std::vector<std::string>& args) {
     app.exit(e);
     return kBadInput;
   }
-
   try {
-    if (check->parsed()) return cmd_check(config_path, sets);
-    if (run->parsed()) {
-      if (until < 0.0) throw InputError("--until must not be negative");
-      return cmd_run(config_path, out_dir, until, threads, sets);
-    }
-    if (bench->parsed()) return run_bench(bench_opts);
-    if (accuracy->parsed()) {
-      if (acc.quick) {
-        if (accuracy->count("--config") == 0)
-          acc.config_path = std::string(SHEARCELL_TOOLS_DIR) + "/../tests/data/small_cell.toml";
-        if (accuracy->count("--horizon") == 0) acc.horizon_s = 0.01;
-        if (accuracy->count("--window") == 0) acc.window_s = 0.02;
-      }
-      return run_accuracy(acc);
-    }
-    if (stress->parsed()) return run_stress(stress_opts);
-    if (resume->parsed()) {
-      if (until < 0.0) throw InputError("--until must not be negative");
-      return cmd_resume(run_dir, until, threads);
-    }
-    if (log->parsed()) return cmd_log(run_dir, log_json);
-    if (replay->parsed()) return cmd_replay(run_dir, replay_opts);
-    if (exp->parsed()) return run_export_vtk(export_opts);
-    if (sweep->parsed()) {
-      return run_sweep_command(sweep_cmd);
-    }
-    if (analyze->parsed()) {
-      analyze_opts.plots = !no_plots;
-      return run_analyze(analyze_opts);
-    }
-    if (diff->parsed()) return cmd_diff(run_dir, diff_b, diff_csv, diff_plot);
-    if (branch->parsed()) {
-      if (branch_rq.until_s < 0.0) throw InputError("--until must not be negative");
-      return cmd_branch(branch_rq, threads);
-    }
-    if (keys->parsed()) {
-      std::cout << schema_markdown();
-      return 0;
-    }
+    for (const Command& c : commands)
+      if (c.sub->parsed()) return c.action();
   } catch (const InputError& e) {
     std::cerr << "shearcell: error: " << e.what() << "\n";
     return kBadInput;

@@ -163,48 +163,58 @@ void NeighbourList::scan(const DiskProperties& props, const DiskState& disks, st
 }
 
 void NeighbourList::finish_build() {
+  join_parts();
+  order_blocks();
+  build_gather();
+  lay_sum_table();
+  id_ = nullptr;
+}
+
+// Every pair the threads' scans found, joined in the order of their first free slot, the
+// scan's order within one (a counting sort): a wall disk's pairs, which the scan finds at
+// the end, then sit next to their free disk's, so that each disk's pairs are close
+// together in the list (buffers kept: a large cell's lists are megabytes).
+void NeighbourList::join_parts() {
   const std::size_t n = anchor_x_.size();
-  // Every pair, in the scan's order (buffers kept: a large cell's lists are megabytes).
-  std::vector<std::uint32_t>& si = joined_i_;
-  std::vector<std::uint32_t>& sj = joined_j_;
-  std::vector<std::uint8_t>& touch = joined_touch_;
-  // Joined in the order of their first free slot, the scan's order within one (a counting
-  // sort): a wall disk's pairs, which the scan finds at the end, then sit next to their
-  // free disk's, so that each disk's pairs are close together in the list.
   key_start_.assign(n + 1, 0);
   for (const auto& keys : part_key_)
     for (const std::uint32_t key : keys) ++key_start_[key + 1];
   for (std::size_t d = 0; d < n; ++d) key_start_[d + 1] += key_start_[d];
   const std::size_t total = key_start_[n];
-  si.resize(total);
-  sj.resize(total);
-  touch.resize(total);
+  joined_i_.resize(total);
+  joined_j_.resize(total);
+  joined_touch_.resize(total);
   for (std::size_t k = 0; k < part_i_.size(); ++k)
     for (std::size_t q = 0; q < part_i_[k].size(); ++q) {
       const std::uint32_t at = key_start_[part_key_[k][q]]++;
-      si[at] = part_i_[k][q];
-      sj[at] = part_j_[k][q];
-      touch[at] = part_touch_[k][q];
+      joined_i_[at] = part_i_[k][q];
+      joined_j_[at] = part_j_[k][q];
+      joined_touch_[at] = part_touch_[k][q];
     }
-  // Within each block of kBlock pairs, those touching now come first (stably): the pair
-  // pass computes four pairs at a time and skips a group of four that does not touch, and
-  // touching lasts, so groups are then mostly all-touching or all-apart. The gather lists
-  // below still walk partners in ascending id, so no sum changes order.
-  constexpr std::size_t kBlock = kPairBlock;
+}
+
+// Within each block of kPairBlock pairs, those touching now come first (stably): the pair
+// pass computes four pairs at a time and skips a group of four that does not touch, and
+// touching lasts, so groups are then mostly all-touching or all-apart. The gather lists
+// still walk partners in ascending id, so no sum changes order. slot_[p]: the list's
+// index of the joined pair p.
+void NeighbourList::order_blocks() {
+  const std::vector<std::uint32_t>& si = joined_i_;
+  const std::vector<std::uint32_t>& sj = joined_j_;
+  const std::vector<std::uint8_t>& touch = joined_touch_;
   const std::size_t np = si.size();
   touching_at_build_ = static_cast<std::size_t>(std::count(touch.begin(), touch.end(), 1));
-  std::vector<std::uint32_t>& slot = slot_;  // new index of pair p of the scan's order
-  slot.resize(np);
+  slot_.resize(np);
   pair_i_.resize(np);
   pair_j_.resize(np);
   pair_class_.resize(radius_table_.empty() ? 0 : np);
-  for (std::size_t b = 0; b < np; b += kBlock) {
-    const std::size_t e = std::min(b + kBlock, np);
+  for (std::size_t b = 0; b < np; b += kPairBlock) {
+    const std::size_t e = std::min(b + kPairBlock, np);
     std::size_t at = b;
     for (int pass = 1; pass >= 0; --pass)
       for (std::size_t p = b; p < e; ++p)
         if (touch[p] == pass) {
-          slot[p] = static_cast<std::uint32_t>(at);
+          slot_[p] = static_cast<std::uint32_t>(at);
           pair_i_[at] = si[p];
           pair_j_[at] = sj[p];
           if (!radius_table_.empty())
@@ -212,21 +222,26 @@ void NeighbourList::finish_build() {
           ++at;
         }
   }
-  // Each disk's terms: its pairs' entries (2 p + side, side 0 when it is the pair's i),
-  // sorted by partner id.
+}
+
+// Each disk's terms: its pairs' entries (2 p + side, side 0 when it is the pair's i),
+// sorted by partner id, each with its sort key, the partner's id, looked up once.
+void NeighbourList::build_gather() {
+  const std::size_t n = anchor_x_.size(), np = joined_i_.size();
+  const std::vector<std::uint32_t>& si = joined_i_;
+  const std::vector<std::uint32_t>& sj = joined_j_;
   gather_offset_.assign(n + 1, 0);
   for (std::size_t p = 0; p < np; ++p) {
     ++gather_offset_[si[p] + 1];
     ++gather_offset_[sj[p] + 1];
   }
   for (std::size_t d = 0; d < n; ++d) gather_offset_[d + 1] += gather_offset_[d];
-  // With each entry its sort key, the partner's id, looked up once.
   gather_entry_.resize(gather_offset_[n]);
   gather_key_.resize(gather_offset_[n]);
   std::vector<std::uint32_t> fill(gather_offset_.begin(), gather_offset_.end() - 1);
   const auto id_of = [&](std::uint32_t slot_d) { return id_ == nullptr ? slot_d : id_[slot_d]; };
   for (std::size_t p = 0; p < np; ++p) {
-    const auto e = 2 * slot[p];
+    const auto e = 2 * slot_[p];
     const std::uint32_t at_i = fill[si[p]]++, at_j = fill[sj[p]]++;
     gather_entry_[at_i] = e;
     gather_key_[at_i] = id_of(sj[p]);
@@ -249,8 +264,12 @@ void NeighbourList::finish_build() {
       key[b] = k;
     }
   }
-  // The sum table: as many rows per group as its disk with the most terms; the k-th term
-  // of disk d in row k of its group, in its lane.
+}
+
+// The sum table: as many rows per group as its disk with the most terms; the k-th term of
+// disk d in row k of its group, in its lane.
+void NeighbourList::lay_sum_table() {
+  const std::size_t n = anchor_x_.size(), np = joined_i_.size();
   const std::size_t groups = (n + kSumLanes - 1) / kSumLanes;
   sum_rows_.assign(groups + 1, 0);
   for (std::size_t g = 0; g < groups; ++g) {
@@ -266,7 +285,6 @@ void NeighbourList::finish_build() {
       sum_at_[gather_entry_[k]] = static_cast<std::uint32_t>(
           (sum_rows_[g] + (k - gather_offset_[d])) * kSumRow + lane * kSumTerm);
   }
-  id_ = nullptr;
 }
 
 std::size_t NeighbourList::sum_table_size() const {

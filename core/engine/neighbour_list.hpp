@@ -129,6 +129,11 @@ class NeighbourList {
 
  private:
   void sort_into_cells(const DiskProperties& props, const DiskState& disks);
+  // finish_build's stages, in order.
+  void join_parts();
+  void order_blocks();
+  void build_gather();
+  void lay_sum_table();
 
   double skin_m_;
   std::uint64_t rebuilds_ = 0;

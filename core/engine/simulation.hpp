@@ -147,10 +147,8 @@ class Simulation {
   double sweep_pairs(std::size_t tid, bool last, const stages::DiskArrays& arrays,
                      const stages::FinishInputs& in, double* deepest);
   // Up to kSweepSteps steps in one sweep (simulation_paired.cpp): how many, what they
-  // measured. Each step after the first costs about 0.7 of the first at 300k disks (bench,
-  // 1 thread, ms/step: swept 5.83 and 5.69; up to 2 a sweep 4.94 and 5.08, 3 4.71 and 4.70,
-  // 4 4.59 and 4.61); per_particle, 300k against the 3k cell in one process: up to 4
-  // 1.428, up to 8 1.373. Each step in flight holds a table (a few hundred KB at 300k).
+  // measured. Each step in flight holds a table (a few hundred KB at 300k); the later
+  // steps cost less than the first, the more of them the less (tools/README.md).
   static constexpr int kSweepSteps = 8;
   struct SweptSteps {
     int count = 0;

@@ -65,55 +65,58 @@ void SweepPlan::move_terms(NeighbourList& list, const Layout& from, const Layout
   }
 }
 
-bool SweepPlan::plan(NeighbourList& list, const std::vector<std::size_t>& cut, std::size_t chunk,
-                     bool several) {
-  if (chunk == 0 || chunk % NeighbourList::kPairBlock != 0)
-    throw std::invalid_argument("a sweep's chunk must be a multiple of the pair blocks");
-  const std::size_t threads = cut.size() - 1, np = list.pair_count(), groups = list.sum_groups();
-  const std::uint32_t* rows = list.sum_rows().data();
+// Each thread's pairs: those of its free disks.
+std::vector<std::size_t> SweepPlan::pair_cuts(const NeighbourList& list, const std::vector<std::size_t>& cut) {
+  const std::size_t threads = cut.size() - 1;
+  std::vector<std::size_t> pair_cut(threads + 1, 0);
+  pair_cut[threads] = list.pair_count();
+  for (std::size_t t = 1; t < threads; ++t) pair_cut[t] = std::max(pair_cut[t - 1], list.pairs_from(cut[t]));
+  return pair_cut;
+}
+
+SweepPlan::Spans SweepPlan::group_spans(const NeighbourList& list, const std::vector<std::size_t>& cut,
+                                        const std::vector<std::size_t>& pair_cut, std::size_t chunk) {
+  const std::size_t threads = cut.size() - 1;
+  const std::size_t free_groups = (cut[threads] + kSumLanes - 1) / kSumLanes;
   const std::uint32_t* pi = list.pair_i().data();
   const std::uint32_t* pj = list.pair_j().data();
-  const std::size_t free_groups = (cut[threads] + kSumLanes - 1) / kSumLanes;
-
-  // Each thread's pairs: those of its free disks.
-  std::vector<std::size_t> pair_cut(threads + 1, 0);
-  pair_cut[threads] = np;
-  for (std::size_t t = 1; t < threads; ++t)
-    pair_cut[t] = std::max(pair_cut[t - 1], list.pairs_from(cut[t]));
-
-  // Each free group's thread, its first and last chunk, and whether another thread's
-  // pairs touch it.
-  std::vector<std::uint32_t> owner(free_groups), fc(free_groups, kNoPair), lc(free_groups, 0);
+  Spans s;
+  s.owner.assign(free_groups, 0);
+  s.first_chunk.assign(free_groups, kNoPair);
+  s.last_chunk.assign(free_groups, 0);
   std::vector<std::uint8_t> shared(free_groups, 0);
   for (std::size_t t = 0; t < threads; ++t)
     for (std::size_t g = cut[t] / kSumLanes; g < std::min(free_groups, (cut[t + 1] + kSumLanes - 1) / kSumLanes); ++g)
-      owner[g] = static_cast<std::uint32_t>(t);
+      s.owner[g] = static_cast<std::uint32_t>(t);
   for (std::size_t t = 0; t < threads; ++t)
     for (std::size_t p = pair_cut[t]; p < pair_cut[t + 1]; ++p)
       for (const std::uint32_t d : {pi[p], pj[p]}) {
         const std::size_t g = d / kSumLanes;
         if (g >= free_groups) continue;
-        shared[g] = static_cast<std::uint8_t>(shared[g] | (owner[g] != t ? 1u : 0u));
+        shared[g] = static_cast<std::uint8_t>(shared[g] | (s.owner[g] != t ? 1u : 0u));
         const auto c = static_cast<std::uint32_t>(p / chunk);
-        fc[g] = std::min(fc[g], c);
-        lc[g] = std::max(lc[g], c);
+        s.first_chunk[g] = std::min(s.first_chunk[g], c);
+        s.last_chunk[g] = std::max(s.last_chunk[g], c);
       }
-  enum Kind : std::uint8_t { ring, own, after };
-  std::vector<std::uint8_t> kind(free_groups);
+  s.kind.resize(free_groups);
   for (std::size_t g = 0; g < free_groups; ++g)
-    kind[g] = shared[g] || fc[g] == kNoPair ? after : lc[g] - fc[g] > kSpan ? own : ring;
+    s.kind[g] = shared[g] || s.first_chunk[g] == kNoPair       ? after
+                : s.last_chunk[g] - s.first_chunk[g] > kSpan ? own
+                                                               : ring;
+  return s;
+}
 
-  // Rows: the groups with their own, then each thread's ring, then each thread's rows
-  // that take the wall disks' terms.
-  Layout to;
+bool SweepPlan::lay_rows(const NeighbourList& list, const Spans& spans, std::size_t threads, Layout& to,
+                         std::vector<std::uint32_t>& end, std::size_t& rows_total, Counts& counts) {
+  const std::size_t free_groups = spans.kind.size(), groups = list.sum_groups();
+  const std::uint32_t* rows = list.sum_rows().data();
   to.first.assign(groups, 0);
   to.free_groups = free_groups;
-  to.pair_cut = std::move(pair_cut);
-  std::vector<std::uint32_t> end(groups, 0);
+  end.assign(groups, 0);
   std::size_t next = 0;
-  Counts counts{0, 0, 0};
+  counts = {0, 0, 0};
   for (std::size_t g = 0; g < free_groups; ++g)
-    if (kind[g] != ring) {
+    if (spans.kind[g] != ring) {
       to.first[g] = static_cast<std::uint32_t>(next);
       next += rows[g + 1] - rows[g];
       ++counts.own_groups;
@@ -122,30 +125,34 @@ bool SweepPlan::plan(NeighbourList& list, const std::vector<std::size_t>& cut, s
   for (std::size_t t = 0; t < threads; ++t) {
     std::vector<std::uint32_t> order;
     for (std::size_t g = 0; g < free_groups; ++g)
-      if (owner[g] == t && kind[g] == ring) order.push_back(static_cast<std::uint32_t>(g));
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::uint32_t a, std::uint32_t b) { return fc[a] < fc[b]; });
+      if (spans.owner[g] == t && spans.kind[g] == ring) order.push_back(static_cast<std::uint32_t>(g));
+    const std::vector<std::uint32_t>& fc = spans.first_chunk;
+    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return fc[a] < fc[b]; });
     std::size_t ring_rows = 64;
-    while (!fit_ring(order, rows, fc, lc, next, ring_rows, to.first))
+    while (!fit_ring(order, rows, fc, spans.last_chunk, next, ring_rows, to.first))
       if ((ring_rows *= 2) > kMaxRingRows) return false;
     next += ring_rows;
     counts.ring_groups += order.size();
     counts.ring_rows += ring_rows;
   }
   std::size_t wall_rows = 0;
-  for (std::size_t g = free_groups; g < groups; ++g)
-    wall_rows = std::max<std::size_t>(wall_rows, rows[g + 1] - rows[g]);
+  for (std::size_t g = free_groups; g < groups; ++g) wall_rows = std::max<std::size_t>(wall_rows, rows[g + 1] - rows[g]);
   for (std::size_t t = 0; t < threads; ++t) {
     to.dump.push_back(static_cast<std::uint32_t>(next));
     next = even(next + wall_rows);
   }
   for (std::size_t g = 0; g < free_groups; ++g) end[g] = to.first[g] + rows[g + 1] - rows[g];
+  rows_total = next;
+  return true;
+}
 
-  // Each thread's groups, in runs of consecutive ones: after the chunk of their last pair,
-  // or after the threads meet.
-  std::vector<std::vector<std::uint32_t>> run_at(threads);
-  std::vector<Run> runs;
-  std::vector<std::vector<Run>> runs_after(threads);
+// A group's one pass comes after the chunk of its last pair, or after the threads meet.
+SweepPlan::Runs SweepPlan::group_runs(const Spans& spans, const Layout& to, const std::vector<std::size_t>& cut,
+                                      std::size_t chunk) {
+  const std::size_t threads = cut.size() - 1, free_groups = spans.kind.size();
+  Runs r;
+  r.at.resize(threads);
+  r.after.resize(threads);
   const auto add = [&](std::vector<Run>& to_runs, std::size_t g) {
     const auto b = static_cast<std::uint32_t>(g * kSumLanes);
     const auto e = static_cast<std::uint32_t>(std::min((g + 1) * kSumLanes, cut[threads]));
@@ -158,23 +165,39 @@ bool SweepPlan::plan(NeighbourList& list, const std::vector<std::size_t>& cut, s
     const std::size_t c0 = to.pair_cut[t] / chunk, c1 = (to.pair_cut[t + 1] + chunk - 1) / chunk;
     std::vector<std::vector<std::uint32_t>> by_chunk(c1 - c0);
     for (std::size_t g = cut[t] / kSumLanes; g < free_groups && g * kSumLanes < cut[t + 1]; ++g) {
-      if (kind[g] == after)
-        add(runs_after[t], g);
+      if (spans.kind[g] == after)
+        add(r.after[t], g);
       else
-        by_chunk[lc[g] - c0].push_back(static_cast<std::uint32_t>(g));
+        by_chunk[spans.last_chunk[g] - c0].push_back(static_cast<std::uint32_t>(g));
     }
-    run_at[t].push_back(static_cast<std::uint32_t>(runs.size()));
+    r.at[t].push_back(static_cast<std::uint32_t>(r.all.size()));
     for (const auto& groups_done : by_chunk) {
       std::vector<Run> chunk_runs;
       for (const std::uint32_t g : groups_done) add(chunk_runs, g);
-      runs.insert(runs.end(), chunk_runs.begin(), chunk_runs.end());
-      run_at[t].push_back(static_cast<std::uint32_t>(runs.size()));
+      r.all.insert(r.all.end(), chunk_runs.begin(), chunk_runs.end());
+      r.at[t].push_back(static_cast<std::uint32_t>(r.all.size()));
     }
   }
+  return r;
+}
+
+bool SweepPlan::plan(NeighbourList& list, const std::vector<std::size_t>& cut, std::size_t chunk,
+                     bool several) {
+  if (chunk == 0 || chunk % NeighbourList::kPairBlock != 0)
+    throw std::invalid_argument("a sweep's chunk must be a multiple of the pair blocks");
+  const std::size_t threads = cut.size() - 1;
+  Layout to;
+  to.pair_cut = pair_cuts(list, cut);
+  const Spans spans = group_spans(list, cut, to.pair_cut, chunk);
+  std::vector<std::uint32_t> end;
+  std::size_t rows_total = 0;
+  Counts counts{};
+  if (!lay_rows(list, spans, threads, to, end, rows_total, counts)) return false;
+  Runs runs = group_runs(spans, to, cut, chunk);
 
   several_ = several && threads == 1;
   if (several_)
-    plan_pairs(list, cut[threads], lc, chunk);
+    plan_pairs(list, cut[threads], spans.last_chunk, chunk);
   else
     ready_.clear();
 
@@ -182,10 +205,10 @@ bool SweepPlan::plan(NeighbourList& list, const std::vector<std::size_t>& cut, s
   layout_ = std::move(to);
   end_ = std::move(end);
   slot_cut_ = cut;
-  rows_total_ = next;
-  run_at_ = std::move(run_at);
-  runs_ = std::move(runs);
-  after_ = std::move(runs_after);
+  rows_total_ = rows_total;
+  run_at_ = std::move(runs.at);
+  runs_ = std::move(runs.all);
+  after_ = std::move(runs.after);
   counts_ = counts;
   chunk_ = chunk;
   active_ = true;

@@ -97,6 +97,30 @@ class SweepPlan {
     std::vector<std::size_t> pair_cut;
     std::size_t free_groups = 0;
   };
+  // Each free group's thread, the first and the last chunk of its pairs, and where its rows
+  // go: a ring of its thread's, rows of its own, or after the threads meet (another
+  // thread's pairs touch it, or none do).
+  enum Kind : std::uint8_t { ring, own, after };
+  struct Spans {
+    std::vector<std::uint32_t> owner, first_chunk, last_chunk;
+    std::vector<std::uint8_t> kind;
+  };
+  // Each thread's groups in runs of consecutive ones: after each chunk, and after the meet.
+  struct Runs {
+    std::vector<std::vector<std::uint32_t>> at;  // per thread, per chunk: into all
+    std::vector<Run> all;
+    std::vector<std::vector<Run>> after;
+  };
+  static std::vector<std::size_t> pair_cuts(const NeighbourList& list, const std::vector<std::size_t>& cut);
+  static Spans group_spans(const NeighbourList& list, const std::vector<std::size_t>& cut,
+                           const std::vector<std::size_t>& pair_cut, std::size_t chunk);
+  // The rows: the groups with their own, each thread's ring, each thread's rows for the
+  // wall disks' terms. False when a ring would not fit in kMaxRingRows.
+  static bool lay_rows(const NeighbourList& list, const Spans& spans, std::size_t threads,
+                       Layout& to, std::vector<std::uint32_t>& end, std::size_t& rows_total,
+                       Counts& counts);
+  static Runs group_runs(const Spans& spans, const Layout& to, const std::vector<std::size_t>& cut,
+                         std::size_t chunk);
   static void move_terms(NeighbourList& list, const Layout& from, const Layout& to);
   Layout packed_layout(const NeighbourList& list) const;
 

@@ -1,7 +1,7 @@
 # The scene-hash driver: the engine, the config reader and the scene builder, with no HDF5,
 # zstd or CLI, so that it builds for any architecture the engine does.
 set(io ${CMAKE_SOURCE_DIR}/io)
-add_executable(scene_hashes scene_hashes.cpp ${io}/config.cpp ${io}/scene_setup.cpp
+add_executable(scene_hashes scene_hashes.cpp ${io}/config.cpp ${io}/engine_tuning.cpp ${io}/scene_setup.cpp
                             ${io}/particles_csv.cpp ${io}/json.cpp)
 target_include_directories(scene_hashes PRIVATE ${io})
 target_link_libraries(scene_hashes PRIVATE shearcell_core tomlplusplus::tomlplusplus)
