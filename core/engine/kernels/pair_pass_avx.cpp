@@ -76,62 +76,44 @@ inline void store_lanes(double* __restrict table, const std::uint32_t* at,
   _mm_storeh_pd(t3 + kSumTorque, w23);
 }
 
-template <bool kClampAttraction, bool kCount>
-void pass(const ContactLaw& law, const HotDisk* __restrict hot,
-                        const std::uint32_t* __restrict pi, const std::uint32_t* __restrict pj,
-                        const std::uint32_t* __restrict at, PairRadii radii, std::size_t begin,
-                        std::size_t end, SumTerms out) {
-  using namespace lanes::avx2;
-  double* __restrict table = out.value;
-  const LawLanes<F64x4> law4 = law_lanes<F64x4>(law);
-  __m256d deepest = _mm256_setzero_pd();  // the largest overlap of the touching lanes (out.deepest)
-  std::size_t p = begin;
-  for (; p + 4 <= end; p += 4) {
-    if constexpr (kCount) prefetch_positions<4>(out, at, p, end);
-    Lanes a = load4(hot, pi + p), b = load4(hot, pj + p);
-    radii4(radii, pi, pj, p, a, b);
-    const Gap<F64x4> g = gap<F64x4>(a.x, a.y, a.radius, b.x, b.y, b.radius);
-    const Mask4 touch = gap_touches(g);
-    const int touching = touch.bits();
-    if (touching == 0) {
-      std::uint32_t live;  // the four pairs' flags at once
-      std::memcpy(&live, out.live + p, sizeof live);
-      if (live != 0)
-        for (std::size_t q = 0; q < 4; ++q) store_apart<kCount>(out, pi, pj, at, p + q);
-      continue;
-    }
-    const std::uint32_t now = kLiveBytes[touching];
-    std::uint32_t was;
-    std::memcpy(&was, out.live + p, sizeof was);
-    if (kCount && was != now) count_changes(out, pi, pj, p, was, now);
-    std::memcpy(out.live + p, &now, sizeof now);
-    const Terms<F64x4> t = contact_terms<kClampAttraction, F64x4>(
-        law4, g, a.vx, a.vy, a.spin, a.radius, b.vx, b.vy, b.spin, b.radius);
-    deepest = _mm256_max_pd(zero_unless(touch, t.overlap), deepest);  // +0.0 where apart
-    // +0.0 where the disks do not touch; each lane's terms to its two places in the table,
-    // straight from the registers (j's force is the exact negation: the sign flipped).
-    const F64x4 fx = zero_unless(touch, t.fx), fy = zero_unless(touch, t.fy);
-    store_lanes(table, at + 2 * p, fx, fy, zero_unless(touch, t.torque_i));
-    store_lanes(table, at + 2 * p + 1, negate(fx), negate(fy), zero_unless(touch, t.torque_j));
+// Four pairs a lane each (pair_pass.inl).
+struct Width4 {
+  using V = F64x4;
+  using Live = std::uint32_t;
+  using Disks = Lanes;
+  static constexpr std::size_t kWidth = 4;
+  struct RadiusLanes {};
+  static RadiusLanes radius_lanes(const PairRadii&) { return {}; }
+  static Lanes load(const HotDisk* hot, const std::uint32_t* ids) { return load4(hot, ids); }
+  static void radii(const PairRadii& r, RadiusLanes, const std::uint32_t* pi, const std::uint32_t* pj,
+                    std::size_t p, Lanes& a, Lanes& b) {
+    radii4(r, pi, pj, p, a, b);
   }
-  if (out.deepest != nullptr) {
+  static Live live_bytes(int touching) { return kLiveBytes[touching]; }
+  using Deepest = __m256d;
+  static Deepest no_overlap() { return _mm256_setzero_pd(); }
+  static void raise(Deepest& d, Mask4 touch, F64x4 overlap) {
+    d = _mm256_max_pd(zero_unless(touch, overlap), d);  // +0.0 where apart
+  }
+  static double largest(Deepest d) {
     alignas(32) double lane[4];
-    _mm256_store_pd(lane, deepest);
-    for (const double d : lane) *out.deepest = std::max(*out.deepest, d);
+    _mm256_store_pd(lane, d);
+    return std::max({lane[0], lane[1], lane[2], lane[3]});
   }
-  pair_pass<kClampAttraction, kCount>(law, hot, pi, pj, at, radii, p, end, out);  // the last 0-3 pairs
-}
+  static void store(double* __restrict table, const std::uint32_t* at, F64x4 fx, F64x4 fy, F64x4 t) {
+    store_lanes(table, at, fx, fy, t);
+  }
+  // The last 0-3 pairs.
+  template <bool kClampAttraction, bool kCount>
+  static constexpr auto tail = &pair_pass<kClampAttraction, kCount>;
+};
+
+namespace law = lanes::avx2;
+#include "pair_pass.inl"
 
 }  // namespace
 
-template <bool kClampAttraction, bool kCount>
-void pair_pass_avx(const ContactLaw& law, const HotDisk* hot, const std::uint32_t* pi,
-                   const std::uint32_t* pj, const std::uint32_t* at, PairRadii radii,
-                   std::size_t begin, std::size_t end, SumTerms out) {
-  pass<kClampAttraction, kCount>(law, hot, pi, pj, at, radii, begin, end, out);
-}
-
-SHEARCELL_PAIR_PASS_INSTANCES(pair_pass_avx)
+SHEARCELL_PAIR_PASS_DEFINE(pair_pass_avx, Width4)
 
 }  // namespace shearcell
 SHEARCELL_TARGET_END

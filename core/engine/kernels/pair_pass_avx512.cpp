@@ -127,59 +127,40 @@ inline void store_lanes(double* __restrict table, const std::uint32_t* at,
   store_part<3>(table, at, even, odd, torque);
 }
 
-template <bool kClampAttraction, bool kCount>
-void pass(const ContactLaw& law, const HotDisk* __restrict hot,
-                           const std::uint32_t* __restrict pi, const std::uint32_t* __restrict pj,
-                           const std::uint32_t* __restrict at, PairRadii radii, std::size_t begin,
-                           std::size_t end, SumTerms out) {
-  const RadiusTable radius_lanes = radius_table(radii);
-  using namespace lanes::avx512;
-  double* __restrict table = out.value;
-  const LawLanes<F64x8> law8 = law_lanes<F64x8>(law);
-  __m512d deepest = _mm512_setzero_pd();  // the largest overlap of the touching lanes (out.deepest)
-  std::size_t p = begin;
-  for (; p + 8 <= end; p += 8) {
-    if constexpr (kCount) prefetch_positions<8>(out, at, p, end);
-    Lanes a = load8(hot, pi + p), b = load8(hot, pj + p);
-    radii8(radii, radius_lanes, pi, pj, p, a, b);
-    const Gap<F64x8> g = gap<F64x8>(a.x, a.y, a.radius, b.x, b.y, b.radius);
-    const Mask8 touch = gap_touches(g);
-    if (touch.m == 0) {
-      std::uint64_t live;  // the eight pairs' flags at once
-      std::memcpy(&live, out.live + p, sizeof live);
-      if (live != 0)
-        for (std::size_t q = 0; q < 8; ++q) store_apart<kCount>(out, pi, pj, at, p + q);
-      continue;
-    }
-    const std::uint64_t now =
-        kLiveBytes[touch.m & 15u] | std::uint64_t{kLiveBytes[touch.m >> 4]} << 32;
-    std::uint64_t was;
-    std::memcpy(&was, out.live + p, sizeof was);
-    if (kCount && was != now) count_changes(out, pi, pj, p, was, now);
-    std::memcpy(out.live + p, &now, sizeof now);
-    const Terms<F64x8> t = contact_terms<kClampAttraction, F64x8>(
-        law8, g, a.vx, a.vy, a.spin, a.radius, b.vx, b.vy, b.spin, b.radius);
-    deepest = _mm512_mask_max_pd(deepest, touch.m, t.overlap, deepest);
-    // +0.0 where the disks do not touch; each lane's terms to its two places in the table
-    // (j's force is the exact negation: the sign flipped).
-    const F64x8 fx = zero_unless(touch, t.fx), fy = zero_unless(touch, t.fy);
-    store_lanes(table, at + 2 * p, fx, fy, zero_unless(touch, t.torque_i));
-    store_lanes(table, at + 2 * p + 1, negate(fx), negate(fy), zero_unless(touch, t.torque_j));
+// Eight pairs a lane each (pair_pass.inl).
+struct Width8 {
+  using V = F64x8;
+  using Live = std::uint64_t;
+  using Disks = Lanes;
+  static constexpr std::size_t kWidth = 8;
+  using RadiusLanes = RadiusTable;
+  static RadiusLanes radius_lanes(const PairRadii& r) { return radius_table(r); }
+  static Lanes load(const HotDisk* hot, const std::uint32_t* ids) { return load8(hot, ids); }
+  static void radii(const PairRadii& r, const RadiusLanes& table, const std::uint32_t* pi,
+                    const std::uint32_t* pj, std::size_t p, Lanes& a, Lanes& b) {
+    radii8(r, table, pi, pj, p, a, b);
   }
-  if (out.deepest != nullptr) *out.deepest = std::max(*out.deepest, _mm512_reduce_max_pd(deepest));
-  pair_pass_avx<kClampAttraction, kCount>(law, hot, pi, pj, at, radii, p, end, out);  // the last 0-7 pairs
-}
+  static Live live_bytes(int touching) {
+    return kLiveBytes[touching & 15] | std::uint64_t{kLiveBytes[touching >> 4]} << 32;
+  }
+  using Deepest = __m512d;
+  static Deepest no_overlap() { return _mm512_setzero_pd(); }
+  static void raise(Deepest& d, Mask8 touch, F64x8 overlap) { d = _mm512_mask_max_pd(d, touch.m, overlap, d); }
+  static double largest(Deepest d) { return _mm512_reduce_max_pd(d); }
+  static void store(double* __restrict table, const std::uint32_t* at, F64x8 fx, F64x8 fy, F64x8 t) {
+    store_lanes(table, at, fx, fy, t);
+  }
+  // The last 0-7 pairs.
+  template <bool kClampAttraction, bool kCount>
+  static constexpr auto tail = &pair_pass_avx<kClampAttraction, kCount>;
+};
+
+namespace law = lanes::avx512;
+#include "pair_pass.inl"
 
 }  // namespace
 
-template <bool kClampAttraction, bool kCount>
-void pair_pass_avx512(const ContactLaw& law, const HotDisk* hot, const std::uint32_t* pi,
-                      const std::uint32_t* pj, const std::uint32_t* at, PairRadii radii,
-                      std::size_t begin, std::size_t end, SumTerms out) {
-  pass<kClampAttraction, kCount>(law, hot, pi, pj, at, radii, begin, end, out);
-}
-
-SHEARCELL_PAIR_PASS_INSTANCES(pair_pass_avx512)
+SHEARCELL_PAIR_PASS_DEFINE(pair_pass_avx512, Width8)
 
 }  // namespace shearcell
 SHEARCELL_TARGET_END
