@@ -22,7 +22,7 @@ target_compile_definitions(shearcell_tests PRIVATE SHEARCELL_SOURCE_DIR="${CMAKE
 add_dependencies(shearcell_tests shearcell shearcell_faults)
 # The same command line whose write paths can pause at a named moment (SHEARCELL_FAULT=POINT:N),
 # for the crash tests: never installed, never used for results.
-add_executable(shearcell_faults ${CMAKE_SOURCE_DIR}/tools/main.cpp faults/fault_point_pause.cpp)
+add_executable(shearcell_faults ${CMAKE_SOURCE_DIR}/tools/commands/main.cpp faults/fault_point_pause.cpp)
 target_link_libraries(shearcell_faults PRIVATE shearcell_cli)
 set_target_properties(shearcell_faults PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 # One ctest entry per Catch2 tag. `-w NoTests` makes an entry whose tag matches nothing

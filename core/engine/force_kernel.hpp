@@ -22,7 +22,7 @@ namespace shearcell {
 // The vector passes load it 16 bytes at a time: (x, y), (vx, vy) and (vy, spin). 40 bytes,
 // no radius (PairRadii): a large cell's step moves each disk's hot line across memory
 // twice (fetched by the pair pass, written back after the one pass), and its time follows
-// the bytes it moves (tools/README.md).
+// the bytes it moves (tools/bench/README.md).
 struct HotDisk {
   double x, y, vx, vy, spin;
 };

@@ -148,7 +148,7 @@ class Simulation {
                      const stages::FinishInputs& in, double* deepest);
   // Up to kSweepSteps steps in one sweep (simulation_paired.cpp): how many, what they
   // measured. Each step in flight holds a table (a few hundred KB at 300k); the later
-  // steps cost less than the first, the more of them the less (tools/README.md).
+  // steps cost less than the first, the more of them the less (tools/bench/README.md).
   static constexpr int kSweepSteps = 8;
   struct SweptSteps {
     int count = 0;

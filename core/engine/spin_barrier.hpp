@@ -2,7 +2,7 @@
 // A barrier for the threads of the step's parallel region, where they meet twice per step.
 // Each thread publishes how many barriers it has reached on a cache line of its own and
 // waits until every other thread has reached as many: a fraction of an OpenMP barrier's
-// cost (tools/README.md).
+// cost (tools/bench/README.md).
 //
 // It carries no data: the counters only order the threads' plain writes before it
 // (release) against their reads after it (acquire), as any barrier does, so it cannot

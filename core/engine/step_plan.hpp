@@ -26,7 +26,7 @@ enum class StepPairs { by_size, always, never };
 
 // What a Simulation is told about its schedule: forced modes (tests, bench --passes and
 // --kernels) and the size thresholds (bench --tune measures them on the machine at hand;
-// the defaults were measured on this project's 2-core VM, tools/README.md). Changes no bit.
+// the defaults were measured on this project's 2-core VM, tools/bench/README.md). Changes no bit.
 struct EngineTuning {
   Kernels widest = Kernels::avx512;  // the widest kernel set the step may run
   Passes passes = Passes::by_size;

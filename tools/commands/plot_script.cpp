@@ -11,7 +11,7 @@ namespace shearcell {
 
 int run_plot_script(const std::string& script, const std::vector<std::string>& args) {
   std::vector<std::string> argv_s = {"/usr/bin/python3",
-                                     std::string(SHEARCELL_TOOLS_DIR) + "/" + script};
+                                     std::string(SHEARCELL_TOOLS_DIR) + "/plots/" + script};
   argv_s.insert(argv_s.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (auto& a : argv_s) argv.push_back(a.data());

@@ -149,7 +149,7 @@ int run_accuracy(const AccuracyOptions& o) {
       "recommended dt = %.4e s = t_c/%.0f (verlet: collision errors < 0.5 %%, energy error < "
       "5e-3)\n",
       recommended, recommended > 0 ? tc / recommended : 0.0);
-  std::printf("table: %s; plot it with /usr/bin/python3 tools/plot_accuracy.py %s\n",
+  std::printf("table: %s; plot it with /usr/bin/python3 tools/plots/plot_accuracy.py %s\n",
               (fs::path(o.out_dir) / "accuracy.csv").c_str(),
               (fs::path(o.out_dir) / "accuracy.csv").c_str());
   return 0;

@@ -2,7 +2,7 @@
 """Figures of `shearcell analyze`, laid out like the paper's (Figs. 2-6), from the CSV files
 in a run's analysis/ directory.
 
-usage: /usr/bin/python3 tools/plot_analysis.py RUN/analysis
+usage: /usr/bin/python3 tools/plots/plot_analysis.py RUN/analysis
 """
 import os
 import sys

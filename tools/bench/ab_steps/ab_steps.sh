@@ -3,19 +3,19 @@
 # in a namespace of its own into one program that advances both from the same run
 # directory's checkpoint, CHUNK steps each in turn, and compares their µs/step and their
 # state hashes. Interleaving every CHUNK steps in one process cancels the drifts of a
-# shared machine far better than interleaving processes (tools/ab_bench.sh). Each pair is
+# shared machine far better than interleaving processes (tools/bench/ab_bench.sh). Each pair is
 # run both ways round (tree 1 in slot A, then in slot B), and new/old is the geometric mean
 # of the two slots' medians, which cancels the slot's own bias (code and heap placement
 # give one slot a few percent over the other even with two identical trees).
 #
-#   tools/ab_steps/ab_steps.sh OLD_TREE NEW_TREE --run-dir DIR [--rounds R] [--chunk N]
+#   tools/bench/ab_steps/ab_steps.sh OLD_TREE NEW_TREE --run-dir DIR [--rounds R] [--chunk N]
 #                              [--threads 1,2] [--repeat K] [--gcc-old]
 #
 # Needs the project built in build/ (its io and replay libraries read the checkpoint).
 # Exit status 1 when the two trees' hashes differ (unless the change is meant to change
 # bits: then read the ratios and ignore the status).
 set -euo pipefail
-root=$(cd "$(dirname "$0")/../.." && pwd)
+root=$(cd "$(dirname "$0")/../../.." && pwd)
 old=${1:?OLD_TREE} new=${2:?NEW_TREE}; shift 2
 dir= rounds=40 chunk=250 threads=1,2 repeat=2 gcc_old=0
 while (($#)); do
@@ -39,7 +39,7 @@ libs=$(grep -A3 "^build shearcell:" "$b/build.ninja" | grep LINK_LIBRARIES | sed
 # Every folder of a tree's core/ (flat before the split into model/, law/, engine/ ...).
 core_dirs() { find "$1/core" -type d -printf '-I%p '; }
 inc="$(core_dirs "$root") -I$root/io -I$root/replay -I$b/generated -I/usr/include/hdf5/serial"
-clang++ $fl -fopenmp=libomp $inc -c "$root/tools/ab_steps/driver.cpp" -o "$work/driver.o"
+clang++ $fl -fopenmp=libomp $inc -c "$root/tools/bench/ab_steps/driver.cpp" -o "$work/driver.o"
 clang++ $fl -fopenmp=libomp $inc -c "$root/io/fault_point_off.cpp" -o "$work/fault.o"
 
 # build PROGRAM TREE_IN_SLOT_A TREE_IN_SLOT_B
@@ -51,7 +51,7 @@ build() {
     cxx=clang++ omp=-fopenmp=libomp
     if [ "$gcc_old" = 1 ] && [ "$tree" = "$old" ]; then cxx=g++ omp=-fopenmp; fi
     mkdir -p "$work/$out.$slot"
-    for f in $(find "$tree/core" -name '*.cpp') "$root/tools/ab_steps/wrap.cpp"; do
+    for f in $(find "$tree/core" -name '*.cpp') "$root/tools/bench/ab_steps/wrap.cpp"; do
       $cxx $fl $omp $(core_dirs "$tree") -I"$b/generated" -Dshearcell=shearcell_$slot -DTAG=$slot \
         -c "$f" -o "$work/$out.$slot/$(basename "$f" .cpp).o" &
     done

@@ -1,5 +1,5 @@
 #pragma once
-// Run a plot script of tools/ with /usr/bin/python3 (Debian's numpy, matplotlib, h5py),
+// Run a plot script of tools/plots/ with /usr/bin/python3 (Debian's numpy, matplotlib, h5py),
 // without a shell; HDF5_PLUGIN_PATH is set to the build's zstd plugin for h5py.
 #include <string>
 #include <vector>

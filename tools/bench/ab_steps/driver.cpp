@@ -1,4 +1,4 @@
-// tools/ab_steps: the program ab_steps.sh builds. Advances tree A and tree B (each core/ built
+// tools/bench/ab_steps: the program ab_steps.sh builds. Advances tree A and tree B (each core/ built
 // in a namespace of its own, reached through wrap.cpp) by `chunk` steps in turn.
 #include <omp.h>
 

@@ -2,7 +2,7 @@
 """Figures of a sweep's summary.csv: v0 and lambda against the packing fraction with the
 paper's regime boundaries and Table II's labels; for an Omega scan, against Omega.
 
-usage: /usr/bin/python3 tools/plot_sweep.py DIR/summary.csv OUTDIR
+usage: /usr/bin/python3 tools/plots/plot_sweep.py DIR/summary.csv OUTDIR
 """
 import csv
 import os

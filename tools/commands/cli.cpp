@@ -188,7 +188,7 @@ int cmd_diff(const std::string& a, const std::string& b, const std::string& csv,
   std::cout << "csv = " << table << "\n";
   if (!plot.empty()) {
     if (run_plot_script("plot_diff.py", {table, plot}) != 0)
-      throw InputError("tools/plot_diff.py could not draw " + plot);
+      throw InputError("tools/plots/plot_diff.py could not draw " + plot);
     std::cout << "plot = " << plot << "\n";
   }
   return r.identical ? 0 : 1;

@@ -1,7 +1,7 @@
 #pragma once
 // `shearcell analyze`: the paper's observables from a run's frames (SPEC.md §2): profiles,
 // distributions next to the wheel, shear band, flow regime; numbers in DIR/analysis/,
-// figures through tools/plot_analysis.py. With several runs and --compare, one figure per
+// figures through tools/plots/plot_analysis.py. With several runs and --compare, one figure per
 // profile with every run and OUT/summary.csv.
 
 #include <string>

@@ -119,7 +119,7 @@ int write_summary(const std::string& dir) {
   }
   std::cout << "summary = " << dir << "/summary.csv\nanalyzed = " << done << "\n";
   if (done > 0 && run_plot_script("plot_sweep.py", {dir + "/summary.csv", dir}) != 0)
-    throw InputError("tools/plot_sweep.py could not draw the sweep's figures");
+    throw InputError("tools/plots/plot_sweep.py could not draw the sweep's figures");
   // Every analysed member's profiles in one plot each (the paper's Figs. 4 and 5; for an
   // Omega scan, rate (in)dependence).
   std::vector<std::string> args = {dir};
@@ -127,7 +127,7 @@ int write_summary(const std::string& dir) {
     if (fs::exists(fs::path(dir) / m.name / "analysis" / "summary.toml"))
       args.push_back((fs::path(dir) / m.name / "analysis").string());
   if (args.size() > 2 && run_plot_script("plot_compare.py", args) != 0)
-    throw InputError("tools/plot_compare.py could not draw the sweep's profiles");
+    throw InputError("tools/plots/plot_compare.py could not draw the sweep's profiles");
   return 0;
 }
 

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Separation of two shearcell runs against time (semi-log), from `shearcell diff --csv`.
 
-usage: /usr/bin/python3 tools/plot_diff.py DIFF.csv OUT.png
+usage: /usr/bin/python3 tools/plots/plot_diff.py DIFF.csv OUT.png
 """
 import sys
 

@@ -34,7 +34,7 @@ int run_bench_tune(const BenchOptions& options, const Config& config);
 
 // The state bench times: the scene of a config built, or a run directory's newest
 // checkpoint restored under its config.toml; either way with `until` moved to until_s and
-// `sets` applied, the config into `config`. Throws InputError (tools/per_particle too).
+// `sets` applied, the config into `config`. Throws InputError (tools/bench/per_particle too).
 Scenario bench_scenario(const std::string& path, std::vector<std::string> sets, double until_s,
                         Config& config);
 

@@ -1,4 +1,4 @@
-// tools/per_particle: the cost per particle-step of several run directories' states, in one
+// tools/bench/per_particle: the cost per particle-step of several run directories' states, in one
 // sitting, interleaved: each state is restored from its newest checkpoint and advanced in
 // turn for about --seconds of wall time, round after round, so that the machine's drifts
 // (this project's VM changes speed by 1.5x within minutes) hit every state alike. Prints

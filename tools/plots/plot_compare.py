@@ -2,7 +2,7 @@
 """Profiles of several analysed runs in one figure each (the paper's Figs. 4 and 5: several
 nu-bar in one plot), from their analysis/ directories.
 
-usage: /usr/bin/python3 tools/plot_compare.py OUT RUN1/analysis RUN2/analysis ...
+usage: /usr/bin/python3 tools/plots/plot_compare.py OUT RUN1/analysis RUN2/analysis ...
 """
 import os
 import sys

@@ -1,4 +1,4 @@
-// tools/ab_steps: one tree's Simulation behind C functions, built once per slot with
+// tools/bench/ab_steps: one tree's Simulation behind C functions, built once per slot with
 // -Dshearcell=shearcell_a (or _b) and -DTAG=a (or b).
 #include "simulation.hpp"
 #include "state_hash.hpp"

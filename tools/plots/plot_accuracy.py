@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Plot `shearcell accuracy` results: error against wall time per simulated second, one
-curve per integrator. Usage: /usr/bin/python3 tools/plot_accuracy.py DIR/accuracy.csv [OUT.png]"""
+curve per integrator. Usage: /usr/bin/python3 tools/plots/plot_accuracy.py DIR/accuracy.csv [OUT.png]"""
 import csv
 import sys
 

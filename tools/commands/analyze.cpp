@@ -371,7 +371,7 @@ int run_analyze(const AnalyzeOptions& opt) {
     if (opt.plots) {
       const auto t = std::chrono::steady_clock::now();
       if (run_plot_script("plot_analysis.py", {d + "/analysis"}) != 0)
-        throw InputError("tools/plot_analysis.py could not draw the figures of " + d);
+        throw InputError("tools/plots/plot_analysis.py could not draw the figures of " + d);
       results.back().summary.emplace_back(
           "figures_wall_s",
           short_text(std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count()));
@@ -406,7 +406,7 @@ int run_analyze(const AnalyzeOptions& opt) {
       args.push_back(r.dir + "/analysis");
     }
     if (opt.plots && run_plot_script("plot_compare.py", args) != 0)
-      throw InputError("tools/plot_compare.py could not draw the comparison");
+      throw InputError("tools/plots/plot_compare.py could not draw the comparison");
     std::cout << "compare = " << opt.compare_out << "/summary.csv\n";
   }
   return 0;
