@@ -78,7 +78,8 @@ const std::vector<KeySpec>& config_schema() {
        "time over which the ring shrinks to R_o"},
       {"compress.approach_radius", 'r', "0", "m", "non-negative", "couette",
        "0: none; else the ring first closes from walls.prepare_radius to this radius in "
-       "compress.approach_duration (a large cell's dilute start), then to R_o in compress.duration"},
+       "compress.approach_duration (a large cell's dilute start), then to R_o in "
+       "compress.duration"},
       {"compress.approach_duration", 'r', "0", "s", "non-negative", "couette",
        "time of the approach to compress.approach_radius"},
       {"shear.omega", 'r', "0.1", "1/s", "non-negative", "couette",
@@ -265,8 +266,7 @@ Given read_given(const std::string& path, const std::vector<std::string>& overri
 
 Scene scene_of(const Given& given, std::string& scene) {
   const auto scene_it = given.find("scene");
-  scene =
-      scene_it == given.end() ? "couette" : std::get<std::string>(scene_it->second.first);
+  scene = scene_it == given.end() ? "couette" : std::get<std::string>(scene_it->second.first);
   if (scene == "couette")
     return Scene::couette;
   else if (scene == "particles")
@@ -274,7 +274,6 @@ Scene scene_of(const Given& given, std::string& scene) {
   else
     throw InputError(scene_it->second.second +
                      ": key 'scene' must be \"couette\" or \"particles\", not \"" + scene + "\"");
-
 }
 
 // Each key of the scene, given or by default, checked against its rule, into c.values.
@@ -306,7 +305,6 @@ void check_values(Config& c, const Given& given, const std::string& scene) {
     }
     c.values[k.key] = v;
   }
-
 }
 
 // The contact law, bottom friction, neighbour list, integrator, output and watchdog keys.
@@ -342,7 +340,6 @@ void read_model(Config& c) {
   c.frame_every_s = real(c, "output.frame_every");
   c.watchdog_every = static_cast<std::uint64_t>(integer(c, "watchdog.every"));
   c.watchdog.max_speed_m_s = real(c, "watchdog.max_speed");
-
 }
 
 // The Couette scene's keys, checked against each other; the free disks' masses.
@@ -364,9 +361,8 @@ void read_couette(Config& c, double overlap_fraction, std::vector<double>& free_
   c.protocol.compress_duration_s = real(c, "compress.duration");
   c.protocol.approach_radius_m = real(c, "compress.approach_radius");
   c.protocol.approach_duration_s = real(c, "compress.approach_duration");
-  if (c.protocol.approach_radius_m > 0.0 &&
-      !(p.ring_radius_m < c.protocol.approach_radius_m &&
-        c.protocol.approach_radius_m < p.prepare_radius_m))
+  if (c.protocol.approach_radius_m > 0.0 && !(p.ring_radius_m < c.protocol.approach_radius_m &&
+                                              c.protocol.approach_radius_m < p.prepare_radius_m))
     throw InputError(path +
                      ": key 'compress.approach_radius' must lie between 'walls.ring_radius' and "
                      "'walls.prepare_radius' (or be 0: no approach)");
@@ -377,8 +373,8 @@ void read_couette(Config& c, double overlap_fraction, std::vector<double>& free_
   c.protocol.shear_omega_rad_s = real(c, "shear.omega");
   c.protocol.until_s = real(c, "shear.until");
   if (p.n_small + p.n_large == 0)
-    throw InputError(
-        path + ": keys 'disks.n_small' and 'disks.n_large' are both 0: no disks to simulate");
+    throw InputError(path +
+                     ": keys 'disks.n_small' and 'disks.n_large' are both 0: no disks to simulate");
   if (!(p.wheel_radius_m < p.ring_radius_m && p.ring_radius_m < p.prepare_radius_m))
     throw InputError(
         path +
@@ -390,8 +386,7 @@ void read_couette(Config& c, double overlap_fraction, std::vector<double>& free_
   if (gap >= smallest)
     throw InputError(
         path + ": key 'walls.prepare_radius': at that radius the gaps between ring disks (" +
-        fmt_double(gap) + " m) let disks of " + fmt_double(smallest) +
-        " m escape; keep it below " +
+        fmt_double(gap) + " m) let disks of " + fmt_double(smallest) + " m escape; keep it below " +
         fmt_double(p.ring_radius_m * (smallest + p.wall_disk_diameter_m) / p.wall_spacing_m) +
         " m");
   const CouetteLayout L = couette_layout(p);
@@ -401,9 +396,8 @@ void read_couette(Config& c, double overlap_fraction, std::vector<double>& free_
                      ": keys 'disks.n_small', 'disks.n_large': more disks than fit the ring "
                      "(packing fraction " +
                      fmt_double(L.packing_fraction) + " above the hexagonal limit 0.9069)");
-  c.watchdog.max_overlap_m =
-      overlap_fraction * std::min(p.n_small > 0 ? p.small.diameter_m : 1.0,
-                                  p.n_large > 0 ? p.large.diameter_m : 1.0);
+  c.watchdog.max_overlap_m = overlap_fraction * std::min(p.n_small > 0 ? p.small.diameter_m : 1.0,
+                                                         p.n_large > 0 ? p.large.diameter_m : 1.0);
   c.watchdog.annulus = true;
   c.watchdog.inner_radius_m = p.wheel_radius_m;
   c.watchdog.ring_margin_m = 0.5 * p.wall_disk_diameter_m;

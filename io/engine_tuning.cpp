@@ -23,7 +23,8 @@ EngineTuning tuning_from_environment() {
     const char* text = std::getenv(key.variable);
     if (text == nullptr) continue;
     const std::string s(text);
-    const bool digits = !s.empty() && s.size() <= 12 && s.find_first_not_of("0123456789") == std::string::npos;
+    const bool digits =
+        !s.empty() && s.size() <= 12 && s.find_first_not_of("0123456789") == std::string::npos;
     if (!digits || std::stoull(s) == 0)
       throw InputError(std::string("environment: ") + key.variable + " = '" + s +
                        "' is not a positive integer (a count of disks; bench --tune prints it)");

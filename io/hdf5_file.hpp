@@ -5,8 +5,8 @@
 #include <hdf5.h>
 
 #include <cstdint>
-#include <stdexcept>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <vector>
 

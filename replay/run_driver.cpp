@@ -224,9 +224,9 @@ namespace {
 struct ResumePoint {
   Checkpoint c;
   fs::path file;
-  std::string rel;           // checkpoints/<name>
-  std::size_t keep = 0;      // the log's events kept: up to the checkpoint's (and its end)
-  bool logged = false;       // the log says the checkpoint was written
+  std::string rel;                // checkpoints/<name>
+  std::size_t keep = 0;           // the log's events kept: up to the checkpoint's (and its end)
+  bool logged = false;            // the log says the checkpoint was written
   std::vector<fs::path> damaged;  // the newer checkpoints passed over: set aside as .bad
   std::string notes;
 };
@@ -260,8 +260,8 @@ std::string why_not(const Checkpoint& c, const std::string& rel, const std::stri
 
 // The newest checkpoint of `root` that the log and config.toml agree with, the newer ones
 // passed over with the reasons; reads, changes no file. InputError when none will do.
-ResumePoint choose_checkpoint(const fs::path& root, const std::string& log_text, const LogCheck& log,
-                              const std::string& toml) {
+ResumePoint choose_checkpoint(const fs::path& root, const std::string& log_text,
+                              const LogCheck& log, const std::string& toml) {
   std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(root / "checkpoints"))
     if (e.path().extension() == ".h5") files.push_back(e.path());
@@ -297,7 +297,8 @@ ResumePoint choose_checkpoint(const fs::path& root, const std::string& log_text,
   // The error first, then why each checkpoint was passed over.
   std::string notes = r.notes;
   if (!notes.empty() && notes.back() == '\n') notes.pop_back();
-  throw InputError(root.string() + ": no valid checkpoint to resume from" + (notes.empty() ? "" : "\n" + notes));
+  throw InputError(root.string() + ": no valid checkpoint to resume from" +
+                   (notes.empty() ? "" : "\n" + notes));
 }
 
 // The run's config, with its end moved to until_s when that is set.
@@ -307,7 +308,9 @@ Config resumed_config(const fs::path& root, double until_s) {
   if (until_s <= 0.0) return config;
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.17g", until_s);
-  return load_config(path, {std::string(config.scene == Scene::couette ? "shear.until=" : "particles.until=") + buf});
+  return load_config(
+      path,
+      {std::string(config.scene == Scene::couette ? "shear.until=" : "particles.until=") + buf});
 }
 
 }  // namespace
@@ -335,7 +338,8 @@ std::unique_ptr<Run> Run::resume(const std::string& dir, double until_s,
   Scenario sc = restore_scenario(config, c.state, c.props);  // refuses a mismatch, changing nothing
   if (until_s > 0.0 && steps_for(until_s, config.model.dt_s) < c.state.step)
     throw InputError(dir + ": --until " + std::to_string(until_s) +
-                     " s is before the newest checkpoint (t = " + std::to_string(c.state.time_s) + " s)");
+                     " s is before the newest checkpoint (t = " + std::to_string(c.state.time_s) +
+                     " s)");
   if (c.state.step >= steps_for(config.until_s(), config.model.dt_s))
     throw RunAlreadyFinished("the run finished at t = " + std::to_string(c.state.time_s) +
                              " s; nothing to do (resume with a later --until to go on)");
@@ -353,7 +357,8 @@ std::unique_ptr<Run> Run::resume(const std::string& dir, double until_s,
   remove_segments_from((root / "frames").string(), c.state.step);
   for (const auto& e : fs::directory_iterator(root / "checkpoints"))
     if (e.path().extension() == ".tmp") fs::remove(e.path());
-  run->log_resumed(r.rel, c, r.logged, crashed, log.events.size() - r.keep, until_s, old_until, notes);
+  run->log_resumed(r.rel, c, r.logged, crashed, log.events.size() - r.keep, until_s, old_until,
+                   notes);
   return run;
 }
 
@@ -362,8 +367,10 @@ std::unique_ptr<Run> Run::resume(const std::string& dir, double until_s,
 void Run::log_resumed(const std::string& rel, const Checkpoint& c, bool logged, bool crashed,
                       std::size_t dropped, double until_s, double old_until, std::string notes) {
   if (!logged)
-    event("checkpoint_written",
-          JsonObject().add("file", rel).add("state_hash", c.state_hash).add("reason", "recovered on resume"));
+    event("checkpoint_written", JsonObject()
+                                    .add("file", rel)
+                                    .add("state_hash", c.state_hash)
+                                    .add("reason", "recovered on resume"));
   event("resumed", JsonObject()
                        .add("checkpoint", rel)
                        .add("checkpoint_state_hash", c.state_hash)
@@ -374,14 +381,15 @@ void Run::log_resumed(const std::string& rel, const Checkpoint& c, bool logged, 
                        .add("this_build", std::string(build::commit) + " " + build::compiler));
   if (c.build_version != build::version || c.build_commit != build::commit ||
       c.build_compiler != build::compiler || c.build_flags != build::flags)
-    notes += "warning: the checkpoint was written by build " + c.build_version + " " + c.build_commit + " (" +
-             c.build_compiler + "); this is " + build::commit + " (" + build::compiler +
-             "): results may differ from the run that never stopped\n";
+    notes += "warning: the checkpoint was written by build " + c.build_version + " " +
+             c.build_commit + " (" + c.build_compiler + "); this is " + build::commit + " (" +
+             build::compiler + "): results may differ from the run that never stopped\n";
   if (until_s > 0.0 && until_s != old_until)
-    event("parameter_changed", JsonObject().add("key", "until_s").add("from", old_until).add("to", until_s));
+    event("parameter_changed",
+          JsonObject().add("key", "until_s").add("from", old_until).add("to", until_s));
   if (crashed) notes += "resumed after an interrupted run: events after " + rel + " were dropped\n";
-  notes += "resuming from " + rel + " (step " + std::to_string(c.state.step) + ", t = " +
-           std::to_string(c.state.time_s) + " s)\n";
+  notes += "resuming from " + rel + " (step " + std::to_string(c.state.step) +
+           ", t = " + std::to_string(c.state.time_s) + " s)\n";
   notes_ = notes;
 }
 

@@ -53,12 +53,12 @@ std::string first_difference(const State& rec, const State& rep) {
     if (std::memcmp(&v.first, &v.second, sizeof(double)) != 0) return diff(name, v.first, v.second);
   const DiskState &p = rec.disks, &q = rep.disks;
   if (p.size() != q.size()) return "disk count differs";
-  const std::pair<const char*, std::pair<const DiskDoubles*, const DiskDoubles*>>
-      fields[] = {{"position.x", {&p.x, &q.x}},      {"position.y", {&p.y, &q.y}},
-                  {"velocity.x", {&p.vx, &q.vx}},    {"velocity.y", {&p.vy, &q.vy}},
-                  {"angle", {&p.angle, &q.angle}},   {"spin", {&p.spin, &q.spin}},
-                  {"force.x", {&p.fx, &q.fx}},       {"force.y", {&p.fy, &q.fy}},
-                  {"torque", {&p.torque, &q.torque}}};
+  const std::pair<const char*, std::pair<const DiskDoubles*, const DiskDoubles*>> fields[] = {
+      {"position.x", {&p.x, &q.x}},      {"position.y", {&p.y, &q.y}},
+      {"velocity.x", {&p.vx, &q.vx}},    {"velocity.y", {&p.vy, &q.vy}},
+      {"angle", {&p.angle, &q.angle}},   {"spin", {&p.spin, &q.spin}},
+      {"force.x", {&p.fx, &q.fx}},       {"force.y", {&p.fy, &q.fy}},
+      {"torque", {&p.torque, &q.torque}}};
   for (std::size_t k = 0; k < p.size(); ++k)
     for (const auto& [name, v] : fields)
       if (std::memcmp(&(*v.first)[k], &(*v.second)[k], sizeof(double)) != 0)
@@ -257,11 +257,12 @@ void check_checkpoints(const std::string& dir, const RunRecord& rec, const std::
       findings.add(lc.step, lc.time_s, lc.file, std::string("unreadable: ") + e.what());
     }
     if (c && c->computed_hash != c->state_hash)
-      findings.add(lc.step, lc.time_s, lc.file,
-              "its content hashes to " + c->computed_hash + ", not its recorded " + c->state_hash);
+      findings.add(
+          lc.step, lc.time_s, lc.file,
+          "its content hashes to " + c->computed_hash + ", not its recorded " + c->state_hash);
     if (c && c->state_hash != lc.state_hash)
       findings.add(lc.step, lc.time_s, lc.file,
-              "recorded hash " + c->state_hash + ", the event log says " + lc.state_hash);
+                   "recorded hash " + c->state_hash + ", the event log says " + lc.state_hash);
     if (c && c->config_toml != config_toml)
       findings.add(lc.step, lc.time_s, lc.file, "its config differs from config.toml");
     if (c && (c->build_version != build::version || c->build_commit != build::commit ||
@@ -269,8 +270,7 @@ void check_checkpoints(const std::string& dir, const RunRecord& rec, const std::
       const std::string w = "written by build " + c->build_version + " " + c->build_commit + " (" +
                             c->build_compiler + ", " + c->build_flags + "); this is " +
                             build::commit + " (" + build::compiler + ", " + build::flags + ")";
-      if (std::find(warnings.begin(), warnings.end(), w) == warnings.end())
-        warnings.push_back(w);
+      if (std::find(warnings.begin(), warnings.end(), w) == warnings.end()) warnings.push_back(w);
     }
     // A segment starts only from a checkpoint whose content is what was logged; a damaged
     // one is still compared field by field with the replayed state, to say where.
@@ -307,7 +307,7 @@ std::vector<Segment> plan_segments(const RunRecord& rec, const Loaded& L, const 
     s.end_checkpoint = k + 1 < n_ck ? static_cast<int>(k + 1) : -1;
     if (!L.can_start[k]) {
       findings.add(rec.checkpoints[k].step, rec.checkpoints[k].time_s, rec.checkpoints[k].file,
-              "cannot start a replay from it; the segment after it is not verified");
+                   "cannot start a replay from it; the segment after it is not verified");
       continue;
     }
     segs.push_back(s);
@@ -317,7 +317,8 @@ std::vector<Segment> plan_segments(const RunRecord& rec, const Loaded& L, const 
 
 // Frames to the segment that ends at or after them (a frame at a checkpoint's step was
 // written before that checkpoint).
-void assign_frames(const std::vector<Frame>& frames, const RunRecord& rec, std::vector<Segment>& segs) {
+void assign_frames(const std::vector<Frame>& frames, const RunRecord& rec,
+                   std::vector<Segment>& segs) {
   const auto& events = rec.log.events;
   for (const Frame& f : frames) {
     for (Segment& s : segs) {
@@ -333,7 +334,6 @@ void assign_frames(const std::vector<Frame>& frames, const RunRecord& rec, std::
       }
     }
   }
-
 }
 
 // A branch's first segment: the branch point re-derived from the parent's checkpoint.
@@ -365,8 +365,8 @@ SegmentResult replay_branch_point(const Config& config, const RunRecord& rec, co
     }
   } catch (const std::exception& e) {
     warnings.push_back("the branch point was not re-derived from the parent (" +
-                              std::string(e.what()) + "); checked against " +
-                              rec.checkpoints[0].file + " only");
+                       std::string(e.what()) + "); checked against " + rec.checkpoints[0].file +
+                       " only");
     if (c0) derived = c0->computed_hash;
   }
   for (std::size_t e = seg.first_event; e <= seg.last_event; ++e) {
@@ -390,9 +390,9 @@ SegmentResult replay_branch_point(const Config& config, const RunRecord& rec, co
 }
 
 // The segments `todo`, `jobs` at a time, each from its own checkpoint; how many ran at once.
-int replay_segments(const Loaded& L, const std::vector<Segment>& segs, const std::vector<std::size_t>& todo,
-                    const ReplayOptions& opt, std::vector<SegmentResult>& results,
-                    std::vector<std::string>& errors) {
+int replay_segments(const Loaded& L, const std::vector<Segment>& segs,
+                    const std::vector<std::size_t>& todo, const ReplayOptions& opt,
+                    std::vector<SegmentResult>& results, std::vector<std::string>& errors) {
   int jobs_used = 1;
   const int jobs =
       std::max(1, opt.jobs > 0 ? opt.jobs : static_cast<int>(std::thread::hardware_concurrency()));

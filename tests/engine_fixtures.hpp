@@ -24,8 +24,9 @@ inline std::vector<DiskRecord> random_disks(long long n, std::uint64_t rng) {
   std::vector<DiskRecord> disks;
   for (long long id = 0; id < n; ++id) {
     const double x = 0.1 * uniform01(rng), y = 0.1 * uniform01(rng);
-    disks.push_back({id, x, y, uniform01(rng) - 0.5, uniform01(rng) - 0.5, 10 * (uniform01(rng) - 0.5),
-                     id % 3 == 0 ? 8.99e-3 : 7.42e-3, id % 3 == 0 ? 0.49e-3 : 0.275e-3, id % 17 == 0});
+    disks.push_back({id, x, y, uniform01(rng) - 0.5, uniform01(rng) - 0.5,
+                     10 * (uniform01(rng) - 0.5), id % 3 == 0 ? 8.99e-3 : 7.42e-3,
+                     id % 3 == 0 ? 0.49e-3 : 0.275e-3, id % 17 == 0});
   }
   return disks;
 }
@@ -81,7 +82,9 @@ inline Scenario tuned(Scenario sc) {
 // The threads OpenMP gives a parallel region, for a scope.
 class ThreadsScope {
  public:
-  explicit ThreadsScope(int threads) : saved_(omp_get_max_threads()) { omp_set_num_threads(threads); }
+  explicit ThreadsScope(int threads) : saved_(omp_get_max_threads()) {
+    omp_set_num_threads(threads);
+  }
   ~ThreadsScope() { omp_set_num_threads(saved_); }
   ThreadsScope(const ThreadsScope&) = delete;
   ThreadsScope& operator=(const ThreadsScope&) = delete;

@@ -148,8 +148,7 @@ TEST_CASE("the tangential force is viscous below the cap and equals mu |f_n| abo
   CHECK(fast.torque_i == Approx(a * law.mu * fn - 0.5e-4 * law.mu * fn).epsilon(1e-12));
 }
 
-TEST_CASE("collision errors converge at the order each integrator has",
-          "[contact]") {
+TEST_CASE("collision errors converge at the order each integrator has", "[contact]") {
   // Convergence order = log2 of the error ratio for dt halved (t_c/50 -> t_c/100),
   // small-small. Measured: verlet 2.05 (e) and 1.99 (t_c); verlet_half 1.28 (e, its
   // first-order term not yet dominant) and 1.03 (t_c).
@@ -178,6 +177,5 @@ TEST_CASE("collision errors converge at the order each integrator has",
   CHECK(order(Integrator::gear5, false) > 1.5);
   CHECK(order(Integrator::gear5, true) > 0.8);
   CHECK(order(Integrator::gear5, true) < 1.5);
-  {
-  }
+  {}
 }

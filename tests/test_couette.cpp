@@ -90,8 +90,8 @@ TEST_CASE("during compression no disk leaves the annulus and overlaps stay small
       worst_inner = std::min(worst_inner, r - inner);
       worst_outer = std::max(worst_outer, r - outer);
     }
-    worst_overlap =
-        std::max(worst_overlap, contact_stats(sim.properties(), s, sim.listed_pairs()).max_overlap_m);
+    worst_overlap = std::max(worst_overlap,
+                             contact_stats(sim.properties(), s, sim.listed_pairs()).max_overlap_m);
   }
   INFO("largest overlap " << worst_overlap / d << " d; closest to the wheel axis " << worst_inner
                           << " m beyond R; farthest " << worst_outer << " m beyond R_o(t)");
@@ -103,8 +103,7 @@ TEST_CASE("during compression no disk leaves the annulus and overlaps stay small
   CHECK(worst_overlap < 0.03 * d);
 }
 
-TEST_CASE("an approach closes the ring to its radius first, then compression to R_o",
-          "[couette]") {
+TEST_CASE("an approach closes the ring to its radius first, then compression to R_o", "[couette]") {
   test::TempDir dir;
   const Config c = config_from_text(dir, R"(scene = "couette"
 [disks]
@@ -130,8 +129,9 @@ until = 0.12
   // Halfway through the approach the ring is halfway from R_prepare to its radius, and
   // moves at the approach's speed.
   const double r_prepare = c.couette.prepare_radius_m, r_o = c.couette.ring_radius_m;
-  CHECK(sim.state().walls.ring_radius_m ==
-        Approx(r_prepare + (0.3 - r_prepare) * static_cast<double>(a / 2) / static_cast<double>(a)));
+  CHECK(
+      sim.state().walls.ring_radius_m ==
+      Approx(r_prepare + (0.3 - r_prepare) * static_cast<double>(a / 2) / static_cast<double>(a)));
   CHECK(sim.state().walls.ring_velocity_m_s ==
         Approx((0.3 - r_prepare) / (static_cast<double>(a) * c.model.dt_s)));
   run_plan(sim, sc.plan, a + 1);

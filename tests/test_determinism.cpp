@@ -1,6 +1,6 @@
 // Same config, same bits: twice over, and with 1 or 2 threads (SPEC.md §3.1).
-#include <catch2/catch.hpp>
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -195,8 +195,9 @@ std::vector<std::string> bench_hashes(const std::string& out) {
 
 TEST_CASE("bench prints its columns, and 1 and 2 threads end in the same state", "[determinism]") {
   // bench prints through stdio, so it runs as its own process here.
-  const test::CliResult r = run_process("bench '" + test::source_path("tests/data/small_cell.toml") +
-                                        "' --threads 1,2 --steps 300 --warmup 0.05 --stages 3");
+  const test::CliResult r =
+      run_process("bench '" + test::source_path("tests/data/small_cell.toml") +
+                  "' --threads 1,2 --steps 300 --warmup 0.05 --stages 3");
   INFO(r.out);
   REQUIRE(r.status == 0);
   for (const char* col : {"us/step", "particle-steps/s", "s/rotation", "state_hash"})
@@ -221,8 +222,9 @@ namespace {
 void check_bench_variants(const std::string& options, const std::vector<std::string>& headers,
                           const std::vector<std::string>& bad, const std::string& complaint,
                           const std::string& warmup = "0.05") {
-  const test::CliResult r = run_process("bench '" + test::source_path("tests/data/small_cell.toml") +
-                                        "' --steps 300 --warmup " + warmup + " " + options);
+  const test::CliResult r =
+      run_process("bench '" + test::source_path("tests/data/small_cell.toml") +
+                  "' --steps 300 --warmup " + warmup + " " + options);
   INFO(r.out);
   REQUIRE(r.status == 0);
   std::size_t after = 0;
@@ -259,9 +261,10 @@ TEST_CASE("bench times the one pass, swept or not, and the two passes, to the sa
   // The small cell takes two passes by its size: asked for, it takes the others too; one
   // thread's sweep, allowed to, takes steps several at a time ("paired") once the ring stands
   // (from t = 1.1 s).
-  check_bench_variants("--threads 1 --passes one,swept,paired,two",
-                       {" kernels, one\n", " kernels, swept\n", " kernels, paired\n", " kernels, two\n"},
-                       {"--passes", "three"}, "'three' is not a step (one, swept, paired, two)", "1.2");
+  check_bench_variants(
+      "--threads 1 --passes one,swept,paired,two",
+      {" kernels, one\n", " kernels, swept\n", " kernels, paired\n", " kernels, two\n"},
+      {"--passes", "three"}, "'three' is not a step (one, swept, paired, two)", "1.2");
 }
 
 TEST_CASE("bench times a run directory from its newest checkpoint", "[determinism]") {
@@ -285,7 +288,6 @@ TEST_CASE("bench times a run directory from its newest checkpoint", "[determinis
   CHECK(empty.err.find("not a run directory") != std::string::npos);
   CHECK(bad.status == 2);
 }
-
 
 TEST_CASE("accuracy --quick measures errors that shrink with dt; stress --quick finds the limit",
           "[determinism]") {
@@ -321,9 +323,10 @@ TEST_CASE("accuracy --quick measures errors that shrink with dt; stress --quick 
   CHECK(broken[7] != "stable");       // ... the watchdog stops it
 }
 
-TEST_CASE("bench --tune prints each threshold, and a threshold from the environment changes "
-          "the schedule, never the bits",
-          "[determinism]") {
+TEST_CASE(
+    "bench --tune prints each threshold, and a threshold from the environment changes "
+    "the schedule, never the bits",
+    "[determinism]") {
   const std::string cell = test::source_path("tests/data/small_cell.toml");
   const test::CliResult tune = run_process("bench '" + cell + "' --tune --tune-sizes 500,1500");
   INFO(tune.out);
@@ -337,7 +340,8 @@ TEST_CASE("bench --tune prints each threshold, and a threshold from the environm
   // The small cell (580 free disks) takes two passes by default; with the threshold of the
   // scalar kernels (narrower than AVX-512) from the environment, the one pass; the same
   // state either way.
-  const std::string bench = "bench '" + cell + "' --threads 1 --steps 300 --warmup 0.05 --kernels scalar";
+  const std::string bench =
+      "bench '" + cell + "' --threads 1 --steps 300 --warmup 0.05 --kernels scalar";
   const test::CliResult by_default = run_process(bench);
   setenv("SHEARCELL_ONE_PASS_FROM_NARROW", "1", 1);
   const test::CliResult tuned = run_process(bench);
@@ -358,6 +362,7 @@ TEST_CASE("bench --tune prints each threshold, and a threshold from the environm
   const auto refused = test::run_cli({"run", cell, "--out", out, "--until", "0.01"});
   unsetenv("SHEARCELL_SEVERAL_FROM");
   CHECK(refused.status == 2);
-  CHECK(refused.err.find("SHEARCELL_SEVERAL_FROM = 'many' is not a positive integer") != std::string::npos);
+  CHECK(refused.err.find("SHEARCELL_SEVERAL_FROM = 'many' is not a positive integer") !=
+        std::string::npos);
   CHECK_FALSE(std::filesystem::exists(out));
 }

@@ -1,24 +1,24 @@
 // The fast force kernel against the plain O(N^2) reference loop, bit for bit.
 #include <omp.h>
 
-#include <catch2/catch.hpp>
-#include <utility>
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstring>
 #include <optional>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include "config.hpp"
 #include "elementary.hpp"
+#include "engine_fixtures.hpp"
 #include "forces.hpp"
 #include "particles_scene.hpp"
 #include "rng.hpp"
 #include "run_driver.hpp"
 #include "scene_setup.hpp"
 #include "state_hash.hpp"
-#include "engine_fixtures.hpp"
 #include "test_support.hpp"
 #include "thread_shares.hpp"
 
@@ -91,7 +91,9 @@ TEST_CASE("the fast force kernel equals the reference loop on a compressed Couet
 namespace {
 
 // A dense random cluster of 150 disks, some fixed, flying apart and colliding.
-std::vector<DiskRecord> random_cluster() { return test::random_disks(150, 7); }
+std::vector<DiskRecord> random_cluster() {
+  return test::random_disks(150, 7);
+}
 
 Model cluster_model() {
   Model model;
@@ -146,8 +148,10 @@ TEST_CASE("stepping with the fast kernel and with the reference loop gives the s
   CHECK(state_hash(fast.state(), fast.properties()) == state_hash(ref.state(), ref.properties()));
 }
 
-TEST_CASE("the fast step rebuilds the list at the steps a test of every disk at every step "
-          "gives", "[forces]") {
+TEST_CASE(
+    "the fast step rebuilds the list at the steps a test of every disk at every step "
+    "gives",
+    "[forces]") {
   // The reference loop tests every disk's distance from its anchor at every step; the fast
   // step only when its bound on the free disks' travel nears half the skin. Both must
   // rebuild exactly as often, on one and two passes, on 1 and 3 threads, in one advance or
@@ -163,7 +167,8 @@ TEST_CASE("the fast step rebuilds the list at the steps a test of every disk at 
   REQUIRE(rebuilds_at.back() > 10);
   for (const bool one_pass : {false, true})
     for (const int threads : {1, 3}) {
-      test::TuningScope tuning(test::forcing(&EngineTuning::passes, one_pass ? Passes::one : Passes::two));
+      test::TuningScope tuning(
+          test::forcing(&EngineTuning::passes, one_pass ? Passes::one : Passes::two));
       test::ThreadsScope scope(threads);
       Simulation fast = test::tuned(build_particles(random_cluster(), cluster_model()));
       const std::uint64_t built = fast.neighbours().rebuilds();
@@ -172,13 +177,15 @@ TEST_CASE("the fast step rebuilds the list at the steps a test of every disk at 
         if (chunk % 3 != 0) fast.advance(99);
         CHECK(fast.neighbours().rebuilds() - built == rebuilds_at[chunk]);
       }
-      CHECK(state_hash(fast.state(), fast.properties()) == state_hash(ref.state(), ref.properties()));
+      CHECK(state_hash(fast.state(), fast.properties()) ==
+            state_hash(ref.state(), ref.properties()));
     }
 }
 
-TEST_CASE("the pair pass takes the radii by class, or by slot beyond 16 radii, with the "
-          "reference loop's bits on every kernel set",
-          "[forces]") {
+TEST_CASE(
+    "the pair pass takes the radii by class, or by slot beyond 16 radii, with the "
+    "reference loop's bits on every kernel set",
+    "[forces]") {
   // The random cluster as it is (two radii) and with 40 radii (masses as d^2): stepped
   // with the fast kernel and with the reference loop, through rebuilds.
   std::vector<DiskRecord> many = random_cluster();
@@ -192,8 +199,8 @@ TEST_CASE("the pair pass takes the radii by class, or by slot beyond 16 radii, w
     ref.use_reference_forces(true);
     ref.advance(2000);
     each_kernel_set_on_1_and_3_threads([&](Kernels set, int threads) {
-      INFO((by_class ? "2 radii" : "40 radii") << ", kernel set " << static_cast<int>(set) << ", "
-                                                << threads << " threads");
+      INFO((by_class ? "2 radii" : "40 radii")
+           << ", kernel set " << static_cast<int>(set) << ", " << threads << " threads");
       Simulation fast = test::tuned(build_particles(disks, cluster_model()));
       CHECK((fast.neighbours().radii().pair_class != nullptr) == by_class);
       // One step's forces first: a wrong radius fails here, before the cluster blows up.
@@ -209,13 +216,13 @@ TEST_CASE("the pair pass takes the radii by class, or by slot beyond 16 radii, w
       REQUIRE(same_bits(kernel.torque, loop.torque));
       fast.advance(2000);
       CHECK(fast.neighbours().rebuilds() > 1);
-      CHECK(state_hash(fast.state(), fast.properties()) == state_hash(ref.state(), ref.properties()));
+      CHECK(state_hash(fast.state(), fast.properties()) ==
+            state_hash(ref.state(), ref.properties()));
     });
   }
 }
 
-TEST_CASE("the kernels of every processor give the same bits: scalar, AVX2, AVX-512",
-          "[forces]") {
+TEST_CASE("the kernels of every processor give the same bits: scalar, AVX2, AVX-512", "[forces]") {
   // The Couette cell and the particles scene (fixed disks among free ones): every stage of
   // the step, on 2 threads, with each kernel set this machine runs.
   std::vector<std::pair<std::uint64_t, std::uint64_t>> hashes;
@@ -287,7 +294,8 @@ TEST_CASE("the one pass of a large cell's step gives the two passes' bits", "[fo
   each_kernel_set_on_1_and_3_threads([](Kernels set, int threads) {
     std::pair<std::uint64_t, std::uint64_t> hashes[2];
     for (const bool one_pass : {false, true}) {
-      test::TuningScope tuning(test::forcing(&EngineTuning::passes, one_pass ? Passes::one : Passes::two));
+      test::TuningScope tuning(
+          test::forcing(&EngineTuning::passes, one_pass ? Passes::one : Passes::two));
       hashes[one_pass] = scene_hashes(151, 13);
     }
     INFO(kernels_name(set) << " kernels, " << threads << " threads");
@@ -303,8 +311,7 @@ TEST_CASE("the one pass writes every position back before a rebuild the wheel ca
   // nearly every rebuild, long before the free disks' travel bound asks for their
   // distances (which writes the positions back too): the rebuild must bin the free disks
   // where they are, not where the last write-back left them, or the list misses pairs.
-  const Config c = load_config(test::source_path("tests/data/small_cell.toml"),
-                               {"shear.omega=2"});
+  const Config c = load_config(test::source_path("tests/data/small_cell.toml"), {"shear.omega=2"});
   for (const int threads : {1, 3}) {
     test::ThreadsScope scope(threads);
     std::uint64_t hashes[2], rebuilds[2];
@@ -351,11 +358,12 @@ TEST_CASE("the swept step gives the one pass's bits, through rebuilds, re-plans 
       Scenario sc = start;
       sc.sim.set_tuning(tuning);
       std::optional<Simulation> resumed;  // from the state half-way, as a restore builds it
-      for (int k = 1; k <= 4; ++k) {  // in four advances
+      for (int k = 1; k <= 4; ++k) {      // in four advances
         run_plan(sc.sim, sc.plan, compressed + 1250 * static_cast<std::uint64_t>(k));
         if (resumed) resumed->advance(1250);
         if (k == 2 && v.chunk == 64) {
-          resumed.emplace(sc.sim.model(), sc.sim.properties(), sc.sim.wall_geometry(), sc.sim.state());
+          resumed.emplace(sc.sim.model(), sc.sim.properties(), sc.sim.wall_geometry(),
+                          sc.sim.state());
           resumed->set_tuning(tuning);
         }
       }
@@ -376,9 +384,10 @@ TEST_CASE("the swept step gives the one pass's bits, through rebuilds, re-plans 
   });
 }
 
-TEST_CASE("the one pass, swept or not, picks the disks' masses by class, or from the arrays, with the "
-          "same bits",
-          "[forces]") {
+TEST_CASE(
+    "the one pass, swept or not, picks the disks' masses by class, or from the arrays, with the "
+    "same bits",
+    "[forces]") {
   // The random cluster takes three classes (two species and the fixed disks' zeros); with
   // five masses for its free disks, seven, more than a register's four lanes hold.
   for (const bool many : {false, true}) {
@@ -386,9 +395,11 @@ TEST_CASE("the one pass, swept or not, picks the disks' masses by class, or from
     if (many)
       for (DiskRecord& d : disks) d.mass *= 1.0 + 0.1 * static_cast<double>(d.id % 5);
     each_kernel_set_on_1_and_3_threads([&](Kernels set, int threads) {
-      std::uint64_t hashes[3];  // two passes, one pass, one pass swept (its fixed disks among the free)
+      std::uint64_t
+          hashes[3];  // two passes, one pass, one pass swept (its fixed disks among the free)
       for (const int step : {0, 1, 2}) {
-        EngineTuning tuning = test::forcing(&EngineTuning::passes, step == 0 ? Passes::two : Passes::one);
+        EngineTuning tuning =
+            test::forcing(&EngineTuning::passes, step == 0 ? Passes::two : Passes::one);
         tuning.sweeps = step == 2 ? Sweeps::always : Sweeps::never;
         tuning.sweep_chunk = 64;
         test::TuningScope scope(tuning);
@@ -398,8 +409,8 @@ TEST_CASE("the one pass, swept or not, picks the disks' masses by class, or from
         CHECK(sim.swept() == (step == 2));
         hashes[step] = state_hash(sim.state(), sim.properties());
       }
-      INFO(kernels_name(set) << " kernels, " << threads << " threads, " << (many ? "seven" : "three")
-                             << " classes");
+      INFO(kernels_name(set) << " kernels, " << threads << " threads, "
+                             << (many ? "seven" : "three") << " classes");
       CHECK(hashes[0] == hashes[1]);
       CHECK(hashes[0] == hashes[2]);
     });
@@ -417,9 +428,10 @@ TEST_CASE("the one pass reading only the sum table's live groups gives the two p
   for (long long id = 0; id < 900; ++id) {
     const double angle = 2 * 3.141592653589793 * uniform01(rng);
     const double speed = id % 29 == 3 ? 0.5 : 0.0;
-    disks.push_back({id, 9.2e-3 * static_cast<double>(id % 30), 9.2e-3 * static_cast<double>(id / 30),
-                     speed * cos_ieee(angle), speed * sin_ieee(angle), 0.0,
-                     id % 2 ? 7.42e-3 : 8.99e-3, id % 2 ? 0.275e-3 : 0.49e-3, false});
+    disks.push_back({id, 9.2e-3 * static_cast<double>(id % 30),
+                     9.2e-3 * static_cast<double>(id / 30), speed * cos_ieee(angle),
+                     speed * sin_ieee(angle), 0.0, id % 2 ? 7.42e-3 : 8.99e-3,
+                     id % 2 ? 0.275e-3 : 0.49e-3, false});
   }
   Model model;
   model.dt_s = 4e-5;
@@ -429,7 +441,8 @@ TEST_CASE("the one pass reading only the sum table's live groups gives the two p
     std::uint64_t hashes[2], resumed_hash = 0;
     int counted = 0, touching = 0;  // of the one pass's 20 advances
     for (const bool one_pass : {false, true}) {
-      test::TuningScope tuning(test::forcing(&EngineTuning::passes, one_pass ? Passes::one : Passes::two));
+      test::TuningScope tuning(
+          test::forcing(&EngineTuning::passes, one_pass ? Passes::one : Passes::two));
       Simulation sim = test::tuned(build_particles(disks, model));
       std::optional<Simulation> resumed;  // built from the state at step 1,000, as a restore does
       for (int k = 0; k < 20; ++k) {
@@ -441,7 +454,8 @@ TEST_CASE("the one pass reading only the sum table's live groups gives the two p
           resumed->set_tuning(sim.tuning());
         }
         counted += sim.sums_counted() ? 1 : 0;
-        touching += contact_stats(sim.properties(), sim.state().disks, sim.listed_pairs()).contacts > 0;
+        touching +=
+            contact_stats(sim.properties(), sim.state().disks, sim.listed_pairs()).contacts > 0;
       }
       hashes[one_pass] = state_hash(sim.state(), sim.properties());
       if (resumed) resumed_hash = state_hash(resumed->state(), resumed->properties());

@@ -3,20 +3,20 @@
 // (core/engine/step_bound.hpp) held against the exact motion of a collision.
 #include <omp.h>
 
-#include <catch2/catch.hpp>
 #include <algorithm>
 #include <array>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <vector>
 
 #include "config.hpp"
+#include "engine_fixtures.hpp"
 #include "particles_scene.hpp"
 #include "rng.hpp"
 #include "run_driver.hpp"
 #include "scene_setup.hpp"
 #include "state_hash.hpp"
 #include "step_bound.hpp"
-#include "engine_fixtures.hpp"
 #include "test_support.hpp"
 
 using namespace shearcell;
@@ -44,8 +44,10 @@ Ended swept_run(Simulation start, int threads, bool pairs, Advance advance) {
 
 }  // namespace
 
-TEST_CASE("steps taken several in one sweep give one step per sweep's bits, through collisions and rebuilds",
-          "[forces]") {
+TEST_CASE(
+    "steps taken several in one sweep give one step per sweep's bits, through collisions and "
+    "rebuilds",
+    "[forces]") {
   // The small cell sheared fast (the wheel at 2 rev/s: its disks move 0.1 m/s, the list is
   // rebuilt every 40-50 steps) after its compression, in advances of 1,250 steps; and 150
   // random disks flying apart at up to 0.7 m/s and colliding, some fixed.
@@ -56,7 +58,8 @@ TEST_CASE("steps taken several in one sweep give one step per sweep's bits, thro
   model.skin_m = 1e-3;
   const Simulation cluster = build_particles(test::random_disks(150, 11), model);
   const auto cell_steps = [&](Simulation& sim) {
-    for (int k = 1; k <= 4; ++k) run_plan(sim, cell.sc.plan, compressed + 1250 * static_cast<std::uint64_t>(k));
+    for (int k = 1; k <= 4; ++k)
+      run_plan(sim, cell.sc.plan, compressed + 1250 * static_cast<std::uint64_t>(k));
   };
   // The same in advances of 7 steps: a sweep often takes an advance's last step, whose one
   // pass ends with the kick (the next step's first kick and drift come with the next
@@ -126,15 +129,17 @@ TEST_CASE("the drift bound holds at every step of a collision that speeds a ligh
       l.inv_mass = 1.0 / 0.275e-3;
       l.partners = 1;
       const auto state_of = [&] { return sim.state().disks; };
-      const auto half_speed = [&](const DiskState& s) {  // the next first kick's |v(t+dt/2)|, largest
-        double fastest = 0.0;
-        for (std::size_t d = 0; d < 2; ++d) {
-          const double w = 1.0 / (d == 0 ? kHeavy : 0.275e-3);
-          const double vx = s.vx[d] + 0.5 * l.dt * s.fx[d] * w, vy = s.vy[d] + 0.5 * l.dt * s.fy[d] * w;
-          fastest = std::max(fastest, std::hypot(vx, vy));
-        }
-        return fastest;
-      };
+      const auto half_speed =
+          [&](const DiskState& s) {  // the next first kick's |v(t+dt/2)|, largest
+            double fastest = 0.0;
+            for (std::size_t d = 0; d < 2; ++d) {
+              const double w = 1.0 / (d == 0 ? kHeavy : 0.275e-3);
+              const double vx = s.vx[d] + 0.5 * l.dt * s.fx[d] * w,
+                           vy = s.vy[d] + 0.5 * l.dt * s.fy[d] * w;
+              fastest = std::max(fastest, std::hypot(vx, vy));
+            }
+            return fastest;
+          };
       DiskState s0 = state_of();
       double push = 0.0;
       for (std::size_t d = 0; d < 2; ++d)
@@ -145,14 +150,16 @@ TEST_CASE("the drift bound holds at every step of a collision that speeds a ligh
       double grew = 0.0, tightest = 1e300;
       int touching = 0;
       constexpr int kSteps = 4000, kAhead = 4;
-      std::vector<std::array<double, kAhead + 1>> limits(kSteps);  // before step k: the next c drifts
-      std::vector<std::array<double, 2>> drifts(kSteps);            // step k's, per disk
+      std::vector<std::array<double, kAhead + 1>> limits(
+          kSteps);                                        // before step k: the next c drifts
+      std::vector<std::array<double, 2>> drifts(kSteps);  // step k's, per disk
       for (int k = 0; k < kSteps; ++k) {
         bound.begin_step(half_speed(s0));
         for (int c = 1; c <= kAhead; ++c) limits[k][c] = bound.drifts(c);  // from s1 on
         sim.advance(1);
         const DiskState s2 = state_of();
-        for (std::size_t d = 0; d < 2; ++d) drifts[k][d] = std::hypot(s2.x[d] - s1.x[d], s2.y[d] - s1.y[d]);
+        for (std::size_t d = 0; d < 2; ++d)
+          drifts[k][d] = std::hypot(s2.x[d] - s1.x[d], s2.y[d] - s1.y[d]);
         const double gap = std::hypot(s1.x[0] - s1.x[1], s1.y[0] - s1.y[1]);
         const double overlap = 0.5 * (8.99e-3 + 7.42e-3) - gap;
         touching += overlap > 0 ? 1 : 0;
@@ -179,7 +186,8 @@ TEST_CASE("the drift bound holds at every step of a collision that speeds a ligh
       CHECK(beyond == 0);
       INFO("v = " << v << (bottom ? ", bottom friction" : ""));
       CHECK(touching > 20);  // a whole contact, 50 steps per t_c
-      if (!bottom || v >= 0.5) CHECK(grew > 1.05);  // the small disk left faster than the large one came
+      if (!bottom || v >= 0.5)
+        CHECK(grew > 1.05);   // the small disk left faster than the large one came
       CHECK(tightest < 1.5);  // and the bound is close to what happened
     }
   }

@@ -17,7 +17,6 @@
 #include "hdf5_file.hpp"
 #include "test_support.hpp"
 
-
 using namespace shearcell;
 namespace fs = std::filesystem;
 
@@ -299,9 +298,10 @@ TEST_CASE("a run that crashed right after its first checkpoint keeps its first f
   CHECK(logged_checkpoints(crashed) == logged_checkpoints(dir / "whole"));
 }
 
-TEST_CASE("a run killed halfway through an event line: resume cuts the line, logs resumed and "
-          "parameter_changed, and ends as the run that never stopped",
-          "[resume][crash]") {
+TEST_CASE(
+    "a run killed halfway through an event line: resume cuts the line, logs resumed and "
+    "parameter_changed, and ends as the run that never stopped",
+    "[resume][crash]") {
   test::TempDir dir;
   const std::string every = "output.checkpoint_every=0.1";
   REQUIRE(test::run_cli({"run", kCell, "--out", dir / "whole", "--until", "1.6", "--set", every})

@@ -61,14 +61,18 @@ void hold_to_reference(const Simulation& start, std::uint64_t steps, std::uint64
   test::each_kernel_set([&](Kernels set) {
     for (const int threads : {1, 3}) {
       test::ThreadsScope scope(threads);
-      for (const Schedule s : {Schedule::two_passes, Schedule::one_pass, Schedule::swept, Schedule::several}) {
+      for (const Schedule s :
+           {Schedule::two_passes, Schedule::one_pass, Schedule::swept, Schedule::several}) {
         Simulation fast(start.model(), start.properties(), start.wall_geometry(), start.state());
         fast.set_tuning(forcing_schedule(s));
         const StepPlan plan = fast.plan(static_cast<std::size_t>(threads));
         const std::uint64_t built = fast.neighbours().rebuilds();
-        for (std::uint64_t k = 0; k < steps; k += advance) fast.advance(std::min(advance, steps - k));
-        INFO(scene << ": " << describe({start.model().bottom.enabled(), start.model().contact.clamp_attraction,
-                                        start.model().integrator == Integrator::verlet})
+        for (std::uint64_t k = 0; k < steps; k += advance)
+          fast.advance(std::min(advance, steps - k));
+        INFO(scene << ": "
+                   << describe({start.model().bottom.enabled(),
+                                start.model().contact.clamp_attraction,
+                                start.model().integrator == Integrator::verlet})
                    << "; " << kernels_name(set) << " kernels, " << threads << " threads, "
                    << schedule_name(s) << " (planned: " << schedule_name(plan.schedule) << ")");
         CHECK(plan.kernels == set);
@@ -82,14 +86,16 @@ void hold_to_reference(const Simulation& start, std::uint64_t steps, std::uint64
       }
     }
   });
-  CHECK(runs >= 16);  // scalar and AVX2 at least: every x86-64 machine, 4 schedules, 2 thread counts
+  CHECK(runs >=
+        16);  // scalar and AVX2 at least: every x86-64 machine, 4 schedules, 2 thread counts
 }
 
 }  // namespace
 
-TEST_CASE("every schedule, kernel set and thread count gives the reference step's bits, with "
-          "every model switch",
-          "[schedules]") {
+TEST_CASE(
+    "every schedule, kernel set and thread count gives the reference step's bits, with "
+    "every model switch",
+    "[schedules]") {
   const test::CompressedCell cell = test::compressed_small_cell({"shear.omega=2"});
   std::vector<DiskRecord> cluster = test::random_disks(150, 7);
   Model cluster_model;

@@ -4,7 +4,6 @@
 #include <spawn.h>
 #include <stdlib.h>
 
-
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>

@@ -17,7 +17,6 @@
 #include "event_log.hpp"
 #include "test_support.hpp"
 
-
 using namespace shearcell;
 namespace fs = std::filesystem;
 

@@ -5,7 +5,8 @@ namespace {
 
 Kernels widest_supported() {
 #if defined(__x86_64__)
-  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq")) return Kernels::avx512;
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq"))
+    return Kernels::avx512;
   if (__builtin_cpu_supports("avx2")) return Kernels::avx2;
 #endif
   return Kernels::scalar;

@@ -19,9 +19,12 @@ enum class Kernels { scalar, avx2, avx512 };
 Kernels widest_kernels();  // the widest this processor runs
 inline const char* kernels_name(Kernels k) {
   switch (k) {
-    case Kernels::avx512: return "avx512";
-    case Kernels::avx2: return "avx2";
-    case Kernels::scalar: break;
+    case Kernels::avx512:
+      return "avx512";
+    case Kernels::avx2:
+      return "avx2";
+    case Kernels::scalar:
+      break;
   }
   return "scalar";
 }
@@ -35,6 +38,8 @@ inline void spin_pause() {
   asm volatile("yield");
 #endif
 }
-inline void prefetch_line(const void* p) { __builtin_prefetch(p, 0, 3); }
+inline void prefetch_line(const void* p) {
+  __builtin_prefetch(p, 0, 3);
+}
 
 }  // namespace shearcell

@@ -53,10 +53,9 @@ void disks_by_id(const DiskState& by_slot, const DiskOrder& order, DiskState& by
   by_id.gear = by_slot.gear;
   const std::uint32_t* id = order.id.data();
   const std::pair<const DiskDoubles*, DiskDoubles*> arrays[] = {
-      {&by_slot.x, &by_id.x},         {&by_slot.y, &by_id.y},   {&by_slot.vx, &by_id.vx},
-      {&by_slot.vy, &by_id.vy},       {&by_slot.angle, &by_id.angle},
-      {&by_slot.spin, &by_id.spin},   {&by_slot.fx, &by_id.fx}, {&by_slot.fy, &by_id.fy},
-      {&by_slot.torque, &by_id.torque}};
+      {&by_slot.x, &by_id.x},   {&by_slot.y, &by_id.y},         {&by_slot.vx, &by_id.vx},
+      {&by_slot.vy, &by_id.vy}, {&by_slot.angle, &by_id.angle}, {&by_slot.spin, &by_id.spin},
+      {&by_slot.fx, &by_id.fx}, {&by_slot.fy, &by_id.fy},       {&by_slot.torque, &by_id.torque}};
   for (const auto& [src, dst] : arrays)
     for (std::size_t k = 0; k < n; ++k) (*dst)[id[k]] = (*src)[k];
 }

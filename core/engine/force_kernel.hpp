@@ -3,8 +3,8 @@
 // fast_forces() (forces.cpp), which the tests hold against the reference loop.
 //
 // Layout: the pair pass reads 40 bytes per disk (HotDisk: position, the velocities the
-// forces see; the radii by class, neighbour_list.hpp) and writes each listed pair's terms into the sum
-// table (sum_table.hpp), where the gather adds each disk's terms in ascending partner id.
+// forces see; the radii by class, neighbour_list.hpp) and writes each listed pair's terms into the
+// sum table (sum_table.hpp), where the gather adds each disk's terms in ascending partner id.
 
 #include <algorithm>
 #include <cstdint>
@@ -33,8 +33,8 @@ using HotLines = std::vector<HotDisk, LineAligned<HotDisk>>;
 // + kSumTorque; for its j at at[2p + 1] the exact negation of the force (-f is -1.0 * f,
 // and a + (-f) is a - f, bit for bit) and its own torque. +0.0 everywhere when the disks
 // do not touch.
-inline void store_terms(double* __restrict table, const std::uint32_t* __restrict at,
-                        std::size_t p, double fx, double fy, double torque_i, double torque_j) {
+inline void store_terms(double* __restrict table, const std::uint32_t* __restrict at, std::size_t p,
+                        double fx, double fy, double torque_i, double torque_j) {
   double* ti = table + at[2 * p];
   double* tj = table + at[2 * p + 1];
   ti[0] = fx;
@@ -123,14 +123,14 @@ void pair_pass_avx512(const ContactLaw& law, const HotDisk* hot, const std::uint
 
 // The explicit instantiations of a vector pass, in its file: the attraction clamp on or
 // off, the counts kept or not.
-#define SHEARCELL_PAIR_PASS_INSTANCE(name, C, K)                                             \
-  template void name<C, K>(const ContactLaw&, const HotDisk*, const std::uint32_t*,         \
-                           const std::uint32_t*, const std::uint32_t*, PairRadii,            \
-                           std::size_t, std::size_t, SumTerms);
-#define SHEARCELL_PAIR_PASS_INSTANCES(name)   \
-  SHEARCELL_PAIR_PASS_INSTANCE(name, true, true)   \
-  SHEARCELL_PAIR_PASS_INSTANCE(name, true, false)  \
-  SHEARCELL_PAIR_PASS_INSTANCE(name, false, true)  \
+#define SHEARCELL_PAIR_PASS_INSTANCE(name, C, K)                                               \
+  template void name<C, K>(const ContactLaw&, const HotDisk*, const std::uint32_t*,            \
+                           const std::uint32_t*, const std::uint32_t*, PairRadii, std::size_t, \
+                           std::size_t, SumTerms);
+#define SHEARCELL_PAIR_PASS_INSTANCES(name)       \
+  SHEARCELL_PAIR_PASS_INSTANCE(name, true, true)  \
+  SHEARCELL_PAIR_PASS_INSTANCE(name, true, false) \
+  SHEARCELL_PAIR_PASS_INSTANCE(name, false, true) \
   SHEARCELL_PAIR_PASS_INSTANCE(name, false, false)
 
 // The fastest pass this processor runs, over the list's pairs [begin, end).
@@ -144,10 +144,12 @@ inline void pair_pass_kernel(Kernels kernels, const ContactLaw& law, const HotDi
 #if SHEARCELL_X86_KERNELS
   switch (kernels) {
     case Kernels::avx512:
-      return pair_pass_avx512<kClampAttraction, kCount>(law, hot, pi, pj, at, radii, begin, end, out);
+      return pair_pass_avx512<kClampAttraction, kCount>(law, hot, pi, pj, at, radii, begin, end,
+                                                        out);
     case Kernels::avx2:
       return pair_pass_avx<kClampAttraction, kCount>(law, hot, pi, pj, at, radii, begin, end, out);
-    case Kernels::scalar: break;
+    case Kernels::scalar:
+      break;
   }
 #else
   (void)kernels;  // the scalar set alone off x86-64
@@ -193,8 +195,7 @@ inline void sum_groups(double* __restrict table, const SumRows& rows, std::size_
         st[l] += row[l * kSumTerm + kSumTorque];
       }
     }
-    if (rows.clear)
-      std::fill(table + rows.first[g] * kSumRow, table + rows.end[g] * kSumRow, 0.0);
+    if (rows.clear) std::fill(table + rows.first[g] * kSumRow, table + rows.end[g] * kSumRow, 0.0);
     for (std::size_t l = 0; l < kSumLanes; ++l) {
       fx[(g - g0) * kSumLanes + l] = sx[l];
       fy[(g - g0) * kSumLanes + l] = sy[l];

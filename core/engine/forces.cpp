@@ -48,8 +48,7 @@ void fast_forces(const Model& model, const DiskProperties& props, const Neighbou
                  DiskState& s, Kernels kernels) {
   const std::size_t n = props.size();
   HotLines hot(n);
-  for (std::size_t d = 0; d < n; ++d)
-    hot[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d]};
+  for (std::size_t d = 0; d < n; ++d) hot[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d]};
   SumTable sums;
   sums.reset(list.sum_table_size(), list.pair_count(), 0);  // gathered disk by disk: not counted
   pair_pass_all(kernels, model.contact, hot.data(), list, sums.terms());

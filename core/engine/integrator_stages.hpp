@@ -34,17 +34,16 @@ struct DiskArrays {
 // Returns the largest |v(t+dt/2)|^2 of the range (no disk moved farther than dt times its
 // root this step; a NaN speed is passed over, as the skin test passes over a NaN position).
 template <bool kPredict>
-inline double kick_drift(const DiskArrays& s, HotDisk* __restrict hot, double dt,
-                         std::size_t begin, std::size_t end) {
+inline double kick_drift(const DiskArrays& s, HotDisk* __restrict hot, double dt, std::size_t begin,
+                         std::size_t end) {
   using namespace lanes::scalar;
   const double half = 0.5 * dt;
   double fastest2 = 0.0;
   for (std::size_t d = begin; d < end; ++d) {
-    const Drift<double> m =
-        drift<kPredict>(dt, s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d], s.angle[d],
-                        half_kick(half, s.fx[d], s.inv_mass[d]),
-                        half_kick(half, s.fy[d], s.inv_mass[d]),
-                        half_kick(half, s.torque[d], s.inv_inertia[d]));
+    const Drift<double> m = drift<kPredict>(dt, s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d],
+                                            s.angle[d], half_kick(half, s.fx[d], s.inv_mass[d]),
+                                            half_kick(half, s.fy[d], s.inv_mass[d]),
+                                            half_kick(half, s.torque[d], s.inv_inertia[d]));
     s.vx[d] = m.vx;
     s.vy[d] = m.vy;
     s.spin[d] = m.spin;
@@ -72,9 +71,12 @@ inline double kick_drift_best(Kernels kernels, const DiskArrays& s, HotDisk* hot
                               std::size_t begin, std::size_t end) {
 #if SHEARCELL_X86_KERNELS
   switch (kernels) {
-    case Kernels::avx512: return kick_drift_avx512<kPredict>(s, hot, dt, begin, end);
-    case Kernels::avx2: return kick_drift_avx<kPredict>(s, hot, dt, begin, end);
-    case Kernels::scalar: break;
+    case Kernels::avx512:
+      return kick_drift_avx512<kPredict>(s, hot, dt, begin, end);
+    case Kernels::avx2:
+      return kick_drift_avx<kPredict>(s, hot, dt, begin, end);
+    case Kernels::scalar:
+      break;
   }
 #else
   (void)kernels;  // the scalar set alone off x86-64
@@ -115,10 +117,9 @@ inline void finish_kick(const DiskArrays& s, const HotDisk* __restrict hot,
 // gather_kick four disks (a group of the table) at a time with AVX (kick_avx.cpp), each
 // lane the scalar stages' operations in the same order, so the same bits.
 template <bool kBottomFriction>
-void gather_kick_avx(const DiskArrays& s, const HotDisk* hot, double* table,
-                     const SumRows& rows, const DiskKind* kind, const double* mass,
-                     const BottomFriction& bottom, double dt, std::size_t begin,
-                     std::size_t end);
+void gather_kick_avx(const DiskArrays& s, const HotDisk* hot, double* table, const SumRows& rows,
+                     const DiskKind* kind, const double* mass, const BottomFriction& bottom,
+                     double dt, std::size_t begin, std::size_t end);
 
 // Contact forces per disk in partner-id order from the sum table, then bottom friction,
 // then the second half kick, in blocks of disks: first each block's sums, then finish_kick
@@ -181,7 +182,7 @@ double finish_avx(const DiskArrays& s, HotDisk* hot, const FinishInputs& in, std
 
 // The explicit instantiations of a vector one pass, in its file: kPredict and
 // kBottomFriction on or off.
-#define SHEARCELL_FINISH_INSTANCE(name, P, B)                                         \
+#define SHEARCELL_FINISH_INSTANCE(name, P, B)                                               \
   template double name<P, B>(const DiskArrays&, HotDisk*, const FinishInputs&, std::size_t, \
                              std::size_t);
 #define SHEARCELL_FINISH_INSTANCES(name)       \
@@ -192,18 +193,20 @@ double finish_avx(const DiskArrays& s, HotDisk* hot, const FinishInputs& in, std
 
 // The same eight disks (two groups) at a time with AVX-512 (kick_avx512.cpp).
 template <bool kPredict, bool kBottomFriction>
-double finish_avx512(const DiskArrays& s, HotDisk* hot, const FinishInputs& in,
-                     std::size_t begin, std::size_t end);
+double finish_avx512(const DiskArrays& s, HotDisk* hot, const FinishInputs& in, std::size_t begin,
+                     std::size_t end);
 
 template <bool kPredict, bool kBottomFriction>
 inline double finish(Kernels kernels, const DiskArrays& s, HotDisk* hot, const FinishInputs& in,
                      std::size_t begin, std::size_t end) {
 #if SHEARCELL_X86_KERNELS
-  if (kernels >= Kernels::avx512) return finish_avx512<kPredict, kBottomFriction>(s, hot, in, begin, end);
-  if (kernels >= Kernels::avx2) return finish_avx<kPredict, kBottomFriction>(s, hot, in, begin, end);
+  if (kernels >= Kernels::avx512)
+    return finish_avx512<kPredict, kBottomFriction>(s, hot, in, begin, end);
+  if (kernels >= Kernels::avx2)
+    return finish_avx<kPredict, kBottomFriction>(s, hot, in, begin, end);
 #endif
-  gather_kick<kBottomFriction>(kernels, s, hot, in.table, in.rows, in.kind, in.mass, in.bottom, in.dt, begin,
-                               end);
+  gather_kick<kBottomFriction>(kernels, s, hot, in.table, in.rows, in.kind, in.mass, in.bottom,
+                               in.dt, begin, end);
   return kick_drift<kPredict>(s, hot, in.dt, begin, end);
 }
 

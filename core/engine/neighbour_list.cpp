@@ -38,8 +38,9 @@ void NeighbourList::begin_build(const DiskProperties& props, const DiskState& di
   std::vector<std::array<double, 1>> distinct;
   radius_table_.clear();
   radius_.clear();
-  if (classes_by_bits<1>(radius.size(), PairRadii::kClasses, [&](std::size_t d) { return std::array<double, 1>{radius[d]}; },
-                         distinct, radius_class_))
+  if (classes_by_bits<1>(
+          radius.size(), PairRadii::kClasses,
+          [&](std::size_t d) { return std::array<double, 1>{radius[d]}; }, distinct, radius_class_))
     for (const auto& r : distinct) radius_table_.push_back(r[0]);
   else
     radius_ = radius;
@@ -67,7 +68,8 @@ void NeighbourList::sort_into_cells(const DiskProperties& props, const DiskState
   // Cells at least the largest reach; never more than about 4 per disk, so that a disk
   // flung far away (an unstable run) cannot make the grid huge.
   const double extent = std::max(xmax - xmin, ymax - ymin);
-  const double cell = std::max(2.0 * max_radius + skin_m_, extent / std::sqrt(4.0 * static_cast<double>(n) + 64.0));
+  const double cell =
+      std::max(2.0 * max_radius + skin_m_, extent / std::sqrt(4.0 * static_cast<double>(n) + 64.0));
   const auto cells_along = [cell](double length) {
     return static_cast<std::size_t>(std::floor(length / cell)) + 1;
   };
@@ -82,7 +84,8 @@ void NeighbourList::sort_into_cells(const DiskProperties& props, const DiskState
   cell_start_.assign(nx_ * ny_ + 1, 0);
   cell_of_.resize(n);
   for (std::size_t d = 0; d < n; ++d) {
-    const std::size_t c = cell_coord(disks.y[d], ymin, ny_) * nx_ + cell_coord(disks.x[d], xmin, nx_);
+    const std::size_t c =
+        cell_coord(disks.y[d], ymin, ny_) * nx_ + cell_coord(disks.x[d], xmin, nx_);
     cell_of_[d] = static_cast<std::uint32_t>(c);
     ++cell_start_[c + 1];
   }
@@ -218,7 +221,8 @@ void NeighbourList::order_blocks() {
           pair_i_[at] = si[p];
           pair_j_[at] = sj[p];
           if (!radius_table_.empty())
-            pair_class_[at] = static_cast<std::uint8_t>(radius_class_[si[p]] | radius_class_[sj[p]] << 4);
+            pair_class_[at] =
+                static_cast<std::uint8_t>(radius_class_[si[p]] | radius_class_[sj[p]] << 4);
           ++at;
         }
   }

@@ -52,7 +52,8 @@ class NeighbourList {
   // `parts`: the parts are joined in slot order. `id` must outlive finish_build().
   void begin_build(const DiskProperties& props, const DiskState& disks, std::size_t parts,
                    const std::uint32_t* id = nullptr);
-  void scan(const DiskProperties& props, const DiskState& disks, std::size_t part, std::size_t parts);
+  void scan(const DiskProperties& props, const DiskState& disks, std::size_t part,
+            std::size_t parts);
   void finish_build();
   // The slots below `prefix` in cell order (rows of cells, ascending slot within a cell):
   // an order in which neighbours sit close in memory.
@@ -92,8 +93,8 @@ class NeighbourList {
 
   // Pairs of slots (i, j), id(i) < id(j): by their first free slot (the lower of their
   // free disks' slots; the scan's order within one) in blocks of kPairBlock, within a block
-  // those that touched at the build (or, since, at the last sort_blocks) first. Nothing may depend on this order (the sum table fixes every sum's order); what
-  // must not, picks by ids.
+  // those that touched at the build (or, since, at the last sort_blocks) first. Nothing may depend
+  // on this order (the sum table fixes every sum's order); what must not, picks by ids.
   static constexpr std::size_t kPairBlock = 64;
   const std::vector<std::uint32_t>& pair_i() const { return pair_i_; }
   const std::vector<std::uint32_t>& pair_j() const { return pair_j_; }

@@ -30,7 +30,8 @@ Simulation::Simulation(Model model, DiskProperties props, WallGeometry walls, St
       list_(model.skin_m) {
   classes_.assign(slot_props_);
   const std::size_t n = props_.size();
-  if (state_.disks.size() != n) throw std::invalid_argument("state and disk properties differ in size");
+  if (state_.disks.size() != n)
+    throw std::invalid_argument("state and disk properties differ in size");
   for (std::size_t d = 0; d < n; ++d)
     if (is_mobile(props_.kind[d])) mobile_.push_back(static_cast<std::uint32_t>(d));
   mobile_slots_ = mobile_;
@@ -48,8 +49,7 @@ Simulation::Simulation(Model model, DiskProperties props, WallGeometry walls, St
   if (model_.integrator == Integrator::gear5 && state_.disks.gear.empty()) start_gear();
   const DiskState& s = state_.disks;
   hot_.resize(n);
-  for (std::size_t d = 0; d < n; ++d)
-    hot_[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d]};
+  for (std::size_t d = 0; d < n; ++d) hot_[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d]};
   // The slots in space from the start, as after a rebuild: a state restored from a
   // checkpoint (by id) would otherwise be stepped with its neighbours scattered in memory
   // until its first rebuild (at 300k, a hundred steps or more). gear5 keeps id order.
@@ -105,8 +105,8 @@ void Simulation::renumber_in_space() {
 
 void Simulation::restore_id_order() {
   if (order_.is_identity()) return;
-  renumber_slots(std::vector<std::uint32_t>(order_.slot.begin(),
-                                            order_.slot.begin() + static_cast<std::ptrdiff_t>(renumbered_)));
+  renumber_slots(std::vector<std::uint32_t>(
+      order_.slot.begin(), order_.slot.begin() + static_cast<std::ptrdiff_t>(renumbered_)));
   list_.build(slot_props_, state_.disks, order_.id.data());
   reset_sums();
   note_partners();
@@ -115,14 +115,16 @@ void Simulation::restore_id_order() {
 // A table for the list just built: +0.0 in the rows' unused lanes, which no pair writes.
 void Simulation::reset_sums() {
   sweep_.forget();
-  sums_.reset(list_.sum_table_size(), list_.pair_count(), plan(1).sparse_table ? list_.sum_groups() : 0);
+  sums_.reset(list_.sum_table_size(), list_.pair_count(),
+              plan(1).sparse_table ? list_.sum_groups() : 0);
 }
 
 std::size_t Simulation::slot_cut(std::size_t t, std::size_t threads) const {
   const std::size_t m = mobile_slots_.size();
   if (m == 0 || t == 0) return 0;
   if (t == threads) return mobile_slots_[m - 1] + 1;
-  const auto k = static_cast<std::size_t>(static_cast<double>(m) * shares_.cut(ThreadShares::disks, t));
+  const auto k =
+      static_cast<std::size_t>(static_cast<double>(m) * shares_.cut(ThreadShares::disks, t));
   return mobile_slots_[std::min(k, m - 1)] / kRangeAlign * kRangeAlign;
 }
 
@@ -235,9 +237,17 @@ bool Simulation::ring_in_hot(const WallState& w) const {
 
 stages::DiskArrays Simulation::disk_arrays() {
   DiskState& s = state_.disks;
-  return {s.x.data(),  s.y.data(),      s.vx.data(),     s.vy.data(),
-          s.angle.data(), s.spin.data(), s.fx.data(),     s.fy.data(),
-          s.torque.data(), slot_props_.inv_mass.data(), slot_props_.inv_inertia.data()};
+  return {s.x.data(),
+          s.y.data(),
+          s.vx.data(),
+          s.vy.data(),
+          s.angle.data(),
+          s.spin.data(),
+          s.fx.data(),
+          s.fy.data(),
+          s.torque.data(),
+          slot_props_.inv_mass.data(),
+          slot_props_.inv_inertia.data()};
 }
 
 void Simulation::finish_step() {

@@ -14,16 +14,16 @@
 
 #include "disk_order.hpp"
 #include "force_kernel.hpp"
+#include "forces.hpp"
 #include "integrator_stages.hpp"
 #include "mass_classes.hpp"
-#include "forces.hpp"
 #include "model.hpp"
 #include "neighbour_list.hpp"
 #include "spin_barrier.hpp"
-#include "step_plan.hpp"
-#include "sweep_plan.hpp"
 #include "state.hpp"
 #include "step_bound.hpp"
+#include "step_plan.hpp"
+#include "sweep_plan.hpp"
 #include "thread_shares.hpp"
 #include "walls.hpp"
 
@@ -162,20 +162,21 @@ class Simulation {
   void sweep_steps(bool last, const stages::DiskArrays& arrays, const stages::FinishInputs& in,
                    SweptSteps& out);
   template <bool kClampAttraction, bool kBottomFriction, bool kPredict>
-  std::uint64_t several_steps(Worker& w, std::uint64_t step, std::uint64_t left, SweptSteps& several);
+  std::uint64_t several_steps(Worker& w, std::uint64_t step, std::uint64_t left,
+                              SweptSteps& several);
   template <bool kBottomFriction, bool kPredict>
   double finish_runs(const SweepPlan::Run* from, const SweepPlan::Run* to, bool last,
                      const stages::DiskArrays& arrays, const stages::FinishInputs& in);
 
   Model model_;
   EngineTuning tuning_;
-  StepPlan plan_;  // the running advance's (chosen at its start and at each rebuild)
-  DiskProperties props_;      // by id
-  WallGeometry walls_;        // wall disks: their slots are their ids
-  State state_;               // disks by slot
+  StepPlan plan_;         // the running advance's (chosen at its start and at each rebuild)
+  DiskProperties props_;  // by id
+  WallGeometry walls_;    // wall disks: their slots are their ids
+  State state_;           // disks by slot
   DiskOrder order_;
-  DiskProperties slot_props_;  // props_ by slot
-  MassClasses classes_;        // of slot_props_
+  DiskProperties slot_props_;   // props_ by slot
+  MassClasses classes_;         // of slot_props_
   std::size_t renumbered_ = 0;  // slots [0, renumbered_) may be renumbered: below every wall disk
   bool renumber_ = true;
   std::uint64_t next_renumber_ = 0;  // renumber at the rebuild that brings this count
@@ -184,7 +185,8 @@ class Simulation {
   std::vector<std::uint32_t> mobile_;        // ids of the free disks, ascending
   std::vector<std::uint32_t> mobile_slots_;  // their slots, ascending
   NeighbourList list_;
-  void (Simulation::*run_fn_)(std::uint64_t) = nullptr;  // the fast steps for this model's terms, chosen once
+  void (Simulation::*run_fn_)(std::uint64_t) =
+      nullptr;  // the fast steps for this model's terms, chosen once
   HotLines hot_;
   SumTable sums_;  // of the list (sum_table.hpp), or laid out by sweep_
   SweepPlan sweep_;

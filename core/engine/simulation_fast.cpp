@@ -39,7 +39,8 @@ constexpr std::uint64_t kRebalanceEvery = 128;
 constexpr std::uint64_t kSortPairsEvery = 64;
 
 double now_us() {
-  return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now().time_since_epoch())
+  return std::chrono::duration<double, std::micro>(
+             std::chrono::steady_clock::now().time_since_epoch())
       .count();
 }
 
@@ -55,7 +56,7 @@ struct Simulation::Worker {
   bool moved = false;          // a wall disk moved half the skin since the build
   double fastest2 = 0.0;       // its disks' largest |v(t+dt/2)|^2 in the last drift
   double travel = std::numeric_limits<double>::infinity();  // not known yet: measure
-  double busy_from = 0.0;      // when its timed work began (µs)
+  double busy_from = 0.0;                                   // when its timed work began (µs)
 };
 
 void Simulation::select_step(bool bottom) {
@@ -100,7 +101,8 @@ void Simulation::take_range(Worker& w) const {
 std::size_t Simulation::pair_cut(std::size_t t, std::size_t threads) const {
   const std::size_t np = list_.pair_count();
   if (t == threads) return np;
-  return std::min(np, static_cast<std::size_t>(static_cast<double>(np) * shares_.cut(ThreadShares::pairs, t)));
+  return std::min(
+      np, static_cast<std::size_t>(static_cast<double>(np) * shares_.cut(ThreadShares::pairs, t)));
 }
 
 // Meet: what the thread's drift measured, published for every thread, then the barrier.
@@ -116,7 +118,7 @@ void Simulation::rebalance(Worker& w) {
   {
     shares_.rebalance();
     if (sweep_.active()) plan_sweep(w.threads);  // its groups by the new shares
-  }  // implicit barrier
+  }                                              // implicit barrier
   take_range(w);
 }
 
@@ -178,8 +180,14 @@ void Simulation::rebuild(Worker& w) {
 
 // The schedule's inputs of the one pass, from the table as it is laid out now.
 stages::FinishInputs Simulation::finish_inputs(const SumRows& rows) {
-  return {sums_.values(), rows, sums_.counts(), slot_props_.kind.data(), slot_props_.mass_kg.data(),
-          plan_.by_class ? &classes_ : nullptr, model_.bottom, model_.dt_s};
+  return {sums_.values(),
+          rows,
+          sums_.counts(),
+          slot_props_.kind.data(),
+          slot_props_.mass_kg.data(),
+          plan_.by_class ? &classes_ : nullptr,
+          model_.bottom,
+          model_.dt_s};
 }
 
 // The one pass of runs [from, to) (when `last`, their gather and kick alone); the largest
@@ -190,22 +198,26 @@ double Simulation::finish_runs(const SweepPlan::Run* from, const SweepPlan::Run*
   double fastest2 = 0.0;
   for (const SweepPlan::Run* r = from; r != to; ++r) {
     if (last)
-      stages::gather_kick<kBottomFriction>(plan_.kernels, arrays, hot_.data(), in.table, in.rows, in.kind, in.mass,
-                                           in.bottom, in.dt, r->begin, r->end);
+      stages::gather_kick<kBottomFriction>(plan_.kernels, arrays, hot_.data(), in.table, in.rows,
+                                           in.kind, in.mass, in.bottom, in.dt, r->begin, r->end);
     else
-      fastest2 = std::max(fastest2, stages::finish<kPredict, kBottomFriction>(plan_.kernels, arrays, hot_.data(), in,
-                                                                              r->begin, r->end));
+      fastest2 = std::max(fastest2, stages::finish<kPredict, kBottomFriction>(
+                                        plan_.kernels, arrays, hot_.data(), in, r->begin, r->end));
   }
   return fastest2;
 }
-template double Simulation::finish_runs<false, false>(const SweepPlan::Run*, const SweepPlan::Run*, bool,
-                                                      const stages::DiskArrays&, const stages::FinishInputs&);
-template double Simulation::finish_runs<false, true>(const SweepPlan::Run*, const SweepPlan::Run*, bool,
-                                                     const stages::DiskArrays&, const stages::FinishInputs&);
-template double Simulation::finish_runs<true, false>(const SweepPlan::Run*, const SweepPlan::Run*, bool,
-                                                     const stages::DiskArrays&, const stages::FinishInputs&);
-template double Simulation::finish_runs<true, true>(const SweepPlan::Run*, const SweepPlan::Run*, bool,
-                                                    const stages::DiskArrays&, const stages::FinishInputs&);
+template double Simulation::finish_runs<false, false>(const SweepPlan::Run*, const SweepPlan::Run*,
+                                                      bool, const stages::DiskArrays&,
+                                                      const stages::FinishInputs&);
+template double Simulation::finish_runs<false, true>(const SweepPlan::Run*, const SweepPlan::Run*,
+                                                     bool, const stages::DiskArrays&,
+                                                     const stages::FinishInputs&);
+template double Simulation::finish_runs<true, false>(const SweepPlan::Run*, const SweepPlan::Run*,
+                                                     bool, const stages::DiskArrays&,
+                                                     const stages::FinishInputs&);
+template double Simulation::finish_runs<true, true>(const SweepPlan::Run*, const SweepPlan::Run*,
+                                                    bool, const stages::DiskArrays&,
+                                                    const stages::FinishInputs&);
 
 // Thread tid's sweep (sweep_plan.hpp): its pairs a chunk at a time, each chunk followed by
 // the one pass of the groups whose last pair was in it; deepest (or null): raised to the
@@ -220,9 +232,11 @@ double Simulation::sweep_pairs(std::size_t tid, bool last, const stages::DiskArr
   for (std::size_t c = sweep_.first_chunk(tid); c < sweep_.last_chunk(tid); ++c) {
     const std::size_t p0 = std::max(begin, c * sweep_.chunk());
     const std::size_t p1 = std::min(end, (c + 1) * sweep_.chunk());
-    pair_pass_best<kClampAttraction>(plan_.kernels, model_.contact, hot_.data(), list_, p0, p1, terms);
-    fastest2 = std::max(fastest2, finish_runs<kBottomFriction, kPredict>(
-                                      sweep_.runs(tid, c), sweep_.runs_end(tid, c), last, arrays, in));
+    pair_pass_best<kClampAttraction>(plan_.kernels, model_.contact, hot_.data(), list_, p0, p1,
+                                     terms);
+    fastest2 =
+        std::max(fastest2, finish_runs<kBottomFriction, kPredict>(
+                               sweep_.runs(tid, c), sweep_.runs_end(tid, c), last, arrays, in));
   }
   return fastest2;
 }
@@ -257,8 +271,8 @@ void Simulation::unswept_step(Worker& w, std::uint64_t step, bool last, double a
   if (last) return;
   w.moved = w.walls && move_wall_disks(step + 2);
   if (plan_.one_pass())
-    w.fastest2 = stages::finish<kPredict, kBottomFriction>(k, arrays, hot_.data(), finish_inputs(rows),
-                                                          w.d0, w.d1);
+    w.fastest2 = stages::finish<kPredict, kBottomFriction>(k, arrays, hot_.data(),
+                                                           finish_inputs(rows), w.d0, w.d1);
   else
     w.fastest2 = stages::kick_drift_best<kPredict>(k, arrays, hot_.data(), model_.dt_s, w.d0, w.d1);
 }
@@ -279,15 +293,17 @@ std::uint64_t Simulation::swept_step(Worker& w, std::uint64_t step, std::uint64_
   several.count = 1;
   if (plan_.bounded && !last && sweep_.pairs_steps()) {
     const auto most = static_cast<int>(std::min<std::uint64_t>(kSweepSteps, left));
-    while (several.count < most && (step + static_cast<std::uint64_t>(several.count)) % kRebalanceEvery != 0 &&
+    while (several.count < most &&
+           (step + static_cast<std::uint64_t>(several.count)) % kRebalanceEvery != 0 &&
            w.travel + bound_.drifts(several.count) <= kMeasureAt * half_skin())
       ++several.count;
     if (several.count > 1) several.count = 1 + stage_walls(step + 2, several.count - 1);
   }
-  if (several.count > 1) return several_steps<kClampAttraction, kBottomFriction, kPredict>(w, step, left, several);
+  if (several.count > 1)
+    return several_steps<kClampAttraction, kBottomFriction, kPredict>(w, step, left, several);
   double deepest = 0.0;
-  w.fastest2 = sweep_pairs<kClampAttraction, kBottomFriction, kPredict>(w.tid, last, arrays, in,
-                                                                        plan_.bounded ? &deepest : nullptr);
+  w.fastest2 = sweep_pairs<kClampAttraction, kBottomFriction, kPredict>(
+      w.tid, last, arrays, in, plan_.bounded ? &deepest : nullptr);
   if (plan_.bounded) bound_.end_step(deepest);
   if (step % kSortPairsEvery == 0)
     list_.sort_blocks(sums_.terms(w.tid).live, sweep_.pair_begin(w.tid), sweep_.pair_end(w.tid));
@@ -296,8 +312,9 @@ std::uint64_t Simulation::swept_step(Worker& w, std::uint64_t step, std::uint64_
   w.busy_from = now_us();
   // The groups another thread's pairs touch, after the threads meet; the walls then.
   const std::vector<SweepPlan::Run>& after = sweep_.runs_after(w.tid);
-  w.fastest2 = std::max(w.fastest2, finish_runs<kBottomFriction, kPredict>(after.data(), after.data() + after.size(),
-                                                                           last, arrays, in));
+  w.fastest2 =
+      std::max(w.fastest2, finish_runs<kBottomFriction, kPredict>(
+                               after.data(), after.data() + after.size(), last, arrays, in));
   if (!last) w.moved = w.walls && move_wall_disks(step + 2);
   return 1;
 }
@@ -309,8 +326,8 @@ std::uint64_t Simulation::several_steps(Worker& w, std::uint64_t step, std::uint
                                         SweptSteps& several) {
   const int m = several.count;
   const bool last = static_cast<std::uint64_t>(m) == left;
-  sweep_steps<kClampAttraction, kBottomFriction, kPredict>(last, disk_arrays(), finish_inputs(sweep_.rows()),
-                                                           several);
+  sweep_steps<kClampAttraction, kBottomFriction, kPredict>(last, disk_arrays(),
+                                                           finish_inputs(sweep_.rows()), several);
   bool sort = false;
   for (int j = 0; j < m; ++j) {
     bound_.end_step(several.deepest[j]);
@@ -319,7 +336,8 @@ std::uint64_t Simulation::several_steps(Worker& w, std::uint64_t step, std::uint
     bound_.begin_step(std::sqrt(several.fastest[j]));
     w.travel += model_.dt_s * std::sqrt(several.fastest[j]);
   }
-  if (sort) list_.sort_blocks(sums_.terms(w.tid).live, sweep_.pair_begin(w.tid), sweep_.pair_end(w.tid));
+  if (sort)
+    list_.sort_blocks(sums_.terms(w.tid).live, sweep_.pair_begin(w.tid), sweep_.pair_end(w.tid));
   paired_ += static_cast<std::uint64_t>(m);
   w.fastest2 = several.fastest[m - 1];
   const auto taken = static_cast<std::uint64_t>(m);
@@ -346,8 +364,8 @@ void Simulation::run_fast(std::uint64_t steps) {
     take_range(w);
     w.busy_from = now_us();
     w.moved = w.walls && move_wall_disks(first + 1);
-    w.fastest2 = stages::kick_drift_best<kPredict>(plan_.kernels, disk_arrays(), hot_.data(), model_.dt_s,
-                                                   w.d0, w.d1);
+    w.fastest2 = stages::kick_drift_best<kPredict>(plan_.kernels, disk_arrays(), hot_.data(),
+                                                   model_.dt_s, w.d0, w.d1);
     for (std::uint64_t k = 0; k < steps;) {
       const std::uint64_t step = first + k;
       meet_after_drift(w);
@@ -355,9 +373,11 @@ void Simulation::run_fast(std::uint64_t steps) {
       double all_fastest2;
       if (list_stale(w, all_fastest2)) rebuild(w);
       if (plan_.swept()) {
-        k += swept_step<kClampAttraction, kBottomFriction, kPredict>(w, step, steps - k, all_fastest2);
+        k += swept_step<kClampAttraction, kBottomFriction, kPredict>(w, step, steps - k,
+                                                                     all_fastest2);
       } else {
-        unswept_step<kClampAttraction, kBottomFriction, kPredict>(w, step, k + 1 == steps, all_fastest2);
+        unswept_step<kClampAttraction, kBottomFriction, kPredict>(w, step, k + 1 == steps,
+                                                                  all_fastest2);
         ++k;
       }
     }

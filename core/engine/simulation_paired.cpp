@@ -32,7 +32,8 @@ void Simulation::start_bound() {
     push = std::max(push, std::sqrt(s.fx[d] * s.fx[d] + s.fy[d] * s.fy[d]) * w);
   }
   for (const auto* ids : {&walls_.wheel_ids, &walls_.ring_ids})
-    for (const std::uint32_t d : *ids) wall2 = std::max(wall2, s.vx[d] * s.vx[d] + s.vy[d] * s.vy[d]);
+    for (const std::uint32_t d : *ids)
+      wall2 = std::max(wall2, s.vx[d] * s.vx[d] + s.vy[d] * s.vy[d]);
   l.inv_mass = inv_mass;
   l.wall_speed = std::sqrt(wall2) * (1.0 + 1e-9);
   note_partners();
@@ -46,7 +47,8 @@ void Simulation::note_partners() {
   const std::size_t free_groups =
       mobile_slots_.empty() ? 0 : (mobile_slots_.back() + kSumLanes) / kSumLanes;
   std::uint32_t most = 0;
-  for (std::size_t g = 0; g < free_groups && g + 1 < rows.size(); ++g) most = std::max(most, rows[g + 1] - rows[g]);
+  for (std::size_t g = 0; g < free_groups && g + 1 < rows.size(); ++g)
+    most = std::max(most, rows[g + 1] - rows[g]);
   bound_.limits().partners = most;
 }
 
@@ -73,15 +75,16 @@ int Simulation::stage_walls(std::uint64_t next_step, int extra) {
     for (const std::uint32_t d : walls_.wheel_ids)
       if (list_.moved_far(d, s.x[d], s.y[d])) return stop(j);
     HotDisk* line = staged_.data() + static_cast<std::size_t>(j) * (n - from);
-    for (std::size_t d = from; d < n; ++d) line[d - from] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d]};
+    for (std::size_t d = from; d < n; ++d)
+      line[d - from] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d]};
     state_.walls = w;
   }
   return extra;
 }
 
 template <bool kClampAttraction, bool kBottomFriction, bool kPredict>
-void Simulation::sweep_steps(bool last, const stages::DiskArrays& arrays, const stages::FinishInputs& in0,
-                             SweptSteps& out) {
+void Simulation::sweep_steps(bool last, const stages::DiskArrays& arrays,
+                             const stages::FinishInputs& in0, SweptSteps& out) {
   const int m = out.count;
   const std::size_t begin = sweep_.pair_begin(0), end = sweep_.pair_end(0);
   const std::size_t c0 = sweep_.first_chunk(0), c1 = sweep_.last_chunk(0), chunk = sweep_.chunk();
@@ -92,16 +95,19 @@ void Simulation::sweep_steps(bool last, const stages::DiskArrays& arrays, const 
     terms[j] = j == 0 ? sums_.terms(0) : tables_[static_cast<std::size_t>(j - 1)].terms(0);
     terms[j].live = sums_.terms(0).live;  // each pair computed by one step after the other
     terms[j].deepest = &out.deepest[j];
-    in[static_cast<std::size_t>(j)].table = j == 0 ? sums_.values() : tables_[static_cast<std::size_t>(j - 1)].values();
+    in[static_cast<std::size_t>(j)].table =
+        j == 0 ? sums_.values() : tables_[static_cast<std::size_t>(j - 1)].values();
   }
   // Step j's chunk c: its pairs, the one pass of its groups done, the wall disks it read
   // last to the next step's places.
   const auto run = [&](int j, std::size_t c) {
-    pair_pass_best<kClampAttraction>(plan_.kernels, model_.contact, hot_.data(), list_, std::max(begin, c * chunk),
-                                     std::min(end, (c + 1) * chunk), terms[j]);
-    out.fastest[j] = std::max(out.fastest[j], finish_runs<kBottomFriction, kPredict>(
-                                                  sweep_.runs(0, c), sweep_.runs_end(0, c), last && j + 1 == m,
-                                                  arrays, in[static_cast<std::size_t>(j)]));
+    pair_pass_best<kClampAttraction>(plan_.kernels, model_.contact, hot_.data(), list_,
+                                     std::max(begin, c * chunk), std::min(end, (c + 1) * chunk),
+                                     terms[j]);
+    out.fastest[j] =
+        std::max(out.fastest[j], finish_runs<kBottomFriction, kPredict>(
+                                     sweep_.runs(0, c), sweep_.runs_end(0, c), last && j + 1 == m,
+                                     arrays, in[static_cast<std::size_t>(j)]));
     if (j + 1 < m) {
       const HotDisk* next = staged_.data() + static_cast<std::size_t>(j) * walls;
       for (const std::uint32_t* w = sweep_.walls_after(c); w != sweep_.walls_after_end(c); ++w)
@@ -119,12 +125,13 @@ void Simulation::sweep_steps(bool last, const stages::DiskArrays& arrays, const 
   // The groups without pairs: each step's one pass in turn.
   const std::vector<SweepPlan::Run>& after = sweep_.runs_after(0);
   for (int j = 0; j < m; ++j)
-    out.fastest[j] = std::max(out.fastest[j], finish_runs<kBottomFriction, kPredict>(
-                                                  after.data(), after.data() + after.size(), last && j + 1 == m,
-                                                  arrays, in[static_cast<std::size_t>(j)]));
+    out.fastest[j] =
+        std::max(out.fastest[j], finish_runs<kBottomFriction, kPredict>(
+                                     after.data(), after.data() + after.size(), last && j + 1 == m,
+                                     arrays, in[static_cast<std::size_t>(j)]));
 }
 
-#define SHEARCELL_SWEEP_STEPS(C, B, P)                                                        \
+#define SHEARCELL_SWEEP_STEPS(C, B, P)                                            \
   template void Simulation::sweep_steps<C, B, P>(bool, const stages::DiskArrays&, \
                                                  const stages::FinishInputs&, SweptSteps&);
 SHEARCELL_SWEEP_STEPS(false, false, false)

@@ -39,7 +39,8 @@ class SpinBarrier {
     reached_ = std::make_unique<Counter[]>(threads);
     // More threads than processors: a thread waits for one that is not running, so it
     // gives its processor up at once.
-    spins_before_yield_ = threads > static_cast<std::size_t>(omp_get_num_procs()) ? 0 : kSpinsBeforeYield;
+    spins_before_yield_ =
+        threads > static_cast<std::size_t>(omp_get_num_procs()) ? 0 : kSpinsBeforeYield;
   }
 
   // Thread `tid`'s arrival; returns when every thread has arrived as often.

@@ -39,17 +39,18 @@ Simulation::StageTimes Simulation::time_stages(int reps) const {
   StageTimes t;
   const Kernels k = sim.plan(1).kernels;
   // The pair pass leaves the table as it found it: the same positions give the same terms.
-  t.pair_pass_us = fastest_us(reps, [&] { pair_pass_all(k, model_.contact, hot, list, sim.sums_.terms()); });
+  t.pair_pass_us =
+      fastest_us(reps, [&] { pair_pass_all(k, model_.contact, hot, list, sim.sums_.terms()); });
   // The next two change velocities and positions by a step's worth each time: the same work.
   t.gather_kick_us = fastest_us(reps, [&] {
     if (model_.bottom.enabled())
-      stages::gather_kick<true>(k, arrays, hot, sim.sums_.values(), SumRows::packed(list.sum_rows().data()),
-                                sim.slot_props_.kind.data(), sim.slot_props_.mass_kg.data(),
-                                model_.bottom, dt, 0, n);
+      stages::gather_kick<true>(
+          k, arrays, hot, sim.sums_.values(), SumRows::packed(list.sum_rows().data()),
+          sim.slot_props_.kind.data(), sim.slot_props_.mass_kg.data(), model_.bottom, dt, 0, n);
     else
-      stages::gather_kick<false>(k, arrays, hot, sim.sums_.values(), SumRows::packed(list.sum_rows().data()),
-                                 sim.slot_props_.kind.data(), sim.slot_props_.mass_kg.data(),
-                                 model_.bottom, dt, 0, n);
+      stages::gather_kick<false>(
+          k, arrays, hot, sim.sums_.values(), SumRows::packed(list.sum_rows().data()),
+          sim.slot_props_.kind.data(), sim.slot_props_.mass_kg.data(), model_.bottom, dt, 0, n);
   });
   t.kick_drift_us = fastest_us(reps, [&] {
     if (model_.integrator == Integrator::verlet)

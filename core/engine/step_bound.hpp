@@ -28,11 +28,11 @@ namespace shearcell {
 struct ForceLimits {
   double dt = 0.0;
   double k_n = 0.0, gamma_n = 0.0, mu = 0.0;
-  double bottom = 0.0;         // mu_b g, or 0 without bottom friction
-  double inv_mass = 0.0;       // of the lightest free disk
-  double wall_speed = 0.0;     // the fastest wall disk's speed
-  std::size_t partners = 0;    // the most listed partners of a free disk
-  bool predict = true;         // the forces see v* = v(t+dt/2) + dt/2 F/m
+  double bottom = 0.0;       // mu_b g, or 0 without bottom friction
+  double inv_mass = 0.0;     // of the lightest free disk
+  double wall_speed = 0.0;   // the fastest wall disk's speed
+  std::size_t partners = 0;  // the most listed partners of a free disk
+  bool predict = true;       // the forces see v* = v(t+dt/2) + dt/2 F/m
 };
 
 // The limits the model sets (the law, bottom friction, the integrator); the disks' and the

@@ -7,9 +7,12 @@ namespace {
 
 bool one_pass(const CellFacts& cell, Kernels kernels, const EngineTuning& t) {
   switch (t.passes) {
-    case Passes::one: return true;
-    case Passes::two: return false;
-    case Passes::by_size: break;
+    case Passes::one:
+      return true;
+    case Passes::two:
+      return false;
+    case Passes::by_size:
+      break;
   }
   return cell.free_disks >= (kernels >= Kernels::avx512 ? t.one_pass_from : t.one_pass_from_narrow);
 }
@@ -17,9 +20,12 @@ bool one_pass(const CellFacts& cell, Kernels kernels, const EngineTuning& t) {
 // A sparse table is never swept: the sweep lays its table out without the groups' counts.
 bool sweeps(const CellFacts& cell, bool sparse, const EngineTuning& t) {
   switch (t.sweeps) {
-    case Sweeps::always: return true;
-    case Sweeps::never: return false;
-    case Sweeps::by_size: break;
+    case Sweeps::always:
+      return true;
+    case Sweeps::never:
+      return false;
+    case Sweeps::by_size:
+      break;
   }
   return !sparse && cell.free_disks >= t.sweep_from_per_thread * cell.threads;
 }
@@ -28,9 +34,12 @@ bool sweeps(const CellFacts& cell, bool sparse, const EngineTuning& t) {
 bool several(const CellFacts& cell, const EngineTuning& t) {
   if (cell.threads != 1) return false;
   switch (t.step_pairs) {
-    case StepPairs::always: return true;
-    case StepPairs::never: return false;
-    case StepPairs::by_size: break;
+    case StepPairs::always:
+      return true;
+    case StepPairs::never:
+      return false;
+    case StepPairs::by_size:
+      break;
   }
   return cell.free_disks >= t.several_from;
 }
@@ -54,10 +63,14 @@ StepPlan plan_step(const CellFacts& cell, Kernels processor, const EngineTuning&
 
 const char* schedule_name(Schedule s) {
   switch (s) {
-    case Schedule::two_passes: return "two passes";
-    case Schedule::one_pass: return "one pass";
-    case Schedule::swept: return "swept";
-    case Schedule::several: return "several steps a sweep";
+    case Schedule::two_passes:
+      return "two passes";
+    case Schedule::one_pass:
+      return "one pass";
+    case Schedule::swept:
+      return "swept";
+    case Schedule::several:
+      return "several steps a sweep";
   }
   return "?";
 }

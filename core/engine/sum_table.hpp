@@ -19,16 +19,15 @@
 namespace shearcell {
 
 inline constexpr std::size_t kSumLanes = 4;
-inline constexpr std::size_t kSumTerm = 3;                 // doubles per term: fx, fy, torque
+inline constexpr std::size_t kSumTerm = 3;                    // doubles per term: fx, fy, torque
 inline constexpr std::size_t kSumRow = kSumTerm * kSumLanes;  // doubles per row
 inline constexpr std::size_t kSumFy = 1, kSumTorque = 2;      // offsets in a term
 
 // Four pairs' live flags (one byte each) from their touch mask: byte q is bit q of the
 // index. The vector pair passes store four flags at once from it.
 inline constexpr std::uint32_t kLiveBytes[16] = {
-    0x00000000, 0x00000001, 0x00000100, 0x00000101, 0x00010000, 0x00010001, 0x00010100,
-    0x00010101, 0x01000000, 0x01000001, 0x01000100, 0x01000101, 0x01010000, 0x01010001,
-    0x01010100, 0x01010101};
+    0x00000000, 0x00000001, 0x00000100, 0x00000101, 0x00010000, 0x00010001, 0x00010100, 0x00010101,
+    0x01000000, 0x01000001, 0x01000100, 0x01000101, 0x01010000, 0x01010001, 0x01010100, 0x01010101};
 
 // What the pair pass writes: the table; per pair whether its terms are live (nonzero
 // possible); and the count of live terms per group, in this writer's set of counts. A
@@ -101,7 +100,8 @@ class SumTable {
   }
   // What pair-pass thread `set` writes.
   SumTerms terms(std::size_t set = 0) {
-    return {value_.front().v, live_.data(), counted() ? count_.data() + set * stride_ : nullptr, nullptr};
+    return {value_.front().v, live_.data(), counted() ? count_.data() + set * stride_ : nullptr,
+            nullptr};
   }
   const double* values() const { return value_.front().v; }
   double* values() { return value_.front().v; }

@@ -11,7 +11,9 @@ constexpr std::uint32_t kNoPair = std::numeric_limits<std::uint32_t>::max();
 
 // Row counts rounded up to an even number: two rows are three cache lines, so that each
 // region of the table starts on a line and no two threads' regions share one.
-std::size_t even(std::size_t rows) { return (rows + 1) / 2 * 2; }
+std::size_t even(std::size_t rows) {
+  return (rows + 1) / 2 * 2;
+}
 
 // Gives the groups `order` (by their first chunk) rows in a ring of `ring` rows from
 // `base`: a group's rows are free when the one that held them last was read in an earlier
@@ -60,22 +62,27 @@ void SweepPlan::move_terms(NeighbourList& list, const Layout& from, const Layout
     for (std::size_t side = 0; side < 2; ++side) {
       const std::size_t g = (side == 0 ? pi[p] : pj[p]) / kSumLanes;
       // Unsigned arithmetic wraps: the place moves by the difference of the bases.
-      at[2 * p + side] += (base(to, g, t_to) - base(from, g, t_from)) * static_cast<std::uint32_t>(kSumRow);
+      at[2 * p + side] +=
+          (base(to, g, t_to) - base(from, g, t_from)) * static_cast<std::uint32_t>(kSumRow);
     }
   }
 }
 
 // Each thread's pairs: those of its free disks.
-std::vector<std::size_t> SweepPlan::pair_cuts(const NeighbourList& list, const std::vector<std::size_t>& cut) {
+std::vector<std::size_t> SweepPlan::pair_cuts(const NeighbourList& list,
+                                              const std::vector<std::size_t>& cut) {
   const std::size_t threads = cut.size() - 1;
   std::vector<std::size_t> pair_cut(threads + 1, 0);
   pair_cut[threads] = list.pair_count();
-  for (std::size_t t = 1; t < threads; ++t) pair_cut[t] = std::max(pair_cut[t - 1], list.pairs_from(cut[t]));
+  for (std::size_t t = 1; t < threads; ++t)
+    pair_cut[t] = std::max(pair_cut[t - 1], list.pairs_from(cut[t]));
   return pair_cut;
 }
 
-SweepPlan::Spans SweepPlan::group_spans(const NeighbourList& list, const std::vector<std::size_t>& cut,
-                                        const std::vector<std::size_t>& pair_cut, std::size_t chunk) {
+SweepPlan::Spans SweepPlan::group_spans(const NeighbourList& list,
+                                        const std::vector<std::size_t>& cut,
+                                        const std::vector<std::size_t>& pair_cut,
+                                        std::size_t chunk) {
   const std::size_t threads = cut.size() - 1;
   const std::size_t free_groups = (cut[threads] + kSumLanes - 1) / kSumLanes;
   const std::uint32_t* pi = list.pair_i().data();
@@ -86,7 +93,8 @@ SweepPlan::Spans SweepPlan::group_spans(const NeighbourList& list, const std::ve
   s.last_chunk.assign(free_groups, 0);
   std::vector<std::uint8_t> shared(free_groups, 0);
   for (std::size_t t = 0; t < threads; ++t)
-    for (std::size_t g = cut[t] / kSumLanes; g < std::min(free_groups, (cut[t + 1] + kSumLanes - 1) / kSumLanes); ++g)
+    for (std::size_t g = cut[t] / kSumLanes;
+         g < std::min(free_groups, (cut[t + 1] + kSumLanes - 1) / kSumLanes); ++g)
       s.owner[g] = static_cast<std::uint32_t>(t);
   for (std::size_t t = 0; t < threads; ++t)
     for (std::size_t p = pair_cut[t]; p < pair_cut[t + 1]; ++p)
@@ -100,14 +108,15 @@ SweepPlan::Spans SweepPlan::group_spans(const NeighbourList& list, const std::ve
       }
   s.kind.resize(free_groups);
   for (std::size_t g = 0; g < free_groups; ++g)
-    s.kind[g] = shared[g] || s.first_chunk[g] == kNoPair       ? after
+    s.kind[g] = shared[g] || s.first_chunk[g] == kNoPair     ? after
                 : s.last_chunk[g] - s.first_chunk[g] > kSpan ? own
-                                                               : ring;
+                                                             : ring;
   return s;
 }
 
-bool SweepPlan::lay_rows(const NeighbourList& list, const Spans& spans, std::size_t threads, Layout& to,
-                         std::vector<std::uint32_t>& end, std::size_t& rows_total, Counts& counts) {
+bool SweepPlan::lay_rows(const NeighbourList& list, const Spans& spans, std::size_t threads,
+                         Layout& to, std::vector<std::uint32_t>& end, std::size_t& rows_total,
+                         Counts& counts) {
   const std::size_t free_groups = spans.kind.size(), groups = list.sum_groups();
   const std::uint32_t* rows = list.sum_rows().data();
   to.first.assign(groups, 0);
@@ -125,9 +134,11 @@ bool SweepPlan::lay_rows(const NeighbourList& list, const Spans& spans, std::siz
   for (std::size_t t = 0; t < threads; ++t) {
     std::vector<std::uint32_t> order;
     for (std::size_t g = 0; g < free_groups; ++g)
-      if (spans.owner[g] == t && spans.kind[g] == ring) order.push_back(static_cast<std::uint32_t>(g));
+      if (spans.owner[g] == t && spans.kind[g] == ring)
+        order.push_back(static_cast<std::uint32_t>(g));
     const std::vector<std::uint32_t>& fc = spans.first_chunk;
-    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return fc[a] < fc[b]; });
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::uint32_t a, std::uint32_t b) { return fc[a] < fc[b]; });
     std::size_t ring_rows = 64;
     while (!fit_ring(order, rows, fc, spans.last_chunk, next, ring_rows, to.first))
       if ((ring_rows *= 2) > kMaxRingRows) return false;
@@ -136,7 +147,8 @@ bool SweepPlan::lay_rows(const NeighbourList& list, const Spans& spans, std::siz
     counts.ring_rows += ring_rows;
   }
   std::size_t wall_rows = 0;
-  for (std::size_t g = free_groups; g < groups; ++g) wall_rows = std::max<std::size_t>(wall_rows, rows[g + 1] - rows[g]);
+  for (std::size_t g = free_groups; g < groups; ++g)
+    wall_rows = std::max<std::size_t>(wall_rows, rows[g + 1] - rows[g]);
   for (std::size_t t = 0; t < threads; ++t) {
     to.dump.push_back(static_cast<std::uint32_t>(next));
     next = even(next + wall_rows);
@@ -147,8 +159,8 @@ bool SweepPlan::lay_rows(const NeighbourList& list, const Spans& spans, std::siz
 }
 
 // A group's one pass comes after the chunk of its last pair, or after the threads meet.
-SweepPlan::Runs SweepPlan::group_runs(const Spans& spans, const Layout& to, const std::vector<std::size_t>& cut,
-                                      std::size_t chunk) {
+SweepPlan::Runs SweepPlan::group_runs(const Spans& spans, const Layout& to,
+                                      const std::vector<std::size_t>& cut, std::size_t chunk) {
   const std::size_t threads = cut.size() - 1, free_groups = spans.kind.size();
   Runs r;
   r.at.resize(threads);
@@ -247,7 +259,8 @@ void SweepPlan::plan_pairs(const NeighbourList& list, std::size_t free_end,
   std::vector<std::vector<std::uint32_t>> by_chunk(chunks);
   for (std::size_t w = 0; w < wall_last.size(); ++w)
     if (wall_last[w] != kNoPair)
-      by_chunk[last_of(static_cast<std::uint32_t>(free_end + w))].push_back(static_cast<std::uint32_t>(free_end + w));
+      by_chunk[last_of(static_cast<std::uint32_t>(free_end + w))].push_back(
+          static_cast<std::uint32_t>(free_end + w));
   walls_.clear();
   wall_at_.assign(1, 0);
   for (const auto& w : by_chunk) {

@@ -31,7 +31,7 @@ namespace shearcell {
 class SweepPlan {
  public:
   static constexpr std::size_t kChunk = 1024;  // pairs
-  static constexpr std::uint32_t kSpan = 4;   // chunks a group may hold its ring rows
+  static constexpr std::uint32_t kSpan = 4;    // chunks a group may hold its ring rows
 
   struct Run {  // slots [begin, end): whole groups, clipped to the free disks
     std::uint32_t begin, end;
@@ -64,7 +64,9 @@ class SweepPlan {
   std::size_t pair_end(std::size_t t) const { return layout_.pair_cut[t + 1]; }
   std::size_t first_chunk(std::size_t t) const { return pair_begin(t) / chunk_; }
   std::size_t last_chunk(std::size_t t) const { return (pair_end(t) + chunk_ - 1) / chunk_; }
-  const Run* runs(std::size_t t, std::size_t c) const { return runs_.data() + run_at_[t][c - first_chunk(t)]; }
+  const Run* runs(std::size_t t, std::size_t c) const {
+    return runs_.data() + run_at_[t][c - first_chunk(t)];
+  }
   const Run* runs_end(std::size_t t, std::size_t c) const {
     return runs_.data() + run_at_[t][c - first_chunk(t) + 1];
   }
@@ -76,7 +78,9 @@ class SweepPlan {
   // the wall disks' hot lines, walls_after(c), after the chunk of theirs); nondecreasing.
   bool pairs_steps() const { return several_; }
   std::size_t ready(std::size_t c) const { return ready_[c - first_chunk(0)]; }
-  const std::uint32_t* walls_after(std::size_t c) const { return walls_.data() + wall_at_[c - first_chunk(0)]; }
+  const std::uint32_t* walls_after(std::size_t c) const {
+    return walls_.data() + wall_at_[c - first_chunk(0)];
+  }
   const std::uint32_t* walls_after_end(std::size_t c) const {
     return walls_.data() + wall_at_[c - first_chunk(0) + 1];
   }
@@ -111,7 +115,8 @@ class SweepPlan {
     std::vector<Run> all;
     std::vector<std::vector<Run>> after;
   };
-  static std::vector<std::size_t> pair_cuts(const NeighbourList& list, const std::vector<std::size_t>& cut);
+  static std::vector<std::size_t> pair_cuts(const NeighbourList& list,
+                                            const std::vector<std::size_t>& cut);
   static Spans group_spans(const NeighbourList& list, const std::vector<std::size_t>& cut,
                            const std::vector<std::size_t>& pair_cut, std::size_t chunk);
   // The rows: the groups with their own, each thread's ring, each thread's rows for the
@@ -126,19 +131,19 @@ class SweepPlan {
 
   bool active_ = false;
   std::size_t chunk_ = kChunk;
-  Layout layout_;                    // when active
-  std::vector<std::uint32_t> end_;   // each group's rows end (layout_.first: where they start)
+  Layout layout_;                   // when active
+  std::vector<std::uint32_t> end_;  // each group's rows end (layout_.first: where they start)
   std::vector<std::size_t> slot_cut_;
   std::size_t rows_total_ = 0;
   std::vector<std::vector<std::uint32_t>> run_at_;  // per thread, per chunk: into runs_
   std::vector<Run> runs_;
   std::vector<std::vector<Run>> after_;
   bool several_ = false;
-  std::vector<std::size_t> ready_;       // per chunk of thread 0, when several_
-  std::vector<std::uint32_t> walls_;     // wall slots by the chunk of their last pair
-  std::vector<std::uint32_t> wall_at_;   // per chunk: into walls_
-  void plan_pairs(const NeighbourList& list, std::size_t free_end, const std::vector<std::uint32_t>& lc,
-                  std::size_t chunk);
+  std::vector<std::size_t> ready_;      // per chunk of thread 0, when several_
+  std::vector<std::uint32_t> walls_;    // wall slots by the chunk of their last pair
+  std::vector<std::uint32_t> wall_at_;  // per chunk: into walls_
+  void plan_pairs(const NeighbourList& list, std::size_t free_end,
+                  const std::vector<std::uint32_t>& lc, std::size_t chunk);
   Counts counts_{};
 };
 

@@ -29,9 +29,8 @@ inline bool contact_force(const ContactLaw& law, const DiskKinematics& i, const 
   using namespace lanes::scalar;
   const Gap<double> g = gap(i.x, i.y, i.radius, j.x, j.y, j.radius);
   if (!gap_touches(g)) return false;
-  const Terms<double> t = contact_terms<kClampAttraction>(law_lanes<double>(law), g, i.vx, i.vy,
-                                                          i.spin, i.radius, j.vx, j.vy, j.spin,
-                                                          j.radius);
+  const Terms<double> t = contact_terms<kClampAttraction>(
+      law_lanes<double>(law), g, i.vx, i.vy, i.spin, i.radius, j.vx, j.vy, j.spin, j.radius);
   out = {t.fx, t.fy, t.torque_i, t.torque_j, t.overlap};
   return true;
 }

@@ -19,6 +19,8 @@ double cos_ieee(double x);
 double atan2_ieee(double y, double x);  // in [-pi, pi], as std::atan2 (atan2(0, 0) = 0)
 
 // |(dx, dy)| as sqrt(dx^2 + dy^2): std::hypot comes from the libm.
-inline double length(double dx, double dy) { return std::sqrt(dx * dx + dy * dy); }
+inline double length(double dx, double dy) {
+  return std::sqrt(dx * dx + dy * dy);
+}
 
 }  // namespace shearcell

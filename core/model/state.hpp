@@ -21,7 +21,9 @@ struct LineAligned {
   T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), kAlign)); }
   void deallocate(T* p, std::size_t) { ::operator delete(p, kAlign); }
   template <typename U>
-  bool operator==(const LineAligned<U>&) const { return true; }
+  bool operator==(const LineAligned<U>&) const {
+    return true;
+  }
 };
 
 // A per-disk array of doubles (line-aligned).

@@ -19,8 +19,7 @@ double total_energy(const Simulation& sim, std::uint64_t* contacts) {
          0.5 * s.spin[d] * s.spin[d] / p.inv_inertia[d];
   std::uint64_t n = 0;
   for (const auto& [i, j] : sim.listed_pairs()) {
-    const double overlap =
-        p.radius_m[i] + p.radius_m[j] - length(s.x[i] - s.x[j], s.y[i] - s.y[j]);
+    const double overlap = p.radius_m[i] + p.radius_m[j] - length(s.x[i] - s.x[j], s.y[i] - s.y[j]);
     if (overlap > 0) {
       e += 0.5 * sim.model().contact.k_n_N_m * overlap * overlap;
       ++n;

@@ -64,17 +64,14 @@ class Placer {
 // The compression moves disks mostly radially, which keeps the sectors coherent.
 void number_by_sector(DiskProperties& props, DiskState& disks, std::size_t n_free, double width_m) {
   double r_mid = 0.0;
-  const auto radius = [&](std::size_t d) {
-    return length(disks.x[d], disks.y[d]);
-  };
+  const auto radius = [&](std::size_t d) { return length(disks.x[d], disks.y[d]); };
   for (std::size_t d = 0; d < n_free; ++d) r_mid += radius(d);
   r_mid /= static_cast<double>(n_free);
   const double sector = 2.0 * width_m / r_mid;
   std::vector<std::pair<std::pair<long, double>, std::uint32_t>> key(n_free);
   for (std::size_t d = 0; d < n_free; ++d) {
     const double angle = atan2_ieee(disks.y[d], disks.x[d]) + M_PI;
-    key[d] = {{static_cast<long>(angle / sector), radius(d)},
-              static_cast<std::uint32_t>(d)};
+    key[d] = {{static_cast<long>(angle / sector), radius(d)}, static_cast<std::uint32_t>(d)};
   }
   std::sort(key.begin(), key.end());  // keys are distinct: the order is unique
   const DiskProperties p0 = props;

@@ -24,7 +24,9 @@ PhasePlan couette_plan(const CouetteProtocol& c, double ring_radius_m, double dt
   return plan;
 }
 
-PhasePlan particles_plan() { return {{"run", kOpenEnded, 0.0, false, 0.0, 0}}; }
+PhasePlan particles_plan() {
+  return {{"run", kOpenEnded, 0.0, false, 0.0, 0}};
+}
 
 void enter_phase(Simulation& sim, std::uint32_t index, const PhaseSpec& phase) {
   sim.set_phase(index);

@@ -55,5 +55,4 @@ using PhaseEvent = std::function<void(const std::string& type, const std::string
 void run_plan(Simulation& sim, const PhasePlan& plan, std::uint64_t stop_step,
               const PhaseEvent& on_phase = {});
 
-
 }  // namespace shearcell

@@ -27,7 +27,9 @@ using namespace shearcell;
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: scene_hashes CONFIG [--set key=value ...] [--threads N] [--final-csv FILE]\n");
+    std::fprintf(
+        stderr,
+        "usage: scene_hashes CONFIG [--set key=value ...] [--threads N] [--final-csv FILE]\n");
     return 2;
   }
   std::vector<std::string> sets;

@@ -22,7 +22,9 @@ namespace fs = std::filesystem;
 namespace {
 
 const char* name_of(Integrator i) {
-  return i == Integrator::verlet ? "verlet" : i == Integrator::verlet_half ? "verlet_half" : "gear5";
+  return i == Integrator::verlet        ? "verlet"
+         : i == Integrator::verlet_half ? "verlet_half"
+                                        : "gear5";
 }
 
 struct ShearRun {
@@ -104,9 +106,9 @@ int run_accuracy(const AccuracyOptions& o) {
               "wall_s/sim_s", "err_e", "err_t_c", "err_energy", "err_x/d@hor", "err_profile");
   double recommended = 0.0;
   const std::vector<Integrator> integrators =
-      o.quick ? std::vector<Integrator>{Integrator::verlet}
-              : std::vector<Integrator>{Integrator::verlet, Integrator::verlet_half,
-                                        Integrator::gear5};
+      o.quick
+          ? std::vector<Integrator>{Integrator::verlet}
+          : std::vector<Integrator>{Integrator::verlet, Integrator::verlet_half, Integrator::gear5};
   const std::vector<double> steps = o.quick ? std::vector<double>{20.0, 50.0}
                                             : std::vector<double>{10.0, 20.0, 50.0, 100.0, 200.0};
   for (const Integrator integrator : integrators) {

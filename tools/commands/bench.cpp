@@ -187,8 +187,9 @@ Scenario bench_scenario(const std::string& path, std::vector<std::string> sets, 
 int run_bench(const BenchOptions& o) {
   if (o.tune) {
     const fs::path dir(o.config_path);
-    return run_bench_tune(o, load_config(fs::is_directory(dir) ? (dir / "config.toml").string() : o.config_path,
-                                         o.sets));
+    return run_bench_tune(
+        o, load_config(fs::is_directory(dir) ? (dir / "config.toml").string() : o.config_path,
+                       o.sets));
   }
   const std::vector<Kernels> sets = kernel_sets(o);
   const std::vector<StepChoice> pass_list = pass_sets(o);
@@ -226,19 +227,20 @@ int run_bench(const BenchOptions& o) {
       const Timing timing = time_steps(sc.sim, o.threads[k], o.steps, omega, config.model.dt_s);
       if (first_us == 0.0) first_us = timing.us;
       // The step the timed steps took (a sweep waits for a table that is not sparse).
-      v.step = timing.paired > 0 ? "paired"
-               : timing.swept    ? "swept"
+      v.step = timing.paired > 0                                                ? "paired"
+               : timing.swept                                                   ? "swept"
                : sc.sim.plan(static_cast<std::size_t>(o.threads[k])).one_pass() ? "one"
-                                                                                 : "two";
+                                                                                : "two";
       if (k == 0 && !o.json && (sets.size() > 1 || !o.kernels.empty() || !o.passes.empty()))
         std::printf("# %s kernels, %s\n", v.kernels, v.step);
       report(o, n, v, timing);
       if (timing.swept && k == 0 && !o.json)
-        std::printf("# swept: %zu groups in rings of %zu rows (%.0f KB) in all, %zu with rows of "
-                    "their own\n",
-                    timing.sweep.ring_groups, timing.sweep.ring_rows,
-                    static_cast<double>(timing.sweep.ring_rows * kSumRow * sizeof(double)) / 1024.0,
-                    timing.sweep.own_groups);
+        std::printf(
+            "# swept: %zu groups in rings of %zu rows (%.0f KB) in all, %zu with rows of "
+            "their own\n",
+            timing.sweep.ring_groups, timing.sweep.ring_rows,
+            static_cast<double>(timing.sweep.ring_rows * kSumRow * sizeof(double)) / 1024.0,
+            timing.sweep.own_groups);
       if (timing.paired > 0 && k == 0 && !o.json)
         std::printf("# paired: %llu of %llu steps several in one sweep\n",
                     static_cast<unsigned long long>(timing.paired), o.steps);

@@ -31,9 +31,10 @@ std::vector<DiskRecord> packing(std::size_t n, const Species& s) {
   std::uint64_t rng = 17;
   for (std::size_t k = 0; k < n; ++k) {
     const double row = static_cast<double>(k / cols), col = static_cast<double>(k % cols);
-    disks.push_back({static_cast<long long>(k), (col + 0.5 * static_cast<double>((k / cols) % 2)) * a, row * h,
-                     1e-3 * (uniform01(rng) - 0.5), 1e-3 * (uniform01(rng) - 0.5), 0.0, s.diameter_m,
-                     s.mass_kg, false});
+    disks.push_back({static_cast<long long>(k),
+                     (col + 0.5 * static_cast<double>((k / cols) % 2)) * a, row * h,
+                     1e-3 * (uniform01(rng) - 0.5), 1e-3 * (uniform01(rng) - 0.5), 0.0,
+                     s.diameter_m, s.mass_kg, false});
   }
   return disks;
 }
@@ -47,7 +48,8 @@ double us_per_step(const Simulation& start, const EngineTuning& tuning, unsigned
     sim.advance(2);  // the plan's table laid out
     const auto t0 = std::chrono::steady_clock::now();
     sim.advance(steps);
-    const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+    const double us =
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
     best = std::min(best, us / static_cast<double>(steps));
   }
   return best;
@@ -73,7 +75,8 @@ std::vector<Choice> choices(Kernels widest) {
   two_narrow.widest = one_narrow.widest = std::min(widest, Kernels::avx2);
   std::vector<Choice> c = {{"SHEARCELL_ONE_PASS_FROM", "two passes -> one pass", two, one}};
   if (widest == Kernels::avx512)
-    c.push_back({"SHEARCELL_ONE_PASS_FROM_NARROW", "the same, narrower kernels", two_narrow, one_narrow});
+    c.push_back(
+        {"SHEARCELL_ONE_PASS_FROM_NARROW", "the same, narrower kernels", two_narrow, one_narrow});
   c.push_back({"SHEARCELL_SWEEP_FROM_PER_THREAD", "one pass -> swept", one, swept});
   c.push_back({"SHEARCELL_SEVERAL_FROM", "swept -> several steps a sweep", swept, several});
   return c;
@@ -117,7 +120,8 @@ int run_bench_tune(const BenchOptions& o, const Config& config) {
           std::printf("%s=%zu  # never faster up to %zu disks: the default kept\n", key.variable,
                       std::max(defaults.*key.field, sizes.back() + 1), sizes.back());
         else
-          std::printf("%s=%zu%s\n", key.variable, from, from == sizes.front() ? "  # faster at every size measured" : "");
+          std::printf("%s=%zu%s\n", key.variable, from,
+                      from == sizes.front() ? "  # faster at every size measured" : "");
       }
   }
   return 0;

@@ -255,7 +255,8 @@ struct RunArgs {
 
 void add_check(CLI::App& app, Commands& commands) {
   auto a = std::make_shared<RunArgs>();
-  auto* check = app.add_subcommand("check", "validate a config and print what it implies; writes nothing");
+  auto* check =
+      app.add_subcommand("check", "validate a config and print what it implies; writes nothing");
   check->add_option("CONFIG", a->config_path, "scene config (TOML)")->required();
   check->add_option("--set", a->sets, "override a config key, key=value (repeatable)");
   commands.push_back({check, [a] { return cmd_check(a->config_path, a->sets); }});
@@ -265,9 +266,12 @@ void add_run(CLI::App& app, Commands& commands) {
   auto a = std::make_shared<RunArgs>();
   auto* run = app.add_subcommand("run", "run a scene into a new run directory");
   run->add_option("CONFIG", a->config_path, "scene config (TOML)")->required();
-  run->add_option("--out", a->out_dir, "run directory to create (must not exist or be empty)")->required();
-  run->add_option("--until", a->until, "simulated time to stop at, s (sets shear.until / particles.until)");
-  run->add_option("--threads", a->threads, "threads of the force loop (results do not depend on it)");
+  run->add_option("--out", a->out_dir, "run directory to create (must not exist or be empty)")
+      ->required();
+  run->add_option("--until", a->until,
+                  "simulated time to stop at, s (sets shear.until / particles.until)");
+  run->add_option("--threads", a->threads,
+                  "threads of the force loop (results do not depend on it)");
   run->add_option("--set", a->sets, "override a config key, key=value (repeatable)");
   commands.push_back({run, [a] {
                         if (a->until < 0.0) throw InputError("--until must not be negative");
@@ -279,8 +283,10 @@ void add_resume(CLI::App& app, Commands& commands) {
   auto a = std::make_shared<RunArgs>();
   auto* resume = app.add_subcommand("resume", "continue a run from its newest valid checkpoint");
   resume->add_option("DIR", a->run_dir, "run directory")->required();
-  resume->add_option("--until", a->until, "simulated time to stop at, s (later than the run's end: go on)");
-  resume->add_option("--threads", a->threads, "threads of the force loop (results do not depend on it)");
+  resume->add_option("--until", a->until,
+                     "simulated time to stop at, s (later than the run's end: go on)");
+  resume->add_option("--threads", a->threads,
+                     "threads of the force loop (results do not depend on it)");
   commands.push_back({resume, [a] {
                         if (a->until < 0.0) throw InputError("--until must not be negative");
                         return cmd_resume(a->run_dir, a->until, a->threads);
@@ -293,17 +299,22 @@ void add_branch(CLI::App& app, Commands& commands) {
   auto* branch = app.add_subcommand(
       "branch", "start a new run from a run's checkpoint, with changed keys or a perturbation");
   branch->add_option("DIR", rq->parent_dir, "the parent run directory")->required();
-  branch->add_option("--at", rq->at, "simulated time, s: the newest checkpoint at or before it ('end': the newest)")
+  branch
+      ->add_option("--at", rq->at,
+                   "simulated time, s: the newest checkpoint at or before it ('end': the newest)")
       ->required();
-  branch->add_option("--out", rq->out_dir, "run directory to create (must not exist or be empty)")->required();
+  branch->add_option("--out", rq->out_dir, "run directory to create (must not exist or be empty)")
+      ->required();
   branch->add_option("--set", rq->sets,
                      "change a key, key=value (shear.omega, shear.until, contact.mu, bottom.mu, "
                      "output.*, watchdog.*, neighbours.skin)");
   branch->add_option("--until", rq->until_s, "simulated time to stop at, s");
-  branch->add_option("--perturb", rq->perturb_d,
-                     "displace every free disk by this many small diameters d, in random directions");
+  branch->add_option(
+      "--perturb", rq->perturb_d,
+      "displace every free disk by this many small diameters d, in random directions");
   branch->add_option("--perturb-seed", rq->perturb_seed, "seed of the perturbation's directions");
-  branch->add_option("--threads", *threads, "threads of the force loop (results do not depend on it)");
+  branch->add_option("--threads", *threads,
+                     "threads of the force loop (results do not depend on it)");
   commands.push_back({branch, [rq, threads] {
                         if (rq->until_s < 0.0) throw InputError("--until must not be negative");
                         return cmd_branch(*rq, *threads);
@@ -313,13 +324,15 @@ void add_branch(CLI::App& app, Commands& commands) {
 void add_replay(CLI::App& app, Commands& commands) {
   auto o = std::make_shared<ReplayOptions>();
   auto dir = std::make_shared<std::string>();
-  auto* replay =
-      app.add_subcommand("replay", "re-execute a run from its checkpoints and verify every recorded state hash");
+  auto* replay = app.add_subcommand(
+      "replay", "re-execute a run from its checkpoints and verify every recorded state hash");
   replay->add_option("DIR", *dir, "run directory")->required();
   replay->add_option("--from", o->from_s, "verify from this simulated time, s");
   replay->add_option("--to", o->to_s, "verify up to this simulated time, s");
   replay->add_option("--threads", o->threads, "threads per job (default 1)");
-  replay->add_option("--jobs", o->jobs, "segments replayed at once, each from its own checkpoint (default: one per core)");
+  replay->add_option(
+      "--jobs", o->jobs,
+      "segments replayed at once, each from its own checkpoint (default: one per core)");
   commands.push_back({replay, [o, dir] { return cmd_replay(*dir, *o); }});
 }
 
@@ -339,13 +352,15 @@ void add_diff(CLI::App& app, Commands& commands) {
 void add_analyze(CLI::App& app, Commands& commands) {
   auto o = std::make_shared<AnalyzeOptions>();
   auto no_plots = std::make_shared<bool>(false);
-  auto* analyze =
-      app.add_subcommand("analyze", "profiles, distributions, shear band and flow regime of runs, with figures");
+  auto* analyze = app.add_subcommand(
+      "analyze", "profiles, distributions, shear band and flow regime of runs, with figures");
   analyze->add_option("DIR", o->dirs, "run directories")->required();
-  analyze->add_option("--window", o->window, "T0:T1, simulated s (default 180:360, clipped to the run)");
+  analyze->add_option("--window", o->window,
+                      "T0:T1, simulated s (default 180:360, clipped to the run)");
   analyze->add_option("--bin", o->bin_d, "radial bin width, in small diameters d");
   analyze->add_option("--threads", o->threads, "threads over frames");
-  analyze->add_option("--compare", o->compare_out, "with several runs: OUT/summary.csv and one figure per profile");
+  analyze->add_option("--compare", o->compare_out,
+                      "with several runs: OUT/summary.csv and one figure per profile");
   analyze->add_flag("--no-plots", *no_plots, "numbers only, no figures");
   commands.push_back({analyze, [o, no_plots] {
                         o->plots = !*no_plots;
@@ -357,16 +372,18 @@ void add_export(CLI::App& app, Commands& commands) {
   auto o = std::make_shared<ExportOptions>();
   auto* exp = app.add_subcommand("export", "frames for ParaView: VTK .vtp files and a .pvd series");
   exp->add_option("DIR", o->dir, "run directory")->required();
-  exp->add_option("--vtk", o->out_dir, "directory to write (must not exist or be empty)")->required();
+  exp->add_option("--vtk", o->out_dir, "directory to write (must not exist or be empty)")
+      ->required();
   exp->add_option("--every", o->every, "export every K-th frame");
   commands.push_back({exp, [o] { return run_export_vtk(*o); }});
 }
 
 void add_sweep(CLI::App& app, Commands& commands) {
   auto c = std::make_shared<SweepCommand>();
-  auto* sweep =
-      app.add_subcommand("sweep", "many runs (Table II, Omega scans): locally J at a time or as a Slurm job array");
-  sweep->add_option("TARGET", c->target, "SWEEP.toml, or a sweep DIR with --status/--summary")->required();
+  auto* sweep = app.add_subcommand(
+      "sweep", "many runs (Table II, Omega scans): locally J at a time or as a Slurm job array");
+  sweep->add_option("TARGET", c->target, "SWEEP.toml, or a sweep DIR with --status/--summary")
+      ->required();
   sweep->add_option("--out", c->out_dir, "the sweep's directory");
   sweep->add_option("--jobs", c->jobs, "members at a time (default: cores / threads per job)");
   sweep->add_option("--threads-per-job", c->threads_per_job, "threads of each member");
@@ -396,18 +413,23 @@ void add_log(CLI::App& app, Commands& commands) {
 
 void add_accuracy(CLI::App& app, Commands& commands) {
   auto acc = std::make_shared<AccuracyOptions>();
-  auto* accuracy = app.add_subcommand("accuracy", "run time against error for each integrator and time step");
-  accuracy->add_option("--config", acc->config_path, "couette scene to measure the shear-cell errors on");
-  accuracy->add_option("--out", acc->out_dir, "directory for accuracy.csv (must not exist or be empty)");
+  auto* accuracy =
+      app.add_subcommand("accuracy", "run time against error for each integrator and time step");
+  accuracy->add_option("--config", acc->config_path,
+                       "couette scene to measure the shear-cell errors on");
+  accuracy->add_option("--out", acc->out_dir,
+                       "directory for accuracy.csv (must not exist or be empty)");
   accuracy->add_option("--horizon", acc->horizon_s, "time after which positions are compared, s");
-  accuracy->add_option("--window", acc->window_s, "time over which the velocity profile is compared, s");
+  accuracy->add_option("--window", acc->window_s,
+                       "time over which the velocity profile is compared, s");
   accuracy->add_flag("--quick", acc->quick,
                      "velocity Verlet at t_c/20 and t_c/50 on the small test cell, horizon "
                      "0.01 s, window 0.02 s (about ten seconds)");
   commands.push_back({accuracy, [acc, accuracy] {
                         if (acc->quick) {
                           if (accuracy->count("--config") == 0)
-                            acc->config_path = std::string(SHEARCELL_TOOLS_DIR) + "/../tests/data/small_cell.toml";
+                            acc->config_path =
+                                std::string(SHEARCELL_TOOLS_DIR) + "/../tests/data/small_cell.toml";
                           if (accuracy->count("--horizon") == 0) acc->horizon_s = 0.01;
                           if (accuracy->count("--window") == 0) acc->window_s = 0.02;
                         }
@@ -417,9 +439,11 @@ void add_accuracy(CLI::App& app, Commands& commands) {
 
 void add_stress(CLI::App& app, Commands& commands) {
   auto o = std::make_shared<StressOptions>();
-  auto* stress = app.add_subcommand("stress", "raise dt, k_n, Omega and density until runs break (run from the source tree)");
+  auto* stress = app.add_subcommand(
+      "stress", "raise dt, k_n, Omega and density until runs break (run from the source tree)");
   stress->add_option("--shear", o->shear_s, "simulated shear per run after compression, s");
-  stress->add_flag("--quick", o->quick, "two runs only: dt = t_c/50 (stable) and t_c/1.4 (past the limit)");
+  stress->add_flag("--quick", o->quick,
+                   "two runs only: dt = t_c/50 (stable) and t_c/1.4 (past the limit)");
   commands.push_back({stress, [o] { return run_stress(*o); }});
 }
 
@@ -434,10 +458,12 @@ void add_keys(CLI::App& app, Commands& commands) {
 void add_bench(CLI::App& app, Commands& commands) {
   auto o = std::make_shared<BenchOptions>();
   auto* bench = app.add_subcommand("bench", "time a scene: us per step, wall time per rotation");
-  bench->add_option("CONFIG", o->config_path,
-                    "scene config (TOML), or a run directory: timed from its newest checkpoint")
+  bench
+      ->add_option("CONFIG", o->config_path,
+                   "scene config (TOML), or a run directory: timed from its newest checkpoint")
       ->required();
-  bench->add_option("--threads", o->threads, "thread counts to time, e.g. --threads 1 2")->delimiter(',');
+  bench->add_option("--threads", o->threads, "thread counts to time, e.g. --threads 1 2")
+      ->delimiter(',');
   bench->add_option("--steps", o->steps, "timed steps per thread count");
   bench->add_option("--warmup", o->warmup_s,
                     "run to this simulated time before timing, s (from a run directory: "
@@ -446,23 +472,27 @@ void add_bench(CLI::App& app, Commands& commands) {
   bench->add_option("--csv", o->csv_path, "append the results to this CSV file");
   bench->add_flag("--json", o->json, "one JSON object per thread count");
   bench->add_flag("--output", o->output, "also time checkpoint and frame writes");
-  bench->add_option("--kernels", o->kernels,
-                    "kernel sets to time, e.g. --kernels avx512,avx2,scalar (default: the "
-                    "widest this processor runs); all give the same bits")
+  bench
+      ->add_option("--kernels", o->kernels,
+                   "kernel sets to time, e.g. --kernels avx512,avx2,scalar (default: the "
+                   "widest this processor runs); all give the same bits")
       ->delimiter(',');
-  bench->add_option("--passes", o->passes,
-                    "steps to time, e.g. --passes one,swept,paired,two: each disk's step ended "
-                    "and the next begun in one pass over the disks, that pass swept with the pair "
-                    "pass (a large cell's), the same with several steps a sweep when one thread "
-                    "sweeps, or in two passes (default: by the cell's size, as a run does); all "
-                    "give the same bits")
+  bench
+      ->add_option("--passes", o->passes,
+                   "steps to time, e.g. --passes one,swept,paired,two: each disk's step ended "
+                   "and the next begun in one pass over the disks, that pass swept with the pair "
+                   "pass (a large cell's), the same with several steps a sweep when one thread "
+                   "sweeps, or in two passes (default: by the cell's size, as a run does); all "
+                   "give the same bits")
       ->delimiter(',');
   bench->add_flag("--tune", o->tune,
                   "measure the engine's size thresholds on this machine (CONFIG's model) and "
                   "print them as environment variables; they change no bit");
-  bench->add_option("--tune-sizes", o->tune_sizes, "disk counts --tune measures at")->delimiter(',');
-  bench->add_option("--stages", o->stages,
-                    "also time each stage of the step alone (1 thread), the fastest of N runs")
+  bench->add_option("--tune-sizes", o->tune_sizes, "disk counts --tune measures at")
+      ->delimiter(',');
+  bench
+      ->add_option("--stages", o->stages,
+                   "also time each stage of the step alone (1 thread), the fastest of N runs")
       ->check(CLI::Range(1, 1000000));
   commands.push_back({bench, [o] { return run_bench(*o); }});
 }
@@ -475,8 +505,9 @@ int cli_main(const std::vector<std::string>& args) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "shearcell 0.1.0");
   Commands commands;
-  for (const auto add : {add_check, add_run, add_resume, add_branch, add_replay, add_diff, add_analyze,
-                         add_export, add_sweep, add_log, add_accuracy, add_stress, add_keys, add_bench})
+  for (const auto add :
+       {add_check, add_run, add_resume, add_branch, add_replay, add_diff, add_analyze, add_export,
+        add_sweep, add_log, add_accuracy, add_stress, add_keys, add_bench})
     add(app, commands);
 
   std::vector<std::string> argv_rev(args.rbegin(), args.rend());

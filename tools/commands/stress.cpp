@@ -73,9 +73,9 @@ int run_stress(const StressOptions& o) {
   std::printf("%-34s %10s %8s %-22s %9s %10s %9s %11s %8s\n", "run", "dt_s", "w0*dt", "outcome",
               "t_end_s", "max_ovl/d", "max_v", "kinetic_J", "escaped");
   // Time step, past the limit (set directly: `check` refuses it as input).
-  const std::vector<double> steps = o.quick ? std::vector<double>{50.0, 1.4}
-                                            : std::vector<double>{50.0, 20.0, 10.0, 5.0, 3.0,
-                                                                  2.0, 1.6, 1.4};
+  const std::vector<double> steps =
+      o.quick ? std::vector<double>{50.0, 1.4}
+              : std::vector<double>{50.0, 20.0, 10.0, 5.0, 3.0, 2.0, 1.6, 1.4};
   for (const double spc : steps) {
     Config c = load_config(cell);
     c.model.dt_s = pair_timing(c.model.contact, c.couette.small.mass_kg, c.couette.small.mass_kg)

@@ -19,16 +19,15 @@ using namespace four;
 // two-pass step's kick_drift reads them back; the one pass's next kick takes them from
 // the registers, and the last step of an advance stores them).
 template <bool kBottomFriction, bool kStoreForce = true>
-inline void kick_group(const DiskArrays& s, const HotDisk* __restrict hot,
-                                     double* __restrict table, const SumRows& rows,
-                                     const DiskKind* __restrict kind, const MassLanes& m,
-                                     const DriftConstants& k, std::size_t d, __m256d& fx,
-                                     __m256d& fy, __m256d& torque, bool live = true) {
+inline void kick_group(const DiskArrays& s, const HotDisk* __restrict hot, double* __restrict table,
+                       const SumRows& rows, const DiskKind* __restrict kind, const MassLanes& m,
+                       const DriftConstants& k, std::size_t d, __m256d& fx, __m256d& fy,
+                       __m256d& torque, bool live = true) {
   // DiskKind::free is 0: a lane is free where its kind byte, widened to 64 bits, is 0.
   std::int32_t kinds;
   std::memcpy(&kinds, kind + d, sizeof kinds);
-  const __m256d free = _mm256_castsi256_pd(_mm256_cmpeq_epi64(
-      _mm256_cvtepu8_epi64(_mm_cvtsi32_si128(kinds)), _mm256_setzero_si256()));
+  const __m256d free = _mm256_castsi256_pd(
+      _mm256_cmpeq_epi64(_mm256_cvtepu8_epi64(_mm_cvtsi32_si128(kinds)), _mm256_setzero_si256()));
   group_forces<kBottomFriction>(hot, table, rows, m.mass, k, d, live, fx, fy, torque);
   if (kStoreForce || _mm256_movemask_pd(free) != 0xF) {
     fx = _mm256_blendv_pd(_mm256_loadu_pd(s.fx + d), fx, free);
@@ -46,11 +45,9 @@ inline void kick_group(const DiskArrays& s, const HotDisk* __restrict hot,
 }
 
 template <bool kBottomFriction>
-void kick4(const DiskArrays& s, const HotDisk* __restrict hot,
-                         double* __restrict table, const SumRows& rows,
-                         const DiskKind* __restrict kind, const double* __restrict mass,
-                         const BottomFriction& bottom, double dt, std::size_t begin,
-                         std::size_t count) {
+void kick4(const DiskArrays& s, const HotDisk* __restrict hot, double* __restrict table,
+           const SumRows& rows, const DiskKind* __restrict kind, const double* __restrict mass,
+           const BottomFriction& bottom, double dt, std::size_t begin, std::size_t count) {
   const DriftConstants k = drift_constants(dt, bottom);
   std::size_t q = 0;
   for (; q + 4 <= count; q += 4) {
@@ -73,9 +70,9 @@ void kick4(const DiskArrays& s, const HotDisk* __restrict hot,
 // there (the one pass: s.x and s.y are brought up to date by sync_positions); else from
 // and to s.x and s.y as well. Returns the lanes' |v(t+dt/2)|^2.
 template <bool kPredict, bool kInHot = false>
-inline __m256d drift_group(const DiskArrays& s, HotDisk* __restrict hot,
-                                         const DriftConstants& k, const MassLanes& m,
-                                         std::size_t d, __m256d fx, __m256d fy, __m256d torque) {
+inline __m256d drift_group(const DiskArrays& s, HotDisk* __restrict hot, const DriftConstants& k,
+                           const MassLanes& m, std::size_t d, __m256d fx, __m256d fy,
+                           __m256d torque) {
   using namespace lanes::avx2;
   const F64x4 ax = half_kick<F64x4>(k.half, fx, m.inv_mass);
   const F64x4 ay = half_kick<F64x4>(k.half, fy, m.inv_mass);
@@ -87,9 +84,9 @@ inline __m256d drift_group(const DiskArrays& s, HotDisk* __restrict hot,
     x0 = _mm256_loadu_pd(s.x + d);
     y0 = _mm256_loadu_pd(s.y + d);
   }
-  const Drift<F64x4> r = drift<kPredict, F64x4>(
-      k.step, x0, y0, _mm256_loadu_pd(s.vx + d), _mm256_loadu_pd(s.vy + d),
-      _mm256_loadu_pd(s.spin + d), _mm256_loadu_pd(s.angle + d), ax, ay, aw);
+  const Drift<F64x4> r =
+      drift<kPredict, F64x4>(k.step, x0, y0, _mm256_loadu_pd(s.vx + d), _mm256_loadu_pd(s.vy + d),
+                             _mm256_loadu_pd(s.spin + d), _mm256_loadu_pd(s.angle + d), ax, ay, aw);
   _mm256_storeu_pd(s.vx + d, r.vx);
   _mm256_storeu_pd(s.vy + d, r.vy);
   _mm256_storeu_pd(s.spin + d, r.spin);
@@ -130,17 +127,16 @@ inline double largest(__m256d fastest, double tail) {
 
 // kick_drift of disks [begin, end): four at a time, then the last 0-3 the scalar way.
 template <bool kPredict>
-double drift4(const DiskArrays& s, HotDisk* __restrict hot, double dt,
-                            std::size_t begin, std::size_t end) {
+double drift4(const DiskArrays& s, HotDisk* __restrict hot, double dt, std::size_t begin,
+              std::size_t end) {
   const DriftConstants k = drift_constants(dt, BottomFriction{});
   __m256d fastest = _mm256_setzero_pd();
   std::size_t d = begin;
   for (; d + 4 <= end; d += 4)
-    fastest = _mm256_max_pd(drift_group<kPredict>(s, hot, k, masses_of(s, nullptr, d), d,
-                                                  _mm256_loadu_pd(s.fx + d),
-                                                  _mm256_loadu_pd(s.fy + d),
-                                                  _mm256_loadu_pd(s.torque + d)),
-                            fastest);
+    fastest = _mm256_max_pd(
+        drift_group<kPredict>(s, hot, k, masses_of(s, nullptr, d), d, _mm256_loadu_pd(s.fx + d),
+                              _mm256_loadu_pd(s.fy + d), _mm256_loadu_pd(s.torque + d)),
+        fastest);
   return largest(fastest, kick_drift<kPredict>(s, hot, dt, d, end));
 }
 
@@ -151,9 +147,8 @@ double drift4(const DiskArrays& s, HotDisk* __restrict hot, double dt,
 // as the hardware prefetcher streams it.
 // kByClass: the masses by the disks' classes (in.classes), else from the arrays.
 template <bool kPredict, bool kBottomFriction, bool kSparse, bool kByClass>
-void finish_groups(const DiskArrays& s, HotDisk* __restrict hot,
-                                 const FinishInputs& in, const DriftConstants& k, std::size_t& d,
-                                 std::size_t end, __m256d& fastest) {
+void finish_groups(const DiskArrays& s, HotDisk* __restrict hot, const FinishInputs& in,
+                   const DriftConstants& k, std::size_t& d, std::size_t end, __m256d& fastest) {
   const GroupCounts counts = in.counts;
   const ClassLanes classes = kByClass ? class_lanes(*in.classes) : ClassLanes{};
   const std::uint8_t* of = kByClass ? in.classes->of.data() : nullptr;
@@ -162,8 +157,8 @@ void finish_groups(const DiskArrays& s, HotDisk* __restrict hot,
     if constexpr (kSparse) prefetch_live_rows(in, g + kRowsAhead);
     const MassLanes m = kByClass ? masses_by_class(classes, of, d) : masses_of(s, in.mass, d);
     __m256d fx, fy, torque;
-    kick_group<kBottomFriction, false>(s, hot, in.table, in.rows, in.kind, m, k, d, fx, fy,
-                                       torque, !kSparse || counts.live(g));
+    kick_group<kBottomFriction, false>(s, hot, in.table, in.rows, in.kind, m, k, d, fx, fy, torque,
+                                       !kSparse || counts.live(g));
     fastest = _mm256_max_pd(drift_group<kPredict, true>(s, hot, k, m, d, fx, fy, torque), fastest);
   }
 }
@@ -173,7 +168,7 @@ void finish_groups(const DiskArrays& s, HotDisk* __restrict hot,
 // sparse way when the pair pass counts the groups' live terms (sum_table.hpp).
 template <bool kPredict, bool kBottomFriction>
 double finish4(const DiskArrays& s, HotDisk* __restrict hot, const FinishInputs& in,
-                             std::size_t begin, std::size_t end) {
+               std::size_t begin, std::size_t end) {
   const DriftConstants k = drift_constants(in.dt, in.bottom);
   __m256d fastest = _mm256_setzero_pd();
   std::size_t d = begin;
@@ -203,25 +198,23 @@ double kick_drift_avx(const DiskArrays& s, HotDisk* hot, double dt, std::size_t 
   return drift4<kPredict>(s, hot, dt, begin, end);
 }
 
-template double kick_drift_avx<true>(const DiskArrays&, HotDisk*, double, std::size_t,
-                                     std::size_t);
+template double kick_drift_avx<true>(const DiskArrays&, HotDisk*, double, std::size_t, std::size_t);
 template double kick_drift_avx<false>(const DiskArrays&, HotDisk*, double, std::size_t,
                                       std::size_t);
 
 template <bool kBottomFriction>
-void gather_kick_avx(const DiskArrays& s, const HotDisk* hot, double* table,
-                     const SumRows& rows, const DiskKind* kind, const double* mass,
-                     const BottomFriction& bottom, double dt, std::size_t begin,
-                     std::size_t end) {
+void gather_kick_avx(const DiskArrays& s, const HotDisk* hot, double* table, const SumRows& rows,
+                     const DiskKind* kind, const double* mass, const BottomFriction& bottom,
+                     double dt, std::size_t begin, std::size_t end) {
   kick4<kBottomFriction>(s, hot, table, rows, kind, mass, bottom, dt, begin, end - begin);
 }
 
-template void gather_kick_avx<true>(const DiskArrays&, const HotDisk*, double*,
-                                    const SumRows&, const DiskKind*, const double*,
-                                    const BottomFriction&, double, std::size_t, std::size_t);
-template void gather_kick_avx<false>(const DiskArrays&, const HotDisk*, double*,
-                                     const SumRows&, const DiskKind*, const double*,
-                                     const BottomFriction&, double, std::size_t, std::size_t);
+template void gather_kick_avx<true>(const DiskArrays&, const HotDisk*, double*, const SumRows&,
+                                    const DiskKind*, const double*, const BottomFriction&, double,
+                                    std::size_t, std::size_t);
+template void gather_kick_avx<false>(const DiskArrays&, const HotDisk*, double*, const SumRows&,
+                                     const DiskKind*, const double*, const BottomFriction&, double,
+                                     std::size_t, std::size_t);
 
 template <bool kPredict, bool kBottomFriction>
 double finish_avx(const DiskArrays& s, HotDisk* hot, const FinishInputs& in, std::size_t begin,

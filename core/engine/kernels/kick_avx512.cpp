@@ -33,9 +33,10 @@ inline __m256d quarter(__m512d v) {
 // Disks d .. d+3's hot lines from lanes 4H .. 4H + 3: x, y, vx, vy (the velocities the
 // forces see) by a 4x4 transpose, spin one by one.
 template <int H>
-inline void store_hot(HotDisk* __restrict hot, std::size_t d, __m512d x8,
-                                       __m512d y8, __m512d vx8, __m512d vy8, __m512d spin8) {
-  const __m256d r0 = quarter<H>(x8), r1 = quarter<H>(y8), r2 = quarter<H>(vx8), r3 = quarter<H>(vy8);
+inline void store_hot(HotDisk* __restrict hot, std::size_t d, __m512d x8, __m512d y8, __m512d vx8,
+                      __m512d vy8, __m512d spin8) {
+  const __m256d r0 = quarter<H>(x8), r1 = quarter<H>(y8), r2 = quarter<H>(vx8),
+                r3 = quarter<H>(vy8);
   const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
   const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
   _mm256_storeu_pd(&hot[d].x, _mm256_permute2f128_pd(t0, t2, 0x20));
@@ -74,14 +75,16 @@ template <bool kPredict>
 inline __m512d drift8(const DiskArrays& s, HotDisk* __restrict hot, const Constants& k,
                       std::size_t d) {
   using namespace lanes::avx512;
-  const F64x8 ax = half_kick<F64x8>(k.half, _mm512_loadu_pd(s.fx + d), _mm512_loadu_pd(s.inv_mass + d));
-  const F64x8 ay = half_kick<F64x8>(k.half, _mm512_loadu_pd(s.fy + d), _mm512_loadu_pd(s.inv_mass + d));
+  const F64x8 ax =
+      half_kick<F64x8>(k.half, _mm512_loadu_pd(s.fx + d), _mm512_loadu_pd(s.inv_mass + d));
+  const F64x8 ay =
+      half_kick<F64x8>(k.half, _mm512_loadu_pd(s.fy + d), _mm512_loadu_pd(s.inv_mass + d));
   const F64x8 aw =
       half_kick<F64x8>(k.half, _mm512_loadu_pd(s.torque + d), _mm512_loadu_pd(s.inv_inertia + d));
-  const Drift<F64x8> r = drift<kPredict, F64x8>(
-      k.step, _mm512_loadu_pd(s.x + d), _mm512_loadu_pd(s.y + d), _mm512_loadu_pd(s.vx + d),
-      _mm512_loadu_pd(s.vy + d), _mm512_loadu_pd(s.spin + d), _mm512_loadu_pd(s.angle + d), ax,
-      ay, aw);
+  const Drift<F64x8> r =
+      drift<kPredict, F64x8>(k.step, _mm512_loadu_pd(s.x + d), _mm512_loadu_pd(s.y + d),
+                             _mm512_loadu_pd(s.vx + d), _mm512_loadu_pd(s.vy + d),
+                             _mm512_loadu_pd(s.spin + d), _mm512_loadu_pd(s.angle + d), ax, ay, aw);
   _mm512_storeu_pd(s.x + d, r.x);
   _mm512_storeu_pd(s.y + d, r.y);
   return store_drift8(s, hot, d, r);
@@ -91,8 +94,8 @@ inline __m512d drift8(const DiskArrays& s, HotDisk* __restrict hot, const Consta
 // drift; the largest |v(t+dt/2)|^2 (max_pd(a, b) is b where either is NaN: a NaN lane is
 // passed over, as the scalar loop passes it over).
 template <bool kPredict>
-double drift_range(const DiskArrays& s, HotDisk* __restrict hot, double dt,
-                              std::size_t begin, std::size_t end) {
+double drift_range(const DiskArrays& s, HotDisk* __restrict hot, double dt, std::size_t begin,
+                   std::size_t end) {
   const Constants k{F64x8(0.5 * dt), F64x8(dt)};
   __m512d fastest = _mm512_setzero_pd();
   std::size_t d = begin;
@@ -114,9 +117,8 @@ inline __m512d join(__m256d lo, __m256d hi) {
 // bottom friction a group at a time, the kick and the drift in eight lanes. d ends at the
 // first slot not done.
 template <bool kPredict, bool kBottomFriction, bool kSparse, bool kByClass>
-void finish_pairs(const DiskArrays& s, HotDisk* __restrict hot,
-                                   const FinishInputs& in, std::size_t& d, std::size_t end,
-                                   __m512d& fastest) {
+void finish_pairs(const DiskArrays& s, HotDisk* __restrict hot, const FinishInputs& in,
+                  std::size_t& d, std::size_t end, __m512d& fastest) {
   const four::DriftConstants k4 = four::drift_constants(in.dt, in.bottom);
   const F64x8 half(0.5 * in.dt), step(in.dt);
   const four::ClassLanes classes = kByClass ? four::class_lanes(*in.classes) : four::ClassLanes{};
@@ -127,21 +129,22 @@ void finish_pairs(const DiskArrays& s, HotDisk* __restrict hot,
       four::prefetch_live_rows(in, g + four::kRowsAhead);
       four::prefetch_live_rows(in, g + 1 + four::kRowsAhead);
     }
-    const four::MassLanes m0 = kByClass ? four::masses_by_class(classes, of, d)
-                                         : four::masses_of(s, in.mass, d);
+    const four::MassLanes m0 =
+        kByClass ? four::masses_by_class(classes, of, d) : four::masses_of(s, in.mass, d);
     const four::MassLanes m1 = kByClass ? four::masses_by_class(classes, of, d + kSumLanes)
-                                         : four::masses_of(s, in.mass, d + kSumLanes);
+                                        : four::masses_of(s, in.mass, d + kSumLanes);
     __m256d fx0, fy0, t0, fx1, fy1, t1;
     four::group_forces<kBottomFriction>(hot, in.table, in.rows, m0.mass, k4, d,
-                                         !kSparse || in.counts.live(g), fx0, fy0, t0);
+                                        !kSparse || in.counts.live(g), fx0, fy0, t0);
     four::group_forces<kBottomFriction>(hot, in.table, in.rows, m1.mass, k4, d + kSumLanes,
-                                         !kSparse || in.counts.live(g + 1), fx1, fy1, t1);
+                                        !kSparse || in.counts.live(g + 1), fx1, fy1, t1);
     __m512d fx = join(fx0, fx1), fy = join(fy0, fy1), torque = join(t0, t1);
     // DiskKind::free is 0; a non-free lane keeps the force it has.
     std::uint64_t kinds;
     std::memcpy(&kinds, in.kind + d, sizeof kinds);
     const __mmask8 free = _mm512_cmpeq_epi64_mask(
-        _mm512_cvtepu8_epi64(_mm_cvtsi64_si128(static_cast<long long>(kinds))), _mm512_setzero_si512());
+        _mm512_cvtepu8_epi64(_mm_cvtsi64_si128(static_cast<long long>(kinds))),
+        _mm512_setzero_si512());
     if (free != 0xFF) {
       fx = _mm512_mask_blend_pd(free, _mm512_loadu_pd(s.fx + d), fx);
       fy = _mm512_mask_blend_pd(free, _mm512_loadu_pd(s.fy + d), fy);
@@ -161,17 +164,17 @@ void finish_pairs(const DiskArrays& s, HotDisk* __restrict hot,
     __m256d xa, ya, xb, yb;
     four::load_pairs(hot, d, &HotDisk::x, xa, ya);
     four::load_pairs(hot, d + kSumLanes, &HotDisk::x, xb, yb);
-    const Drift<F64x8> r = drift<kPredict, F64x8>(
-        step, join(xa, xb), join(ya, yb), select(is_free, vx0 + ax, vx0),
-        select(is_free, vy0 + ay, vy0), select(is_free, w0 + aw, w0), _mm512_loadu_pd(s.angle + d),
-        ax, ay, aw);
+    const Drift<F64x8> r =
+        drift<kPredict, F64x8>(step, join(xa, xb), join(ya, yb), select(is_free, vx0 + ax, vx0),
+                               select(is_free, vy0 + ay, vy0), select(is_free, w0 + aw, w0),
+                               _mm512_loadu_pd(s.angle + d), ax, ay, aw);
     fastest = _mm512_max_pd(store_drift8(s, hot, d, r), fastest);
   }
 }
 
 template <bool kPredict, bool kBottomFriction>
 double finish8(const DiskArrays& s, HotDisk* __restrict hot, const FinishInputs& in,
-                                std::size_t begin, std::size_t end) {
+               std::size_t begin, std::size_t end) {
   __m512d fastest = _mm512_setzero_pd();
   std::size_t d = begin;
   const bool sparse = in.counts.count != nullptr, by_class = in.classes != nullptr;

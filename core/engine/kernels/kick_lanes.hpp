@@ -18,13 +18,13 @@ namespace shearcell::stages::four {
 using lanes::F64x4;
 
 // Two adjacent fields of disks d .. d+3 (`first` and the one after it), a register each.
-inline void load_pairs(const HotDisk* hot, std::size_t d, double HotDisk::*first,
-                                     __m256d& a, __m256d& b) {
+inline void load_pairs(const HotDisk* hot, std::size_t d, double HotDisk::*first, __m256d& a,
+                       __m256d& b) {
   const __m128d r0 = _mm_loadu_pd(&(hot[d].*first)), r1 = _mm_loadu_pd(&(hot[d + 1].*first));
   const __m128d r2 = _mm_loadu_pd(&(hot[d + 2].*first)), r3 = _mm_loadu_pd(&(hot[d + 3].*first));
   const __m256d lo = _mm256_insertf128_pd(_mm256_castpd128_pd256(r0), r2, 1);  // a0 b0 a2 b2
   const __m256d hi = _mm256_insertf128_pd(_mm256_castpd128_pd256(r1), r3, 1);  // a1 b1 a3 b3
-  a = _mm256_unpacklo_pd(lo, hi);  // a0 a1 a2 a3
+  a = _mm256_unpacklo_pd(lo, hi);                                              // a0 a1 a2 a3
   b = _mm256_unpackhi_pd(lo, hi);
 }
 
@@ -34,9 +34,10 @@ inline void store_free(double* p, std::size_t d, __m256d v, __m256d free) {
 }
 
 // v[d .. d+3] += half f inv where the lane is free.
-inline void kick_free(double* v, __m256d inv, std::size_t d, __m256d half,
-                                    __m256d f, __m256d free) {
-  store_free(v, d, F64x4(_mm256_loadu_pd(v + d)) + lanes::avx2::half_kick<F64x4>(half, f, inv), free);
+inline void kick_free(double* v, __m256d inv, std::size_t d, __m256d half, __m256d f,
+                      __m256d free) {
+  store_free(v, d, F64x4(_mm256_loadu_pd(v + d)) + lanes::avx2::half_kick<F64x4>(half, f, inv),
+             free);
 }
 
 // The masses of four disks, a register each.
@@ -45,8 +46,7 @@ struct MassLanes {
 };
 
 // Disks d .. d+3's masses from the per-disk arrays (mass null: the drift's, without it).
-inline MassLanes masses_of(const DiskArrays& s, const double* __restrict mass,
-                                         std::size_t d) {
+inline MassLanes masses_of(const DiskArrays& s, const double* __restrict mass, std::size_t d) {
   return {mass != nullptr ? _mm256_loadu_pd(mass + d) : _mm256_setzero_pd(),
           _mm256_loadu_pd(s.inv_mass + d), _mm256_loadu_pd(s.inv_inertia + d)};
 }
@@ -68,12 +68,12 @@ inline __m256d pick(__m256d v, __m256i halves) {
 // Disks d .. d+3's masses by their class bytes: lane q takes lane of[d + q] of each class
 // register (one cross-lane permute per value).
 inline MassLanes masses_by_class(const ClassLanes& c, const std::uint8_t* __restrict of,
-                                               std::size_t d) {
+                                 std::size_t d) {
   std::int32_t bytes;
   std::memcpy(&bytes, of + d, sizeof bytes);
   const __m256i twice = _mm256_slli_epi64(_mm256_cvtepu8_epi64(_mm_cvtsi32_si128(bytes)), 1);
-  const __m256i halves = _mm256_or_si256(
-      twice, _mm256_slli_epi64(_mm256_add_epi64(twice, _mm256_set1_epi64x(1)), 32));
+  const __m256i halves =
+      _mm256_or_si256(twice, _mm256_slli_epi64(_mm256_add_epi64(twice, _mm256_set1_epi64x(1)), 32));
   return {pick(c.mass, halves), pick(c.inv_mass, halves), pick(c.inv_inertia, halves)};
 }
 
@@ -82,8 +82,8 @@ inline MassLanes masses_by_class(const ClassLanes& c, const std::uint8_t* __rest
 //   a = fx0 fy0 t0 fx1,  b = fy1 t1 fx2 fy2,  c = t2 fx3 fy3 t3,
 // each summed down the rows; then one de-interleave gives the lanes' fx, fy and torque.
 // Then, when rows.clear says so, each row +0.0 again.
-inline void sum_group(double* __restrict table, const SumRows& rows, std::size_t g,
-                                    __m256d& fx, __m256d& fy, __m256d& torque) {
+inline void sum_group(double* __restrict table, const SumRows& rows, std::size_t g, __m256d& fx,
+                      __m256d& fy, __m256d& torque) {
   const __m256d zero = _mm256_setzero_pd();
   __m256d a = zero, b = a, c = a;
   // Each row cleared as soon as it is read: a loop of stores alone would become a call to
@@ -136,9 +136,8 @@ inline void bottom_group(const HotDisk* __restrict hot, __m256d mass, const Drif
 // sum_table.hpp, GroupCounts), plus the bottom friction when kBottomFriction.
 template <bool kBottomFriction>
 inline void group_forces(const HotDisk* __restrict hot, double* __restrict table,
-                                       const SumRows& rows, __m256d mass,
-                                       const DriftConstants& k, std::size_t d, bool live,
-                                       __m256d& fx, __m256d& fy, __m256d& torque) {
+                         const SumRows& rows, __m256d mass, const DriftConstants& k, std::size_t d,
+                         bool live, __m256d& fx, __m256d& fy, __m256d& torque) {
   if (live)
     sum_group(table, rows, d / kSumLanes, fx, fy, torque);
   else

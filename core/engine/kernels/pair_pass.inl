@@ -57,11 +57,11 @@ void pass_lanes(const ContactLaw& contact, const HotDisk* __restrict hot,
 }
 
 // The width's exported pass (force_kernel.hpp declares it) and its four instances.
-#define SHEARCELL_PAIR_PASS_DEFINE(name, W)                                                    \
-  template <bool kClampAttraction, bool kCount>                                                \
-  void name(const ContactLaw& law, const HotDisk* hot, const std::uint32_t* pi,                \
+#define SHEARCELL_PAIR_PASS_DEFINE(name, W)                                                       \
+  template <bool kClampAttraction, bool kCount>                                                   \
+  void name(const ContactLaw& law, const HotDisk* hot, const std::uint32_t* pi,                   \
             const std::uint32_t* pj, const std::uint32_t* at, PairRadii radii, std::size_t begin, \
-            std::size_t end, SumTerms out) {                                                   \
-    pass_lanes<W, kClampAttraction, kCount>(law, hot, pi, pj, at, radii, begin, end, out);     \
-  }                                                                                            \
+            std::size_t end, SumTerms out) {                                                      \
+    pass_lanes<W, kClampAttraction, kCount>(law, hot, pi, pj, at, radii, begin, end, out);        \
+  }                                                                                               \
   SHEARCELL_PAIR_PASS_INSTANCES(name)

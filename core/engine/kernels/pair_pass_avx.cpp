@@ -25,9 +25,8 @@ struct Lanes {
 // Two adjacent fields of four disks, one lane each: (a, b) at `field` of each line. Two
 // halves per register straight from memory, then one unpack per field (fewer shuffles
 // than a 4x4 transpose, which this pass is bound by as much as by sqrt).
-inline void load_field_pair(const double* d0, const double* d1, const double* d2,
-                                          const double* d3, std::size_t field, __m256d& a,
-                                          __m256d& b) {
+inline void load_field_pair(const double* d0, const double* d1, const double* d2, const double* d3,
+                            std::size_t field, __m256d& a, __m256d& b) {
   const __m256d r02 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(d0 + field)),
                                            _mm_loadu_pd(d2 + field), 1);  // a0 b0 a2 b2
   const __m256d r13 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(d1 + field)),
@@ -51,8 +50,8 @@ inline Lanes load4(const HotDisk* hot, const std::uint32_t* ids) {
 }
 
 // The radii of pairs p .. p+3's i into a, their j's into b (PairRadii).
-inline void radii4(const PairRadii& radii, const std::uint32_t* pi,
-                                 const std::uint32_t* pj, std::size_t p, Lanes& a, Lanes& b) {
+inline void radii4(const PairRadii& radii, const std::uint32_t* pi, const std::uint32_t* pj,
+                   std::size_t p, Lanes& a, Lanes& b) {
   a.radius = _mm256_setr_pd(radii.of_i(p, pi[p]), radii.of_i(p + 1, pi[p + 1]),
                             radii.of_i(p + 2, pi[p + 2]), radii.of_i(p + 3, pi[p + 3]));
   b.radius = _mm256_setr_pd(radii.of_j(p, pj[p]), radii.of_j(p + 1, pj[p + 1]),
@@ -60,8 +59,8 @@ inline void radii4(const PairRadii& radii, const std::uint32_t* pi,
 }
 
 // Lane q's (fx, fy) and torque to table + at[2 q]: the pair (fx, fy) in one store.
-inline void store_lanes(double* __restrict table, const std::uint32_t* at,
-                                      __m256d fx, __m256d fy, __m256d torque) {
+inline void store_lanes(double* __restrict table, const std::uint32_t* at, __m256d fx, __m256d fy,
+                        __m256d torque) {
   const __m256d lo = _mm256_unpacklo_pd(fx, fy);  // fx0 fy0 fx2 fy2
   const __m256d hi = _mm256_unpackhi_pd(fx, fy);  // fx1 fy1 fx3 fy3
   double *t0 = table + at[0], *t1 = table + at[2], *t2 = table + at[4], *t3 = table + at[6];
@@ -85,8 +84,8 @@ struct Width4 {
   struct RadiusLanes {};
   static RadiusLanes radius_lanes(const PairRadii&) { return {}; }
   static Lanes load(const HotDisk* hot, const std::uint32_t* ids) { return load4(hot, ids); }
-  static void radii(const PairRadii& r, RadiusLanes, const std::uint32_t* pi, const std::uint32_t* pj,
-                    std::size_t p, Lanes& a, Lanes& b) {
+  static void radii(const PairRadii& r, RadiusLanes, const std::uint32_t* pi,
+                    const std::uint32_t* pj, std::size_t p, Lanes& a, Lanes& b) {
     radii4(r, pi, pj, p, a, b);
   }
   static Live live_bytes(int touching) { return kLiveBytes[touching]; }
@@ -100,7 +99,8 @@ struct Width4 {
     _mm256_store_pd(lane, d);
     return std::max({lane[0], lane[1], lane[2], lane[3]});
   }
-  static void store(double* __restrict table, const std::uint32_t* at, F64x4 fx, F64x4 fy, F64x4 t) {
+  static void store(double* __restrict table, const std::uint32_t* at, F64x4 fx, F64x4 fy,
+                    F64x4 t) {
     store_lanes(table, at, fx, fy, t);
   }
   // The last 0-3 pairs.

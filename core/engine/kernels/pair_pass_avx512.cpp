@@ -42,8 +42,7 @@ inline __m512d halves(const double* const* d, int first, std::size_t field) {
 // Two adjacent fields (a, b) of eight disks, one lane each: the disks' 16-byte halves in
 // the order 0 2 4 6 and 1 3 5 7, then one unpack per field (within each 128-bit part it
 // takes the first or the second double of its two sources: a0 a1 | a2 a3 | ...).
-inline void load_field_pair(const double* const* d, std::size_t field,
-                                             __m512d& a, __m512d& b) {
+inline void load_field_pair(const double* const* d, std::size_t field, __m512d& a, __m512d& b) {
   const __m512d even = halves(d, 0, field), odd = halves(d, 1, field);
   a = _mm512_unpacklo_pd(even, odd);
   b = _mm512_unpackhi_pd(even, odd);
@@ -72,9 +71,8 @@ inline RadiusTable radius_table(const PairRadii& radii) {
     for (std::size_t c = 0; c < PairRadii::kClasses; ++c) t[c] = radii.table[c];
   return {_mm512_load_pd(t), _mm512_load_pd(t + 8)};
 }
-inline void radii8(const PairRadii& radii, const RadiusTable& table,
-                                    const std::uint32_t* pi, const std::uint32_t* pj,
-                                    std::size_t p, Lanes& a, Lanes& b) {
+inline void radii8(const PairRadii& radii, const RadiusTable& table, const std::uint32_t* pi,
+                   const std::uint32_t* pj, std::size_t p, Lanes& a, Lanes& b) {
   if (radii.pair_class != nullptr) {
     std::uint64_t bytes;
     std::memcpy(&bytes, radii.pair_class + p, sizeof bytes);
@@ -105,8 +103,8 @@ inline __m128d part(__m512d v) {
 // Lanes 2K and 2K + 1 of (fx, fy) and torque to their places: `even` and `odd` hold
 // (fx, fy) side by side, lane by lane.
 template <int K>
-inline void store_part(double* __restrict table, const std::uint32_t* at,
-                                        __m512d even, __m512d odd, __m512d torque) {
+inline void store_part(double* __restrict table, const std::uint32_t* at, __m512d even, __m512d odd,
+                       __m512d torque) {
   double* t_even = table + at[4 * K];
   double* t_odd = table + at[4 * K + 2];
   _mm_storeu_pd(t_even, part<K>(even));
@@ -117,8 +115,8 @@ inline void store_part(double* __restrict table, const std::uint32_t* at,
 }
 
 // Lane q's (fx, fy) and torque to table + at[2 q]: the pair (fx, fy) in one store.
-inline void store_lanes(double* __restrict table, const std::uint32_t* at,
-                                         __m512d fx, __m512d fy, __m512d torque) {
+inline void store_lanes(double* __restrict table, const std::uint32_t* at, __m512d fx, __m512d fy,
+                        __m512d torque) {
   const __m512d even = _mm512_unpacklo_pd(fx, fy);  // fx0 fy0 | fx2 fy2 | fx4 fy4 | fx6 fy6
   const __m512d odd = _mm512_unpackhi_pd(fx, fy);   // fx1 fy1 | fx3 fy3 | ...
   store_part<0>(table, at, even, odd, torque);
@@ -145,9 +143,12 @@ struct Width8 {
   }
   using Deepest = __m512d;
   static Deepest no_overlap() { return _mm512_setzero_pd(); }
-  static void raise(Deepest& d, Mask8 touch, F64x8 overlap) { d = _mm512_mask_max_pd(d, touch.m, overlap, d); }
+  static void raise(Deepest& d, Mask8 touch, F64x8 overlap) {
+    d = _mm512_mask_max_pd(d, touch.m, overlap, d);
+  }
   static double largest(Deepest d) { return _mm512_reduce_max_pd(d); }
-  static void store(double* __restrict table, const std::uint32_t* at, F64x8 fx, F64x8 fy, F64x8 t) {
+  static void store(double* __restrict table, const std::uint32_t* at, F64x8 fx, F64x8 fy,
+                    F64x8 t) {
     store_lanes(table, at, fx, fy, t);
   }
   // The last 0-7 pairs.

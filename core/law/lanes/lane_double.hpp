@@ -9,12 +9,26 @@
 
 namespace shearcell::lanes {
 
-inline double sqrt_of(double a) { return std::sqrt(a); }
-inline double negate(double a) { return -a; }             // the sign flipped
-inline double magnitude(double a) { return std::fabs(a); }  // the sign cleared
-inline bool less(double a, double b) { return a < b; }      // false where either is NaN
-inline double select(bool m, double yes, double no) { return m ? yes : no; }
-inline double larger(double a, double b) { return std::max(a, b); }  // (a < b) ? b : a
-inline double zero_unless(bool m, double a) { return m ? a : 0.0; }
+inline double sqrt_of(double a) {
+  return std::sqrt(a);
+}
+inline double negate(double a) {
+  return -a;
+}  // the sign flipped
+inline double magnitude(double a) {
+  return std::fabs(a);
+}  // the sign cleared
+inline bool less(double a, double b) {
+  return a < b;
+}  // false where either is NaN
+inline double select(bool m, double yes, double no) {
+  return m ? yes : no;
+}
+inline double larger(double a, double b) {
+  return std::max(a, b);
+}  // (a < b) ? b : a
+inline double zero_unless(bool m, double a) {
+  return m ? a : 0.0;
+}
 
 }  // namespace shearcell::lanes

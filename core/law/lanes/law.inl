@@ -96,7 +96,7 @@ inline V half_kick(V half_dt, V f, V inv_mass) {
 // step bounds how far the disks moved.
 template <class V>
 struct Drift {
-  V x, y, vx, vy, spin, angle;  // after the drift
+  V x, y, vx, vy, spin, angle;    // after the drift
   V seen_vx, seen_vy, seen_spin;  // what the forces see
   V speed2;
 };

@@ -1,9 +1,10 @@
 #pragma once
-// The law (law.inl) at the width of F64x8 (lane_avx512.hpp), compiled for avx512f,avx512dq: included by
-// the avx512 kernels alone, which run only where cpu_features.cpp finds the instructions.
+// The law (law.inl) at the width of F64x8 (lane_avx512.hpp), compiled for avx512f,avx512dq:
+// included by the avx512 kernels alone, which run only where cpu_features.cpp finds the
+// instructions.
 
-#include "model.hpp"
 #include "lane_avx512.hpp"
+#include "model.hpp"
 
 SHEARCELL_TARGET_BEGIN("avx512f,avx512dq")
 namespace shearcell::lanes::avx512 {

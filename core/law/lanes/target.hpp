@@ -12,7 +12,8 @@
   SHEARCELL_PRAGMA(clang attribute push(__attribute__((target(isa))), apply_to = function))
 #define SHEARCELL_TARGET_END SHEARCELL_PRAGMA(clang attribute pop)
 #elif defined(__GNUC__)
-#define SHEARCELL_TARGET_BEGIN(isa) SHEARCELL_PRAGMA(GCC push_options) SHEARCELL_PRAGMA(GCC target(isa))
+#define SHEARCELL_TARGET_BEGIN(isa) \
+  SHEARCELL_PRAGMA(GCC push_options) SHEARCELL_PRAGMA(GCC target(isa))
 #define SHEARCELL_TARGET_END SHEARCELL_PRAGMA(GCC pop_options)
 #else
 #error "shearcell's vector kernels need GCC or Clang"

@@ -1,5 +1,5 @@
-// tools/bench/ab_steps: the program ab_steps.sh builds. Advances tree A and tree B (each core/ built
-// in a namespace of its own, reached through wrap.cpp) by `chunk` steps in turn.
+// tools/bench/ab_steps: the program ab_steps.sh builds. Advances tree A and tree B (each core/
+// built in a namespace of its own, reached through wrap.cpp) by `chunk` steps in turn.
 #include <omp.h>
 
 #include <algorithm>
@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <string>
 #include <vector>
+
 #include "checkpoint.hpp"
 #include "config.hpp"
 #include "scene_setup.hpp"
@@ -37,20 +38,40 @@ int main(int argc, char** argv) {
   auto time = [&](auto f, void* sim) {
     const auto t0 = std::chrono::steady_clock::now();
     f(sim, chunk);
-    return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() / chunk;
+    return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0)
+               .count() /
+           chunk;
   };
-  a_advance(A, 1); b_advance(B, 1);
+  a_advance(A, 1);
+  b_advance(B, 1);
   std::vector<double> a, b, r;
   for (int k = 0; k < rounds; ++k) {
     double x, y;
-    if (k % 2) { y = time(b_advance, B); x = time(a_advance, A); } else { x = time(a_advance, A); y = time(b_advance, B); }
-    a.push_back(x); b.push_back(y); r.push_back(y / x);
+    if (k % 2) {
+      y = time(b_advance, B);
+      x = time(a_advance, A);
+    } else {
+      x = time(a_advance, A);
+      y = time(b_advance, B);
+    }
+    a.push_back(x);
+    b.push_back(y);
+    r.push_back(y / x);
   }
-  auto med = [](std::vector<double> v) { std::sort(v.begin(), v.end()); return v[v.size() / 2]; };
-  double sa = 0, sb = 0; for (double v : a) sa += v; for (double v : b) sb += v;
+  auto med = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  double sa = 0, sb = 0;
+  for (double v : a) sa += v;
+  for (double v : b) sb += v;
   const bool same = a_hash(A) == b_hash(B);
-  std::printf("us/step A min %.1f med %.1f | B min %.1f med %.1f | B/A: median of pairs %.3f, of sums %.3f, of minima %.3f | hashes %s %016lx\n",
-              *std::min_element(a.begin(), a.end()), med(a), *std::min_element(b.begin(), b.end()), med(b), med(r), sb / sa,
-              *std::min_element(b.begin(), b.end()) / *std::min_element(a.begin(), a.end()), same ? "equal" : "DIFFER", a_hash(A));
+  std::printf(
+      "us/step A min %.1f med %.1f | B min %.1f med %.1f | B/A: median of pairs %.3f, of sums "
+      "%.3f, of minima %.3f | hashes %s %016lx\n",
+      *std::min_element(a.begin(), a.end()), med(a), *std::min_element(b.begin(), b.end()), med(b),
+      med(r), sb / sa,
+      *std::min_element(b.begin(), b.end()) / *std::min_element(a.begin(), a.end()),
+      same ? "equal" : "DIFFER", a_hash(A));
   return same ? 0 : 1;
 }

@@ -27,8 +27,10 @@ using namespace shearcell;
 namespace {
 
 [[noreturn]] void usage(const std::string& why) {
-  std::fprintf(stderr, "per_particle: %s\nusage: per_particle [--rounds R] [--seconds S] [--threads T] RUN_DIR...\n",
-               why.c_str());
+  std::fprintf(
+      stderr,
+      "per_particle: %s\nusage: per_particle [--rounds R] [--seconds S] [--threads T] RUN_DIR...\n",
+      why.c_str());
   std::exit(2);
 }
 
@@ -56,14 +58,20 @@ int main(int argc, char** argv) {
       if (k + 1 >= argc) usage(a + " needs a value");
       return argv[++k];
     };
-    if (a == "--rounds") rounds = std::atoi(value());
-    else if (a == "--seconds") seconds = std::atof(value());
-    else if (a == "--threads") threads = std::atoi(value());
-    else if (a.rfind("--", 0) == 0) usage("unknown option " + a);
-    else dirs.push_back(a);
+    if (a == "--rounds")
+      rounds = std::atoi(value());
+    else if (a == "--seconds")
+      seconds = std::atof(value());
+    else if (a == "--threads")
+      threads = std::atoi(value());
+    else if (a.rfind("--", 0) == 0)
+      usage("unknown option " + a);
+    else
+      dirs.push_back(a);
   }
   if (dirs.empty()) usage("no run directory");
-  if (rounds < 1 || threads < 1 || !(seconds > 0.0)) usage("--rounds, --threads and --seconds must be positive");
+  if (rounds < 1 || threads < 1 || !(seconds > 0.0))
+    usage("--rounds, --threads and --seconds must be positive");
   omp_set_num_threads(threads);
   std::vector<Scenario> states;
   std::vector<std::uint64_t> chunk;  // steps per turn
@@ -80,8 +88,9 @@ int main(int argc, char** argv) {
     const double per_step = seconds_of(sim, 10) / 10;
     chunk.push_back(std::max<std::uint64_t>(1, static_cast<std::uint64_t>(seconds / per_step)));
   }
-  std::printf("# %d threads, %d rounds of about %.2g s per state; ns per particle-step (all disks)\n",
-              threads, rounds, seconds);
+  std::printf(
+      "# %d threads, %d rounds of about %.2g s per state; ns per particle-step (all disks)\n",
+      threads, rounds, seconds);
   for (std::size_t s = 0; s < dirs.size(); ++s)
     std::printf("# [%zu] %s: %zu disks (%zu free), %llu steps per turn\n", s, dirs[s].c_str(),
                 states[s].sim.properties().size(), states[s].sim.mobile_ids().size(),
@@ -109,13 +118,16 @@ int main(int argc, char** argv) {
   }
   std::printf("median:  ");
   for (std::size_t s = 0; s < dirs.size(); ++s) std::printf("  [%zu] %.3f", s, median(ns[s]));
-  for (std::size_t s = 1; s < dirs.size(); ++s) std::printf("  [%zu]/[0] %.3f", s, median(ratio[s]));
+  for (std::size_t s = 1; s < dirs.size(); ++s)
+    std::printf("  [%zu]/[0] %.3f", s, median(ratio[s]));
   std::printf("\nmedian per free disk:");
-  for (std::size_t s = 1; s < dirs.size(); ++s) std::printf("  [%zu]/[0] %.3f", s, median(free_ratio[s]));
+  for (std::size_t s = 1; s < dirs.size(); ++s)
+    std::printf("  [%zu]/[0] %.3f", s, median(free_ratio[s]));
   std::printf("\n");
   for (std::size_t s = 0; s < dirs.size(); ++s)
     std::printf("# [%zu] state_hash %016llx at step %llu\n", s,
-                static_cast<unsigned long long>(state_hash(states[s].sim.state(), states[s].sim.properties())),
+                static_cast<unsigned long long>(
+                    state_hash(states[s].sim.state(), states[s].sim.properties())),
                 static_cast<unsigned long long>(states[s].sim.state().step));
   return 0;
 }
