@@ -76,6 +76,13 @@ set_tests_properties(same_bits PROPERTIES TIMEOUT 1200)
 add_test(NAME disk_full
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_disk_full.sh $<TARGET_FILE:shearcell>
                  ${CMAKE_CURRENT_SOURCE_DIR}/data/small_cell.toml)
+set_tests_properties(disk_full PROPERTIES SKIP_RETURN_CODE 77)
+# As root: disk_full and a Slurm batch job once more as the unprivileged `nobody`; as a plain
+# user the suite itself is that check (then skipped, saying so).
+add_test(NAME plain_user
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_plain_user.sh $<TARGET_FILE:shearcell>
+                 ${CMAKE_SOURCE_DIR})
+set_tests_properties(plain_user PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 # The engine's flags keep a*b + c two roundings (core/fp_contract.hpp): skipped, and said
 # so, on a processor without FMA.
 add_subdirectory(aarch64)  # scene_hashes, natively too: the aarch64 entry holds it to `run`

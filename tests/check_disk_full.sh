@@ -2,9 +2,16 @@
 # Disk full and unwritable places (issue 10): a run whose output fills a 3 MB tmpfs stops
 # with one clear message and exit status 2, its checkpoints intact; once space is freed it
 # resumes to the uninterrupted run's final state (and replays bit for bit); a read-only run
-# directory gives one clear message. The test mounts and removes its own tmpfs (root).
+# directory gives one clear message. The test mounts and removes its own tmpfs: as root, or
+# as a plain user in a user and mount namespace of its own (unshare -Urm), where it is
+# root; where the machine allows no such namespace it says so and counts as skipped (77).
 #   usage: check_disk_full.sh SHEARCELL CONFIG
 set -u
+if [ "$(id -u)" -ne 0 ]; then
+  unshare -Urm true 2> /dev/null ||
+    { echo "SKIPPED: not root, and unprivileged user namespaces are off (unshare -Urm)"; exit 77; }
+  exec unshare -Urm bash "$0" "$@"
+fi
 bin=$1
 config=$2
 mnt=$(mktemp -d /tmp/shearcell-full-XXXXXX)
@@ -18,7 +25,7 @@ check() {
   shift
   if "$@"; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL: $what"; fi
 }
-mount -t tmpfs -o size=3m tmpfs "$mnt" || { echo "FAIL: cannot mount a tmpfs (needs root)"; exit 1; }
+mount -t tmpfs -o size=3m tmpfs "$mnt" || { echo "FAIL: cannot mount a tmpfs"; exit 1; }
 args=(--until 2.0 --threads 2 --set output.frame_every=0.01)
 "$bin" run "$config" --out "$mnt/run" "${args[@]}" > "$ref/full.out" 2> "$ref/full.err"
 status=$?
@@ -28,7 +35,7 @@ check "with one message naming the file and the cause" \
 check "without a crash (no core, no abort)" test "$status" -lt 128
 n=$(ls "$mnt/run/checkpoints"/*.h5 2>/dev/null | wc -l)
 check "checkpoints were written before the disk filled ($n)" test "$n" -ge 2
-mount -o remount,size=200m "$mnt"
+mount -o remount,size=200m tmpfs "$mnt"
 "$bin" resume "$mnt/run" --threads 2 > "$ref/resume.out" 2>&1
 check "once space is freed, resume finishes" test $? -eq 0
 "$bin" run "$config" --out "$ref/whole" "${args[@]}" > "$ref/whole.out" 2>/dev/null
@@ -37,7 +44,7 @@ check "at the uninterrupted run's final state" \
 "$bin" replay "$mnt/run" > "$ref/replay.out" 2>&1
 check "and every recorded state replays bit for bit" grep -q "result = bit-identical" "$ref/replay.out"
 before=$(cat "$mnt/run/events.jsonl" | wc -l)
-mount -o remount,ro "$mnt"
+mount -o remount,ro tmpfs "$mnt"
 "$bin" resume "$mnt/run" --until 2.2 > "$ref/ro.out" 2>&1
 status=$?
 check "a read-only run directory: exit status 2 (got $status)" test "$status" -eq 2

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # A single-node Slurm cluster on this machine for the sweep tests: munged with a fresh key,
 # slurmctld and slurmd as plain background processes (no systemd), their config, socket,
-# state and logs all under DIR. `stop` ends exactly the processes `start` started.
+# state and logs all under DIR, run as the invoking user (root or not: a plain user's
+# cluster runs that user's jobs). `stop` ends exactly the processes `start` started.
 #   tests/slurm/cluster.sh start DIR   (then: export SLURM_CONF=DIR/slurm.conf)
 #   tests/slurm/cluster.sh stop DIR
 set -u
@@ -37,8 +38,8 @@ SlurmctldHost=$host
 AuthType=auth/munge
 AuthInfo=socket=$dir/munge/munge.sock
 CredType=cred/munge
-SlurmUser=root
-SlurmdUser=root
+SlurmUser=$(id -un)
+SlurmdUser=$(id -un)
 SlurmctldPort=$port
 SlurmdPort=$((port + 1))
 StateSaveLocation=$dir/state
@@ -66,11 +67,14 @@ CONF
   export SLURM_CONF=$dir/slurm.conf
   slurmctld -f "$dir/slurm.conf" -i || { echo "cluster: slurmctld failed"; cat "$dir/slurmctld.log"; stop; exit 1; }
   slurmd -f "$dir/slurm.conf" || { echo "cluster: slurmd failed"; cat "$dir/slurmd.log"; stop; exit 1; }
-  for _ in $(seq 100); do
-    sinfo -h -o %T 2>/dev/null | grep -qE '^(idle|mixed|allocated)' && { echo "cluster: up ($host, $cpus CPUs)"; return 0; }
+  # Up within 30 s, or not at all (each sinfo bounded too: one that cannot reach slurmctld
+  # waits out its timeouts).
+  local deadline=$((SECONDS + 30))
+  while [ "$SECONDS" -lt "$deadline" ]; do
+    timeout 3 sinfo -h -o %T 2>/dev/null | grep -qE '^(idle|mixed|allocated)' && { echo "cluster: up ($host, $cpus CPUs)"; return 0; }
     sleep 0.2
   done
-  echo "cluster: the node did not come up"; sinfo; tail -20 "$dir/slurmctld.log" "$dir/slurmd.log"; stop; exit 1
+  echo "cluster: the node did not come up"; timeout 3 sinfo; tail -n 20 "$dir/slurmctld.log" "$dir/slurmd.log"; stop; exit 1
 }
 
 case $cmd in
