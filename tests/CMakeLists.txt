@@ -72,7 +72,9 @@ add_test(NAME fuzz
 # about 3 min the first time).
 add_test(NAME same_bits COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_same_bits.sh
                                 ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
-set_tests_properties(same_bits PROPERTIES TIMEOUT 1200)
+set_tests_properties(same_bits PROPERTIES TIMEOUT 1200 SKIP_RETURN_CODE 77)
+# Which path glibc's libm takes, by its bits: same_bits checks the tunables switch it.
+add_executable(libm_probe libm_probe.cpp)
 add_test(NAME disk_full
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_disk_full.sh $<TARGET_FILE:shearcell>
                  ${CMAKE_CURRENT_SOURCE_DIR}/data/small_cell.toml)

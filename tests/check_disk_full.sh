@@ -39,8 +39,10 @@ mount -o remount,size=200m tmpfs "$mnt"
 "$bin" resume "$mnt/run" --threads 2 > "$ref/resume.out" 2>&1
 check "once space is freed, resume finishes" test $? -eq 0
 "$bin" run "$config" --out "$ref/whole" "${args[@]}" > "$ref/whole.out" 2>/dev/null
-check "at the uninterrupted run's final state" \
-  test "$(grep state_hash "$ref/resume.out")" = "$(grep state_hash "$ref/whole.out")"
+resumed_hash=$(sed -n 's/^state_hash = //p' "$ref/resume.out")
+whole_hash=$(sed -n 's/^state_hash = //p' "$ref/whole.out")
+check "at the uninterrupted run's final state ('$resumed_hash', '$whole_hash')" \
+  test -n "$resumed_hash" -a "$resumed_hash" = "$whole_hash"
 "$bin" replay "$mnt/run" > "$ref/replay.out" 2>&1
 check "and every recorded state replays bit for bit" grep -q "result = bit-identical" "$ref/replay.out"
 before=$(cat "$mnt/run/events.jsonl" | wc -l)

@@ -6,10 +6,13 @@
 # step's one pass and its two passes forced) on each build, with and without glibc's hwcaps
 # tunables (which switch its libm between FMA and non-FMA code), and require every state
 # hash to equal the reference recorded in tests/data/reference_hashes.txt.
+# The tunables' effect is checked too: tests/libm_probe.cpp must give other bits under them
+# (glibc's libm took its other path), or the entry says it could not check and counts as
+# skipped (exit 77) when everything else passed.
 #
 # usage: check_same_bits.sh SOURCE_DIR BUILD_DIR
-#   REFERENCE_UPDATE=1 writes the reference file from the main build instead (after a change
-#   that is meant to change the bits; say why in the commit).
+#   (tests/update_reference_hashes.sh SOURCE_DIR BUILD_DIR rewrites the references from the
+#   main build, after a change that is meant to change the bits; this test never does)
 set -euo pipefail
 src=$(cd "$1" && pwd)
 main_build=$(cd "$2" && pwd)
@@ -41,42 +44,7 @@ build() {  # NAME CC CXX BUILD_TYPE EXTRA_FLAGS
 build "$other-O3" "$other_cc" "$other_cxx" Release ""
 build "$this-O0" "$(cached SHEARCELL_C_COMPILER)" "$(cached SHEARCELL_CXX_COMPILER)" None "-O0"
 
-# The lattice scene is also run through bench with the one pass and the two passes forced
-# (a run takes the one pass from EngineTuning::one_pass_from free disks up: core/engine/step_plan.hpp).
-lattice_cols=100 lattice_rows=101
-awk -v cols=$lattice_cols -v rows=$lattice_rows -f "$src/tests/data/lattice.awk" > "$work/lattice.csv"
-printf 'scene = "particles"\n[particles]\nfile = "%s"\nuntil = 0.02\n' "$work/lattice.csv" \
-  > "$work/lattice.toml"
-
-hash_of() { sed -n 's/^state_hash = //p' "$1" | tail -1; }
-
-scenes() {  # BINARY LABEL [ENV...] -> "label scene hash" lines
-  local bin=$1 label=$2
-  shift 2
-  local d="$work/$label"
-  mkdir -p "$d"
-  env "$@" "$bin" run "$src/tests/data/small_cell.toml" --out "$d/couette" --until 0.35 \
-    --set compress.duration=0.2 \
-    --threads 2 > "$d/couette.out" 2> "$d/couette.err" || { cat "$d/couette.err"; exit 1; }
-  printf 'scene = "particles"\n[particles]\nfile = "%s"\nuntil = 0.05\n' \
-    "$d/couette/final_state.csv" > "$d/particles.toml"
-  env "$@" "$bin" run "$d/particles.toml" --out "$d/particles" --threads 1 \
-    > "$d/particles.out" 2> "$d/particles.err" || { cat "$d/particles.err"; exit 1; }
-  env "$@" "$bin" run "$src/configs/quickstart.toml" --out "$d/placement" --until 0.001 \
-    --threads 1 > "$d/placement.out" 2> "$d/placement.err" || { cat "$d/placement.err"; exit 1; }
-  env "$@" "$bin" run "$work/lattice.toml" --out "$d/lattice" --threads 2 \
-    > "$d/lattice.out" 2> "$d/lattice.err" || { cat "$d/lattice.err"; exit 1; }
-  local steps
-  steps=$(sed -n 's/^steps = //p' "$d/lattice.out")
-  env "$@" "$bin" bench "$work/lattice.toml" --warmup 0 --steps "$steps" --threads 2 \
-    --passes one,two > "$d/passes.out" 2> "$d/passes.err" || { cat "$d/passes.err"; exit 1; }
-  for s in couette particles placement lattice; do
-    echo "$label $s $(hash_of "$d/$s.out")"
-  done
-  # bench's rows: "# <kernels> kernels, one pass" then a row ending in its state hash
-  awk -v label="$label" '/^# .* kernels, / {pass = $4} /^ +2 / {print label "," pass "-pass lattice", $NF}' \
-    "$d/passes.out"
-}
+source "$src/tests/same_bits_scenes.sh"
 
 results="$work/results"
 : > "$results"
@@ -88,14 +56,6 @@ for build_name in main "$other-O3" "$this-O0"; do
 done
 cat "$results"
 
-if [ "${REFERENCE_UPDATE:-0}" = 1 ]; then
-  {
-    echo "# State hashes every build must give (tests/check_same_bits.sh): scene hash"
-    awk '$1 == "main" {print $2, $3}' "$results"
-  } > "$ref"
-  echo "wrote $ref"
-  exit 0
-fi
 fail=0
 while read -r scene expected; do
   [[ "$scene" == \#* ]] && continue
@@ -111,5 +71,15 @@ n=$(grep -vc '^#' "$ref")
 runs=$(wc -l < "$results")
 [ "$runs" -eq 36 ] || { echo "$runs results, expected 36 (3 builds x 2 libm paths x 6)"; fail=1; }
 [ "$n" -eq 4 ] || { echo "reference file has $n scenes, expected 4"; fail=1; }
+probe="$main_build/tests/libm_probe"
+plain=$("$probe") tuned=$(GLIBC_TUNABLES="$tunables" "$probe")
+libm_checked=1
+if [ -z "$plain" ] || [ "$plain" = "$tuned" ]; then
+  libm_checked=0
+  echo "NOT CHECKED: GLIBC_TUNABLES=$tunables changes no bit of glibc's libm here (probe $plain, $tuned): the libm half of this test tested nothing"
+else
+  echo "libm: the tunables switched glibc's path (probe $plain without, $tuned with)"
+fi
 [ "$fail" -eq 0 ] && echo "same bits: $(wc -l < "$results") runs (3 builds x 2 libm paths x 6) equal the references (4 scenes, and the lattice through bench with the one pass and the two)"
+[ "$fail" -eq 0 ] && [ "$libm_checked" -eq 0 ] && exit 77
 exit "$fail"

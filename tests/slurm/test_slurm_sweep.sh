@@ -77,6 +77,8 @@ hashes() {  # hashes RUN: "step hash" of every checkpoint, and "end hash"
 }
 for m in cell_a cell_b cell_long; do
   check "$m finished on Slurm" grep -q '"type":"run_finished"' "on-slurm/$m/events.jsonl"
+  n=$(hashes "local/$m" | grep -c .)
+  check "$m: the local run logged its checkpoints and its end ($n hashes)" test "$n" -ge 2
   check "$m: every checkpoint and the end as in the local sweep" \
     test -z "$(comm -23 <(hashes "local/$m" | sort) <(hashes "on-slurm/$m" | sort))"
 done
@@ -89,4 +91,4 @@ if [ "$failed" -ne 0 ]; then  # what the tasks and the controller said
   tail -n 20 on-slurm/logs/slurm-*.out
   tail -n 30 "$work"/cluster/*ctld*.log 2>/dev/null
 fi
-[ "$failed" -eq 0 ] && [ "$passed" -ge 10 ]
+[ "$failed" -eq 0 ] && [ "$passed" -ge 14 ]
