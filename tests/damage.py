@@ -102,10 +102,13 @@ def main(binary, plugin_dir, config, quick):
             alter(os.path.join(d, "checkpoints", os.path.basename(newest)), kind, obj, attr)
             code, out = run(binary, "resume", d, "--until", "0.7", "--threads", "1")
             label = f"{obj}@{attr}" if attr else obj
-            # Caught: resume skips it and says why, refuses naming it, or (for the build
-            # identity, which is not state) warns which build wrote it.
-            caught = (code == 0 and "skipping" in out and os.path.basename(newest) in out) or (
-                code == 2 and os.path.basename(newest) in out) or "written by build" in out
+            # Caught: resume skips it and says why, or refuses naming it; an edit of the build
+            # identity (not state) is caught only by the warning naming the build that wrote it.
+            if attr and attr.startswith("build_"):
+                caught = code == 0 and "written by build" in out
+            else:
+                caught = (code == 0 and "skipping" in out and os.path.basename(newest) in out) or (
+                    code == 2 and os.path.basename(newest) in out)
             record("checkpoint", label, caught)
             shutil.rmtree(d)
 
@@ -117,7 +120,10 @@ def main(binary, plugin_dir, config, quick):
             d = copy(f"frame{i}")
             alter(os.path.join(d, "frames", os.path.basename(seg)), kind, obj, attr)
             code, out = run(binary, "replay", d, "--jobs", "2")
-            record("frame segment", f"{obj}@{attr}" if attr else obj, code in (1, 2))
+            # Caught: replay's mismatch verdict (exit 1), or a refusal naming the segment.
+            caught = (code == 1 and "result = mismatch" in out) or (
+                code == 2 and os.path.basename(seg) in out)
+            record("frame segment", f"{obj}@{attr}" if attr else obj, caught)
             shutil.rmtree(d)
 
         # Event log: every line, four edits each.
@@ -150,11 +156,19 @@ def main(binary, plugin_dir, config, quick):
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
 
+    # At least this many edits of each kind must have been tried (a change that made the
+    # targets vanish would otherwise pass with nothing tried).
+    least = {"checkpoint": 10, "frame segment": 4, "event log": 10} if quick else {
+        "checkpoint": 30, "frame segment": 8, "event log": 30}
     failed = 0
-    for kind, (caught, tried, missed) in tally.items():
+    for kind, need in least.items():
+        caught, tried, missed = tally.get(kind, [0, 0, []])
         print(f"{kind}: {caught} of {tried} edits caught" +
               (f"; not caught: {', '.join(missed)}" if missed else ""))
         failed += tried - caught
+        if tried < need:
+            print(f"FAIL: {kind}: {tried} edits tried, fewer than {need}")
+            failed += 1
     print(f"damage: {sum(t[0] for t in tally.values())} passed, {failed} failed")
     return 1 if failed else 0
 

@@ -1,5 +1,6 @@
 // An undamped, frictionless gas of disks in a closed ring of fixed disks conserves energy.
 #include <catch2/catch.hpp>
+#include <cmath>
 
 #include "energy_probe.hpp"
 
@@ -17,4 +18,11 @@ TEST_CASE("undamped frictionless disks in a closed ring conserve energy", "[ener
   CHECK(coarse.worst < 5e-3);
   CHECK(fine.worst < 1.5e-3);
   CHECK(coarse.worst / fine.worst > 2.5);
+  // No drift: after the 8.7 s the energy is back within a fraction of its excursions (a
+  // symplectic integrator oscillates about it; a drift would end at the worst). Measured
+  // -4.9e-4 at t_c/50 and 8.8e-5 at t_c/100.
+  INFO("final dE/E: " << coarse.final_change << " at t_c/50, " << fine.final_change << " at t_c/100");
+  CHECK(std::fabs(coarse.final_change) < 1e-3);
+  CHECK(std::fabs(fine.final_change) < 3e-4);
+  CHECK(std::fabs(coarse.final_change) < 0.5 * coarse.worst);
 }
