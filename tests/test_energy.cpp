@@ -2,7 +2,11 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include <limits>
+
 #include "energy_probe.hpp"
+#include "engine_fixtures.hpp"
+#include "particles_scene.hpp"
 
 using namespace shearcell;
 
@@ -25,4 +29,64 @@ TEST_CASE("undamped frictionless disks in a closed ring conserve energy", "[ener
   CHECK(std::fabs(coarse.final_change) < 1e-3);
   CHECK(std::fabs(fine.final_change) < 3e-4);
   CHECK(std::fabs(coarse.final_change) < 0.5 * coarse.worst);
+}
+
+namespace {
+
+bool subnormal(double v) { return v != 0.0 && std::fabs(v) < std::numeric_limits<double>::min(); }
+
+}  // namespace
+
+TEST_CASE("a lone disk sliding below v_reg comes exactly to rest, never through subnormal "
+          "numbers",
+          "[energy]") {
+  // Below v_reg the regularised bottom friction slows a disk as dv/dt = -(mu_b g / v_reg) v:
+  // from 1e-6 m/s to the rest speed 1e-30 m/s (law.inl, at_rest) in ln(1e24) / (mu_b g dt /
+  // v_reg) steps, 70,400 at the paper's mu_b and v_reg with dt = 4e-5 s; then exactly 0.
+  // Measured: step 70,416 (70,415.4 expected).
+  Model model;
+  model.dt_s = 4e-5;
+  model.skin_m = 1e-3;
+  Simulation sim = build_particles({{0, 0.0, 0.0, 1e-6, 0.0, 0.0, 7.42e-3, 0.275e-3, false}}, model);
+  const double rate = model.bottom.mu_b * model.bottom.g_m_s2 / model.bottom.v_reg_m_s;
+  const double expected = std::log(1e-6 / 1e-30) / (rate * model.dt_s);
+  std::uint64_t at_rest = 0, subnormals = 0;
+  for (std::uint64_t k = 1; k <= 80000; ++k) {
+    sim.advance(1);
+    const double v = sim.state().disks.vx[0];
+    subnormals += subnormal(v) ? 1 : 0;
+    if (v == 0.0 && at_rest == 0) at_rest = k;
+    if (at_rest != 0 && v != 0.0) FAIL("moved again at step " << k);
+  }
+  INFO("at rest from step " << at_rest << "; expected about " << expected);
+  CHECK(static_cast<double>(at_rest) > 0.98 * expected);
+  CHECK(static_cast<double>(at_rest) < 1.02 * expected);
+  CHECK(subnormals == 0);
+  CHECK(sim.state().disks.vy[0] == 0.0);
+  CHECK(sim.state().disks.spin[0] == 0.0);
+}
+
+TEST_CASE("a cell come to rest has no subnormal velocity or spin", "[energy]") {
+  // 150 disks flying apart under a strong bottom friction (mu_b = 0.3, v_reg = 1 mm/s) stop
+  // within 0.2 s; after 0.8 s every velocity and spin is either exactly 0 or a normal
+  // number, on every kernel set (without the rest rule, thousands are subnormal by then).
+  Model model;
+  model.dt_s = 4e-5;
+  model.skin_m = 1e-3;
+  model.bottom.mu_b = 0.3;
+  model.bottom.v_reg_m_s = 1e-3;
+  test::each_kernel_set([&](Kernels set) {
+    Simulation sim = test::tuned(build_particles(test::random_disks(150, 7), model));
+    sim.advance(20000);
+    const DiskState& s = sim.state().disks;
+    std::size_t zeros = 0, tiny = 0;
+    for (std::size_t d = 0; d < s.vx.size(); ++d)
+      for (const double v : {s.vx[d], s.vy[d], s.spin[d]}) {
+        zeros += v == 0.0 ? 1 : 0;
+        tiny += subnormal(v) ? 1 : 0;
+      }
+    INFO(kernels_name(set) << " kernels: " << zeros << " exact zeros");
+    CHECK(tiny == 0);
+    CHECK(zeros > 200);  // measured 271 of 450 (the fixed disks give 27)
+  });
 }
