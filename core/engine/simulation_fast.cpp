@@ -206,18 +206,15 @@ double Simulation::finish_runs(const SweepPlan::Run* from, const SweepPlan::Run*
   }
   return fastest2;
 }
-template double Simulation::finish_runs<false, false>(const SweepPlan::Run*, const SweepPlan::Run*,
-                                                      bool, const stages::DiskArrays&,
-                                                      const stages::FinishInputs&);
-template double Simulation::finish_runs<false, true>(const SweepPlan::Run*, const SweepPlan::Run*,
-                                                     bool, const stages::DiskArrays&,
-                                                     const stages::FinishInputs&);
-template double Simulation::finish_runs<true, false>(const SweepPlan::Run*, const SweepPlan::Run*,
-                                                     bool, const stages::DiskArrays&,
-                                                     const stages::FinishInputs&);
-template double Simulation::finish_runs<true, true>(const SweepPlan::Run*, const SweepPlan::Run*,
-                                                    bool, const stages::DiskArrays&,
-                                                    const stages::FinishInputs&);
+#define SHEARCELL_FINISH_RUNS(B, P)                                                           \
+  template double Simulation::finish_runs<B, P>(const SweepPlan::Run*, const SweepPlan::Run*, \
+                                                bool, const stages::DiskArrays&,              \
+                                                const stages::FinishInputs&);
+SHEARCELL_FINISH_RUNS(false, false)
+SHEARCELL_FINISH_RUNS(false, true)
+SHEARCELL_FINISH_RUNS(true, false)
+SHEARCELL_FINISH_RUNS(true, true)
+#undef SHEARCELL_FINISH_RUNS
 
 // Thread tid's sweep (sweep_plan.hpp): its pairs a chunk at a time, each chunk followed by
 // the one pass of the groups whose last pair was in it; deepest (or null): raised to the

@@ -1,46 +1,34 @@
 #include "step_plan.hpp"
 
 #include <algorithm>
+#include <optional>
 
 namespace shearcell {
 namespace {
 
+// What a forced mode says: true (on), false (off), or nothing (by the cell's size).
+template <typename Mode>
+std::optional<bool> forced(Mode mode, Mode on, Mode off) {
+  if (mode == on) return true;
+  if (mode == off) return false;
+  return std::nullopt;
+}
+
 bool one_pass(const CellFacts& cell, Kernels kernels, const EngineTuning& t) {
-  switch (t.passes) {
-    case Passes::one:
-      return true;
-    case Passes::two:
-      return false;
-    case Passes::by_size:
-      break;
-  }
+  if (const auto f = forced(t.passes, Passes::one, Passes::two)) return *f;
   return cell.free_disks >= (kernels >= Kernels::avx512 ? t.one_pass_from : t.one_pass_from_narrow);
 }
 
 // A sparse table is never swept: the sweep lays its table out without the groups' counts.
 bool sweeps(const CellFacts& cell, bool sparse, const EngineTuning& t) {
-  switch (t.sweeps) {
-    case Sweeps::always:
-      return true;
-    case Sweeps::never:
-      return false;
-    case Sweeps::by_size:
-      break;
-  }
+  if (const auto f = forced(t.sweeps, Sweeps::always, Sweeps::never)) return *f;
   return !sparse && cell.free_disks >= t.sweep_from_per_thread * cell.threads;
 }
 
 // Several steps a sweep: one thread sweeping.
 bool several(const CellFacts& cell, const EngineTuning& t) {
   if (cell.threads != 1) return false;
-  switch (t.step_pairs) {
-    case StepPairs::always:
-      return true;
-    case StepPairs::never:
-      return false;
-    case StepPairs::by_size:
-      break;
-  }
+  if (const auto f = forced(t.step_pairs, StepPairs::always, StepPairs::never)) return *f;
   return cell.free_disks >= t.several_from;
 }
 
@@ -62,17 +50,8 @@ StepPlan plan_step(const CellFacts& cell, Kernels processor, const EngineTuning&
 }
 
 const char* schedule_name(Schedule s) {
-  switch (s) {
-    case Schedule::two_passes:
-      return "two passes";
-    case Schedule::one_pass:
-      return "one pass";
-    case Schedule::swept:
-      return "swept";
-    case Schedule::several:
-      return "several steps a sweep";
-  }
-  return "?";
+  static constexpr const char* kNames[] = {"two passes", "one pass", "swept", "several steps a sweep"};
+  return kNames[static_cast<int>(s)];
 }
 
 }  // namespace shearcell
