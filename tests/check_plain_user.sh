@@ -16,6 +16,9 @@ fi
 user=nobody
 id "$user" > /dev/null 2>&1 || { echo "SKIPPED: no user '$user' on this machine to run as"; exit 77; }
 as_user() { runuser -u "$user" -- env HOME=/tmp PATH="$PATH" "$@"; }
+# A checkout under a private home (/root/...) is out of nobody's reach: nothing to check.
+as_user test -x "$bin" -a -r "$src/tests/data/small_cell.toml" -a -r "$src/tests/slurm/cluster.sh" ||
+  { echo "SKIPPED: $user cannot read this checkout ($src) or run $bin"; exit 77; }
 failed=0
 as_user bash "$src/tests/check_disk_full.sh" "$bin" "$src/tests/data/small_cell.toml"
 status=$?
