@@ -29,9 +29,9 @@ void Simulation::step_reference() {
   DiskState seen = s;  // positions and the velocities the forces see
   using lanes::scalar::at_rest;
   for (const std::uint32_t d : mobile_slots_) {
-    s.vx[d] = at_rest(s.vx[d] + half * s.fx[d] * slot_props_.inv_mass[d]);
-    s.vy[d] = at_rest(s.vy[d] + half * s.fy[d] * slot_props_.inv_mass[d]);
-    s.spin[d] = at_rest(s.spin[d] + half * s.torque[d] * slot_props_.inv_inertia[d]);
+    s.vx[d] += half * s.fx[d] * slot_props_.inv_mass[d];
+    s.vy[d] += half * s.fy[d] * slot_props_.inv_mass[d];
+    s.spin[d] += half * s.torque[d] * slot_props_.inv_inertia[d];
     s.x[d] += dt * s.vx[d];
     s.y[d] += dt * s.vy[d];
     s.angle[d] += dt * s.spin[d];

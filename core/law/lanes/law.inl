@@ -91,19 +91,20 @@ inline V half_kick(V half_dt, V f, V inv_mass) {
 }
 
 // Rest (SPEC.md §1's bottom friction, made continuous near v = 0): a velocity component
-// or a spin whose magnitude a kick leaves below kRestSpeed is exactly 0. Below v_reg the
-// regularised friction slows a disk exponentially, for ever: without this rule a resting
-// grain's velocity would sink into subnormal numbers (about 36 s into the rest of the
-// paper's cell), on which processors compute many times slower. 1e-30 m/s moves a disk
-// 1e-25 m in a day; a NaN stays NaN (the watchdog sees it).
+// or a spin that the second half kick, which ends a step, leaves below kRestSpeed in
+// magnitude is exactly 0. Below v_reg the regularised friction slows a disk exponentially,
+// for ever: without this rule a resting grain's velocity would sink into subnormal numbers
+// (about 36 s into the rest of the paper's cell), on which processors compute many times
+// slower. With it the state's velocities are 0 or at least 1e-30, and what a kick adds to
+// them is 0 or a normal number, so no sum is subnormal (a sum's ulp is at least its smaller
+// operand's). 1e-30 m/s moves a disk 1e-25 m in a day; a NaN stays NaN (the watchdog sees it).
 inline constexpr double kRestSpeed = 1e-30;  // m/s, and rad/s for the spin
 template <class V>
 inline V at_rest(V v) {
   return select(less(magnitude(v), V(kRestSpeed)), V(0.0), v);
 }
 
-// A disk's motion through the first half of a step: v(t+dt/2) = v + a (a = half_kick, at
-// rest below kRestSpeed),
+// A disk's motion through the first half of a step: v(t+dt/2) = v + a (a = half_kick),
 // x += dt v(t+dt/2), angle += dt ω(t+dt/2); the velocity the forces see, v* = v(t+dt/2) + a
 // when kPredict (verlet), else v(t+dt/2) (verlet_half); and |v(t+dt/2)|², by which the
 // step bounds how far the disks moved.
@@ -116,9 +117,9 @@ struct Drift {
 template <bool kPredict, class V>
 inline Drift<V> drift(V step_dt, V x, V y, V vx, V vy, V spin, V angle, V ax, V ay, V aw) {
   Drift<V> d;
-  d.vx = at_rest(vx + ax);
-  d.vy = at_rest(vy + ay);
-  d.spin = at_rest(spin + aw);
+  d.vx = vx + ax;
+  d.vy = vy + ay;
+  d.spin = spin + aw;
   d.x = x + step_dt * d.vx;
   d.y = y + step_dt * d.vy;
   d.angle = angle + step_dt * d.spin;
