@@ -75,6 +75,7 @@ add_test(NAME same_bits COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_same_bits
 set_tests_properties(same_bits PROPERTIES TIMEOUT 1200 SKIP_RETURN_CODE 77)
 # Which path glibc's libm takes, by its bits: same_bits checks the tunables switch it.
 add_executable(libm_probe libm_probe.cpp)
+target_compile_options(libm_probe PRIVATE ${SHEARCELL_FP_FLAGS})  # its own a*b + c as written too
 add_test(NAME disk_full
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_disk_full.sh $<TARGET_FILE:shearcell>
                  ${CMAKE_CURRENT_SOURCE_DIR}/data/small_cell.toml)

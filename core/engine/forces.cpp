@@ -73,10 +73,8 @@ void reference_forces(const Model& model, const DiskProperties& props, DiskState
 void finish_disk_forces(const Model& model, const DiskProperties& props, std::size_t d, double fx,
                         double fy, double torque, DiskState& s) {
   if (model.bottom.enabled()) {
-    double bx, by;
-    bottom_friction_force(model.bottom, props.mass_kg[d], s.vx[d], s.vy[d], bx, by);
-    fx += bx;
-    fy += by;
+    lanes::scalar::add_bottom_force(lanes::scalar::bottom_lanes<double>(model.bottom),
+                                    props.mass_kg[d], s.vx[d], s.vy[d], fx, fy);
   }
   s.fx[d] = fx;
   s.fy[d] = fy;

@@ -100,10 +100,8 @@ inline void finish_kick(const DiskArrays& s, const HotDisk* __restrict hot,
     if (kind[d] != DiskKind::free) continue;
     double fx = c_fx[q], fy = c_fy[q];
     if constexpr (kBottomFriction) {
-      double bx, by;
-      bottom_friction_force(bottom, mass[d], hot[d].vx, hot[d].vy, bx, by);
-      fx += bx;
-      fy += by;
+      lanes::scalar::add_bottom_force(lanes::scalar::bottom_lanes<double>(bottom), mass[d],
+                                      hot[d].vx, hot[d].vy, fx, fy);
     }
     s.fx[d] = fx;
     s.fy[d] = fy;

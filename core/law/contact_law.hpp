@@ -35,10 +35,4 @@ inline bool contact_force(const ContactLaw& law, const DiskKinematics& i, const 
   return true;
 }
 
-// Bottom-plate friction on one free disk (lanes/law.inl, at width 1).
-inline void bottom_friction_force(const BottomFriction& b, double mass_kg, double vx, double vy,
-                                  double& fx, double& fy) {
-  lanes::scalar::bottom_force(lanes::scalar::bottom_lanes<double>(b), mass_kg, vx, vy, fx, fy);
-}
-
 }  // namespace shearcell

@@ -120,18 +120,6 @@ inline DriftConstants drift_constants(double dt, const BottomFriction& bottom) {
   return {F64x4(0.5 * dt), F64x4(dt), lanes::avx2::bottom_lanes<F64x4>(bottom)};
 }
 
-// The bottom friction of disks d .. d+3 (lanes/law.inl) at the velocity the forces see,
-// from their hot lines.
-inline void bottom_group(const HotDisk* __restrict hot, __m256d mass, const DriftConstants& k,
-                         std::size_t d, __m256d& bx, __m256d& by) {
-  __m256d vsx, vsy;
-  load_pairs(hot, d, &HotDisk::vx, vsx, vsy);
-  F64x4 fx, fy;
-  lanes::avx2::bottom_force<F64x4>(k.bottom, mass, vsx, vsy, fx, fy);
-  bx = fx;
-  by = fy;
-}
-
 // The forces of the four disks d .. d+3 (a group of the table) before the kick: their
 // contact sums (+0.0 when the group has no live terms: what its rows would sum to,
 // sum_table.hpp, GroupCounts), plus the bottom friction when kBottomFriction.
@@ -144,10 +132,12 @@ inline void group_forces(const HotDisk* __restrict hot, double* __restrict table
   else
     fx = fy = torque = _mm256_setzero_pd();
   if constexpr (kBottomFriction) {
-    __m256d bx, by;
-    bottom_group(hot, mass, k, d, bx, by);
-    fx = _mm256_add_pd(fx, bx);
-    fy = _mm256_add_pd(fy, by);
+    __m256d vsx, vsy;  // the velocity the forces see, from the hot lines
+    load_pairs(hot, d, &HotDisk::vx, vsx, vsy);
+    F64x4 fx4 = fx, fy4 = fy;
+    lanes::avx2::add_bottom_force<F64x4>(k.bottom, mass, vsx, vsy, fx4, fy4);
+    fx = fx4;
+    fy = fy4;
   }
 }
 

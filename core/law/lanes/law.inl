@@ -84,6 +84,16 @@ inline void bottom_force(const BottomLanes<V>& b, V mass, V vx, V vy, V& fx, V& 
   fy = neg_scale * vy;
 }
 
+// A free disk's force: its contact sums (fx, fy) with the bottom friction at the velocity
+// (vx, vy) the forces see added last (SPEC.md §3's order).
+template <class V>
+inline void add_bottom_force(const BottomLanes<V>& b, V mass, V vx, V vy, V& fx, V& fy) {
+  V bx, by;
+  bottom_force(b, mass, vx, vy, bx, by);
+  fx = fx + bx;
+  fy = fy + by;
+}
+
 // A half kick's change of velocity (or spin): dt/2 · F · 1/m.
 template <class V>
 inline V half_kick(V half_dt, V f, V inv_mass) {
