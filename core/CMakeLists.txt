@@ -1,6 +1,7 @@
 # The engine and the pure estimators, a library per concern so that the dependencies point
 # one way (core/README.md, "The parts"):
-#   model ← law ← engine ← scene ← probes;  analysis (pure estimators) on its own.
+#   model ← law ← engine ← scene ← probes;  law ← mechanics ← scene;
+#   analysis (pure estimators) on its own.
 # shearcell_core is all of them, for io/ and everything above it.
 
 # State, model, walls, elementary functions, rng, state hash: what every part reads. The
@@ -50,15 +51,26 @@ endif()
 target_include_directories(shearcell_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/engine)
 target_link_libraries(shearcell_engine PUBLIC shearcell_law OpenMP::OpenMP_CXX)
 
+# The contacts of a state apart from the step, what the walls and the bottom receive, and
+# the stress across the gap: pure functions of a state or a frame.
+add_library(shearcell_mechanics
+  mechanics/contact_stress.cpp
+  mechanics/contacts.cpp
+  mechanics/wall_reactions.cpp
+)
+target_include_directories(shearcell_mechanics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/mechanics)
+target_link_libraries(shearcell_mechanics PUBLIC shearcell_law)
+
 # Scenes and their protocol: the Couette cell, a particles file, the phases, perturbations.
 add_library(shearcell_scene
   scene/couette_scene.cpp
   scene/particles_scene.cpp
   scene/perturb.cpp
   scene/phase_plan.cpp
+  scene/wheel_drive.cpp
 )
 target_include_directories(shearcell_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/scene)
-target_link_libraries(shearcell_scene PUBLIC shearcell_engine)
+target_link_libraries(shearcell_scene PUBLIC shearcell_engine shearcell_mechanics)
 
 # Probes of the physics: binary collisions, the energy of an undamped gas.
 add_library(shearcell_probes probes/collision_probe.cpp probes/energy_probe.cpp)

@@ -86,6 +86,14 @@ const std::vector<KeySpec>& config_schema() {
        "wheel rate Omega of the shear phase"},
       {"shear.until", 'r', "360", "s", "positive", "couette",
        "simulated time at which the run ends"},
+      {"shear.drive", 's', "\"rate\"", "-", "drive", "couette",
+       "\"rate\": the wheel turns at shear.omega whatever the grains do; \"torque_limited\": a "
+       "motor of at most shear.max_torque holds it at shear.omega, and beyond that limit the "
+       "wheel (moment of inertia shear.wheel_inertia) slows, stalls or sticks and slips"},
+      {"shear.max_torque", 'r', "0", "N m", "non-negative", "couette",
+       "the torque-limited motor's largest torque (shear.drive = \"torque_limited\")"},
+      {"shear.wheel_inertia", 'r', "0", "kg m^2", "non-negative", "couette",
+       "the wheel's moment of inertia about its axis (shear.drive = \"torque_limited\")"},
       {"particles.file", 's', "\"\"", "-", "file", "particles",
        "CSV disk list (id,x,y,vx,vy,spin,diameter,mass,fixed), relative to the config file"},
       {"particles.until", 'r', "0.01", "s", "positive", "particles",
@@ -342,6 +350,26 @@ void read_model(Config& c) {
   c.watchdog.max_speed_m_s = real(c, "watchdog.max_speed");
 }
 
+// The shear phase's wheel drive (wheel_drive.hpp).
+void read_drive(Config& c) {
+  const std::string drive = std::get<std::string>(c.values.at("shear.drive"));
+  WheelDrive& d = c.protocol.shear_drive;
+  d.max_torque_Nm = real(c, "shear.max_torque");
+  d.inertia_kg_m2 = real(c, "shear.wheel_inertia");
+  if (drive == "rate") {
+    d.kind = DriveKind::rate;
+  } else if (drive == "torque_limited") {
+    d.kind = DriveKind::torque_limited;
+    if (!(d.max_torque_Nm > 0.0) || !(d.inertia_kg_m2 > 0.0))
+      throw InputError(c.path +
+                       ": shear.drive = \"torque_limited\" needs keys 'shear.max_torque' and "
+                       "'shear.wheel_inertia' both positive");
+  } else {
+    throw InputError(c.path + ": key 'shear.drive' must be \"rate\" or \"torque_limited\", not \"" +
+                     drive + "\"");
+  }
+}
+
 // The Couette scene's keys, checked against each other; the free disks' masses.
 void read_couette(Config& c, double overlap_fraction, std::vector<double>& free_masses,
                   bool& has_immovable) {
@@ -372,6 +400,7 @@ void read_couette(Config& c, double overlap_fraction, std::vector<double>& free_
                      "together: both positive, or both 0 (no approach)");
   c.protocol.shear_omega_rad_s = real(c, "shear.omega");
   c.protocol.until_s = real(c, "shear.until");
+  read_drive(c);
   if (p.n_small + p.n_large == 0)
     throw InputError(path +
                      ": keys 'disks.n_small' and 'disks.n_large' are both 0: no disks to simulate");

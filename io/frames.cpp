@@ -28,9 +28,24 @@ FrameSegment::FrameSegment(const std::string& dir, std::uint64_t first_step, std
   file_.create_series("/step", H5T_STD_U64LE, 1, 0);
   file_.create_series("/time_s", H5T_IEEE_F64LE, 1, 0);
   file_.create_series("/state_hash", H5T_STD_U64LE, 1, 0);
+  file_.create_series("/mechanics", H5T_IEEE_F64LE, kMechanicsCount, 0);
+  file_.attr("/mechanics", "columns", kMechanicsColumns);
 }
 
-void FrameSegment::append(const State& st, std::uint64_t state_hash) {
+std::vector<double> mechanics_row(const WallReactions& w, const WallState& walls) {
+  return {w.wheel_torque_Nm,
+          w.ring_torque_Nm,
+          w.bottom_torque_Nm,
+          w.wheel_pressure_N_m,
+          w.ring_pressure_N_m,
+          static_cast<double>(w.grain_contacts),
+          static_cast<double>(w.wheel_contacts),
+          static_cast<double>(w.ring_contacts),
+          walls.wheel_omega_rad_s};
+}
+
+void FrameSegment::append(const State& st, std::uint64_t state_hash,
+                          const std::vector<double>& mechanics) {
   const DiskState& d = st.disks;
   buf_.resize(2 * disks_);
   for (std::size_t k = 0; k < disks_; ++k) buf_[2 * k] = d.x[k], buf_[2 * k + 1] = d.y[k];
@@ -42,6 +57,7 @@ void FrameSegment::append(const State& st, std::uint64_t state_hash) {
   file_.append("/step", H5T_NATIVE_UINT64, &st.step, 1, 0);
   file_.append("/time_s", H5T_NATIVE_DOUBLE, &st.time_s, 1, 0);
   file_.append("/state_hash", H5T_NATIVE_UINT64, &state_hash, 1, 0);
+  file_.append("/mechanics", H5T_NATIVE_DOUBLE, mechanics.data(), kMechanicsCount, 0);
   ++frames_;
 }
 
@@ -69,8 +85,9 @@ std::vector<Frame> read_frames(const std::string& dir, bool with_data) {
     const Hdf5File f = Hdf5File::open_read(path.string());
     if (f.attr_string("/", "format") != kFramesFormat)
       throw Hdf5Error(path.string() + ": not a shearcell frame segment");
-    if (f.attr_u64("/", "format_version") != kFramesVersion ||
-        f.attr_string("/", "contents") != kFramesContents)
+    const std::uint64_t version = f.attr_u64("/", "format_version");
+    if (!(version == kFramesVersion && f.attr_string("/", "contents") == kFramesContents) &&
+        !(version == 1 && f.attr_string("/", "contents") == kFramesContentsV1))
       throw Hdf5Error(path.string() +
                       ": its format version or contents attribute is not this "
                       "build's (damaged or foreign frame segment)");
@@ -83,6 +100,14 @@ std::vector<Frame> read_frames(const std::string& dir, bool with_data) {
     const auto times = f.read_series_doubles("/time_s", 1, 0, n_time);
     const auto hashes = f.read_series_u64("/state_hash", n_hash);
     if (n_time != n || n_hash != n) throw Hdf5Error(path.string() + ": frame counts differ");
+    std::vector<double> mech;
+    if (version >= 2) {
+      if (f.attr_string("/mechanics", "columns") != kMechanicsColumns)
+        throw Hdf5Error(path.string() + ": its mechanics columns are not this build's");
+      std::size_t n_mech = 0;
+      mech = f.read_series_doubles("/mechanics", kMechanicsCount, 0, n_mech);
+      if (n_mech != n) throw Hdf5Error(path.string() + ": frame counts differ");
+    }
     std::vector<double> pos, vel, spin;
     std::size_t disks = 0;
     if (with_data && n > 0) {
@@ -104,6 +129,9 @@ std::vector<Frame> read_frames(const std::string& dir, bool with_data) {
       fr.state_hash = hashes[k];
       fr.file = path.filename().string();
       fr.index = k;
+      if (!mech.empty())
+        fr.mechanics.assign(mech.begin() + static_cast<std::ptrdiff_t>(k * kMechanicsCount),
+                            mech.begin() + static_cast<std::ptrdiff_t>((k + 1) * kMechanicsCount));
       if (with_data) {
         fr.position.assign(pos.begin() + 2 * k * disks, pos.begin() + 2 * (k + 1) * disks);
         fr.velocity.assign(vel.begin() + 2 * k * disks, vel.begin() + 2 * (k + 1) * disks);

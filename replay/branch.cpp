@@ -20,7 +20,8 @@ bool starts_with(const std::string& s, const char* prefix) {
 
 // Why a key may not change on a branch ("" when it may).
 std::string why_fixed(const std::string& key) {
-  if (key == "shear.omega" || key == "shear.until" || key == "particles.until" ||
+  if (key == "shear.omega" || key == "shear.until" || key == "shear.drive" ||
+      key == "shear.max_torque" || key == "shear.wheel_inertia" || key == "particles.until" ||
       key == "contact.mu" || key == "bottom.mu" || key == "neighbours.skin" ||
       starts_with(key, "output.") || starts_with(key, "watchdog."))
     return "";

@@ -409,7 +409,9 @@ void Run::frame() {
   if (!segment_)
     segment_ = std::make_unique<FrameSegment>((fs::path(dir_) / "frames").string(),
                                               sim.state().step, sim.properties().size());
-  segment_->append(sim.state(), state_hash(sim.state(), sim.properties()));
+  const WallReactions walls = probe_.measure(sim);
+  segment_->append(sim.state(), state_hash(sim.state(), sim.properties()),
+                   mechanics_row(walls, sim.state().walls));
 }
 
 void Run::close_segment() {
@@ -472,7 +474,8 @@ RunResult Run::execute() {
         std::min({plan[ph].end_step, stop_step, next_multiple(sim.state().step, frame_steps_),
                   next_multiple(sim.state().step, checkpoint_steps_)});
     while (sim.state().step < target && !stopped && !unstable) {
-      sim.advance(std::min<std::uint64_t>(chunk, target - sim.state().step));
+      advance_in_phase(sim, plan[ph], std::min<std::uint64_t>(chunk, target - sim.state().step),
+                       probe_);
       progress.maybe_report(sim.state(), phase_name());
       stopped = stop_requested();
       if (config_.watchdog_every > 0) unstable = check_stability(sim, config_.watchdog);

@@ -89,6 +89,7 @@ class Run {
   std::unique_ptr<RunDirLock> lock_;  // held while this process writes the directory
   std::unique_ptr<EventLog> log_;
   std::unique_ptr<FrameSegment> segment_;
+  WallProbe probe_;  // the torque-limited wheel's and the frames' wall reactions
   std::uint64_t frame_steps_ = 0, checkpoint_steps_ = 0;
   std::string notes_;
 };

@@ -130,6 +130,7 @@ SegmentResult replay_segment(const Loaded& L, const Segment& seg, int threads) {
   const auto found = [&](const std::string& item, const std::string& what) {
     out.findings.push_back({sim.state().step, sim.state().time_s, item, what});
   };
+  WallProbe probe;
   const auto advance_to = [&](std::uint64_t step) {
     const std::uint64_t from = sim.state().step;
     while (sim.state().step < step && sim.state().phase < plan.size()) {
@@ -140,7 +141,7 @@ SegmentResult replay_segment(const Loaded& L, const Segment& seg, int threads) {
         entered = static_cast<int>(ph + 1);
         continue;
       }
-      sim.advance(std::min(plan[ph].end_step, step) - sim.state().step);
+      advance_in_phase(sim, plan[ph], std::min(plan[ph].end_step, step) - sim.state().step, probe);
     }
     out.steps += sim.state().step - from;
   };

@@ -13,6 +13,8 @@ add_executable(shearcell_tests
   test_analysis.cpp
   test_sweep.cpp
   test_schedules.cpp
+  test_mechanics.cpp
+  test_stress.cpp
   ${CMAKE_SOURCE_DIR}/io/fault_point_off.cpp
 )
 target_link_libraries(shearcell_tests PRIVATE shearcell_cli)
@@ -29,7 +31,7 @@ set_target_properties(shearcell_faults PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMA
 # fail (Catch2 2.13 exits 0 on an empty selection otherwise); `harness` checks that and
 # that every test case is selected by some entry.
 set(SHEARCELL_TEST_GROUPS contact energy couette forces schedules determinism input resume watchdog
-                          branch replay analysis sweep)
+                          branch replay analysis sweep mechanics stress)
 foreach(group IN LISTS SHEARCELL_TEST_GROUPS)
   add_test(NAME ${group} COMMAND shearcell_tests "[${group}]" -w NoTests)
 endforeach()

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "simulation.hpp"
+#include "wheel_drive.hpp"
 
 namespace shearcell {
 
@@ -18,6 +19,7 @@ struct PhaseSpec {
   bool ring_ramp = false;  // start a linear ring move when the phase starts
   double ring_to_m = 0.0;
   std::uint64_t ring_ramp_steps = 0;
+  WheelDrive drive;  // how the wheel is held at wheel_omega_rad_s (wheel_drive.hpp)
 };
 
 using PhasePlan = std::vector<PhaseSpec>;
@@ -36,6 +38,7 @@ struct CouetteProtocol {
   double approach_radius_m = 0.0;
   double approach_duration_s = 0.0;
   double shear_omega_rad_s = 0.1;
+  WheelDrive shear_drive;  // the shear phase's (the earlier phases turn the wheel at a rate)
   double until_s = 360.0;
 };
 
@@ -48,6 +51,10 @@ PhasePlan particles_plan();
 
 // Apply a phase's wall settings at its start.
 void enter_phase(Simulation& sim, std::uint32_t index, const PhaseSpec& phase);
+
+// Advance `steps` steps inside phase `phase`, its wheel driven as the phase says.
+void advance_in_phase(Simulation& sim, const PhaseSpec& phase, std::uint64_t steps,
+                      WallProbe& probe);
 
 // Step through the plan from the current state to `stop_step`, entering phases as they
 // come (for tools and tests that need no run directory).

@@ -290,8 +290,10 @@ int run_bench(const BenchOptions& o) {
     const auto t0 = std::chrono::steady_clock::now();
     {
       FrameSegment seg(scratch.string(), sc.sim.state().step, n);
+      WallProbe probe;  // what a run measures for each frame, with it
       for (int k = 0; k < kFrames; ++k)
-        seg.append(sc.sim.state(), state_hash(sc.sim.state(), sc.sim.properties()));
+        seg.append(sc.sim.state(), state_hash(sc.sim.state(), sc.sim.properties()),
+                   mechanics_row(probe.measure(sc.sim), sc.sim.state().walls));
       seg.close();
     }
     const double frame_s =

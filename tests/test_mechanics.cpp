@@ -1,0 +1,218 @@
+// The cell as a rheometer: the walls' reactions against the engine's own forces (Newton's
+// third law, the angular-momentum balance of the integrator), their bits on any thread
+// count, and the torque-limited wheel.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstring>
+
+#include "engine_fixtures.hpp"
+#include "state_hash.hpp"
+#include "wall_reactions.hpp"
+#include "wheel_drive.hpp"
+
+namespace shearcell {
+namespace {
+
+// The engine's forces of `sim`'s current state, at the state's own velocities: what a
+// fresh Simulation of it computes first (the fast kernels, the plan's widest set).
+DiskState engine_forces_of(const Simulation& sim) {
+  Simulation fresh(sim.model(), sim.properties(), sim.wall_geometry(), sim.state());
+  fresh.compute_initial_forces();
+  return fresh.state().disks;
+}
+
+struct Totals {
+  long double fx = 0, fy = 0, torque = 0, scale = 0;  // scale: Σ |x × F| + |τ|, for rounding
+};
+
+// The free disks' total force and torque about the axis, Σ (x × F + τ), from per-disk forces
+// `fx`, `fy`, `torque` (less the bottom friction when `less_bottom`).
+Totals free_totals(const Simulation& sim, const DiskState& forces, bool less_bottom) {
+  const DiskState& s = sim.state().disks;
+  const DiskView view = DiskView::of(s, sim.properties());
+  Totals t;
+  for (const std::uint32_t k : sim.mobile_ids()) {
+    double bx = 0, by = 0;
+    if (less_bottom) bottom_force_on(sim.model().bottom, view, k, bx, by);
+    const long double fx = static_cast<long double>(forces.fx[k]) - bx;
+    const long double fy = static_cast<long double>(forces.fy[k]) - by;
+    const long double moment = s.x[k] * fy - s.y[k] * fx + forces.torque[k];
+    t.fx += fx, t.fy += fy, t.torque += moment;
+    t.scale += std::fabs(static_cast<double>(s.x[k] * fy)) +
+               std::fabs(static_cast<double>(s.y[k] * fx)) + std::fabs(forces.torque[k]);
+  }
+  return t;
+}
+
+// Every field's bits (the struct has padding, which memcmp would compare too).
+bool same_bits(const WallReactions& a, const WallReactions& b) {
+  const auto eq = [](double x, double y) { return std::memcmp(&x, &y, sizeof x) == 0; };
+  return eq(a.wheel_torque_Nm, b.wheel_torque_Nm) && eq(a.ring_torque_Nm, b.ring_torque_Nm) &&
+         eq(a.bottom_torque_Nm, b.bottom_torque_Nm) && eq(a.wheel_fx_N, b.wheel_fx_N) &&
+         eq(a.wheel_fy_N, b.wheel_fy_N) && eq(a.ring_fx_N, b.ring_fx_N) &&
+         eq(a.ring_fy_N, b.ring_fy_N) && eq(a.wheel_pressure_N_m, b.wheel_pressure_N_m) &&
+         eq(a.ring_pressure_N_m, b.ring_pressure_N_m) && a.grain_contacts == b.grain_contacts &&
+         a.wheel_contacts == b.wheel_contacts && a.ring_contacts == b.ring_contacts;
+}
+
+}  // namespace
+
+TEST_CASE("the walls receive minus what they give, by the engine's own forces, every step",
+          "[mechanics]") {
+  test::CompressedCell cell = test::compressed_small_cell({"shear.omega=2"});
+  Simulation& sim = cell.sc.sim;
+  WallProbe probe;
+  for (int step = 0; step < 40; ++step) {
+    sim.advance(7);
+    const DiskState forces = engine_forces_of(sim);
+    const WallReactions w = probe.measure(sim);
+    REQUIRE(w.wheel_contacts > 0);
+    REQUIRE(w.ring_contacts > 0);
+    REQUIRE(w.grain_contacts > 100);
+    // Contact forces on the grains: the grains' mutual ones cancel (Newton's third law), so
+    // what is left is exactly what the walls give, with the opposite force on the walls.
+    const Totals t = free_totals(sim, forces, true);
+    const double wall_scale = std::fabs(w.wheel_fx_N) + std::fabs(w.ring_fx_N) + 1e-3;
+    CHECK(std::fabs(static_cast<double>(t.fx) - (w.wheel_fx_N + w.ring_fx_N)) < 1e-12 * wall_scale);
+    CHECK(std::fabs(static_cast<double>(t.fy) - (w.wheel_fy_N + w.ring_fy_N)) < 1e-12 * wall_scale);
+    // Torques about the axis: the grains' total is the walls' plus the bottom's.
+    const Totals with_bottom = free_totals(sim, forces, false);
+    const double walls_and_bottom = w.wheel_torque_Nm + w.ring_torque_Nm + w.bottom_torque_Nm;
+    CHECK(std::fabs(static_cast<double>(with_bottom.torque) - walls_and_bottom) <
+          1e-13 * static_cast<double>(with_bottom.scale));
+  }
+}
+
+// Velocity Verlet's discrete balance: with v_h = v_n + dt/2 F_n/m, x_{n+1} = x_n + dt v_h and
+// v_{n+1} = v_h + dt/2 F_{n+1}/m (and the spins likewise),
+//   L_{n+1} − L_n = dt/2 (T_n + T_{n+1}),  T = Σ_free (x × F + τ),
+// exactly in real arithmetic (x_{n+1} × v_h = x_n × v_h, since x_{n+1} − x_n ∥ v_h).
+TEST_CASE("the free disks' angular momentum changes by dt times the trapezoid of the torques",
+          "[mechanics]") {
+  test::CompressedCell cell = test::compressed_small_cell({"shear.omega=2"});
+  Simulation& sim = cell.sc.sim;
+  sim.advance(500);
+  const double dt = sim.model().dt_s;
+  double worst = 0.0;
+  for (int step = 0; step < 200; ++step) {
+    const DiskView before = DiskView::of(sim.state().disks, sim.properties());
+    const long double l0 = angular_momentum(before);
+    const long double t0 = free_totals(sim, sim.state().disks, false).torque;
+    sim.step();
+    const DiskView after = DiskView::of(sim.state().disks, sim.properties());
+    const long double l1 = angular_momentum(after);
+    const long double t1 = free_totals(sim, sim.state().disks, false).torque;
+    const long double predicted = 0.5L * dt * (t0 + t1);
+    REQUIRE(std::fabs(static_cast<double>(predicted)) > 0.0);
+    worst = std::max(worst, static_cast<double>(std::fabs((l1 - l0 - predicted) / predicted)));
+  }
+  INFO("worst relative error of the balance over 200 steps: " << worst);
+  CHECK(worst < 1e-10);
+}
+
+TEST_CASE("every recorded wall value has the same bits on 1 and 2 threads", "[mechanics]") {
+  const auto run = [](int threads) {
+    test::ThreadsScope scope(threads);
+    test::CompressedCell cell = test::compressed_small_cell({"shear.omega=2"});
+    std::vector<WallReactions> out;
+    WallProbe probe;
+    for (int k = 0; k < 10; ++k) {
+      cell.sc.sim.advance(50);
+      out.push_back(probe.measure(cell.sc.sim));
+    }
+    return out;
+  };
+  const std::vector<WallReactions> one = run(1), two = run(2);
+  REQUIRE(one.size() == two.size());
+  for (std::size_t k = 0; k < one.size(); ++k)
+    CHECK(same_bits(one[k], two[k]));
+  // ... and the probe's answer does not depend on the candidate pairs it was given.
+  test::CompressedCell cell = test::compressed_small_cell({"shear.omega=2"});
+  cell.sc.sim.advance(500);
+  const Simulation& sim = cell.sc.sim;
+  const DiskView view = DiskView::of(sim.state().disks, sim.properties());
+  const WallReactions from_list = WallProbe().measure(sim);
+  const WallReactions from_grid =
+      wall_reactions(find_contacts(sim.model().contact, view), view, sim.model().bottom,
+                     sim.wall_geometry().wheel_radius_m, sim.state().walls.ring_radius_m);
+  INFO("contacts from the list " << from_list.grain_contacts << " + " << from_list.wheel_contacts
+       << " + " << from_list.ring_contacts << ", from the grid " << from_grid.grain_contacts
+       << " + " << from_grid.wheel_contacts << " + " << from_grid.ring_contacts);
+  INFO("wheel torque " << from_list.wheel_torque_Nm << " vs " << from_grid.wheel_torque_Nm);
+  CHECK(same_bits(from_list, from_grid));
+}
+
+TEST_CASE("a torque-limited wheel whose limit is never reached keeps the rate drive's bits",
+          "[mechanics]") {
+  const auto hash_after = [](const std::vector<std::string>& drive) {
+    std::vector<std::string> o{"shear.omega=2"};
+    o.insert(o.end(), drive.begin(), drive.end());
+    test::CompressedCell cell = test::compressed_small_cell(o);
+    run_plan(cell.sc.sim, cell.sc.plan, cell.compressed_step + 3000);
+    return state_hash(cell.sc.sim.state(), cell.sc.sim.properties());
+  };
+  const std::uint64_t rate = hash_after({});
+  CHECK(hash_after({"shear.drive=\"torque_limited\"", "shear.max_torque=10",
+                    "shear.wheel_inertia=1e-3"}) == rate);
+  // A limit that is reached changes them (so the comparison can fail).
+  CHECK(hash_after({"shear.drive=\"torque_limited\"", "shear.max_torque=1e-7",
+                    "shear.wheel_inertia=1e-3"}) != rate);
+}
+
+TEST_CASE("the motor's step: exact at the target, T/I beyond the limit", "[mechanics]") {
+  WheelDrive d{DriveKind::torque_limited, 2e-3, 4e-4};
+  const double dt = 1e-5;
+  // Below the limit the wheel stays at the target to the bit, whatever the grains' torque.
+  for (const double grains : {0.0, -1.5e-3, 1.5e-3, -0.0})
+    CHECK(driven_omega(d, 0.3, 0.3, grains, dt) == 0.3);
+  // Beyond it: the limit and the grains' torque alone.
+  CHECK(driven_omega(d, 0.0, 1e6, 0.0, dt) == 0.0 + dt * (0.0 + 2e-3) / 4e-4);
+  CHECK(driven_omega(d, 0.3, 0.3, -5e-3, dt) == 0.3 + dt * (-5e-3 + 2e-3) / 4e-4);
+}
+
+TEST_CASE("a wheel no grain touches accelerates at max_torque / I exactly", "[mechanics]") {
+  // One disk in the small cell's annulus, the motor aiming far above what it can reach.
+  const Config c =
+      load_config(test::source_path("tests/data/small_cell.toml"),
+                  {"disks.n_small=1", "disks.n_large=0", "shear.omega=1e6",
+                   "shear.drive=\"torque_limited\"", "shear.max_torque=3e-3",
+                   "shear.wheel_inertia=2e-4"});
+  Scenario sc = build_scenario(c);
+  enter_phase(sc.sim, 0, sc.plan[0]);
+  const std::uint64_t shear_start = sc.plan[sc.plan.size() - 2].end_step;
+  run_plan(sc.sim, sc.plan, shear_start);
+  REQUIRE(sc.sim.state().walls.wheel_omega_rad_s == c.protocol.shear_omega_rad_s);
+  sc.sim.set_wheel_omega(0.0);  // the wheel at rest, the motor at its limit from here on
+  double omega = 0.0;
+  const double dt = sc.sim.model().dt_s;
+  WallProbe probe;
+  for (int k = 0; k < 2000; ++k) {
+    run_plan(sc.sim, sc.plan, sc.sim.state().step + 1);
+    REQUIRE(probe.measure(sc.sim).wheel_contacts == 0);
+    omega = omega + dt * (0.0 + 3e-3) / 2e-4;
+    REQUIRE(sc.sim.state().walls.wheel_omega_rad_s == omega);
+  }
+  CHECK(omega > 0.0);
+}
+
+TEST_CASE("a packing that resists more than the motor's limit stalls the wheel", "[mechanics]") {
+  // The small compressed cell needs about 1e-4 N m at 2 rad/s; a motor of 1e-6 N m cannot.
+  test::CompressedCell cell = test::compressed_small_cell(
+      {"shear.omega=2", "shear.drive=\"torque_limited\"", "shear.max_torque=1e-6",
+       "shear.wheel_inertia=1e-6"});
+  Simulation& sim = cell.sc.sim;
+  const double target = 2.0;
+  double sum = 0.0;
+  const int samples = 100;
+  for (int k = 0; k < samples; ++k) {
+    run_plan(sim, cell.sc.plan, sim.state().step + 100);
+    sum += sim.state().walls.wheel_omega_rad_s;
+  }
+  const double mean = sum / samples;
+  INFO("mean wheel rate " << mean << " rad/s of the target " << target);
+  CHECK(std::fabs(mean) < 0.05 * target);
+  CHECK(WallProbe().measure(sim).wheel_contacts > 0);  // held by grains, not run free
+}
+
+}  // namespace shearcell
