@@ -3,6 +3,7 @@
 add_library(shearcell_cli
   commands/accuracy.cpp
   commands/analyze.cpp
+  commands/analyze_mechanics.cpp
   commands/bench.cpp
   commands/bench_tune.cpp
   commands/cli.cpp

@@ -13,9 +13,9 @@ double RadialBins::area(std::size_t k) const {
 }
 
 std::size_t RadialBins::of(double r) const {
-  if (!(r >= r0_m) || !(width_m > 0.0)) return count;
+  if (!(r >= r0_m) || !(width_m > 0.0) || !(r < edge(count))) return count;
   const auto k = static_cast<std::size_t>((r - r0_m) / width_m);
-  return std::min(k, count);
+  return std::min(k, count - 1);
 }
 
 namespace {

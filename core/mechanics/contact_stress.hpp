@@ -26,12 +26,16 @@
 
 namespace shearcell {
 
-// Bins [r0 + k Δ, r0 + (k+1) Δ), k < count.
+// Bins [r0 + k Δ, r0 + (k+1) Δ), k < count, the last one ending at end_m instead when that
+// is set (> 0): analyze's bins from the wheel to the ring, whose last may be narrower.
 struct RadialBins {
   double r0_m = 0.0, width_m = 0.0;
   std::size_t count = 0;
-  double edge(std::size_t k) const { return r0_m + static_cast<double>(k) * width_m; }
-  double centre(std::size_t k) const { return r0_m + (static_cast<double>(k) + 0.5) * width_m; }
+  double end_m = 0.0;
+  double edge(std::size_t k) const {
+    return k == count && end_m > 0.0 ? end_m : r0_m + static_cast<double>(k) * width_m;
+  }
+  double centre(std::size_t k) const { return 0.5 * (edge(k) + edge(k + 1)); }
   double area(std::size_t k) const;
   // The bin of radius r, or count when outside.
   std::size_t of(double r) const;

@@ -12,6 +12,7 @@
 #include <map>
 #include <sstream>
 
+#include "analyze_mechanics.hpp"
 #include "config.hpp"
 #include "couette_scene.hpp"
 #include "frames.hpp"
@@ -316,11 +317,6 @@ Result analyze_one(const std::string& dir, const AnalyzeOptions& opt) {
   s.emplace_back("regime", regime.regime);
   s.emplace_back("regime_reason", regime.reason);
   {
-    auto f = open_out(out / "summary.toml");
-    f << "# shearcell analyze: the printed keys\n";
-    for (const auto& [k, v] : s) f << k << " = \"" << v << "\"\n";
-  }
-  {
     Hdf5File h = Hdf5File::create((out / "analysis.h5").string());
     h.attr("/", "format", "shearcell-analysis");
     h.attr("/", "format_version", std::uint64_t{1});
@@ -342,6 +338,19 @@ Result analyze_one(const std::string& dir, const AnalyzeOptions& opt) {
     h.write("/distributions/spin_norm", ds);
     h.write("/distributions/joint", dj, kHistBins);
     h.close();
+  }
+  const MechanicsSummary mech = analyze_mechanics(all, win, props, config, bins, st, omega,
+                                                  out.string(), (out / "analysis.h5").string());
+  {
+    Hdf5File h = Hdf5File::open_write((out / "analysis.h5").string());
+    for (const auto& [k, v] : mech.keys) h.attr("/", k, v);
+    h.close();
+  }
+  s.insert(s.end(), mech.keys.begin(), mech.keys.end());
+  {
+    auto f = open_out(out / "summary.toml");
+    f << "# shearcell analyze: the printed keys\n";
+    for (const auto& [k, v] : s) f << k << " = \"" << v << "\"\n";
   }
   const double analysis_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();

@@ -59,10 +59,18 @@ int write_summary(const std::string& dir) {
       if (l.rfind("every = ", 0) == 0) every = std::stod(l.substr(8));
     }
   }
+  // Each member's analyze keys, kinematics then mechanics (README "Mechanics").
+  const std::vector<const char*> columns = {
+      "nu_check", "omega_rad_s", "regime", "v0", "v0_err", "lambda_d", "lambda_d_err",
+      "band_width_velocity_d", "band_width_velocity_d_err", "band_width_density_d",
+      "band_width_density_d_err", "first_bin_v_theta_norm", "wheel_torque_Nm",
+      "wheel_torque_Nm_err", "ring_torque_Nm", "bottom_torque_Nm", "wheel_pressure_N_m",
+      "ring_pressure_N_m", "mu_eff_wheel", "z_mean", "torque_balance_residual",
+      "wheel_omega_mean_rad_s", "wheel_stalled_fraction", "window_s"};
   std::ofstream out(fs::path(dir) / "summary.csv");
-  out << "member,nu_check,omega_rad_s,regime,v0,v0_err,lambda_d,lambda_d_err,"
-         "band_width_velocity_d,band_width_velocity_d_err,band_width_density_d,"
-         "band_width_density_d_err,window_s,state,final_state_hash\n";
+  out << "member";
+  for (const char* c : columns) out << "," << c;
+  out << ",state,final_state_hash\n";
   std::size_t done = 0;
   for (const SweepMember& m : members) {
     const MemberStatus st = member_status(dir, m);
@@ -79,10 +87,7 @@ int write_summary(const std::string& dir) {
       }
     }
     out << m.name;
-    for (const char* c : {"nu_check", "omega_rad_s", "regime", "v0", "v0_err", "lambda_d",
-                          "lambda_d_err", "band_width_velocity_d", "band_width_velocity_d_err",
-                          "band_width_density_d", "band_width_density_d_err", "window_s"})
-      out << "," << k[c];
+    for (const char* c : columns) out << "," << k[c];
     out << "," << st.state << "," << st.state_hash << "\n";
   }
   out.close();
@@ -90,7 +95,8 @@ int write_summary(const std::string& dir) {
     // Relaxation: the shear band in consecutive windows of `every` seconds over each run.
     std::ofstream rel(fs::path(dir) / "relaxation.csv");
     rel << "member,window_start_s,window_end_s,rotations,v0,v0_err,lambda_d,band_width_velocity_d,"
-           "band_width_velocity_d_err,band_width_density_d,band_width_density_d_err\n";
+           "band_width_velocity_d_err,band_width_density_d,band_width_density_d_err,wheel_torque_Nm,"
+           "wheel_torque_Nm_err,ring_pressure_N_m,mu_eff_wheel,z_mean\n";
     for (const SweepMember& m : members) {
       const MemberStatus st = member_status(dir, m);
       if (st.state != "finished") continue;
@@ -110,7 +116,8 @@ int write_summary(const std::string& dir) {
                    (2 * M_PI);
         for (const char* col :
              {"v0", "v0_err", "lambda_d", "band_width_velocity_d", "band_width_velocity_d_err",
-              "band_width_density_d", "band_width_density_d_err"})
+              "band_width_density_d", "band_width_density_d_err", "wheel_torque_Nm",
+              "wheel_torque_Nm_err", "ring_pressure_N_m", "mu_eff_wheel", "z_mean"})
           rel << "," << k[col];
         rel << "\n";
       }

@@ -191,6 +191,10 @@ def main(out):
     ax.set_title(r"the cell at the last frame, " + rf"$\bar\nu$ = {float(s['nu_check']):.3f}")
     save(fig, out, "cell.png")
 
+    if os.path.exists(os.path.join(out, "stress.csv")):
+        import plot_mechanics
+        plot_mechanics.main(out)
+
 
 if __name__ == "__main__":
     if len(sys.argv) != 2:

@@ -69,6 +69,7 @@ def main(path, out):
     fig.tight_layout()
     fig.savefig(os.path.join(out, "sweep_v0_lambda.png"), dpi=110)
     plt.close(fig)
+    mechanics(rows, out)
     with open(os.path.join(out, "regimes.txt"), "w") as t:
         t.write("member  nu  measured  table_II\n")
         for r in rows:
@@ -91,6 +92,41 @@ def main(path, out):
         fig.tight_layout()
         fig.savefig(os.path.join(out, "sweep_omega.png"), dpi=110)
         plt.close(fig)
+
+
+def mechanics(rows, out):
+    """The cell as a rheometer against the density: wheel torque, ring pressure, mu_eff at
+    the wheel and the mean coordination, with Table II's regimes shaded."""
+    rows = [r for r in rows if r.get("wheel_torque_Nm", "") not in ("", None)]
+    if not rows:
+        return
+    rows = sorted(rows, key=lambda r: f(r["nu_check"]))
+    nu = np.array([f(r["nu_check"]) for r in rows])
+    fig, axes = plt.subplots(2, 2, figsize=(13, 8.5), sharex=True)
+    panels = ((axes[0, 0], "wheel_torque_Nm", "wheel_torque_Nm_err", 1e6, r"wheel torque (µN m)", True),
+              (axes[0, 1], "ring_pressure_N_m", None, 1e3, r"pressure on the ring (mN/m)", True),
+              (axes[1, 0], "mu_eff_wheel", None, 1.0, r"$\mu_{\rm eff}$ at the wheel", False),
+              (axes[1, 1], "z_mean", None, 1.0, r"contacts per disk $z$", False))
+    for ax, key, err, scale, label, log in panels:
+        y = scale * np.array([f(r[key]) for r in rows])
+        e = scale * np.array([f(r[err]) for r in rows]) if err else np.zeros_like(y)
+        for regime, marker in MARKERS.items():
+            sel = np.array([r["regime"] == regime for r in rows])
+            if sel.any():
+                eb(ax, nu[sel], y[sel], e[sel], fmt=marker, ms=8, capsize=3, label=f"measured: {regime}")
+        ax.plot(nu, y, "-", color="grey", lw=1, zorder=0)
+        if log and np.all(y[np.isfinite(y)] > 0):
+            ax.set_yscale("log")
+        ax.axvspan(min(list(nu) + [NU_C]) - 0.002, NU_C, color="tab:blue", alpha=0.08)
+        ax.axvspan(NU_B, max(list(nu) + [NU_B]) + 0.002, color="tab:red", alpha=0.08)
+        ax.set_ylabel(label)
+    for ax in axes[1]:
+        ax.set_xlabel(r"global packing fraction $\bar\nu$")
+    axes[0, 0].legend(loc="upper left", fontsize=10)
+    fig.suptitle("the cell as a rheometer against density (shading: Table II's regimes)", fontsize=14)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "sweep_mechanics.png"), dpi=110)
+    plt.close(fig)
 
 
 def relaxation(out):
