@@ -53,6 +53,11 @@ with tempfile.TemporaryDirectory() as tmp:
         check(f["position"].shape == (k, n, 2), f"frame positions {f['position'].shape}")
         check(f["spin"].shape == (k, n), f"frame spins {f['spin'].shape}")
         check(f["state_hash"].dtype == np.uint64, "frame state hashes")
+        check(f["mechanics"].shape == (k, 9), f"frame mechanics {f['mechanics'].shape}")
+        check(f["mechanics"].attrs["columns"].split(",")[0] == "wheel_torque_Nm"
+              if isinstance(f["mechanics"].attrs["columns"], str)
+              else f["mechanics"].attrs["columns"].decode().split(",")[0] == "wheel_torque_Nm",
+              "frame mechanics columns named")
     dump = subprocess.run(["h5dump", "-d", "/state/disks/spin", "-c", "4", path],
                           capture_output=True, text=True, env=os.environ)
     check(dump.returncode == 0 and "DATASET \"/state/disks/spin\"" in dump.stdout, "h5dump reads a dataset")

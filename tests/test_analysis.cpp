@@ -215,7 +215,8 @@ TEST_CASE("analyze writes the profiles, distributions and figures of a real run"
   CHECK(fs::file_size(run + "/analysis/analysis.h5") > 1000);
   CHECK(test::read_text(run + "/analysis/summary.toml").find("regime = ") != std::string::npos);
   for (const char* png :
-       {"density", "velocity", "spin", "distributions", "joint", "density_evolution", "cell"}) {
+       {"density", "velocity", "spin", "distributions", "joint", "density_evolution", "cell",
+        "stress", "wall_torque"}) {
     INFO(png);
     const auto [w, h] = png_size(run + "/analysis/" + png + ".png");
     CHECK(w >= 700);

@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "engine_fixtures.hpp"
+#include "frames.hpp"
 #include "state_hash.hpp"
 #include "wall_reactions.hpp"
 #include "wheel_drive.hpp"
@@ -213,6 +214,51 @@ TEST_CASE("a packing that resists more than the motor's limit stalls the wheel",
   INFO("mean wheel rate " << mean << " rad/s of the target " << target);
   CHECK(std::fabs(mean) < 0.05 * target);
   CHECK(WallProbe().measure(sim).wheel_contacts > 0);  // held by grains, not run free
+}
+
+TEST_CASE("a real run: T(r) flat across the gap without bottom friction, and frames' walls",
+          "[mechanics]") {
+  test::TempDir dir;
+  const std::string run = dir / "run";
+  REQUIRE(test::run_cli({"run", test::source_path("tests/data/small_cell.toml"), "--out", run,
+                         "--set", "bottom.mu=0", "--set", "shear.omega=2", "--set",
+                         "output.frame_every=0.02", "--until", "4"})
+              .status == 0);
+  const auto r = test::run_cli({"analyze", run, "--window", "2:4", "--no-plots"});
+  INFO(r.out << r.err);
+  REQUIRE(r.status == 0);
+  const auto value = [&](const char* key) { return std::stod(test::output_value(r.out, key)); };
+  const double wheel = value("wheel_torque_Nm"), err = value("wheel_torque_Nm_err");
+  CHECK(wheel > 5 * err);                        // the wheel drives
+  CHECK(value("ring_torque_Nm") < 0.0);          // the ring holds
+  CHECK(value("bottom_torque_Nm") == 0.0);       // off
+  CHECK(value("torque_balance_residual") < 3.0);  // T(r) = the wheel's torque in every circle
+  CHECK(value("wheel_pressure_N_m") > 0.0);
+  CHECK(value("ring_pressure_N_m") > 0.0);
+  CHECK(value("z_mean") > 0.0);
+  CHECK(value("wheel_omega_mean_rad_s") == 2.0);
+  CHECK(value("wheel_stalled_fraction") == 0.0);
+  // What each frame recorded is a function of the frame alone: recomputed from it by the
+  // engine's law, to the bit.
+  const Config c = load_config(run + "/config.toml");
+  const Scenario sc = build_scenario(c);
+  const std::vector<Frame> frames = read_frames(run + "/frames");
+  REQUIRE(frames.size() > 150);
+  for (std::size_t k = 0; k < frames.size(); k += 17) {
+    const Frame& f = frames[k];
+    REQUIRE(f.mechanics.size() == kMechanicsCount);
+    const DiskView view =
+        DiskView::of_frame(f.position.data(), f.velocity.data(), f.spin.data(), sc.sim.properties());
+    WallState walls;
+    walls.wheel_omega_rad_s = f.mechanics[kWheelOmega];
+    // The ring's radius: R_o once compressed, else moving (then not compared).
+    if (f.time_s < c.protocol.compress_duration_s + 1e-9) continue;
+    const std::vector<double> again = mechanics_row(
+        wall_reactions(find_contacts(c.model.contact, view), view, c.model.bottom,
+                       c.couette.wheel_radius_m, c.couette.ring_radius_m),
+        walls);
+    CHECK(std::memcmp(again.data(), f.mechanics.data(), sizeof(double) * kMechanicsCount) == 0);
+  }
 }
 
 }  // namespace shearcell

@@ -66,9 +66,7 @@ TEST_CASE("one contact: f ⊗ b over the bin's area, and its moment across the c
   CHECK(s.rt[0] == Approx(fy * b / area).epsilon(1e-14));
   CHECK(s.tt[0] == 0.0);
   CHECK(s.tr[0] == 0.0);
-  // The bin's centre circle, r = 0.1, has disk 1 inside and disk 0 outside: the torque on
-  // the outside is c × f on 0.
-  CHECK(s.torque[0] == Approx(c[0].cx * fy - c[0].cy * fx).epsilon(1e-14));
+  CHECK(std::isnan(s.torque[0]));  // one bin: no circle between bins
   CHECK(c[0].cx == Approx(0.104 - (0.003 - 0.5 * c[0].f.overlap_m)).epsilon(1e-14));
   CHECK(s.contacts[0] == 2.0);
   CHECK(s.free_disks[0] == 2.0);
@@ -77,6 +75,9 @@ TEST_CASE("one contact: f ⊗ b over the bin's area, and its moment across the c
   const FrameStress t = frame_stress(two, c, d.view(), no_bottom(), {0.0, 0.0});
   CHECK(t.rr[0] * two.area(0) == Approx(0.8 * fx * b).epsilon(1e-12));
   CHECK(t.rr[1] * two.area(1) == Approx(0.2 * fx * b).epsilon(1e-12));
+  // The circle between them, r = 0.103, has disk 1 inside and disk 0 outside: the torque on
+  // the outside is c × f on 0 (both at rest: no kinetic part).
+  CHECK(t.torque[0] == Approx(c[0].cx * fy - c[0].cy * fx).epsilon(1e-14));
 }
 
 TEST_CASE("a compressed hexagonal lattice carries the isotropic stress sqrt(3) f / a",
@@ -141,7 +142,7 @@ TEST_CASE("a rigid rotation has no kinetic stress and no torque", "[stress]") {
     CHECK(std::fabs(s.kin_rr[k]) < 1e-25);
     CHECK(std::fabs(s.kin_tt[k]) < 1e-25);
     CHECK(std::fabs(s.kin_rt[k]) < 1e-25);
-    CHECK(std::fabs(s.torque[k]) < 1e-25);
+    if (k + 1 < bins.count) CHECK(std::fabs(s.torque[k]) < 1e-25);
   }
   // About a mean of half the rate, the same disks do carry kinetic stress.
   const FrameStress half =
@@ -161,8 +162,8 @@ TEST_CASE("a compressed ring of disks carries hoop stress only", "[stress]") {
   const std::vector<Contact> c = find_contacts(law, d.view());
   REQUIRE(c.size() == static_cast<std::size_t>(n));
   const double f = law.k_n_N_m * (2 * r - chord);
-  const RadialBins bins{0.085, 0.02, 1};  // its centre circle, 0.095, inside every disk
-  const FrameStress s = frame_stress(bins, c, d.view(), no_bottom(), {0.0});
+  const RadialBins bins{0.085, 0.02, 2};  // the circle between the bins, 0.105, outside them all
+  const FrameStress s = frame_stress(bins, c, d.view(), no_bottom(), {0.0, 0.0});
   const double area = bins.area(0);
   CHECK(s.tt[0] * area == Approx(n * f * chord).epsilon(1e-9));
   CHECK(std::fabs(s.rr[0]) * area < 1e-12 * n * f * chord);

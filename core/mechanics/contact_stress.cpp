@@ -68,12 +68,13 @@ void add_contact(const RadialBins& bins, const Contact& c, const DiskView& d, Fr
   }
 }
 
-// Contact c's moment across each bin's centre circle it has one centre on each side of.
+// Contact c's moment across each circle between two bins that it has one centre on each
+// side of.
 void add_cut(const RadialBins& bins, const Contact& c, const DiskView& d, FrameStress& out) {
   const double ri = std::hypot(d.px(c.i), d.py(c.i)), rj = std::hypot(d.px(c.j), d.py(c.j));
   const double moment = c.cx * c.f.fy - c.cy * c.f.fx;  // c × f on i
-  for (std::size_t k = 0; k < bins.count; ++k) {
-    const double rho = bins.centre(k);
+  for (std::size_t k = 0; k + 1 < bins.count; ++k) {
+    const double rho = bins.edge(k + 1);
     if (ri > rho && rj <= rho) out.torque[k] += moment;        // i outside: f on the outside
     else if (rj > rho && ri <= rho) out.torque[k] -= moment;  // j outside takes −f
   }
@@ -101,8 +102,20 @@ FrameStress frame_stress(const RadialBins& bins, const std::vector<Contact>& con
     double fx, fy;
     bottom_force_on(bottom, d, k, fx, fy);
     const double moment = x * fy - y * fx;
-    for (std::size_t b = 0; b < bins.count; ++b)
-      if (r <= bins.centre(b)) out.bottom_inside[b] += moment;
+    for (std::size_t b = 0; b + 1 < bins.count; ++b) {
+      const double rho = bins.edge(b + 1);
+      if (r <= rho) out.bottom_inside[b] += moment;
+      // The angular momentum the disks carry across the circle: their kinetic stress in a
+      // window one bin wide about it, 2π ρ² ⟨m v'_r v'_θ⟩/(2π ρ w).
+      const double window = 0.5 * (bins.edge(b + 2) - bins.edge(b));
+      if (std::fabs(r - rho) < 0.5 * window && r > 0.0) {
+        const double ux = x / r, uy = y / r;
+        const double vx = d.vx[k * d.stride], vy = d.vy[k * d.stride];
+        const double omega = 0.5 * (mean_omega[b] + mean_omega[b + 1]);
+        const double v_r = vx * ux + vy * uy, v_t = -vx * uy + vy * ux - omega * r;
+        out.torque[b] += rho * d.mass[k] * v_r * v_t / window;
+      }
+    }
     const std::size_t b = bins.of(r);
     if (b >= bins.count || !(r > 0.0)) continue;
     out.free_disks[b] += 1.0;
@@ -114,11 +127,7 @@ FrameStress frame_stress(const RadialBins& bins, const std::vector<Contact>& con
     out.kin_tt[b] += w * v_t * v_t;
     out.kin_rt[b] += w * v_t * v_r;
   }
-  const double two_pi = 2.0 * std::acos(-1.0);
-  for (std::size_t b = 0; b < bins.count; ++b) {
-    const double rho = bins.centre(b);
-    out.torque[b] += two_pi * rho * rho * out.kin_rt[b];
-  }
+  if (bins.count > 0) out.torque.back() = out.bottom_inside.back() = std::nan("");
   return out;
 }
 

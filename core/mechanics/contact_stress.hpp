@@ -14,10 +14,13 @@
 // does so only on average.
 //
 // Torque across a circle r: T(r) = Σ c × f over the contacts with one disk's centre inside r
-// and the other's outside (f on the outer one, c the contact point), plus the kinetic flux
-// 2π r² σ^k_θr of its bin: the torque the inside exerts on the outside. The grains with
-// centres inside r then obey dL/dt = wheel + bottom_inside(r) − T(r) exactly, so a steady
-// cell has T(r) = wheel + bottom_inside(r): flat without bottom friction.
+// and the other's outside (f on the outer one, c the contact point), plus the angular
+// momentum the disks carry across it, 2π r² ⟨m v'_r v'_θ⟩ over a window one bin wide about
+// the circle: the torque the inside exerts on the outside. The grains with centres inside r
+// obey dL/dt = wheel + bottom_inside(r) − T(r), the contact part exactly, so a steady cell
+// has T(r) = wheel + bottom_inside(r): flat without bottom friction. The circles are the
+// edges between bins (a circle inside a bin's first layer, which no centre reaches, would
+// get a kinetic part smeared from the layer beyond it).
 
 #include <cstddef>
 #include <vector>
@@ -45,8 +48,8 @@ struct RadialBins {
 struct FrameStress {
   std::vector<double> rr, tt, rt, tr;  // contact part; rt: force θ on normal r (σ_θr)
   std::vector<double> kin_rr, kin_tt, kin_rt;  // kinetic part
-  std::vector<double> torque;                  // T at each bin's centre circle (N·m)
-  std::vector<double> bottom_inside;           // the bottom's torque on free disks inside it
+  std::vector<double> torque;         // T at bin k's outer edge (N·m); NaN for the last bin
+  std::vector<double> bottom_inside;  // the bottom's torque on the free disks inside it
   std::vector<double> contacts, free_disks;    // per bin: contacts of its free disks, and they
 };
 

@@ -164,10 +164,12 @@ MechanicsSummary analyze_mechanics(const std::vector<Frame>& all,
       << "compression positive, N/m (2D); contact part by the line integral over each "
          "contact's branch, plus the kinetic part about the bins' mean rotation; sigma_rt: "
          "force theta on normal r; pressure = (rr + tt)/2; mu_eff = sigma_rt/pressure; z: "
-         "contacts per free disk centred in the bin; torque_Nm: T(r) across the bin's centre "
-         "circle, torque_expected_Nm = wheel torque + the bottom's torque inside r\n";
+         "contacts per free disk centred in the bin; torque_Nm: T(r) across the circle at "
+         "torque_x_d (the bin's outer edge), torque_expected_Nm = wheel torque + the bottom's torque inside r, "
+         "torque_residual_Nm = their difference frame by frame, averaged\n";
     f << "x_d,sigma_rr,sigma_rr_err,sigma_tt,sigma_tt_err,sigma_rt,sigma_rt_err,pressure,"
-         "pressure_err,mu_eff,mu_eff_err,z,torque_Nm,torque_Nm_err,torque_expected_Nm\n";
+         "pressure_err,mu_eff,mu_eff_err,z,torque_x_d,torque_Nm,torque_Nm_err,torque_expected_Nm,"
+         "torque_residual_Nm,torque_residual_Nm_err\n";
     for (std::size_t k = 0; k < nb; ++k) {
       const double mu = rt.mean[k] / p.mean[k];
       const double mu_err = std::fabs(mu) * std::hypot(rt.err[k] / rt.mean[k], p.err[k] / p.mean[k]);
@@ -176,8 +178,9 @@ MechanicsSummary analyze_mechanics(const std::vector<Frame>& all,
         << text(rt.err[k]) << "," << text(p.mean[k]) << "," << text(p.err[k]) << ","
         << text(mu) << "," << text(mu_err) << ","
         << text(s.free_disks[k] > 0 ? s.contacts[k] / s.free_disks[k] : 0.0) << ","
-        << text(torque.mean[k]) << "," << text(torque.err[k]) << ","
-        << text(torque.mean[k] - residual.mean[k]) << "\n";
+        << text((radial.edge(k + 1) - wheel_r) / bins.d_m) << "," << text(torque.mean[k]) << "," << text(torque.err[k]) << ","
+        << text(torque.mean[k] - residual.mean[k]) << "," << text(residual.mean[k]) << ","
+        << text(residual.err[k]) << "\n";
     }
     if (!f) throw InputError((out / "stress.csv").string() + ": could not be written");
   }

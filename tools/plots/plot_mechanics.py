@@ -45,9 +45,10 @@ def stress_figure(out, s):
     ax.legend(loc="upper right", fontsize=11)
     ax = axes[2]
     wheel, werr = num(s, "wheel_torque_Nm"), num(s, "wheel_torque_Nm_err")
-    ax.errorbar(x, 1e6 * t["torque_Nm"], yerr=1e6 * t["torque_Nm_err"], fmt="o", ms=4, capsize=2,
-                label=r"$T(r)$ across the circle $r$")
-    ax.plot(x, 1e6 * t["torque_expected_Nm"], "k-", label="wheel + bottom inside $r$")
+    xt, ok = t["torque_x_d"], np.isfinite(t["torque_Nm"])
+    ax.errorbar(xt[ok], 1e6 * t["torque_Nm"][ok], yerr=1e6 * t["torque_Nm_err"][ok], fmt="o", ms=4,
+                capsize=2, label=r"$T(r)$ across the circle $r$")
+    ax.plot(xt[ok], 1e6 * t["torque_expected_Nm"][ok], "k-", label="wheel + bottom inside $r$")
     if wheel is not None:
         ax.axhspan(1e6 * (wheel - werr), 1e6 * (wheel + werr), color="tab:red", alpha=0.2,
                    label=f"wheel: {1e6 * wheel:.3g} ± {1e6 * werr:.2g} µN m")
