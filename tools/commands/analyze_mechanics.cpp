@@ -142,9 +142,19 @@ MechanicsSummary analyze_mechanics(const std::vector<Frame>& all,
                    bottom = scalar_stat(rows, kBottomTorque),
                    p_wheel = scalar_stat(rows, kWheelPressure),
                    p_ring = scalar_stat(rows, kRingPressure);
+  // The residual in units of its error, the error no smaller than a millionth of the cell's
+  // torque scale (the walls', or the bottom's full sliding torque μ_b g M R_o): a cell at
+  // rest has torques of 1e-14 N m whose errors are rounding.
+  double free_mass = 0.0;
+  for (std::size_t k = 0; k < props.size(); ++k)
+    if (props.kind[k] == DiskKind::free) free_mass += props.mass_kg[k];
+  const double scale = std::max({std::fabs(wheel.mean), std::fabs(ring.mean),
+                                 c.model.bottom.mu_b * c.model.bottom.g_m_s2 * free_mass * ring_r});
   double worst = 0.0, contacts = 0.0, disks = 0.0;
   for (std::size_t k = 0; k < nb; ++k) {
-    if (residual.err[k] > 0.0) worst = std::max(worst, std::fabs(residual.mean[k]) / residual.err[k]);
+    const double err = std::max(residual.err[k], 1e-6 * scale);
+    if (err > 0.0 && std::isfinite(residual.mean[k]))
+      worst = std::max(worst, std::fabs(residual.mean[k]) / err);
     contacts += s.contacts[k], disks += s.free_disks[k];
   }
   const double two_pi = 2.0 * std::acos(-1.0);
@@ -208,7 +218,7 @@ MechanicsSummary analyze_mechanics(const std::vector<Frame>& all,
   k.emplace_back("bottom_torque_Nm", text(bottom.mean));
   k.emplace_back("wheel_pressure_N_m", text(p_wheel.mean));
   k.emplace_back("ring_pressure_N_m", text(p_ring.mean));
-  k.emplace_back("mu_eff_wheel", text(mu_wheel));
+  k.emplace_back("mu_eff_wheel", std::isfinite(mu_wheel) ? text(mu_wheel) : "");
   k.emplace_back("z_mean", text(disks > 0 ? contacts / disks : 0.0));
   k.emplace_back("torque_balance_residual", text(worst));
   k.emplace_back("wheel_omega_mean_rad_s",
