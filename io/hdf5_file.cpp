@@ -1,5 +1,9 @@
 #include "hdf5_file.hpp"
 
+#include <unistd.h>
+
+#include <filesystem>
+
 #include "zstd_filter.hpp"
 
 namespace shearcell {
@@ -47,6 +51,22 @@ void H5Id::reset() {
   id_ = -1;
 }
 
+namespace {
+
+// Why a file could not be created in its directory, as far as the directory tells.
+std::string why_not_creatable(const std::string& path) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(path).parent_path().empty() ? fs::path(".") : fs::path(path).parent_path();
+  std::error_code ec;
+  const fs::space_info space = fs::space(dir, ec);
+  if (!ec && space.available < (std::uintmax_t{1} << 16))
+    return "disk full or not writable (" + std::to_string(space.available) + " bytes free)";
+  if (::access(dir.c_str(), W_OK) != 0) return "disk full or not writable (the directory is not)";
+  return "disk full or not writable?";
+}
+
+}  // namespace
+
 void Hdf5File::fail(const std::string& what) const {
   throw Hdf5Error(path_ + ": " + what);
 }
@@ -61,7 +81,7 @@ Hdf5File Hdf5File::create(const std::string& path) {
   H5Id fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
   H5Pset_obj_track_times(fcpl.get(), 0);
   f.file_ = H5Id(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()), H5Fclose);
-  if (!f.file_.valid()) f.fail("cannot create HDF5 file");
+  if (!f.file_.valid()) f.fail("cannot create HDF5 file: " + why_not_creatable(path));
   return f;
 }
 
