@@ -142,6 +142,11 @@ TEST_CASE("every recorded wall value has the same bits on 1 and 2 threads", "[me
        << " + " << from_grid.wheel_contacts << " + " << from_grid.ring_contacts);
   INFO("wheel torque " << from_list.wheel_torque_Nm << " vs " << from_grid.wheel_torque_Nm);
   CHECK(same_bits(from_list, from_grid));
+  // The torque-limited wheel's per-step reading is the frames' value, to the bit.
+  WallProbe probe;
+  const double on_wheel = probe.grains_on_wheel(sim);
+  CHECK(on_wheel != 0.0);
+  CHECK(on_wheel == -from_list.wheel_torque_Nm);
 }
 
 TEST_CASE("a torque-limited wheel whose limit is never reached keeps the rate drive's bits",

@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "contact_law.hpp"
 #include "disk_order.hpp"
 #include "force_kernel.hpp"
 #include "forces.hpp"
@@ -56,6 +57,13 @@ class Simulation {
   const WallGeometry& wall_geometry() const { return walls_; }
   // The state, disks by id.
   const State& state() const;
+  // Disk `id`'s position, velocity, spin and radius now, from its slot: what state() holds,
+  // without refreshing all of it (a torque-limited wheel reads its contacts every step).
+  DiskKinematics kinematics(std::uint32_t id) const {
+    const std::uint32_t k = order_.slot[id];
+    const DiskState& s = state_.disks;
+    return {s.x[k], s.y[k], s.vx[k], s.vy[k], s.spin[k], slot_props_.radius_m[k]};
+  }
   // The neighbour list (counts; its pairs are by slot: listed_pairs() gives them by id).
   const NeighbourList& neighbours() const { return list_; }
   // The listed pairs as ids (i, j), i < j, in the list's order.

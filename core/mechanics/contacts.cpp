@@ -82,17 +82,10 @@ std::vector<Contact> evaluate_contacts(const ContactLaw& law, const DiskView& d,
   for (const auto& [i, j] : candidates) {
     if (both_immobile(d, i, j)) continue;
     Contact c;
-    const bool touching =
-        law.clamp_attraction
-            ? contact_force<true>(law, d.kinematics(i), d.kinematics(j), c.f)
-            : contact_force<false>(law, d.kinematics(i), d.kinematics(j), c.f);
-    if (!touching) continue;
+    const DiskKinematics ki = d.kinematics(i), kj = d.kinematics(j);
+    if (!law_force(law, ki, kj, c.f)) continue;
     c.i = i, c.j = j;
-    const double dx = d.px(i) - d.px(j), dy = d.py(i) - d.py(j);
-    const double dist = std::sqrt(dx * dx + dy * dy);
-    const double arm_i = d.radius[i] - 0.5 * c.f.overlap_m;
-    c.cx = d.px(i) - arm_i * dx / dist;
-    c.cy = d.py(i) - arm_i * dy / dist;
+    contact_point(ki, kj, c.f, c.cx, c.cy);
     out.push_back(c);
   }
   return out;

@@ -6,6 +6,7 @@
 // (law/contact_law.hpp, the width-1 form of every kernel width) gives here, from the same
 // inputs, the same bits the step applies.
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <utility>
@@ -48,6 +49,23 @@ struct Contact {
   PairForce f{};
   double cx = 0.0, cy = 0.0;
 };
+
+// The contact point of i and j touching with force f: x_i − (r_i − δ/2) n.
+inline void contact_point(const DiskKinematics& i, const DiskKinematics& j, const PairForce& f,
+                          double& cx, double& cy) {
+  const double dx = i.x - j.x, dy = i.y - j.y;
+  const double dist = std::sqrt(dx * dx + dy * dy);
+  const double arm_i = i.radius - 0.5 * f.overlap_m;
+  cx = i.x - arm_i * dx / dist;
+  cy = i.y - arm_i * dy / dist;
+}
+
+// The law's force on i from j (contact_law.hpp) with the model's attraction setting.
+inline bool law_force(const ContactLaw& law, const DiskKinematics& i, const DiskKinematics& j,
+                      PairForce& out) {
+  return law.clamp_attraction ? contact_force<true>(law, i, j, out)
+                              : contact_force<false>(law, i, j, out);
+}
 
 // Every pair that could touch: i < j, at least one of them free, their centres nearer
 // than r_i + r_j (a grid of cells of the largest diameter). Ascending (i, j).

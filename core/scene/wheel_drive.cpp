@@ -4,23 +4,46 @@
 
 namespace shearcell {
 
-WallReactions WallProbe::measure(const Simulation& sim, bool walls_only) {
+void WallProbe::refresh(const Simulation& sim) {
   const NeighbourList& list = sim.neighbours();
-  if (list.rebuilds() != rebuilds_ || list.pair_count() != pair_count_) {
-    rebuilds_ = list.rebuilds();
-    pair_count_ = list.pair_count();
-    all_ = sim.listed_pairs();
-    const auto& kind = sim.properties().kind;
-    walls_.clear();
-    for (const DiskPair& p : all_)
-      if (!is_mobile(kind[p.first]) || !is_mobile(kind[p.second])) walls_.push_back(p);
+  if (list.rebuilds() == rebuilds_ && list.pair_count() == pair_count_) return;
+  rebuilds_ = list.rebuilds();
+  pair_count_ = list.pair_count();
+  all_ = sim.listed_pairs();
+  const auto& kind = sim.properties().kind;
+  walls_.clear(), wheel_.clear();
+  for (DiskPair p : all_) {
+    if (is_mobile(kind[p.first]) && is_mobile(kind[p.second])) continue;
+    walls_.push_back(p);
+    if (p.first > p.second) std::swap(p.first, p.second);
+    if (is_mobile(kind[p.first]) && kind[p.second] == DiskKind::wheel) wheel_.push_back(p);
   }
+  std::sort(wheel_.begin(), wheel_.end());
+}
+
+WallReactions WallProbe::measure(const Simulation& sim, bool walls_only) {
+  refresh(sim);
   const State& st = sim.state();
   const DiskView disks = DiskView::of(st.disks, sim.properties());
   const std::vector<Contact> contacts =
       evaluate_contacts(sim.model().contact, disks, walls_only ? walls_ : all_);
   return wall_reactions(contacts, disks, sim.model().bottom, sim.wall_geometry().wheel_radius_m,
                         st.walls.ring_radius_m);
+}
+
+double WallProbe::grains_on_wheel(const Simulation& sim) {
+  refresh(sim);
+  const ContactLaw& law = sim.model().contact;
+  double on_grains = 0.0;  // summed as wall_reactions sums the wheel's contacts
+  for (const auto& [i, j] : wheel_) {
+    const DiskKinematics ki = sim.kinematics(i), kj = sim.kinematics(j);
+    PairForce f;
+    if (!law_force(law, ki, kj, f)) continue;
+    double cx, cy;
+    contact_point(ki, kj, f, cx, cy);
+    on_grains += cx * f.fy - cy * f.fx;
+  }
+  return -on_grains;
 }
 
 double driven_omega(const WheelDrive& drive, double omega, double target,
@@ -39,7 +62,7 @@ void advance_driven(Simulation& sim, const WheelDrive& drive, double target,
   }
   for (std::uint64_t k = 0; k < steps; ++k) {
     sim.advance(1);
-    const double grains_on_wheel = -probe.measure(sim, true).wheel_torque_Nm;
+    const double grains_on_wheel = probe.grains_on_wheel(sim);
     const double omega = sim.state().walls.wheel_omega_rad_s;
     const double next = driven_omega(drive, omega, target, grains_on_wheel, sim.model().dt_s);
     if (next != omega) sim.set_wheel_omega(next);

@@ -32,11 +32,16 @@ struct WheelDrive {
 class WallProbe {
  public:
   WallReactions measure(const Simulation& sim, bool walls_only = false);
+  // The torque the grains exert on the wheel now: −measure(sim).wheel_torque_Nm to the bit
+  // (the same contacts in the same order), from the wheel's pairs alone, read from the
+  // simulation's slots: what a torque-limited wheel asks every step.
+  double grains_on_wheel(const Simulation& sim);
 
  private:
+  void refresh(const Simulation& sim);
   std::uint64_t rebuilds_ = ~std::uint64_t{0};
   std::size_t pair_count_ = 0;
-  std::vector<DiskPair> all_, walls_;
+  std::vector<DiskPair> all_, walls_, wheel_;  // wheel_: ascending (i, j)
 };
 
 // The motor's step: the wheel's rate after a step that ended with the grains exerting

@@ -312,6 +312,24 @@ int run_bench(const BenchOptions& o) {
         "second, %.1f MB for 360 s\n",
         per_frame, 1e3 * frame_s, config.frame_every_s, rate, rate * 360.0);
     const double steps_per_s_sim = 1.0 / config.model.dt_s;
+    // The walls' reactions alone, as each frame measures them (README "Mechanics"), and
+    // as a torque-limited wheel measures them every step (its wall pairs only).
+    const auto probe_us = [&](bool per_step) {
+      WallProbe probe;
+      probe.measure(sc.sim);  // its pairs taken from the list once
+      const auto a = std::chrono::steady_clock::now();
+      for (int k = 0; k < kFrames; ++k)
+        per_step ? (void)probe.grains_on_wheel(sc.sim) : (void)probe.measure(sc.sim);
+      return 1e6 * std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count() /
+             kFrames;
+    };
+    const double frame_probe_us = probe_us(false), step_probe_us = probe_us(true);
+    std::printf(
+        "wall reactions: %.1f us per frame (%.4f%% of the 1-thread step time at "
+        "output.frame_every), %.1f us per step of a torque-limited wheel (%.1f%% of a step)\n",
+        frame_probe_us,
+        100.0 * frame_probe_us * 1e-6 / (config.frame_every_s * steps_per_s_sim * first_us * 1e-6),
+        step_probe_us, 100.0 * step_probe_us / first_us);
     std::printf(
         "output cost at the defaults: checkpoints %.3f%%, frames %.3f%% of the 1-thread step "
         "time\n",
