@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # shearcell and LAMMPS side by side on one state of the paper's cell (issue 11): prepares
 # CONFIG to --warmup T with shearcell, converts its final state for LAMMPS
-# (tools/bench/lammps/to_lammps.py), then times N steps of each on 1 and 2 cores, interleaved,
+# (tools/lammps/to_lammps.py), then times N steps of each on 1 and 2 cores, interleaved,
 # and prints us/step and the ratio LAMMPS / shearcell. Both without bottom friction (LAMMPS
 # has no such term; `--set bottom.mu=0` for shearcell).
 #   usage: tools/bench/bench_vs_lammps.sh [CONFIG] [--steps N] [--warmup T] [--rounds R]
@@ -27,7 +27,7 @@ trap 'rm -rf "$work"' EXIT
 
 "$bin" run "$config" --out "$work/state" --until "$warmup" --set bottom.mu=0 > "$work/run.log" 2>&1 ||
   { cat "$work/run.log"; exit 1; }
-/usr/bin/python3 "$root/tools/bench/lammps/to_lammps.py" "$work/state" "$work/lammps" --steps "$steps"
+/usr/bin/python3 "$root/tools/lammps/to_lammps.py" "$work/state" "$work/lammps" --steps "$steps"
 
 mpi=(mpirun -np)
 [ "$(id -u)" -eq 0 ] && mpi=(mpirun --allow-run-as-root --oversubscribe -np)
