@@ -131,6 +131,28 @@ TEST_CASE("a perturbation of 1e-12 d grows exponentially and the rate is fitted"
   CHECK(table.find("\n34458,1.49998368,0,1.00") != std::string::npos);
 }
 
+TEST_CASE("a branch to a torque-limited wheel: logged, slowed, replayed bit for bit", "[branch]") {
+  const std::string b = shared_dir() / "motor";
+  REQUIRE(test::run_cli({"branch", parent_run(), "--at", "1.5", "--out", b, "--set",
+                         "shear.drive=\"torque_limited\"", "--set", "shear.max_torque=1e-9",
+                         "--set", "shear.wheel_inertia=1e-4", "--until", "2.5"})
+              .status == 0);
+  const std::string log = test::read_text(b + "/events.jsonl");
+  CHECK(log.find(R"("key":"shear.drive","from":"'rate'","to":"'torque_limited'")") !=
+        std::string::npos);
+  CHECK(log.find(R"("key":"shear.max_torque","from":"0.0","to":"1e-09")") != std::string::npos);
+  const auto a = test::run_cli({"analyze", b, "--window", "1.5:2.5", "--no-plots"});
+  INFO(a.out << a.err);
+  REQUIRE(a.status == 0);
+  // A motor of 1e-9 N m cannot hold 0.1 rad/s against the grains it touches: the wheel
+  // slows with them (they coast, braked by the bottom; a stall takes longer than the window).
+  CHECK(std::stod(test::output_value(a.out, "wheel_omega_mean_rad_s")) < 0.08);
+  const auto r = test::run_cli({"replay", b});
+  INFO(r.out << r.err);
+  CHECK(r.status == 0);
+  CHECK(test::output_value(r.out, "result") == "bit-identical");
+}
+
 TEST_CASE("a branch of a branch knows its whole ancestry", "[branch]") {
   const std::string b = shared_dir() / "gen1", c = shared_dir() / "gen2";
   REQUIRE(test::run_cli({"branch", parent_run(), "--at", "1.75", "--out", b, "--set",
