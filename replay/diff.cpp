@@ -151,17 +151,24 @@ void write_diff_csv(const DiffReport& r, const std::string& path) {
   if (r.growth.fitted)
     out << "# growth_rate_per_s = " << number_text(r.growth.rate_per_s) << ", fit "
         << number_text(r.growth.t_begin_s) << " to " << number_text(r.growth.t_end_s)
-        << " s, r2 = " << number_text(r.growth.r2) << "\n";
+        << " s, r2 = " << number_text(r.growth.r2) << "\n"
+        << "# growth_rate_err_per_s = " << number_text(r.growth.rate_err_per_s) << "\n";
   if (r.growth.saturated)
     out << "# saturation_time_s = " << number_text(r.growth.saturation_time_s) << "\n";
+  out << "# local_rate_per_s: d ln(rms_position_sep)/dt from this frame to the next\n";
   out << "step,time_s,same_state,max_position_sep,rms_position_sep,max_velocity_sep,"
-         "rms_velocity_sep,max_spin_sep,rms_spin_sep,farthest_disk\n";
+         "rms_velocity_sep,max_spin_sep,rms_spin_sep,farthest_disk,local_rate_per_s\n";
+  std::vector<double> t, sep;
+  for (const DiffRow& x : r.rows) t.push_back(x.time_s), sep.push_back(x.rms_position);
+  const std::vector<double> rate = local_growth_rates(t, sep);
   char buf[512];
-  for (const DiffRow& x : r.rows) {
-    std::snprintf(buf, sizeof buf, "%llu,%.10g,%d,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%llu\n",
+  for (std::size_t k = 0; k < r.rows.size(); ++k) {
+    const DiffRow& x = r.rows[k];
+    std::snprintf(buf, sizeof buf, "%llu,%.10g,%d,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%llu,%.6g\n",
                   static_cast<unsigned long long>(x.step), x.time_s, x.same_state ? 1 : 0,
                   x.max_position, x.rms_position, x.max_velocity, x.rms_velocity, x.max_spin,
-                  x.rms_spin, static_cast<unsigned long long>(x.farthest_disk));
+                  x.rms_spin, static_cast<unsigned long long>(x.farthest_disk),
+                  k < rate.size() ? rate[k] : std::nan(""));
     out << buf;
   }
 }

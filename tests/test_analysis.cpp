@@ -7,6 +7,7 @@
 #include "histogram.hpp"
 #include "profile_stats.hpp"
 #include "ring_profiles.hpp"
+#include "separation_growth.hpp"
 #include "rng.hpp"
 #include "shear_band.hpp"
 #include "test_support.hpp"
@@ -233,3 +234,58 @@ TEST_CASE("analyze writes the profiles, distributions and figures of a real run"
   CHECK(test::run_cli({"analyze", dir / "nope"}).status == 2);
   CHECK(!fs::exists(dir / "nope"));
 }
+
+namespace shearcell {
+
+TEST_CASE("growth rate: a pure exponential gives its rate exactly", "[analysis]") {
+  std::vector<double> t, s;
+  for (int k = 0; k < 60; ++k) t.push_back(0.05 * k), s.push_back(1e-12 * std::exp(17.0 * 0.05 * k));
+  const GrowthFit f = fit_separation_growth(t, s);
+  REQUIRE(f.fitted);
+  CHECK(f.rate_per_s == Approx(17.0).epsilon(1e-9));
+  CHECK(f.rate_err_per_s < 1e-6);
+  CHECK(f.t_begin_s == 0.0);
+  CHECK(!f.saturated);  // still growing at the last frame
+}
+
+TEST_CASE("growth rate: of a fast transient and a slower steady growth, the steady one",
+          "[analysis]") {
+  // 80 1/s for 0.2 s (4 intervals), then 10 1/s for 1.5 s, then saturation at 1e-2.
+  std::vector<double> t, s;
+  double ln_s = std::log(1e-12);
+  for (int k = 0; k <= 60; ++k) {
+    const double tk = 0.05 * k;
+    t.push_back(tk);
+    s.push_back(std::min(std::exp(ln_s), 1e-2));
+    ln_s += 0.05 * (tk < 0.2 - 1e-9 ? 80.0 : 10.0);
+  }
+  const GrowthFit f = fit_separation_growth(t, s);
+  REQUIRE(f.fitted);
+  INFO("fit " << f.t_begin_s << " .. " << f.t_end_s << ": " << f.rate_per_s);
+  CHECK(f.rate_per_s == Approx(10.0).epsilon(1e-6));
+  CHECK(f.t_begin_s == Approx(0.2));
+  // The old rule (first positive s to s_max/100) mixed the two: about 15 1/s here.
+  const std::vector<double> r = local_growth_rates(t, s);
+  CHECK(r[0] == Approx(80.0));
+  CHECK(r[10] == Approx(10.0));
+}
+
+TEST_CASE("growth rate: a saturating curve gives its rate and its saturation time",
+          "[analysis]") {
+  // s = s_sat / (1 + (s_sat/s0 − 1) e^{−λt}): logistic, rate λ while s ≪ s_sat.
+  const double lambda = 25.0, s0 = 1e-12, sat = 1.0;
+  std::vector<double> t, s;
+  for (int k = 0; k <= 200; ++k) {
+    const double tk = 0.01 * k;
+    t.push_back(tk);
+    s.push_back(sat / (1.0 + (sat / s0 - 1.0) * std::exp(-lambda * tk)));
+  }
+  const GrowthFit f = fit_separation_growth(t, s);
+  REQUIRE(f.fitted);
+  CHECK(f.rate_per_s == Approx(lambda).epsilon(1e-3));
+  REQUIRE(f.saturated);
+  // s reaches s_max/2 where e^{−λt} (s_sat/s0 − 1) = 1: t = ln(1e12 − 1)/λ = 1.105 s.
+  CHECK(f.saturation_time_s == Approx(std::log(sat / s0 - 1.0) / lambda).margin(0.011));
+}
+
+}  // namespace shearcell

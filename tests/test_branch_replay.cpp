@@ -123,10 +123,12 @@ TEST_CASE("a perturbation of 1e-12 d grows exponentially and the rate is fitted"
   const std::string rate = test::output_value(d.out, "growth_rate_per_s");
   REQUIRE(!rate.empty());
   CHECK(std::stod(rate) > 1.0);
-  CHECK(d.out.find("growth_fit = ln(rms_pos) linear in t from 1.49998") != std::string::npos);
+  CHECK(!test::output_value(d.out, "growth_rate_err_per_s").empty());
+  CHECK(d.out.find("growth_fit = ln(rms_pos) linear in t from ") != std::string::npos);
   const std::string table = test::read_text(csv);
   CHECK(table.find("# units: position in d = 0.00742 m") != std::string::npos);
   CHECK(table.find("rms_position_sep") != std::string::npos);
+  CHECK(table.find(",local_rate_per_s\n") != std::string::npos);
   // The first common frame is the branch point: separation 1e-12 d by construction.
   CHECK(table.find("\n34458,1.49998368,0,1.00") != std::string::npos);
 }

@@ -183,6 +183,8 @@ int cmd_diff(const std::string& a, const std::string& b, const std::string& csv,
   std::cout << "first_difference_item = " << r.first_difference_item << "\n";
   std::snprintf(t, sizeof t, "%.6g", r.growth.rate_per_s);
   std::cout << "growth_rate_per_s = " << (r.growth.fitted ? t : "") << "\n";
+  std::snprintf(t, sizeof t, "%.3g", r.growth.rate_err_per_s);
+  std::cout << "growth_rate_err_per_s = " << (r.growth.fitted ? t : "") << "\n";
   std::snprintf(t, sizeof t, "%.6g", r.growth.saturation_time_s);
   std::cout << "saturation_time_s = " << (r.growth.saturated ? t : "") << "\n";
   std::cout << "csv = " << table << "\n";

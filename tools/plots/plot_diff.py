@@ -26,12 +26,13 @@ def main(csv_path, png_path):
     with open(csv_path) as f:
         lines = [l for l in f if not l.startswith("#")]
     names = lines[0].strip().split(",")
-    table = np.loadtxt(lines[1:], delimiter=",", ndmin=2)
+    table = np.genfromtxt(lines[1:], delimiter=",", ndmin=2)
     data = {name: table[:, k] for k, name in enumerate(names)}
     t = data["time_s"]
     units = next((h for h in header if h.startswith("units:")), "")
     length = "d" if "position in d " in units else "diameter"
-    fig, ax = plt.subplots(figsize=(8, 5.5), dpi=120)
+    fig, (ax, ax_rate) = plt.subplots(2, 1, figsize=(8, 8), dpi=120, sharex=True,
+                                      gridspec_kw={"height_ratios": [2, 1]})
     for col, label, style in (("rms_position_sep", "RMS over free disks", "-"),
                               ("max_position_sep", "largest (one disk)", "--")):
         y = np.atleast_1d(data[col])
@@ -46,14 +47,30 @@ def main(csv_path, png_path):
         if sel.sum() >= 2:
             b = np.mean(np.log(y[sel]) - rate * t[sel])
             tt = np.linspace(t0, t1, 50)
-            ax.semilogy(tt, np.exp(b + rate * tt), ":", color="k", lw=2,
-                        label=f"fit $\\propto e^{{\\lambda t}}$, $\\lambda$ = {rate:.3g} s$^{{-1}}$")
+            err = meta.get("growth_rate_err_per_s", "")
+            pm = f" ± {float(err):.2g}" if err else ""
+            ax.semilogy(tt, np.exp(b + rate * tt), "-", color="k", lw=3, alpha=0.6,
+                        label=f"fit $\\propto e^{{\\lambda t}}$ over its steady range: "
+                              f"$\\lambda$ = {rate:.3g}{pm} s$^{{-1}}$")
+            ax_rate.axhline(rate, color="k", lw=2, alpha=0.6)
+            ax_rate.axvspan(t0, t1, color="grey", alpha=0.15, label="fit range")
     if "saturation_time_s" in meta:
         ts = float(meta["saturation_time_s"])
         ax.axvline(ts, color="grey", lw=1)
         ax.text(ts, 0.04, f" saturates\n at {ts:.3g} s", color="dimgrey", fontsize=12,
                 transform=ax.get_xaxis_transform(), va="bottom", ha="right")
-    ax.set_xlabel("simulated time $t$ (s)", fontsize=15)
+    if "local_rate_per_s" in data:
+        r = np.atleast_1d(data["local_rate_per_s"])
+        ok = np.isfinite(r)
+        ax_rate.plot(t[ok], r[ok], "o-", ms=3, lw=1, label=r"local $d\ln s/dt$ between frames")
+        fin = r[ok]
+        if fin.size:
+            hi = np.percentile(fin, 98)
+            ax_rate.set_ylim(min(0.0, np.percentile(fin, 2)), 1.2 * hi if hi > 0 else 1.0)
+        ax_rate.axhline(0, color="grey", lw=1)
+        ax_rate.set_ylabel("rate (s$^{-1}$)", fontsize=14)
+        ax_rate.legend(fontsize=10, loc="upper right")
+    ax_rate.set_xlabel("simulated time $t$ (s)", fontsize=15)
     ax.set_ylabel(f"position separation ({length})", fontsize=15)
     ax.tick_params(labelsize=13)
     ancestry = next((h for h in header if h.startswith("ancestry:")), "")
