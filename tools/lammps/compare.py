@@ -3,9 +3,11 @@
 (tools/lammps/cross_check.sh), their profiles v_theta(x), nu(x), spin(x) and the wheel's
 torque compared bin by bin against the combined block errors.
 
-usage: compare.py SHEARCELL_RUN LAMMPS_DIR START_CSV OUT_DIR --window T0:T1
+usage: compare.py SHEARCELL_RUN OTHER START_CSV OUT_DIR --window T0:T1
   SHEARCELL_RUN  the shearcell run directory (frames with the walls' values)
-  LAMMPS_DIR     where LAMMPS ran in.shearcell: free.dump, wheel.dump, in.shearcell
+  OTHER          where LAMMPS ran in.shearcell (free.dump, wheel.dump), or a second
+                 shearcell run (e.g. a branch perturbed by 1e-12 d: how far two
+                 trajectories of one code part in these statistics, the baseline)
   START_CSV      the state both started from (ids, diameters, masses, walls): final_state.csv
   OUT_DIR        gets cross_check.csv, cross_check.txt and cross_check.png
 
@@ -14,6 +16,7 @@ small diameter d; nu as the area of the disks centred in a bin over its area), s
 differs is the physics, not the analysis. Errors: block averages, 10 blocks of the window.
 """
 import argparse
+import warnings
 import csv
 import glob
 import os
@@ -112,9 +115,10 @@ def lammps_frames(run, cell, t0, t1, t_start, dt):
 
 
 def main():
+    warnings.simplefilter("ignore", RuntimeWarning)  # empty outer bins: NaN, not compared
     ap = argparse.ArgumentParser()
     ap.add_argument("shearcell_run")
-    ap.add_argument("lammps_dir")
+    ap.add_argument("lammps_dir", metavar="OTHER")
     ap.add_argument("start_csv")
     ap.add_argument("out_dir")
     ap.add_argument("--window", required=True)
@@ -126,7 +130,10 @@ def main():
     dt = config["time"]["dt"]
     start_step = round(config["compress"]["duration"] / dt)  # LAMMPS's step 0
     sc = shearcell_frames(a.shearcell_run, cell, t0, t1)
-    lm = lammps_frames(a.lammps_dir, cell, t0, t1, start_step * dt, dt)
+    twin = os.path.isdir(os.path.join(a.lammps_dir, "frames"))
+    lm = (shearcell_frames(a.lammps_dir, cell, t0, t1) if twin
+          else lammps_frames(a.lammps_dir, cell, t0, t1, start_step * dt, dt))
+    other = "shearcell twin" if twin else "LAMMPS"
     x = 0.5 + np.arange(cell.nbins)
     names = ("nu", "v_theta_norm", "spin_norm")
     stats = {}
@@ -154,17 +161,21 @@ def main():
                 f.write(f"{n},{xk},{m1[k]:.6g},{e1[k]:.3g},{m2[k]:.6g},{e2[k]:.3g},{z:.3g}\n")
     (tw1, te1), (tw2, te2) = stats["shearcell"]["torque"], stats["lammps"]["torque"]
     lines.append(f"window {t0:g}-{t1:g} s: shearcell {stats['shearcell']['frames']} frames, "
-                 f"LAMMPS {stats['lammps']['frames']} frames")
+                 f"{other} {stats['lammps']['frames']} frames")
     lines.append(f"wheel torque on the grains: shearcell {tw1[0]:.4g} ± {te1[0]:.2g} N m, "
-                 f"LAMMPS {tw2[0]:.4g} ± {te2[0]:.2g} N m")
+                 f"{other} {tw2[0]:.4g} ± {te2[0]:.2g} N m")
     lines.append(f"bins within 3 combined sigma: {within} of {compared} compared")
+    for n in names:
+        z = [abs(float(r[6])) for r in csv.reader(open(os.path.join(a.out_dir, "cross_check.csv")))
+             if r[0] == n and r[6] not in ("nan", "z")]
+        lines.append(f"  {n}: {sum(v <= 3 for v in z)} of {len(z)}")
     with open(os.path.join(a.out_dir, "cross_check.txt"), "w") as f:
         f.write("\n".join(lines) + "\n")
     print("\n".join(lines))
-    figure(a.out_dir, x, stats, t0, t1, config)
+    figure(a.out_dir, x, stats, t0, t1, config, other)
 
 
-def figure(out, x, stats, t0, t1, config):
+def figure(out, x, stats, t0, t1, config, other):
     plt.rcParams.update({"font.size": 13, "axes.labelsize": 14, "legend.fontsize": 11})
     fig, axes = plt.subplots(1, 3, figsize=(17, 5))
     for ax, n, label, log in ((axes[0], "nu", r"packing fraction $\nu$", False),
@@ -172,19 +183,21 @@ def figure(out, x, stats, t0, t1, config):
                               (axes[2], "spin_norm", r"spin $S d/(\Omega D)$", False)):
         for code, fmt, colour in (("shearcell", "o-", "tab:blue"), ("lammps", "s--", "tab:orange")):
             m, e = stats[code][n]
-            ok = np.isfinite(m) & ((m > 0) if log else True)
+            ok = np.isfinite(m) & ((m > 0) if (log or n == "nu") else True)  # empty bins: not drawn
             ax.errorbar(x[ok], m[ok], yerr=e[ok], fmt=fmt, ms=4, capsize=2, color=colour,
-                        label="shearcell" if code == "shearcell" else "LAMMPS (pair granular)")
+                        label="shearcell" if code == "shearcell" else
+                        ("LAMMPS (pair granular)" if other == "LAMMPS" else other))
         if log:
             ax.set_yscale("log")
             ax.set_ylim(1e-4, 1.5)  # a stated floor: bins at rest cannot flatten the band
         ax.set_xlabel(r"$x = (r - R)/d$")
-        ax.set_ylabel(label)
+        ax.set_ylabel(label + (" (area of the disks centred in the bin)" if n == "nu" else ""),
+                      fontsize=12 if n == "nu" else 14)
         ax.legend(loc="best")
     (tw1, te1), (tw2, te2) = stats["shearcell"]["torque"], stats["lammps"]["torque"]
     fig.suptitle(rf"the same compressed $\bar\nu$ = 0.804 state, $\Omega$ = {config['shear']['omega']} s$^{{-1}}$, "
                  rf"t = {t0:g}–{t1:g} s; wheel torque: shearcell {1e6 * tw1[0]:.3g} ± {1e6 * te1[0]:.2g}, "
-                 rf"LAMMPS {1e6 * tw2[0]:.3g} ± {1e6 * te2[0]:.2g} µN m", fontsize=13)
+                 rf"{other} {1e6 * tw2[0]:.3g} ± {1e6 * te2[0]:.2g} µN m", fontsize=13)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "cross_check.png"), dpi=110)
     plt.close(fig)
