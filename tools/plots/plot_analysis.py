@@ -100,6 +100,11 @@ def main(out):
     if bwv is not None:
         ax.axvline(bwv, color="tab:red", ls=":", label=f"band width (1% of $v_0$) {bwv:.2f} d")
     ax.set_yscale("log")
+    if ok.any():  # a stated floor: bins at rest cannot stretch the axis to 1e-30
+        ax.set_ylim(max(1e-4, 0.5 * np.nanmin(v[ok])), 1.5)
+    if not (v > 1e-4).any():
+        ax.text(0.5, 0.5, r"every bin below $10^{-4}\,\Omega R$: the grains are at rest",
+                transform=ax.transAxes, ha="center", fontsize=13, color="dimgrey")
     ax.set_xlabel(X_LABEL)
     ax.set_ylabel(r"$v_\theta / (\Omega R)$")
     ax.set_title(title(s))

@@ -20,6 +20,9 @@ plt.rcParams.update({"font.size": 14, "axes.labelsize": 16, "legend.fontsize": 1
                      "lines.linewidth": 2})
 
 
+V_FLOOR = 1e-4  # of Omega R: the velocity plots' lower limit
+
+
 def main(out, dirs):
     runs = []
     for d in dirs:
@@ -44,7 +47,12 @@ def main(out, dirs):
                 ax.errorbar(p["x_d"][ok], y[ok], yerr=e[ok], fmt="o-", ms=4, capsize=2, color=c,
                             label=rf"$\bar\nu$ = {nu:.3f}, $\Omega$ = {s['omega_rad_s']} ({s['regime']})")
         if log:
+            # A stated range: a member at rest (v below 1e-4 of the wheel's) sits under the
+            # floor, and cannot stretch the axis down to its 1e-30s and flatten the others.
             ax.set_yscale("log")
+            ax.set_ylim(V_FLOOR, 1.5)
+            ax.text(0.01, 0.01, f"floor {V_FLOOR:g}: lower values not shown", transform=ax.transAxes,
+                    fontsize=10, color="dimgrey")
         ax.set_xlabel(X_LABEL)
         ax.set_ylabel(ylabel)
         if many:
