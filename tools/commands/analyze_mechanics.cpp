@@ -148,8 +148,10 @@ MechanicsSummary analyze_mechanics(const std::vector<Frame>& all,
   double free_mass = 0.0;
   for (std::size_t k = 0; k < props.size(); ++k)
     if (props.kind[k] == DiskKind::free) free_mass += props.mass_kg[k];
-  const double scale = std::max({std::fabs(wheel.mean), std::fabs(ring.mean),
-                                 c.model.bottom.mu_b * c.model.bottom.g_m_s2 * free_mass * ring_r});
+  // The torque that slides the whole packing over the bottom as a body at the ring's radius:
+  // the largest the bottom friction can resist with.
+  const double slide = c.model.bottom.mu_b * c.model.bottom.g_m_s2 * free_mass * ring_r;
+  const double scale = std::max({std::fabs(wheel.mean), std::fabs(ring.mean), slide});
   double worst = 0.0, contacts = 0.0, disks = 0.0;
   for (std::size_t k = 0; k < nb; ++k) {
     const double err = std::max(residual.err[k], 1e-6 * scale);
@@ -216,6 +218,7 @@ MechanicsSummary analyze_mechanics(const std::vector<Frame>& all,
   k.emplace_back("wheel_torque_Nm_err", text(wheel.err));
   k.emplace_back("ring_torque_Nm", text(ring.mean));
   k.emplace_back("bottom_torque_Nm", text(bottom.mean));
+  k.emplace_back("bottom_slide_torque_Nm", text(slide));
   k.emplace_back("wheel_pressure_N_m", text(p_wheel.mean));
   k.emplace_back("ring_pressure_N_m", text(p_ring.mean));
   k.emplace_back("mu_eff_wheel", std::isfinite(mu_wheel) ? text(mu_wheel) : "");

@@ -64,7 +64,8 @@ int write_summary(const std::string& dir) {
       "nu_check", "omega_rad_s", "regime", "v0", "v0_err", "lambda_d", "lambda_d_err",
       "band_width_velocity_d", "band_width_velocity_d_err", "band_width_density_d",
       "band_width_density_d_err", "first_bin_v_theta_norm", "wheel_torque_Nm",
-      "wheel_torque_Nm_err", "ring_torque_Nm", "bottom_torque_Nm", "wheel_pressure_N_m",
+      "wheel_torque_Nm_err", "ring_torque_Nm", "bottom_torque_Nm", "bottom_slide_torque_Nm",
+      "wheel_pressure_N_m",
       "ring_pressure_N_m", "mu_eff_wheel", "z_mean", "torque_balance_residual",
       "wheel_omega_mean_rad_s", "wheel_stalled_fraction", "window_s"};
   std::ofstream out(fs::path(dir) / "summary.csv");

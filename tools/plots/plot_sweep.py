@@ -29,6 +29,19 @@ def eb(ax, x, y, e, **kw):
         ax.errorbar(x[ok], y[ok], yerr=np.where(np.isfinite(e[ok]), e[ok], 0.0), **kw)
 
 
+# The regimes from mechanics (README "Mechanics"), stated before the data. The bottom
+# friction can resist the wheel with at most T_slide = mu_b g M R_o (the whole packing
+# sliding over the plate at the ring's radius); a wheel that needs more than T_slide is held
+# by stress that the packing carries elastically to the ring: blocked (a motor of limit
+# T_slide would stall). Sub-critical: the wheel carries under 1e-3 T_slide (no grain
+# presses on it); shear flow between.
+def mechanical_regime(r):
+    t, slide = f(r.get("wheel_torque_Nm", "")), f(r.get("bottom_slide_torque_Nm", ""))
+    if not (np.isfinite(t) and np.isfinite(slide) and slide > 0):
+        return ""
+    return "blocked" if t > slide else ("sub-critical" if t < 1e-3 * slide else "shear flow")
+
+
 def paper_regime(nu):
     return "sub-critical" if nu < NU_C else ("blocked" if nu >= NU_B else "shear flow")
 
@@ -70,11 +83,13 @@ def main(path, out):
     fig.savefig(os.path.join(out, "sweep_v0_lambda.png"), dpi=110)
     plt.close(fig)
     mechanics(rows, out)
+    mech = {r["member"]: mechanical_regime(r) for r in rows}
     with open(os.path.join(out, "regimes.txt"), "w") as t:
-        t.write("member  nu  measured  table_II\n")
+        t.write("member  nu  kinematics  mechanics  table_II  wheel_torque_Nm\n")
         for r in rows:
             t.write(f"{r['member']}  {f(r['nu_check']):.4f}  {r['regime']}  "
-                    f"{paper_regime(f(r['nu_check']))}\n")
+                    f"{mech.get(r['member'], '') or '-'}  {paper_regime(f(r['nu_check']))}  "
+                    f"{r.get('wheel_torque_Nm', '') or '-'}\n")
     if len(omegas) > 1:
         fig, axes = plt.subplots(2, 1, figsize=(8.5, 8), sharex=True)
         for ax, key, label in ((axes[0], "v0", r"$v_0$"), (axes[1], "lambda_d", r"$\lambda$ ($d$)")):
