@@ -5,9 +5,11 @@
 
 #include <cmath>
 #include <cstring>
+#include <sstream>
 
 #include "engine_fixtures.hpp"
 #include "frames.hpp"
+#include "hdf5_file.hpp"
 #include "state_hash.hpp"
 #include "wall_reactions.hpp"
 #include "wheel_drive.hpp"
@@ -243,6 +245,27 @@ TEST_CASE("a real run: T(r) flat across the gap without bottom friction, and fra
   CHECK(value("z_mean") > 0.0);
   CHECK(value("wheel_omega_mean_rad_s") == 2.0);
   CHECK(value("wheel_stalled_fraction") == 0.0);
+  // analysis.h5 holds the numbers of stress.csv (which prints 6 significant digits).
+  {
+    const Hdf5File h = Hdf5File::open_read(run + "/analysis/analysis.h5");
+    std::istringstream csv(test::read_text(run + "/analysis/stress.csv"));
+    std::vector<std::vector<double>> rows;
+    for (std::string line; std::getline(csv, line);) {
+      if (line.empty() || line[0] == '#' || line[0] == 'x') continue;
+      std::vector<double> row;
+      std::istringstream cells(line);
+      for (std::string cell; std::getline(cells, cell, ',');) row.push_back(std::stod(cell));
+      rows.push_back(row);
+    }
+    REQUIRE(rows.size() > 5);
+    const std::vector<double> rr = h.read_doubles("/stress/sigma_rr", rows.size());
+    const std::vector<double> torque = h.read_doubles("/stress/torque_Nm", rows.size());
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      CHECK(rows[k][1] == Approx(rr[k]).epsilon(1e-5));
+      if (k + 1 < rows.size()) CHECK(rows[k][13] == Approx(torque[k]).epsilon(1e-5));
+    }
+    CHECK(h.attr_string("/", "wheel_torque_Nm") == test::output_value(r.out, "wheel_torque_Nm"));
+  }
   // What each frame recorded is a function of the frame alone: recomputed from it by the
   // engine's law, to the bit.
   const Config c = load_config(run + "/config.toml");
