@@ -326,12 +326,24 @@ std::unique_ptr<Run> Run::resume(const std::string& dir, double until_s,
 
   const std::string log_text = read_file(root / "events.jsonl");
   const LogCheck log = check_event_log(log_text);
+  // A crash leaves at most a last line cut short; any other break was made by an edit, and
+  // resuming past it would silently drop what the log recorded (tests/fuzz.py's oracle).
+  if (!log.error.empty() && log.error.find("is incomplete (no newline)") == std::string::npos)
+    throw InputError((root / "events.jsonl").string() + ": " + log.error +
+                     ": not what a crash leaves (it cuts only the last line short); the log "
+                     "was edited, so resume refuses (`shearcell log " + dir +
+                     "` shows the break, `replay` verifies what precedes it)");
   const std::string head_error =
       check_event_head(log, read_file(event_head_path((root / "events.jsonl").string())));
+  // events.head is replaced atomically after each append, so a crash leaves the log at most
+  // one line past it, which agrees: a head that disagrees was edited, or the log's end was.
+  if (!head_error.empty())
+    throw InputError((root / "events.jsonl").string() + ": " + head_error +
+                     ": not what a crash leaves, so resume refuses (`shearcell log " + dir +
+                     "` shows it)");
   const std::string toml = read_file(root / "config.toml");
   ResumePoint r = choose_checkpoint(root, log_text, log, toml);
-  std::string notes = head_error.empty() ? "" : "warning: events.jsonl: " + head_error + "\n";
-  notes += r.notes;
+  std::string notes = r.notes;
   const Checkpoint& c = r.c;
   const Config config = resumed_config(root, until_s);
   const double old_until = load_config((root / "config.toml").string()).until_s();

@@ -1,12 +1,14 @@
 #!/usr/bin/python3
 """Fuzzed input (issue 10): mutate the shipped configs, a particle CSV and a run's event log
 (wrong types, huge and tiny numbers, NaN/inf text, missing sections, duplicate keys,
-truncated files, binary garbage, very long lines), then run `check`, a short `run`, `log`
-and `resume` on each case. A case fails when a command
+truncated files, binary garbage, very long lines), then run `check`, a short `run`, `log`,
+`replay` and `resume` on each case. A case fails when a command
   - dies by a signal, or exits with a status other than 0, 1, 2 or 3 (a sanitizer's report
     counts: run with the -DSHEARCELL_SANITIZE=ON build, it exits 99 or prints its report);
   - takes longer than --timeout seconds;
-  - exits 2 with a message that does not name the file, and the key or the line.
+  - exits 2 with a message that does not name the file, and the key or the line;
+or when log, replay and resume disagree on a run directory: one of them refuses it (2)
+where replay accepts it, or replay refuses it where log and resume both accept it.
 Each case k is drawn from Random(f"{seed}:{k}"), so `--seed S --only K` replays one case.
 
 usage: fuzz.py SHEARCELL SOURCE_DIR [--cases N] [--seed S] [--only K] [--timeout T]
@@ -296,9 +298,31 @@ def main():
                     open(path, "wb").write(data)
                 done = [target + ":" + x for x in done]
                 named = [path, target, run_dir]
-                runner(k, ["log", run_dir], named, schema, d, removed)
-                runner(k, ["resume", run_dir, "--until", "0.32", "--threads", "1"], named, schema, d,
-                       removed)
+                # The oracle: replay and the tools that read this file agree on whether the
+                # run directory is readable: one that resume (or, for an event-log file, log)
+                # accepts is not refused by replay, and one that replay accepts is not
+                # refused by all of them. Acceptance is exit 0 (replay's 1 says it found the
+                # damage: a tampered log that resume took silently fails here). Replay and
+                # resume run on copies.
+                replay_dir, resume_dir = run_dir + "-replay", run_dir + "-resume"
+                for copy in (replay_dir, resume_dir):
+                    shutil.copytree(run_dir, copy)
+                c_log = runner(k, ["log", run_dir], named, schema, d, removed)
+                c_replay = runner(k, ["replay", replay_dir, "--jobs", "1"],
+                                  [f.replace(run_dir, replay_dir) for f in named], schema, d, removed)
+                c_resume = runner(k, ["resume", resume_dir, "--until", "0.32", "--threads", "1"],
+                                  [f.replace(run_dir, resume_dir) for f in named], schema, d, removed)
+                readers = {"resume": c_resume}
+                if target != "config.toml":
+                    readers["log"] = c_log
+                if None not in (c_replay, *readers.values()):
+                    accepted = [t for t, c in readers.items() if c == 0]
+                    replay_accepts = c_replay == 0
+                    if (accepted and not replay_accepts) or (replay_accepts and not accepted):
+                        runner.failures.append(
+                            f"case {k}: replay (exit {c_replay}) and "
+                            + ", ".join(f"{t} (exit {c})" for t, c in readers.items())
+                            + f" disagree on {', '.join(done)}")
             for x in done:
                 kinds[f"{kind}/{x}"] = kinds.get(f"{kind}/{x}", 0) + 1
             if not a.keep and not any(f.startswith(f"case {k}:") for f in runner.failures):

@@ -219,6 +219,22 @@ TEST_CASE("an edited event line breaks the hash chain and is reported", "[resume
   CHECK(r.status == 1);
   CHECK(r.out.find("breaks the hash chain") != std::string::npos);
   CHECK_FALSE(check_event_log(log).error.empty());
+  // No crash edits a line in the middle: resume refuses, naming the file, and changes nothing.
+  const auto res = test::run_cli({"resume", dir / "run", "--until", "0.6"});
+  CHECK(res.status == 2);
+  CHECK(res.err.find("events.jsonl") != std::string::npos);
+  CHECK(res.err.find("not what a crash leaves") != std::string::npos);
+  CHECK(test::read_text(dir / "run/events.jsonl") == log);
+  // Nor one that changes the head: the log's end no longer agrees with it.
+  std::string head = test::read_text(dir / "run/events.head");
+  log.replace(at, 18, "\"phase\":\"compress\"");  // the log whole again
+  test::write_text(dir / "run/events.jsonl", log);
+  REQUIRE(test::run_cli({"log", dir / "run"}).status == 0);
+  head[head.find("\"seq\":") + 6] = head[head.find("\"seq\":") + 6] == '1' ? '2' : '1';
+  test::write_text(dir / "run/events.head", head);
+  const auto h = test::run_cli({"resume", dir / "run", "--until", "0.6"});
+  CHECK(h.status == 2);
+  CHECK(h.err.find("events.head") != std::string::npos);
 }
 
 TEST_CASE("resume refuses what is not a resumable run with status 2 and changes nothing",
@@ -278,11 +294,18 @@ TEST_CASE("a run that crashed right after its first checkpoint keeps its first f
   REQUIRE(test::run_cli({"run", kCell, "--out", crashed, "--until", "1.0"}).status == 0);
   const auto events = check_event_log(test::read_text(crashed + "/events.jsonl")).events;
   std::string kept;
+  std::uint64_t last_seq = 0;
   for (const EventLine& e : events) {
     kept += e.text + "\n";
+    last_seq = e.seq;
     if (e.type == "checkpoint_written") break;
   }
   test::write_text(crashed + "/events.jsonl", kept);
+  // ... and its head as that moment left it (replaced after each append).
+  const std::string last_line = kept.substr(kept.rfind('\n', kept.size() - 2) + 1);
+  test::write_text(crashed + "/events.head",
+                   "{\"seq\":" + std::to_string(last_seq) + ",\"hash\":\"" +
+                       line_hash(last_line.substr(0, last_line.size() - 1)) + "\"}\n");
   for (const auto& name : names_in(crashed + "/checkpoints"))
     if (name != "ckpt_000000000000_p1.h5") fs::remove(crashed + "/checkpoints/" + name);
   const auto segments = names_in(crashed + "/frames");
