@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <ostream>
 #include <sstream>
 #include <thread>
@@ -298,6 +299,7 @@ int run_sweep(const SweepFile& sweep, const SweepOptions& opt) {
     state[m.name] = st.state;
   }
   std::map<pid_t, std::size_t> running;
+  std::set<std::string> retried;
   bool any_failed = false;
   for (;;) {
     // Start what is ready.
@@ -305,9 +307,13 @@ int run_sweep(const SweepFile& sweep, const SweepOptions& opt) {
          k < members.size() && !g_stop && static_cast<int>(running.size()) < jobs; ++k) {
       const SweepMember& m = members[k];
       std::string& s = state[m.name];
-      const bool todo = s == "pending" || s == "stopped" || s == "interrupted" ||
-                        ((s == "failed" || s == "unstable") && opt.retry_failed);
+      // A failed member runs again once per sweep with --retry-failed (its config may have
+      // been mended); an unstable one never: resumed, it would meet the same instability, bit
+      // for bit (and a retry that ends as it began must not start it again and again).
+      const bool retry = s == "failed" && opt.retry_failed && !retried.count(m.name);
+      const bool todo = s == "pending" || s == "stopped" || s == "interrupted" || retry;
       if (!todo) continue;
+      if (retry) retried.insert(m.name);
       if (!m.base.empty() && state[m.base] != "finished") continue;
       const MemberStatus st = member_status(dir, m);
       const std::string log = (fs::path(dir) / "logs" / (m.name + ".log")).string();

@@ -419,6 +419,9 @@ int replay_segments(const Loaded& L, const std::vector<Segment>& segs,
 }  // namespace
 
 ReplayReport replay_run(const std::string& dir, const ReplayOptions& opt) {
+  if (!(opt.from_s <= opt.to_s))
+    throw InputError("--from " + number_text(opt.from_s) + " and --to " + number_text(opt.to_s) +
+                     ": expected from <= to (simulated seconds)");
   const auto t0 = std::chrono::steady_clock::now();
   ReplayReport report;
   const RunRecord rec = read_run_record(dir);

@@ -196,6 +196,57 @@ TEST_CASE("replay of an untouched run is bit-identical, with 1 or 2 jobs", "[rep
   }
 }
 
+TEST_CASE("replay --from/--to verifies only that stretch; analyze says when it clips the window",
+          "[replay]") {
+  const auto all = test::run_cli({"replay", parent_run(), "--jobs", "1"});
+  const auto part = test::run_cli({"replay", parent_run(), "--from", "0.5", "--to", "1.2",
+                                   "--jobs", "1"});
+  INFO(part.out << part.err);
+  REQUIRE(part.status == 0);
+  CHECK(test::output_value(part.out, "result") == "bit-identical");
+  // Fewer steps, checkpoints and frames than the whole run's, and more than none.
+  const auto count = [](const test::CliResult& r, const char* key) {
+    return std::stoull(test::output_value(r.out, key));
+  };
+  CHECK(count(part, "steps") < count(all, "steps"));
+  CHECK(count(part, "steps") > 0);
+  CHECK(count(part, "frames") < count(all, "frames"));
+  CHECK(count(part, "checkpoints") < count(all, "checkpoints"));
+  CHECK(test::run_cli({"replay", parent_run(), "--from", "1.5", "--to", "0.5"}).status == 2);
+  // A window past the run's end is clipped to its frames, and the summary says so.
+  const auto a = test::run_cli({"analyze", parent_run(), "--window", "1:5", "--no-plots"});
+  INFO(a.out << a.err);
+  REQUIRE(a.status == 0);
+  CHECK(test::output_value(a.out, "window_note") == "window clipped to the run's frames");
+  const auto inside = test::run_cli({"analyze", parent_run(), "--window", "1:1.9", "--no-plots"});
+  CHECK(inside.out.find("window_note") == std::string::npos);
+}
+
+TEST_CASE("diff --plot draws the separation and its local rate", "[branch]") {
+  const std::string png = shared_dir() / "sep.png";
+  const std::string a = shared_dir() / "ref", b = shared_dir() / "perturbed";
+  if (!fs::exists(a) || !fs::exists(b)) {  // the growth test's pair, when run alone
+    REQUIRE(test::run_cli({"branch", parent_run(), "--at", "1.5", "--out", a, "--until", "2.5",
+                           "--set", "output.frame_every=0.05"}).status == 0);
+    REQUIRE(test::run_cli({"branch", parent_run(), "--at", "1.5", "--out", b, "--until", "2.5",
+                           "--set", "output.frame_every=0.05", "--perturb", "1e-12"}).status == 0);
+  }
+  const auto d = test::run_cli({"diff", a, b, "--csv", shared_dir() / "sep.csv", "--plot", png});
+  INFO(d.out << d.err);
+  CHECK(d.status == 1);
+  const std::string head = test::read_text(png).substr(0, 24);
+  REQUIRE(head.size() == 24);
+  CHECK(head.compare(1, 3, "PNG") == 0);
+  const auto be = [&](std::size_t at) {
+    return (unsigned(static_cast<unsigned char>(head[at])) << 24) |
+           (unsigned(static_cast<unsigned char>(head[at + 1])) << 16) |
+           (unsigned(static_cast<unsigned char>(head[at + 2])) << 8) |
+           unsigned(static_cast<unsigned char>(head[at + 3]));
+  };
+  CHECK(be(16) >= 700);  // width
+  CHECK(be(20) >= 700);  // height: two panels
+}
+
 TEST_CASE("replay finds a changed value, a deleted or edited event, and names it", "[replay]") {
   struct Case {
     const char* name;

@@ -94,6 +94,22 @@ TEST_CASE("a sweep killed mid-way and run again ends with the hashes of an unint
   const std::string mid = st();
   INFO(mid);
   CHECK(mid.find("finished = 3") == std::string::npos);  // it was stopped before the end
+  // Each member that was running says so in its own log: its last event `stopped`, at the
+  // step of the checkpoint written just before (what SIGTERM does; a member killed outright
+  // would end without either, and --status would call it interrupted).
+  CHECK(mid.find("interrupted") == std::string::npos);
+  int stopped = 0;
+  for (const char* m : {"cell_a", "cell_b", "cell_c"}) {
+    const std::string log_path = killed + "/" + m + "/events.jsonl";
+    if (!fs::exists(log_path)) continue;
+    const auto events = check_event_log(test::read_text(log_path)).events;
+    if (events.empty() || events.back().type != "stopped") continue;
+    ++stopped;
+    REQUIRE(events.size() >= 2);
+    CHECK(events[events.size() - 2].type == "checkpoint_written");
+    CHECK(events[events.size() - 2].step == events.back().step);
+  }
+  CHECK(stopped >= 1);
   const auto rerun = test::run_cli({"sweep", file, "--out", killed, "--jobs", "2"});
   INFO(rerun.err);
   REQUIRE(rerun.status == 0);
@@ -109,17 +125,37 @@ TEST_CASE("a sweep killed mid-way and run again ends with the hashes of an unint
   require_same_results(dir / "whole", killed);
 }
 
-TEST_CASE("a member with a bad config fails alone; bad sweep files are refused", "[sweep]") {
+TEST_CASE("a member with a bad config fails alone, an unstable one is recorded, failed ones "
+          "run again with --retry-failed; bad sweep files are refused",
+          "[sweep]") {
   test::TempDir dir;
   test::write_text(dir / "bad.toml", "scene = \"couette\"\n[disks]\nn_small = -3\n");
-  const std::string file = sweep_file(dir, "mixed.toml", "", ", \"" + (dir / "bad.toml") + "\"");
+  // A watchdog that stops at the first overlap over 1e-9 d: exit 3, an instability.
+  const std::string cell = test::read_text(test::source_path("tests/data/sweep/cell_a.toml"));
+  test::write_text(dir / "shaky.toml", cell + "\n[watchdog]\nmax_overlap = 1e-9\n");
+  const std::string file = sweep_file(
+      dir, "mixed.toml", "", ", \"" + (dir / "bad.toml") + "\", \"" + (dir / "shaky.toml") + "\"");
   const auto r = test::run_cli({"sweep", file, "--out", dir / "mixed", "--jobs", "2"});
   CHECK(r.status == 1);
   const std::string status = test::run_cli({"sweep", dir / "mixed", "--status"}).out;
   INFO(status);
   CHECK(status.find("finished = 3") != std::string::npos);
   CHECK(status.find("failed = 1") != std::string::npos);
+  CHECK(status.find("unstable = 1") != std::string::npos);
   CHECK(test::read_text(dir / "mixed/logs/bad.failed").find("n_small") != std::string::npos);
+  // Mended, the failed member runs again only when asked to.
+  test::write_text(dir / "bad.toml", cell);
+  CHECK(test::run_cli({"sweep", file, "--out", dir / "mixed", "--jobs", "2"}).status == 1);
+  CHECK(test::run_cli({"sweep", dir / "mixed", "--status"}).out.find("failed = 1") !=
+        std::string::npos);
+  const auto retried =
+      test::run_cli({"sweep", file, "--out", dir / "mixed", "--jobs", "2", "--retry-failed"});
+  INFO(retried.err);
+  const std::string after = test::run_cli({"sweep", dir / "mixed", "--status"}).out;
+  INFO(after);
+  CHECK(after.find("finished = 4") != std::string::npos);
+  CHECK(after.find("failed") == std::string::npos);
+  CHECK(after.find("unstable = 1") != std::string::npos);  // an instability is not a failure
 
   struct Case {
     std::string text, message;

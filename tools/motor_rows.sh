@@ -5,7 +5,8 @@
 # OUT/motor.csv: member, nu, the rate drive's wheel torque (the sweep's summary), the
 # motor's mean wheel rate and stalled fraction.
 #   usage: tools/motor_rows.sh SWEEP_DIR OUT LIMIT [INERTIA] [AT] [UNTIL] [JOBS]
-#   e.g.   tools/motor_rows.sh runs/table2 runs/motor 1e-4 5e-3 180 240 2
+#   e.g.   tools/motor_rows.sh runs/table2 runs/motor 4.4e-5 1e-4 180 240 2
+# MEMBERS="nu0804 nu0805" limits it to those members.
 set -eu
 sweep=${1:?usage: motor_rows.sh SWEEP_DIR OUT LIMIT [INERTIA] [AT] [UNTIL] [JOBS]}
 out=${2:?}
@@ -18,7 +19,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 bin="$root/build/shearcell"
 export HDF5_PLUGIN_PATH="$root/build/plugins"
 mkdir -p "$out"
-members=$(for d in "$sweep"/nu*/; do [ -f "$d/final_state.csv" ] && basename "$d"; done)
+members=${MEMBERS:-$(for d in "$sweep"/nu*/; do [ -f "$d/final_state.csv" ] && basename "$d"; done)}
 [ -n "$members" ] || { echo "motor_rows: no finished member in $sweep"; exit 2; }
 one() {  # MEMBER
   local m=$1 dir="$out/$1"
