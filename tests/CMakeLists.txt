@@ -52,6 +52,11 @@ add_test(NAME slurm_sweep
 set_tests_properties(slurm_sweep PROPERTIES TIMEOUT 600)
 # Every dataset, attribute and log line damaged in turn (quick mode: a third of them; the
 # full run: /usr/bin/python3 tests/damage.py build/shearcell build/plugins tests/data/small_cell.toml).
+# Every profile and mechanics figure drawn from a sheared run, the run at rest and a dense
+# one, their axis limits checked (tests/check_plots.py, about 5 s).
+add_test(NAME plots COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_plots.py
+                            $<TARGET_FILE:shearcell> ${CMAKE_SOURCE_DIR})
+set_tests_properties(plots PROPERTIES ENVIRONMENT "HDF5_PLUGIN_PATH=${CMAKE_BINARY_DIR}/plugins")
 add_test(NAME damage
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/damage.py
                  $<TARGET_FILE:shearcell> ${CMAKE_BINARY_DIR}/plugins
