@@ -55,8 +55,22 @@ for build_name in main "$other-O3" "$this-O0"; do
   scenes "$bin" "$build_name+tunables" GLIBC_TUNABLES="$tunables" >> "$results"
 done
 cat "$results"
-
 fail=0
+# The other compiler's run replayed by this build: replay warns that another build wrote it,
+# and verifies it bit for bit all the same.
+other_run="$work/$other-O3/couette"
+"$main_build/shearcell" replay "$other_run" --jobs 1 > "$work/cross_replay.out" 2> "$work/cross_replay.err"
+cross=$?
+if [ "$cross" -eq 0 ] && grep -q "^other_build = yes" "$work/cross_replay.out" &&
+   grep -q "^result = bit-identical" "$work/cross_replay.out" &&
+   grep -q "warning: written by build" "$work/cross_replay.err"; then
+  echo "replay: the $other-O3 run replayed by this build: bit-identical, with the other-build warning"
+else
+  echo "FAIL: replay of the $other-O3 run by this build (exit $cross):"
+  cat "$work/cross_replay.out" "$work/cross_replay.err"
+  fail=1
+fi
+
 while read -r scene expected; do
   [[ "$scene" == \#* ]] && continue
   while read -r label s got; do
