@@ -19,6 +19,7 @@ plt.rcParams.update({"font.size": 14, "axes.labelsize": 16, "legend.fontsize": 1
 # from 0.810 on.
 NU_C, NU_B = 0.793, 0.810
 MARKERS = {"sub-critical": "v", "shear flow": "o", "blocked": "s"}
+COLOURS = {"sub-critical": "tab:blue", "shear flow": "tab:orange", "blocked": "tab:red"}
 
 
 def eb(ax, x, y, e, **kw):
@@ -125,19 +126,37 @@ def mechanics(rows, out):
     for ax, key, err, scale, label, log in panels:
         y = scale * np.array([f(r[key]) for r in rows])
         e = scale * np.array([f(r[err]) for r in rows]) if err else np.zeros_like(y)
+        floor = None
+        if log:
+            pos = y[np.isfinite(y) & (y > 0)]
+            if pos.size:
+                # Zeros (no grain on the wheel) at a stated floor below the smallest value.
+                floor = 0.3 * pos.min()
+                zero = np.isfinite(y) & (y <= 0)
+                y = np.where(zero, floor, y)
+                e = np.where(zero, 0.0, e)
+                ax.set_yscale("log")
         for regime, marker in MARKERS.items():
             sel = np.array([r["regime"] == regime for r in rows])
             if sel.any():
-                eb(ax, nu[sel], y[sel], e[sel], fmt=marker, ms=8, capsize=3, label=f"measured: {regime}")
+                eb(ax, nu[sel], y[sel], e[sel], fmt=marker, ms=8, capsize=3, color=COLOURS[regime],
+                   label=f"measured: {regime}")
         ax.plot(nu, y, "-", color="grey", lw=1, zorder=0)
-        if log and np.all(y[np.isfinite(y)] > 0):
-            ax.set_yscale("log")
+        if floor is not None and (y == floor).any():
+            ax.axhline(floor, color="grey", ls=":", lw=1)
+            ax.text(nu.min(), floor * 1.3, "0 (no grain presses on the wheel), drawn here",
+                    fontsize=9, color="dimgrey")
+        if key == "wheel_torque_Nm":
+            slide = scale * np.nanmean([f(r.get("bottom_slide_torque_Nm", "")) for r in rows])
+            if np.isfinite(slide):
+                ax.axhline(slide, color="tab:red", ls="--", lw=1.2,
+                           label=r"$T_{\rm slide} = \mu_b g M R_o$: blocked above")
         ax.axvspan(min(list(nu) + [NU_C]) - 0.002, NU_C, color="tab:blue", alpha=0.08)
         ax.axvspan(NU_B, max(list(nu) + [NU_B]) + 0.002, color="tab:red", alpha=0.08)
         ax.set_ylabel(label)
     for ax in axes[1]:
         ax.set_xlabel(r"global packing fraction $\bar\nu$")
-    axes[0, 0].legend(loc="upper left", fontsize=10)
+    axes[0, 0].legend(loc="lower right", fontsize=10)
     fig.suptitle("the cell as a rheometer against density (shading: Table II's regimes)", fontsize=14)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "sweep_mechanics.png"), dpi=110)
