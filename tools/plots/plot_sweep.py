@@ -92,22 +92,48 @@ def main(path, out):
                     f"{mech.get(r['member'], '') or '-'}  {paper_regime(f(r['nu_check']))}  "
                     f"{r.get('wheel_torque_Nm', '') or '-'}\n")
     if len(omegas) > 1:
-        fig, axes = plt.subplots(2, 1, figsize=(8.5, 8), sharex=True)
-        for ax, key, label in ((axes[0], "v0", r"$v_0$"), (axes[1], "lambda_d", r"$\lambda$ ($d$)")):
-            for nu in nus:
-                sel = sorted([r for r in rows if round(f(r["nu_check"]), 4) == nu],
-                             key=lambda r: f(r["omega_rad_s"]))
-                eb(ax, [f(r["omega_rad_s"]) for r in sel], [f(r[key]) for r in sel],
-                            [f(r[key + "_err"]) for r in sel], fmt="o-", capsize=3,
-                            label=rf"$\bar\nu$ = {nu:.3f}")
-            ax.set_xscale("log")
-            ax.set_ylabel(label)
-        axes[1].set_xlabel(r"wheel rate $\Omega$ (s$^{-1}$)")
-        axes[0].legend()
-        fig.suptitle("rate (in)dependence", fontsize=14)
-        fig.tight_layout()
-        fig.savefig(os.path.join(out, "sweep_omega.png"), dpi=110)
-        plt.close(fig)
+        omega_figure(rows, nus, out)
+
+
+def omega_figure(rows, nus, out):
+    """v0, lambda, the first bin's velocity and the wheel's torque against Omega. A member
+    without flow (no fit) is drawn at a stated floor of the log panels, marked."""
+    floor_v, floor_t = 1e-4, 1e-8  # of Omega R; N m
+    fig, axes = plt.subplots(2, 2, figsize=(13, 8.5), sharex=True)
+    panels = ((axes[0, 0], "v0", "v0_err", r"$v_0$", None, 1.0),
+              (axes[0, 1], "lambda_d", "lambda_d_err", r"$\lambda$ ($d$)", None, 1.0),
+              (axes[1, 0], "first_bin_v_theta_norm", None, r"first-bin $v_\theta/(\Omega R)$", floor_v, 1.0),
+              (axes[1, 1], "wheel_torque_Nm", "wheel_torque_Nm_err", "wheel torque (N m)", floor_t, 1.0))
+    for ax, key, err, label, floor, scale in panels:
+        for nu in nus:
+            sel = sorted([r for r in rows if round(f(r["nu_check"]), 4) == nu],
+                         key=lambda r: (f(r["omega_rad_s"]), r["window_s"]))
+            x = np.array([f(r["omega_rad_s"]) for r in sel])
+            y = np.array([f(r.get(key, "")) for r in sel])
+            e = np.array([f(r.get(err, "")) for r in sel]) if err else np.zeros_like(y)
+            if floor is not None:
+                low = ~(y > floor)
+                y = np.where(low, floor, y)
+                e = np.where(low, 0.0, e)
+                ax.set_yscale("log")
+                if low.any():
+                    ax.plot(x[low], y[low], "v", ms=11, color="tab:blue",
+                            label="at rest (below the floor)" if ax is axes[1, 0] else None)
+            eb(ax, x, y, e, fmt="o-", capsize=3, label=rf"$\bar\nu$ = {nu:.3f}")
+            for r, xi, yi in zip(sel, x, y):
+                if r["regime"] == "sub-critical" and floor is None:
+                    ax.annotate("sub-critical", (xi, ax.get_ylim()[0]), fontsize=9,
+                                color="tab:blue", rotation=90, va="bottom", ha="center")
+        ax.set_xscale("log")
+        ax.set_ylabel(label)
+    for ax in axes[1]:
+        ax.set_xlabel(r"wheel rate $\Omega$ (s$^{-1}$)")
+    axes[1, 0].legend(fontsize=10, loc="upper left")
+    fig.suptitle("rate (in)dependence: each member's window (the base run at Omega = 0.1 too)",
+                 fontsize=14)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "sweep_omega.png"), dpi=110)
+    plt.close(fig)
 
 
 def mechanics(rows, out):
