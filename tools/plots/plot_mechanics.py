@@ -15,7 +15,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from plot_analysis import X_LABEL, num, save, summary, table, title
+from plot_common import X_LABEL, num, save, summary, table, title
 
 
 def stress_figure(out, s):
