@@ -14,7 +14,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from plot_analysis import X_LABEL, summary, table  # noqa: E402
+from plot_common import X_LABEL, summary, table  # noqa: E402
 
 plt.rcParams.update({"font.size": 14, "axes.labelsize": 16, "legend.fontsize": 12,
                      "lines.linewidth": 2})
