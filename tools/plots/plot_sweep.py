@@ -43,8 +43,13 @@ def mechanical_regime(r):
     return "blocked" if t > slide else ("sub-critical" if t < 1e-3 * slide else "shear flow")
 
 
-def paper_regime(nu):
-    return "sub-critical" if nu < NU_C else ("blocked" if nu >= NU_B else "shear flow")
+def paper_regime(nu, member=""):
+    """Table II's label: by the row's nominal density when the member is named after it
+    (nu0810: 0.810, whose built cell has 0.8097), else by the measured one."""
+    digits = "".join(c for c in member[2:6]) if member.startswith("nu") else ""
+    if len(digits) == 4 and digits.isdigit():
+        nu = int(digits) / 1000.0
+    return "sub-critical" if nu < NU_C - 1e-9 else ("blocked" if nu >= NU_B - 1e-9 else "shear flow")
 
 
 def f(x):
@@ -89,7 +94,7 @@ def main(path, out):
         t.write("member  nu  kinematics  mechanics  table_II  wheel_torque_Nm\n")
         for r in rows:
             t.write(f"{r['member']}  {f(r['nu_check']):.4f}  {r['regime']}  "
-                    f"{mech.get(r['member'], '') or '-'}  {paper_regime(f(r['nu_check']))}  "
+                    f"{mech.get(r['member'], '') or '-'}  {paper_regime(f(r['nu_check']), r['member'])}  "
                     f"{r.get('wheel_torque_Nm', '') or '-'}\n")
     if len(omegas) > 1:
         omega_figure(rows, nus, out)
@@ -162,15 +167,15 @@ def mechanics(rows, out):
                 y = np.where(zero, floor, y)
                 e = np.where(zero, 0.0, e)
                 ax.set_yscale("log")
-        for regime, marker in MARKERS.items():
-            sel = np.array([r["regime"] == regime for r in rows])
+        for regime, marker in MARKERS.items():  # by the mechanical rule (mechanical_regime)
+            sel = np.array([mechanical_regime(r) == regime for r in rows])
             if sel.any():
                 eb(ax, nu[sel], y[sel], e[sel], fmt=marker, ms=8, capsize=3, color=COLOURS[regime],
-                   label=f"measured: {regime}")
+                   label=f"mechanics: {regime}")
         ax.plot(nu, y, "-", color="grey", lw=1, zorder=0)
         if floor is not None and (y == floor).any():
             ax.axhline(floor, color="grey", ls=":", lw=1)
-            ax.text(nu.min(), floor * 1.3, "0 (no grain presses on the wheel), drawn here",
+            ax.text(nu.min(), floor * 1.6, "0: no grain presses on the wheel",
                     fontsize=9, color="dimgrey")
         if key == "wheel_torque_Nm":
             slide = scale * np.nanmean([f(r.get("bottom_slide_torque_Nm", "")) for r in rows])
@@ -182,8 +187,9 @@ def mechanics(rows, out):
         ax.set_ylabel(label)
     for ax in axes[1]:
         ax.set_xlabel(r"global packing fraction $\bar\nu$")
-    axes[0, 0].legend(loc="lower right", fontsize=10)
-    fig.suptitle("the cell as a rheometer against density (shading: Table II's regimes)", fontsize=14)
+    axes[0, 0].legend(loc="upper left", fontsize=10)
+    fig.suptitle("the cell as a rheometer against density (markers: the mechanical regime; shading: "
+                 "Table II's)", fontsize=14)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "sweep_mechanics.png"), dpi=110)
     plt.close(fig)

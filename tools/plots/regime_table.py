@@ -35,7 +35,7 @@ def main(sweep, motor=None):
     for r in rows:
         torque = f(r["wheel_torque_Nm"]) * 1e6
         err = f(r["wheel_torque_Nm_err"]) * 1e6
-        cells = [r["member"], f"{f(r['nu_check']):.4f}", paper_regime(f(r["nu_check"])),
+        cells = [r["member"], f"{f(r['nu_check']):.4f}", paper_regime(f(r["nu_check"]), r["member"]),
                  r["regime"], mechanical_regime(r) or "", num(r["v0"]), num(r["lambda_d"]),
                  num(r["band_width_velocity_d"]), num(r["band_width_density_d"]),
                  num(r["first_bin_v_theta_norm"], 2),
