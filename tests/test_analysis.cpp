@@ -40,18 +40,6 @@ struct Disks {
   }
 };
 
-// Read a PNG's width and height from its header.
-std::pair<unsigned, unsigned> png_size(const std::string& path) {
-  const std::string b = test::read_text(path);
-  if (b.size() < 24 || b.compare(1, 3, "PNG") != 0) return {0, 0};
-  const auto be = [&](std::size_t at) {
-    return (unsigned(static_cast<unsigned char>(b[at])) << 24) |
-           (unsigned(static_cast<unsigned char>(b[at + 1])) << 16) |
-           (unsigned(static_cast<unsigned char>(b[at + 2])) << 8) |
-           unsigned(static_cast<unsigned char>(b[at + 3]));
-  };
-  return {be(16), be(20)};
-}
 
 }  // namespace
 
@@ -219,7 +207,7 @@ TEST_CASE("analyze writes the profiles, distributions and figures of a real run"
        {"density", "velocity", "spin", "distributions", "joint", "density_evolution", "cell",
         "stress", "wall_torque"}) {
     INFO(png);
-    const auto [w, h] = png_size(run + "/analysis/" + png + ".png");
+    const auto [w, h] = test::png_size(run + "/analysis/" + png + ".png");
     CHECK(w >= 700);
     CHECK(h >= 500);
   }

@@ -234,17 +234,9 @@ TEST_CASE("diff --plot draws the separation and its local rate", "[branch]") {
   const auto d = test::run_cli({"diff", a, b, "--csv", shared_dir() / "sep.csv", "--plot", png});
   INFO(d.out << d.err);
   CHECK(d.status == 1);
-  const std::string head = test::read_text(png).substr(0, 24);
-  REQUIRE(head.size() == 24);
-  CHECK(head.compare(1, 3, "PNG") == 0);
-  const auto be = [&](std::size_t at) {
-    return (unsigned(static_cast<unsigned char>(head[at])) << 24) |
-           (unsigned(static_cast<unsigned char>(head[at + 1])) << 16) |
-           (unsigned(static_cast<unsigned char>(head[at + 2])) << 8) |
-           unsigned(static_cast<unsigned char>(head[at + 3]));
-  };
-  CHECK(be(16) >= 700);  // width
-  CHECK(be(20) >= 700);  // height: two panels
+  const auto [width, height] = test::png_size(png);
+  CHECK(width >= 700);
+  CHECK(height >= 700);  // two panels
 }
 
 TEST_CASE("replay finds a changed value, a deleted or edited event, and names it", "[replay]") {

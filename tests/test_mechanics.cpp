@@ -3,6 +3,7 @@
 // count, and the torque-limited wheel.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <sstream>
@@ -221,6 +222,38 @@ TEST_CASE("a packing that resists more than the motor's limit stalls the wheel",
   INFO("mean wheel rate " << mean << " rad/s of the target " << target);
   CHECK(std::fabs(mean) < 0.05 * target);
   CHECK(WallProbe().measure(sim).wheel_contacts > 0);  // held by grains, not run free
+}
+
+TEST_CASE("a torque-limited run: the same bits twice, on 1 and 2 threads, and stopped and resumed",
+          "[mechanics]") {
+  // A motor the grains overcome (its wheel's rate is state that changes every step).
+  test::TempDir dir;
+  const std::vector<std::string> motor = {
+      "--set", "shear.omega=2", "--set", "shear.drive=\"torque_limited\"", "--set",
+      "shear.max_torque=2e-5", "--set", "shear.wheel_inertia=1e-5"};
+  const auto run = [&](const std::string& out, const std::string& until, const char* threads) {
+    std::vector<std::string> a = {"run", test::source_path("tests/data/small_cell.toml"), "--out",
+                                  out, "--until", until, "--threads", threads};
+    a.insert(a.end(), motor.begin(), motor.end());
+    return test::run_cli(a);
+  };
+  const auto whole = run(dir / "whole", "1.8", "1");
+  REQUIRE(whole.status == 0);
+  const std::string hash = test::output_value(whole.out, "state_hash");
+  REQUIRE(!hash.empty());
+  CHECK(test::output_value(run(dir / "again", "1.8", "1").out, "state_hash") == hash);
+  CHECK(test::output_value(run(dir / "two", "1.8", "2").out, "state_hash") == hash);
+  REQUIRE(run(dir / "stopped", "1.4", "2").status == 0);
+  const auto resumed = test::run_cli({"resume", dir / "stopped", "--until", "1.8", "--threads", "1"});
+  INFO(resumed.err);
+  REQUIRE(resumed.status == 0);
+  CHECK(test::output_value(resumed.out, "state_hash") == hash);
+  // The motor was loaded: the wheel did not turn at its target all along.
+  const std::vector<Frame> frames = read_frames(dir / "whole/frames");
+  double slowest = 2.0;
+  for (const Frame& f : frames)
+    if (!f.mechanics.empty()) slowest = std::min(slowest, f.mechanics[kWheelOmega]);
+  CHECK(slowest < 1.9);
 }
 
 TEST_CASE("a real run: T(r) flat across the gap without bottom friction, and frames' walls",

@@ -10,6 +10,7 @@
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cli.hpp"
@@ -76,6 +77,19 @@ struct CliResult {
 };
 
 // Run the command line in-process, capturing what it prints.
+// Read a PNG's width and height from its header.
+inline std::pair<unsigned, unsigned> png_size(const std::string& path) {
+  const std::string b = read_text(path);
+  if (b.size() < 24 || b.compare(1, 3, "PNG") != 0) return {0, 0};
+  const auto be = [&](std::size_t at) {
+    return (unsigned(static_cast<unsigned char>(b[at])) << 24) |
+           (unsigned(static_cast<unsigned char>(b[at + 1])) << 16) |
+           (unsigned(static_cast<unsigned char>(b[at + 2])) << 8) |
+           unsigned(static_cast<unsigned char>(b[at + 3]));
+  };
+  return {be(16), be(20)};
+}
+
 inline CliResult run_cli(const std::vector<std::string>& args) {
   std::ostringstream out, err;
   auto* old_out = std::cout.rdbuf(out.rdbuf());
