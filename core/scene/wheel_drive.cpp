@@ -11,22 +11,20 @@ void WallProbe::refresh(const Simulation& sim) {
   pair_count_ = list.pair_count();
   all_ = sim.listed_pairs();
   const auto& kind = sim.properties().kind;
-  walls_.clear(), wheel_.clear();
+  wheel_.clear();
   for (DiskPair p : all_) {
-    if (is_mobile(kind[p.first]) && is_mobile(kind[p.second])) continue;
-    walls_.push_back(p);
     if (p.first > p.second) std::swap(p.first, p.second);
     if (is_mobile(kind[p.first]) && kind[p.second] == DiskKind::wheel) wheel_.push_back(p);
   }
   std::sort(wheel_.begin(), wheel_.end());
 }
 
-WallReactions WallProbe::measure(const Simulation& sim, bool walls_only) {
+WallReactions WallProbe::measure(const Simulation& sim) {
   refresh(sim);
   const State& st = sim.state();
   const DiskView disks = DiskView::of(st.disks, sim.properties());
   const std::vector<Contact> contacts =
-      evaluate_contacts(sim.model().contact, disks, walls_only ? walls_ : all_);
+      evaluate_contacts(sim.model().contact, disks, all_);
   return wall_reactions(contacts, disks, sim.model().bottom, sim.wall_geometry().wheel_radius_m,
                         st.walls.ring_radius_m);
 }

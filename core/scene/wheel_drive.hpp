@@ -27,11 +27,10 @@ struct WheelDrive {
 
 // The wall reactions of a simulation's current state (wall_reactions.hpp), its contacts
 // found among the neighbour list's pairs: the same bits on any thread count and kernel
-// set. A probe keeps the list's pairs between rebuilds; `walls_only` evaluates only the
-// pairs with a wall disk (the grain contacts are then not counted).
+// set. A probe keeps the list's pairs between rebuilds.
 class WallProbe {
  public:
-  WallReactions measure(const Simulation& sim, bool walls_only = false);
+  WallReactions measure(const Simulation& sim);
   // The torque the grains exert on the wheel now: −measure(sim).wheel_torque_Nm to the bit
   // (the same contacts in the same order), from the wheel's pairs alone, read from the
   // simulation's slots: what a torque-limited wheel asks every step.
@@ -41,7 +40,7 @@ class WallProbe {
   void refresh(const Simulation& sim);
   std::uint64_t rebuilds_ = ~std::uint64_t{0};
   std::size_t pair_count_ = 0;
-  std::vector<DiskPair> all_, walls_, wheel_;  // wheel_: ascending (i, j)
+  std::vector<DiskPair> all_, wheel_;  // wheel_: ascending (i, j)
 };
 
 // The motor's step: the wheel's rate after a step that ended with the grains exerting
