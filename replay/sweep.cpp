@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -16,6 +17,7 @@
 #include <ostream>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include "checkpoint.hpp"
 #include "config.hpp"
@@ -74,6 +76,25 @@ class StopSignals {
   struct sigaction old_int_ {
   }, old_term_{};
 };
+
+// Waits for child `which` (-1: any child) and returns its pid, or -1 on an error other than
+// a signal. Once SIGINT or SIGTERM has reached this process, every pid of `running` gets
+// SIGTERM, once, so it checkpoints and stops. It polls rather than blocks: a signal that
+// lands just before a blocking waitpid would otherwise be forwarded only when some member
+// happened to end by itself.
+template <class Pids>
+pid_t wait_forwarding_stop(pid_t which, const Pids& running, int& status, bool& forwarded) {
+  for (;;) {
+    if (g_stop && !forwarded) {
+      for (const pid_t p : running) kill(p, SIGTERM);
+      forwarded = true;
+    }
+    const pid_t pid = waitpid(which, &status, WNOHANG);
+    if (pid > 0) return pid;
+    if (pid < 0 && errno != EINTR) return -1;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
 
 std::vector<std::string> member_command(const std::string& dir, const SweepMember& m,
                                         const MemberStatus& st, int threads,
@@ -271,10 +292,7 @@ int run_member(const std::string& dir, std::size_t index, int threads, const std
   const pid_t pid = spawn_logged(member_command(dir, m, st, threads, binary), log);
   int status = 0;
   bool forwarded = false;
-  while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) break;
-    if (g_stop && !forwarded) forwarded = kill(pid, SIGTERM) == 0;
-  }
+  wait_forwarding_stop(pid, std::vector<pid_t>{pid}, status, forwarded);
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
@@ -301,6 +319,7 @@ int run_sweep(const SweepFile& sweep, const SweepOptions& opt) {
   std::map<pid_t, std::size_t> running;
   std::set<std::string> retried;
   bool any_failed = false;
+  bool forwarded = false;  // SIGTERM sent to the members running when a stop signal came
   for (;;) {
     // Start what is ready.
     for (std::size_t k = 0;
@@ -323,12 +342,10 @@ int run_sweep(const SweepFile& sweep, const SweepOptions& opt) {
     }
     if (running.empty()) break;
     int status = 0;
-    const pid_t pid = waitpid(-1, &status, 0);
-    if (pid < 0) {
-      if (errno == EINTR && g_stop)
-        for (const auto& [p, k] : running) kill(p, SIGTERM);  // each checkpoints and stops
-      continue;
-    }
+    std::vector<pid_t> pids;
+    for (const auto& [p, k] : running) pids.push_back(p);
+    const pid_t pid = wait_forwarding_stop(-1, pids, status, forwarded);
+    if (pid < 0) break;
     const auto it = running.find(pid);
     if (it == running.end()) continue;
     const SweepMember& m = members[it->second];

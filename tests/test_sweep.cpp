@@ -210,3 +210,42 @@ TEST_CASE("a Slurm sweep script asks for a warning signal and requeues itself", 
   CHECK(test::run_cli({"sweep", dir / "s", "--status"})
             .out.find("cell_b                       finished") != std::string::npos);
 }
+
+TEST_CASE("SIGINT or SIGTERM to a sweep stops every running member at a checkpoint", "[sweep]") {
+  for (const int sig : {SIGINT, SIGTERM}) {
+    test::TempDir dir;
+    const std::string file = sweep_file(dir, "three.toml", "");
+    const std::string out = dir / "out";
+    const pid_t pid = test::spawn({"sweep", file, "--out", out, "--jobs", "2"});
+    // Both members of the first two have a checkpoint past compression, so both are running.
+    const auto both_running = [&] {
+      for (const char* m : {"cell_a", "cell_b"})
+        if (!fs::exists(out + "/" + m + "/checkpoints/ckpt_000000028715_p2.h5")) return false;
+      return true;
+    };
+    for (int wait = 0; wait < 3000 && !both_running(); ++wait)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    REQUIRE(both_running());
+    REQUIRE(kill(pid, sig) == 0);
+    int status = 0;
+    REQUIRE(waitpid(pid, &status, 0) == pid);
+    INFO("signal " << sig);
+    // The sweep returns, with status 0 as a stopped run does, only once its members have
+    // stopped: nothing is left running or locked.
+    REQUIRE(WIFEXITED(status));
+    CHECK(WEXITSTATUS(status) == 0);
+    const std::string st = test::run_cli({"sweep", out, "--status"}).out;
+    INFO(st);
+    CHECK(st.find("running") == std::string::npos);
+    CHECK(st.find("interrupted") == std::string::npos);
+    CHECK(st.find("stopped = 2") != std::string::npos);
+    CHECK(!fs::exists(out + "/cell_c/events.jsonl"));  // not started after the signal
+    for (const char* m : {"cell_a", "cell_b"}) {
+      const auto events = check_event_log(test::read_text(out + "/" + m + "/events.jsonl")).events;
+      REQUIRE(events.size() >= 2);
+      CHECK(events.back().type == "stopped");
+      CHECK(events[events.size() - 2].type == "checkpoint_written");
+      CHECK(events[events.size() - 2].step == events.back().step);
+    }
+  }
+}
