@@ -15,6 +15,7 @@ add_executable(shearcell_tests
   test_schedules.cpp
   test_mechanics.cpp
   test_stress.cpp
+  test_analyze_synthetic.cpp
   ${CMAKE_SOURCE_DIR}/io/fault_point_off.cpp
 )
 target_link_libraries(shearcell_tests PRIVATE shearcell_cli)
