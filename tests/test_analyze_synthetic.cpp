@@ -4,8 +4,8 @@
 // the band width, the bottom's torque, the kinetic stress and the regime are known exactly.
 #include <catch2/catch.hpp>
 #include <cmath>
-#include <filesystem>
 #include <cstdlib>
+#include <filesystem>
 #include <sstream>
 #include <utility>
 
@@ -87,8 +87,8 @@ void write_field(const std::string& run, const Checkpoint& ck, const Field& f) {
     st.step = 100000 + 2500 * t;
     st.time_s = 2.0 + 0.1 * static_cast<double>(t);
     const DiskView view = DiskView::of(st.disks, p);
-    const WallReactions w = wall_reactions(find_contacts(c.model.contact, view), view,
-                                           c.model.bottom, kWheel, kRing);
+    const WallReactions w =
+        wall_reactions(find_contacts(c.model.contact, view), view, c.model.bottom, kWheel, kRing);
     seg.append(st, 0, mechanics_row(w, st.walls));
   }
   seg.close();
@@ -164,8 +164,8 @@ TEST_CASE("analyze on frames of a known field gives its profiles, fit, band, tor
     const std::size_t b = n++ / (580 / kCircles);
     area_of[b] += M_PI * p.radius_m[k] * p.radius_m[k];
     masses[b].push_back(p.mass_kg[k]);
-    bottom -= (kWheel + circle_x_d(b) * kD) * c.model.bottom.mu_b * p.mass_kg[k] *
-              c.model.bottom.g_m_s2;
+    bottom -=
+        (kWheel + circle_x_d(b) * kD) * c.model.bottom.mu_b * p.mass_kg[k] * c.model.bottom.g_m_s2;
   }
   const auto prof = csv_rows(run + "/analysis/profiles.csv");
   REQUIRE(prof.size() == 11);  // 20.47 d in bins of 2 d
@@ -174,7 +174,9 @@ TEST_CASE("analyze on frames of a known field gives its profiles, fit, band, tor
     const double inner = kWheel + 2.0 * static_cast<double>(b) * kD, outer = inner + 2.0 * kD;
     const double v = field_v_norm(flow, circle_x_d(b));
     CHECK(prof[b][0] == Approx(circle_x_d(b) + 0.1).epsilon(1e-12));
-    if (b > 0) CHECK(prof[b][1] == Approx(area_of[b] / (M_PI * (outer * outer - inner * inner))).epsilon(1e-5));
+    if (b > 0)
+      CHECK(prof[b][1] ==
+            Approx(area_of[b] / (M_PI * (outer * outer - inner * inner))).epsilon(1e-5));
     CHECK(prof[b][3] == Approx(v).epsilon(1e-5));
     CHECK(prof[b][4] == Approx(flow.eps * v / 3.0).epsilon(1e-5));
     CHECK(prof[b][5] == Approx(flow.s_norm).epsilon(1e-5));

@@ -125,9 +125,10 @@ TEST_CASE("a sweep killed mid-way and run again ends with the hashes of an unint
   require_same_results(dir / "whole", killed);
 }
 
-TEST_CASE("a member with a bad config fails alone, an unstable one is recorded, failed ones "
-          "run again with --retry-failed; bad sweep files are refused",
-          "[sweep]") {
+TEST_CASE(
+    "a member with a bad config fails alone, an unstable one is recorded, failed ones "
+    "run again with --retry-failed; bad sweep files are refused",
+    "[sweep]") {
   test::TempDir dir;
   test::write_text(dir / "bad.toml", "scene = \"couette\"\n[disks]\nn_small = -3\n");
   // A watchdog that stops at the first overlap over 1e-9 d: exit 3, an instability.

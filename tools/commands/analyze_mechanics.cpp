@@ -28,9 +28,10 @@ std::string text(double v) {
 std::vector<double> walls_of(const Frame& f, const DiskProperties& props, const Config& c,
                              double ring_radius_m) {
   if (!f.mechanics.empty()) return f.mechanics;
-  const DiskView view = DiskView::of_frame(f.position.data(), f.velocity.data(), f.spin.data(), props);
-  const WallReactions w = wall_reactions(find_contacts(c.model.contact, view), view,
-                                         c.model.bottom, c.couette.wheel_radius_m, ring_radius_m);
+  const DiskView view =
+      DiskView::of_frame(f.position.data(), f.velocity.data(), f.spin.data(), props);
+  const WallReactions w = wall_reactions(find_contacts(c.model.contact, view), view, c.model.bottom,
+                                         c.couette.wheel_radius_m, ring_radius_m);
   WallState walls;
   walls.wheel_omega_rad_s = std::nan("");  // not recorded in a version-1 frame
   return mechanics_row(w, walls);
@@ -177,22 +178,24 @@ MechanicsSummary analyze_mechanics(const std::vector<Frame>& all,
          "contact's branch, plus the kinetic part about the bins' mean rotation; sigma_rt: "
          "force theta on normal r; pressure = (rr + tt)/2; mu_eff = sigma_rt/pressure; z: "
          "contacts per free disk centred in the bin; torque_Nm: T(r) across the circle at "
-         "torque_x_d (the bin's outer edge), torque_expected_Nm = wheel torque + the bottom's torque inside r, "
+         "torque_x_d (the bin's outer edge), torque_expected_Nm = wheel torque + the bottom's "
+         "torque inside r, "
          "torque_residual_Nm = their difference frame by frame, averaged\n";
     f << "x_d,sigma_rr,sigma_rr_err,sigma_tt,sigma_tt_err,sigma_rt,sigma_rt_err,pressure,"
          "pressure_err,mu_eff,mu_eff_err,z,torque_x_d,torque_Nm,torque_Nm_err,torque_expected_Nm,"
          "torque_residual_Nm,torque_residual_Nm_err\n";
     for (std::size_t k = 0; k < nb; ++k) {
       const double mu = rt.mean[k] / p.mean[k];
-      const double mu_err = std::fabs(mu) * std::hypot(rt.err[k] / rt.mean[k], p.err[k] / p.mean[k]);
+      const double mu_err =
+          std::fabs(mu) * std::hypot(rt.err[k] / rt.mean[k], p.err[k] / p.mean[k]);
       f << text(bins.centre_d(k)) << "," << text(rr.mean[k]) << "," << text(rr.err[k]) << ","
         << text(tt.mean[k]) << "," << text(tt.err[k]) << "," << text(rt.mean[k]) << ","
-        << text(rt.err[k]) << "," << text(p.mean[k]) << "," << text(p.err[k]) << ","
-        << text(mu) << "," << text(mu_err) << ","
+        << text(rt.err[k]) << "," << text(p.mean[k]) << "," << text(p.err[k]) << "," << text(mu)
+        << "," << text(mu_err) << ","
         << text(s.free_disks[k] > 0 ? s.contacts[k] / s.free_disks[k] : 0.0) << ","
-        << text((radial.edge(k + 1) - wheel_r) / bins.d_m) << "," << text(torque.mean[k]) << "," << text(torque.err[k]) << ","
-        << text(torque.mean[k] - residual.mean[k]) << "," << text(residual.mean[k]) << ","
-        << text(residual.err[k]) << "\n";
+        << text((radial.edge(k + 1) - wheel_r) / bins.d_m) << "," << text(torque.mean[k]) << ","
+        << text(torque.err[k]) << "," << text(torque.mean[k] - residual.mean[k]) << ","
+        << text(residual.mean[k]) << "," << text(residual.err[k]) << "\n";
     }
     if (!f) throw InputError((out / "stress.csv").string() + ": could not be written");
   }
@@ -220,15 +223,17 @@ MechanicsSummary analyze_mechanics(const std::vector<Frame>& all,
   k.emplace_back("bottom_torque_Nm", text(bottom.mean));
   k.emplace_back("bottom_slide_torque_Nm", text(slide));
   k.emplace_back("wheel_pressure_N_m", text(p_wheel.mean));
+  k.emplace_back("wheel_pressure_N_m_err", text(p_wheel.err));
   k.emplace_back("ring_pressure_N_m", text(p_ring.mean));
+  k.emplace_back("ring_pressure_N_m_err", text(p_ring.err));
   k.emplace_back("mu_eff_wheel", std::isfinite(mu_wheel) ? text(mu_wheel) : "");
   k.emplace_back("z_mean", text(disks > 0 ? contacts / disks : 0.0));
   k.emplace_back("torque_balance_residual", text(worst));
   k.emplace_back("wheel_omega_mean_rad_s",
                  recorded > 0 ? text(omega_sum / static_cast<double>(recorded)) : "");
-  k.emplace_back("wheel_stalled_fraction",
-                 recorded > 0 ? text(static_cast<double>(stalled) / static_cast<double>(recorded))
-                              : "");
+  k.emplace_back(
+      "wheel_stalled_fraction",
+      recorded > 0 ? text(static_cast<double>(stalled) / static_cast<double>(recorded)) : "");
   return m;
 }
 

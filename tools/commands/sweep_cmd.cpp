@@ -60,14 +60,32 @@ int write_summary(const std::string& dir) {
     }
   }
   // Each member's analyze keys, kinematics then mechanics (README "Mechanics").
-  const std::vector<const char*> columns = {
-      "nu_check", "omega_rad_s", "regime", "v0", "v0_err", "lambda_d", "lambda_d_err",
-      "band_width_velocity_d", "band_width_velocity_d_err", "band_width_density_d",
-      "band_width_density_d_err", "first_bin_v_theta_norm", "wheel_torque_Nm",
-      "wheel_torque_Nm_err", "ring_torque_Nm", "bottom_torque_Nm", "bottom_slide_torque_Nm",
-      "wheel_pressure_N_m",
-      "ring_pressure_N_m", "mu_eff_wheel", "z_mean", "torque_balance_residual",
-      "wheel_omega_mean_rad_s", "wheel_stalled_fraction", "window_s"};
+  const std::vector<const char*> columns = {"nu_check",
+                                            "omega_rad_s",
+                                            "regime",
+                                            "v0",
+                                            "v0_err",
+                                            "lambda_d",
+                                            "lambda_d_err",
+                                            "band_width_velocity_d",
+                                            "band_width_velocity_d_err",
+                                            "band_width_density_d",
+                                            "band_width_density_d_err",
+                                            "first_bin_v_theta_norm",
+                                            "wheel_torque_Nm",
+                                            "wheel_torque_Nm_err",
+                                            "ring_torque_Nm",
+                                            "bottom_torque_Nm",
+                                            "bottom_slide_torque_Nm",
+                                            "wheel_pressure_N_m",
+                                            "ring_pressure_N_m",
+                                            "ring_pressure_N_m_err",
+                                            "mu_eff_wheel",
+                                            "z_mean",
+                                            "torque_balance_residual",
+                                            "wheel_omega_mean_rad_s",
+                                            "wheel_stalled_fraction",
+                                            "window_s"};
   std::ofstream out(fs::path(dir) / "summary.csv");
   out << "member";
   for (const char* c : columns) out << "," << c;
@@ -95,9 +113,23 @@ int write_summary(const std::string& dir) {
   if (every > 0.0) {
     // Relaxation: the shear band in consecutive windows of `every` seconds over each run.
     std::ofstream rel(fs::path(dir) / "relaxation.csv");
-    rel << "member,window_start_s,window_end_s,rotations,v0,v0_err,lambda_d,band_width_velocity_d,"
-           "band_width_velocity_d_err,band_width_density_d,band_width_density_d_err,wheel_torque_Nm,"
-           "wheel_torque_Nm_err,ring_pressure_N_m,mu_eff_wheel,z_mean\n";
+    const std::vector<const char*> rel_columns = {"v0",
+                                                  "v0_err",
+                                                  "lambda_d",
+                                                  "lambda_d_err",
+                                                  "band_width_velocity_d",
+                                                  "band_width_velocity_d_err",
+                                                  "band_width_density_d",
+                                                  "band_width_density_d_err",
+                                                  "wheel_torque_Nm",
+                                                  "wheel_torque_Nm_err",
+                                                  "ring_pressure_N_m",
+                                                  "ring_pressure_N_m_err",
+                                                  "mu_eff_wheel",
+                                                  "z_mean"};
+    rel << "member,window_start_s,window_end_s,rotations";
+    for (const char* col : rel_columns) rel << "," << col;
+    rel << "\n";
     for (const SweepMember& m : members) {
       const MemberStatus st = member_status(dir, m);
       if (st.state != "finished") continue;
@@ -115,11 +147,7 @@ int write_summary(const std::string& dir) {
         rel << m.name << "," << t0 << "," << t0 + every << ","
             << c.protocol.shear_omega_rad_s * (t0 + every - c.protocol.compress_duration_s) /
                    (2 * M_PI);
-        for (const char* col :
-             {"v0", "v0_err", "lambda_d", "band_width_velocity_d", "band_width_velocity_d_err",
-              "band_width_density_d", "band_width_density_d_err", "wheel_torque_Nm",
-              "wheel_torque_Nm_err", "ring_pressure_N_m", "mu_eff_wheel", "z_mean"})
-          rel << "," << k[col];
+        for (const char* col : rel_columns) rel << "," << k[col];
         rel << "\n";
       }
     }

@@ -196,31 +196,42 @@ def mechanics(rows, out):
 
 
 def relaxation(out):
+    """The shear band and the stress in consecutive windows over each long run: is the run
+    still relaxing? Each point is a window's mean, its error bar the window's block error."""
     path = os.path.join(out, "relaxation.csv")
     if not os.path.exists(path):
         return
     rows = list(csv.DictReader(open(path)))
     if not rows:
         return
-    fig, axes = plt.subplots(2, 1, figsize=(8.5, 8), sharex=True)
+    col = lambda sel, key, scale=1.0: [scale * f(r.get(key, "")) for r in sel]
+    fig, axes = plt.subplots(3, 2, figsize=(13, 11), sharex=True)
+    panels = ((axes[0, 1], "lambda_d", "lambda_d_err", 1.0, r"$\lambda$ ($d$)"),
+              (axes[1, 0], "v0", "v0_err", 1.0, r"$v_0$ ($\Omega R$)"),
+              (axes[1, 1], "wheel_torque_Nm", "wheel_torque_Nm_err", 1e6, "wheel torque (µN m)"),
+              (axes[2, 0], "ring_pressure_N_m", "ring_pressure_N_m_err", 1e3,
+               "pressure on the ring (mN/m)"),
+              (axes[2, 1], "z_mean", None, 1.0, r"contacts per disk $z$"))
     for i, member in enumerate(sorted({r["member"] for r in rows})):
         colour = f"C{i % 10}"
         sel = [r for r in rows if r["member"] == member]
-        rot = [f(r["rotations"]) for r in sel]
-        eb(axes[0], rot, [f(r["band_width_velocity_d"]) for r in sel],
-                         [f(r["band_width_velocity_d_err"]) for r in sel], fmt="o-",
-                         capsize=3, color=colour, label=f"{member}: from the velocity")
-        eb(axes[0], rot, [f(r["band_width_density_d"]) for r in sel],
-                         [f(r["band_width_density_d_err"]) for r in sel], fmt="s--",
-                         capsize=3, color=colour, label=f"{member}: from the density")
-        eb(axes[1], rot, [f(r["v0"]) for r in sel], [f(r["v0_err"]) for r in sel],
-                         fmt="o-", capsize=3, color=colour, label=member)
-    axes[0].set_ylabel(r"band width ($d$)")
-    axes[1].set_ylabel(r"$v_0$")
-    axes[1].set_xlabel("wheel rotations at the end of the window")
-    axes[0].legend(fontsize=10)
-    axes[1].legend(fontsize=10)
-    fig.suptitle("relaxation of the shear band", fontsize=14)
+        rot = col(sel, "rotations")
+        eb(axes[0, 0], rot, col(sel, "band_width_velocity_d"), col(sel, "band_width_velocity_d_err"),
+           fmt="o-", capsize=3, color=colour, label="from the velocity")
+        eb(axes[0, 0], rot, col(sel, "band_width_density_d"), col(sel, "band_width_density_d_err"),
+           fmt="s--", capsize=3, color=colour, mfc="white", label="from the density")
+        for ax, key, err, scale, label in panels:
+            e = col(sel, err, scale) if err else [0.0] * len(sel)
+            eb(ax, rot, col(sel, key, scale), e, fmt="o-", capsize=3, color=colour, label=member)
+            ax.set_ylabel(label)
+    axes[0, 0].set_ylabel(r"band width ($d$)")
+    axes[0, 0].legend(fontsize=11)
+    for ax in axes[2]:
+        ax.set_xlabel("wheel rotations at the end of the window")
+    for ax in axes.flat:
+        ax.grid(alpha=0.3)
+    members = ", ".join(sorted({r["member"] for r in rows}))
+    fig.suptitle(f"relaxation of {members}: consecutive windows of the run", fontsize=15)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "sweep_relaxation.png"), dpi=110)
     plt.close(fig)
