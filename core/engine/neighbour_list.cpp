@@ -40,9 +40,12 @@ void NeighbourList::begin_build(const DiskProperties& props, const DiskState& di
   radius_.clear();
   if (classes_by_bits<1>(
           radius.size(), PairRadii::kClasses,
-          [&](std::size_t d) { return std::array<double, 1>{radius[d]}; }, distinct, radius_class_))
+          [&](std::size_t d) { return std::array<double, 1>{radius[d]}; }, distinct,
+          radius_class_)) {
     for (const auto& r : distinct) radius_table_.push_back(r[0]);
-  else
+    // Padded to every class a pair's byte can name: the AVX-512 pass loads all of them.
+    radius_table_.resize(PairRadii::kClasses, 0.0);
+  } else
     radius_ = radius;
   part_i_.resize(parts);
   part_j_.resize(parts);

@@ -143,7 +143,7 @@ class NeighbourList {
   DiskDoubles anchor_x_, anchor_y_;
   std::vector<std::uint32_t> pair_i_, pair_j_;
   DiskDoubles radius_;                      // by slot, as built, when not by class
-  std::vector<double> radius_table_;        // the distinct radii, or empty: too many
+  std::vector<double> radius_table_;        // the distinct radii (then zeros), or empty: too many
   std::vector<std::uint8_t> radius_class_;  // by slot: into radius_table_
   std::vector<std::uint8_t> pair_class_;    // per pair: i's class | j's class << 4
   std::vector<std::uint32_t> sum_at_, sum_rows_;
