@@ -162,7 +162,7 @@ std::string check_event_head(const LogCheck& log, const std::string& head_text) 
   try {
     seq = std::stoull(json_field(head_text, "seq"));
   } catch (const std::exception&) {
-    return "events.head is not readable";
+    return "events.head is not readable: its line 1 has no number 'seq'";
   }
   const std::string hash = json_field(head_text, "hash");
   const std::size_t n = log.events.size();

@@ -331,14 +331,14 @@ std::unique_ptr<Run> Run::resume(const std::string& dir, double until_s,
   if (!log.error.empty() && log.error.find("is incomplete (no newline)") == std::string::npos)
     throw InputError((root / "events.jsonl").string() + ": " + log.error +
                      ": not what a crash leaves (it cuts only the last line short); the log "
-                     "was edited, so resume refuses (`shearcell log " + dir +
-                     "` shows the break, `replay` verifies what precedes it)");
-  const std::string head_error =
-      check_event_head(log, read_file(event_head_path((root / "events.jsonl").string())));
+                     "was edited, so resume refuses (`shearcell log " +
+                     dir + "` shows the break, `replay` verifies what precedes it)");
+  const std::string head_path = event_head_path((root / "events.jsonl").string());
+  const std::string head_error = check_event_head(log, read_file(head_path));
   // events.head is replaced atomically after each append, so a crash leaves the log at most
   // one line past it, which agrees: a head that disagrees was edited, or the log's end was.
   if (!head_error.empty())
-    throw InputError((root / "events.jsonl").string() + ": " + head_error +
+    throw InputError((root / "events.jsonl").string() + " and " + head_path + ": " + head_error +
                      ": not what a crash leaves, so resume refuses (`shearcell log " + dir +
                      "` shows it)");
   const std::string toml = read_file(root / "config.toml");
