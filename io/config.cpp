@@ -448,6 +448,9 @@ void read_particles(Config& c, double overlap_fraction, std::vector<double>& fre
   c.particles_file = fp.lexically_normal().string();
   c.values["particles.file"] = c.particles_file;
   c.particles_until_s = real(c, "particles.until");
+  if (!std::filesystem::is_regular_file(c.particles_file))
+    throw InputError(path + ": key 'particles.file' names " + c.particles_file +
+                     ", which is not a readable file");
   std::set<double> masses;
   double smallest = std::numeric_limits<double>::infinity();
   for (const DiskRecord& r : read_particles_csv(c.particles_file)) {

@@ -47,6 +47,7 @@ std::vector<DiskRecord> read_particles_csv(const std::string& path) {
         fail(std::string("column '") + names[c] + "' is not a finite number: '" + cells[c] + "'");
     }
     if (v[0] != std::floor(v[0])) fail("column 'id' must be a whole number");
+    if (std::fabs(v[0]) > 1e15) fail("column 'id' is too large: '" + cells[0] + "'");
     if (v[8] != 0.0 && v[8] != 1.0) fail("column 'fixed' must be 0 or 1");
     if (!(v[6] > 0.0)) fail("column 'diameter' must be positive");
     if (v[8] == 0.0 && !(v[7] > 0.0)) fail("column 'mass' must be positive for a free disk");
