@@ -475,7 +475,10 @@ void choose_dt(Config& c, const std::vector<double>& free_masses, bool has_immov
   if (!std::isfinite(shortest.contact_duration_s))
     throw InputError(path +
                      ": keys 'contact.gamma_n', 'contact.k_n': the contact is overdamped "
-                     "(gamma_n^2 >= 4 k_n m_r), so no contact duration exists");
+                     "(gamma_n^2 >= 4 k_n m_r), so no contact duration exists" +
+                     (c.scene == Scene::particles
+                          ? " for the masses in column 'mass' of " + c.particles_file
+                          : std::string()));
   const double dt_given = real(c, "time.dt");
   c.model.dt_s = dt_given > 0.0 ? dt_given : shortest.contact_duration_s / c.dt_per_contact;
   c.values["time.dt"] = c.model.dt_s;  // resolved: re-reading the file gives the same dt
