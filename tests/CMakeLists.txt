@@ -71,7 +71,7 @@ add_test(NAME kill_stress
                  $<TARGET_FILE:shearcell_faults> ${CMAKE_BINARY_DIR}/plugins
                  ${CMAKE_CURRENT_SOURCE_DIR}/data/small_cell.toml --kills 20 --until 2.0 --seed 7)
 # 100 seeded cases of mutated configs, particle files and event logs (tests/fuzz.py; the
-# 1,000-case run and the sanitizer build: README, "Damage and crashes").
+# 1,000-case runs on the sanitizer build: tests/fuzz_sanitized.sh and tests/README.md).
 add_test(NAME fuzz
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz.py $<TARGET_FILE:shearcell>
                  ${CMAKE_SOURCE_DIR} --cases 100 --seed 11)
