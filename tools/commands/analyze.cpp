@@ -392,17 +392,8 @@ int run_analyze(const AnalyzeOptions& opt) {
   if (!opt.compare_out.empty()) {
     fs::create_directories(opt.compare_out);
     auto f = open_out(fs::path(opt.compare_out) / "summary.csv");
-    const char* cols[] = {"nu_check",
-                          "omega_rad_s",
-                          "regime",
-                          "v0",
-                          "v0_err",
-                          "lambda_d",
-                          "lambda_d_err",
-                          "band_width_velocity_d",
-                          "band_width_velocity_d_err",
-                          "band_width_density_d",
-                          "band_width_density_d_err"};
+    const std::vector<const char*> cols =
+        keys_around_band({"nu_check", "omega_rad_s", "regime"}, {});
     f << "run";
     for (const char* c : cols) f << "," << c;
     f << "\n";

@@ -60,32 +60,12 @@ int write_summary(const std::string& dir) {
     }
   }
   // Each member's analyze keys, kinematics then mechanics (README "Mechanics").
-  const std::vector<const char*> columns = {"nu_check",
-                                            "omega_rad_s",
-                                            "regime",
-                                            "v0",
-                                            "v0_err",
-                                            "lambda_d",
-                                            "lambda_d_err",
-                                            "band_width_velocity_d",
-                                            "band_width_velocity_d_err",
-                                            "band_width_density_d",
-                                            "band_width_density_d_err",
-                                            "first_bin_v_theta_norm",
-                                            "wheel_torque_Nm",
-                                            "wheel_torque_Nm_err",
-                                            "ring_torque_Nm",
-                                            "bottom_torque_Nm",
-                                            "bottom_slide_torque_Nm",
-                                            "wheel_pressure_N_m",
-                                            "ring_pressure_N_m",
-                                            "ring_pressure_N_m_err",
-                                            "mu_eff_wheel",
-                                            "z_mean",
-                                            "torque_balance_residual",
-                                            "wheel_omega_mean_rad_s",
-                                            "wheel_stalled_fraction",
-                                            "window_s"};
+  const std::vector<const char*> columns = keys_around_band(
+      {"nu_check", "omega_rad_s", "regime"},
+      {"first_bin_v_theta_norm", "wheel_torque_Nm", "wheel_torque_Nm_err", "ring_torque_Nm",
+       "bottom_torque_Nm", "bottom_slide_torque_Nm", "wheel_pressure_N_m", "ring_pressure_N_m",
+       "ring_pressure_N_m_err", "mu_eff_wheel", "z_mean", "torque_balance_residual",
+       "wheel_omega_mean_rad_s", "wheel_stalled_fraction", "window_s"});
   std::ofstream out(fs::path(dir) / "summary.csv");
   out << "member";
   for (const char* c : columns) out << "," << c;
@@ -113,20 +93,9 @@ int write_summary(const std::string& dir) {
   if (every > 0.0) {
     // Relaxation: the shear band in consecutive windows of `every` seconds over each run.
     std::ofstream rel(fs::path(dir) / "relaxation.csv");
-    const std::vector<const char*> rel_columns = {"v0",
-                                                  "v0_err",
-                                                  "lambda_d",
-                                                  "lambda_d_err",
-                                                  "band_width_velocity_d",
-                                                  "band_width_velocity_d_err",
-                                                  "band_width_density_d",
-                                                  "band_width_density_d_err",
-                                                  "wheel_torque_Nm",
-                                                  "wheel_torque_Nm_err",
-                                                  "ring_pressure_N_m",
-                                                  "ring_pressure_N_m_err",
-                                                  "mu_eff_wheel",
-                                                  "z_mean"};
+    const std::vector<const char*> rel_columns =
+        keys_around_band({}, {"wheel_torque_Nm", "wheel_torque_Nm_err", "ring_pressure_N_m",
+                              "ring_pressure_N_m_err", "mu_eff_wheel", "z_mean"});
     rel << "member,window_start_s,window_end_s,rotations";
     for (const char* col : rel_columns) rel << "," << col;
     rel << "\n";
