@@ -157,6 +157,15 @@ TEST_CASE(
   CHECK(after.find("finished = 4") != std::string::npos);
   CHECK(after.find("failed") == std::string::npos);
   CHECK(after.find("unstable = 1") != std::string::npos);  // an instability is not a failure
+  // ... and is never run again: resumed, it would meet the same instability, bit for bit.
+  int resumed = 0, unstable = 0;
+  for (const EventLine& e :
+       check_event_log(test::read_text(dir / "mixed/shaky/events.jsonl")).events) {
+    resumed += e.type == "resumed";
+    unstable += e.type == "instability_detected";
+  }
+  CHECK(resumed == 0);
+  CHECK(unstable == 1);
 
   struct Case {
     std::string text, message;
