@@ -93,9 +93,9 @@ int write_summary(const std::string& dir) {
   if (every > 0.0) {
     // Relaxation: the shear band in consecutive windows of `every` seconds over each run.
     std::ofstream rel(fs::path(dir) / "relaxation.csv");
-    const std::vector<const char*> rel_columns =
-        keys_around_band({}, {"wheel_torque_Nm", "wheel_torque_Nm_err", "ring_pressure_N_m",
-                              "ring_pressure_N_m_err", "mu_eff_wheel", "z_mean"});
+    const std::vector<const char*> rel_columns = keys_around_band(
+        {"regime"}, {"first_bin_v_theta_norm", "wheel_torque_Nm", "wheel_torque_Nm_err",
+                     "ring_pressure_N_m", "ring_pressure_N_m_err", "mu_eff_wheel", "z_mean"});
     rel << "member,window_start_s,window_end_s,rotations";
     for (const char* col : rel_columns) rel << "," << col;
     rel << "\n";
@@ -104,8 +104,11 @@ int write_summary(const std::string& dir) {
       if (st.state != "finished") continue;
       const std::string run = (fs::path(dir) / m.name).string();
       const Config c = load_config(run + "/config.toml");
-      for (double t0 = c.protocol.compress_duration_s; t0 + every <= st.time_s + 1e-9;
-           t0 += every) {
+      // Window k starts at k windows from the compression's end (no sum of rounded steps,
+      // so the last whole window is kept).
+      const double start = c.protocol.compress_duration_s;
+      for (int n = 0; start + (n + 1) * every <= st.time_s + 1e-6 * every; ++n) {
+        const double t0 = start + n * every;
         AnalyzeOptions opt;
         char w[96];
         std::snprintf(w, sizeof w, "%.10g:%.10g", t0, t0 + every);

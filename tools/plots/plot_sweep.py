@@ -197,7 +197,8 @@ def mechanics(rows, out):
 
 def relaxation(out):
     """The shear band and the stress in consecutive windows over each long run: is the run
-    still relaxing? Each point is a window's mean, its error bar the window's block error."""
+    still relaxing? Each point is a window's mean, its error bar the window's block error;
+    windows that `analyze` calls sub-critical are shaded, and their band is not drawn."""
     path = os.path.join(out, "relaxation.csv")
     if not os.path.exists(path):
         return
@@ -206,35 +207,67 @@ def relaxation(out):
         return
     col = lambda sel, key, scale=1.0: [scale * f(r.get(key, "")) for r in sel]
     fig, axes = plt.subplots(3, 2, figsize=(13, 11), sharex=True)
-    panels = ((axes[0, 1], "lambda_d", "lambda_d_err", 1.0, r"$\lambda$ ($d$)"),
-              (axes[1, 0], "v0", "v0_err", 1.0, r"$v_0$ ($\Omega R$)"),
-              (axes[1, 1], "wheel_torque_Nm", "wheel_torque_Nm_err", 1e6, "wheel torque (µN m)"),
-              (axes[2, 0], "ring_pressure_N_m", "ring_pressure_N_m_err", 1e3,
-               "pressure on the ring (mN/m)"),
-              (axes[2, 1], "z_mean", None, 1.0, r"contacts per disk $z$"))
     for i, member in enumerate(sorted({r["member"] for r in rows})):
         colour = f"C{i % 10}"
         sel = [r for r in rows if r["member"] == member]
         rot = col(sel, "rotations")
-        eb(axes[0, 0], rot, col(sel, "band_width_velocity_d"), col(sel, "band_width_velocity_d_err"),
-           fmt="o-", capsize=3, color=colour, label="from the velocity")
+        # Windows start at the compression's end: rotations grow in proportion to t - t_c.
+        t_c = f(sel[0]["window_start_s"])
+        flowing = [r.get("regime", "") != "sub-critical" for r in sel]
+        for r, end, ok in zip(sel, rot, flowing):
+            if not ok:
+                t0, t1 = f(r["window_start_s"]), f(r["window_end_s"])
+                for ax in axes.flat:
+                    ax.axvspan(end * (t0 - t_c) / (t1 - t_c), end, color="0.92", zorder=0, lw=0)
+        band = [v if ok else np.nan for v, ok in zip(col(sel, "band_width_velocity_d"), flowing)]
+        eb(axes[0, 0], rot, band, col(sel, "band_width_velocity_d_err"), fmt="o-", capsize=3,
+           color=colour, label="from the velocity")
         eb(axes[0, 0], rot, col(sel, "band_width_density_d"), col(sel, "band_width_density_d_err"),
            fmt="s--", capsize=3, color=colour, mfc="white", label="from the density")
-        for ax, key, err, scale, label in panels:
-            e = col(sel, err, scale) if err else [0.0] * len(sel)
-            eb(ax, rot, col(sel, key, scale), e, fmt="o-", capsize=3, color=colour, label=member)
-            ax.set_ylabel(label)
-    axes[0, 0].set_ylabel(r"band width ($d$)")
-    axes[0, 0].legend(fontsize=11)
+        eb(axes[0, 1], rot, col(sel, "lambda_d"), col(sel, "lambda_d_err"), fmt="o-", capsize=3,
+           color=colour)
+        log_with_floor(axes[1, 0], rot, col(sel, "first_bin_v_theta_norm"), [0.0] * len(sel),
+                       1e-4, fmt="o-", color=colour, label="first bin")
+        eb(axes[1, 0], rot, col(sel, "v0"), col(sel, "v0_err"), fmt="s--", capsize=3,
+           color=colour, mfc="white", label=r"$v_0$ of the fit")
+        log_with_floor(axes[1, 1], rot, col(sel, "wheel_torque_Nm", 1e6),
+                       col(sel, "wheel_torque_Nm_err", 1e6), 1e-3, fmt="o-", capsize=3,
+                       color=colour)
+        log_with_floor(axes[2, 0], rot, col(sel, "ring_pressure_N_m", 1e3),
+                       col(sel, "ring_pressure_N_m_err", 1e3), 1e-4, fmt="o-", capsize=3,
+                       color=colour)
+        eb(axes[2, 1], rot, col(sel, "z_mean"), [0.0] * len(sel), fmt="o-", color=colour)
+    labels = ((axes[0, 0], r"band width ($d$)"), (axes[0, 1], r"$\lambda$ ($d$)"),
+              (axes[1, 0], r"$v_\theta/(\Omega R)$ at the wheel"),
+              (axes[1, 1], "wheel torque (µN m)"), (axes[2, 0], "pressure on the ring (mN/m)"),
+              (axes[2, 1], r"contacts per disk $z$"))
+    for ax, label in labels:
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+    axes[1, 0].set_ylim(top=3.0)  # v / (Omega R) <= 1, with room for the legend
+    for ax in (axes[0, 0], axes[1, 0], axes[1, 1]):
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=10, loc="upper right")
     for ax in axes[2]:
         ax.set_xlabel("wheel rotations at the end of the window")
-    for ax in axes.flat:
-        ax.grid(alpha=0.3)
     members = ", ".join(sorted({r["member"] for r in rows}))
-    fig.suptitle(f"relaxation of {members}: consecutive windows of the run", fontsize=15)
+    fig.suptitle(f"relaxation of {members}: consecutive windows (grey: sub-critical)", fontsize=15)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "sweep_relaxation.png"), dpi=110)
     plt.close(fig)
+
+
+def log_with_floor(ax, x, y, e, floor, **kw):
+    """y on a log axis; values at or below `floor` (0: nothing measured) drawn at the floor
+    as open triangles, so a window where the quantity vanished cannot flatten the others."""
+    x, y, e = (np.asarray(v, dtype=float) for v in (x, y, e))
+    low = np.isfinite(y) & (y <= floor)
+    eb(ax, x, np.where(low, np.nan, y), e, **kw)
+    if low.any():
+        ax.plot(x[low], np.full(low.sum(), floor), "v", mfc="white", color=kw.get("color"),
+                ms=8, label=f"below {floor:g} (drawn at it)")
+    ax.set_yscale("log")
+    ax.set_ylim(bottom=0.5 * floor)
 
 
 if __name__ == "__main__":
