@@ -34,11 +34,9 @@ ProfileStats mean_over(const std::vector<FrameProfile>& f, std::size_t begin, st
 
 double spread(const std::vector<ProfileStats>& b, std::vector<double> ProfileStats::*field,
               std::size_t k, double mean) {
-  if (b.size() < 2) return 0.0;
-  double ss = 0.0;
-  for (const ProfileStats& x : b) ss += ((x.*field)[k] - mean) * ((x.*field)[k] - mean);
-  const double nb = static_cast<double>(b.size());
-  return std::sqrt(ss / (nb * (nb - 1.0)));
+  std::vector<double> means;
+  for (const ProfileStats& x : b) means.push_back((x.*field)[k]);
+  return block_error(means, mean);
 }
 
 }  // namespace
@@ -70,15 +68,20 @@ void block_mean(const std::vector<double>& x, std::size_t blocks, double& mean, 
   mean /= static_cast<double>(x.size());
   const std::size_t nb = std::max<std::size_t>(1, std::min(blocks, x.size()));
   const std::size_t len = x.size() / nb;
-  if (nb < 2) return;
-  double ss = 0.0;
+  std::vector<double> means(nb, 0.0);
   for (std::size_t b = 0; b < nb; ++b) {
-    double m = 0.0;
-    for (std::size_t t = b * len; t < (b + 1) * len; ++t) m += x[t];
-    m /= static_cast<double>(len);
-    ss += (m - mean) * (m - mean);
+    for (std::size_t t = b * len; t < (b + 1) * len; ++t) means[b] += x[t];
+    means[b] /= static_cast<double>(len);
   }
-  err = std::sqrt(ss / (static_cast<double>(nb) * static_cast<double>(nb - 1)));
+  err = block_error(means, mean);
+}
+
+double block_error(const std::vector<double>& block_means, double mean) {
+  if (block_means.size() < 2) return 0.0;
+  double ss = 0.0;
+  for (const double m : block_means) ss += (m - mean) * (m - mean);
+  const double nb = static_cast<double>(block_means.size());
+  return std::sqrt(ss / (nb * (nb - 1.0)));
 }
 
 }  // namespace shearcell

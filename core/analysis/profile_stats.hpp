@@ -22,6 +22,10 @@ struct ProfileStats {
 
 ProfileStats profile_stats(const std::vector<FrameProfile>& frames, std::size_t blocks = 10);
 
+// The standard error of a mean from its blocks' means: sqrt(sum (m_b - mean)^2 / (B (B - 1))),
+// 0 for fewer than 2 blocks.
+double block_error(const std::vector<double>& block_means, double mean);
+
 // Mean and block-averaged standard error of a per-frame scalar series.
 void block_mean(const std::vector<double>& series, std::size_t blocks, double& mean, double& err);
 
