@@ -82,8 +82,8 @@ class StopSignals {
 // SIGTERM, once, so it checkpoints and stops. It polls rather than blocks: a signal that
 // lands just before a blocking waitpid would otherwise be forwarded only when some member
 // happened to end by itself.
-template <class Pids>
-pid_t wait_forwarding_stop(pid_t which, const Pids& running, int& status, bool& forwarded) {
+pid_t wait_forwarding_stop(pid_t which, const std::vector<pid_t>& running, int& status,
+                           bool& forwarded) {
   for (;;) {
     if (g_stop && !forwarded) {
       for (const pid_t p : running) kill(p, SIGTERM);
@@ -292,7 +292,7 @@ int run_member(const std::string& dir, std::size_t index, int threads, const std
   const pid_t pid = spawn_logged(member_command(dir, m, st, threads, binary), log);
   int status = 0;
   bool forwarded = false;
-  wait_forwarding_stop(pid, std::vector<pid_t>{pid}, status, forwarded);
+  wait_forwarding_stop(pid, {pid}, status, forwarded);
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 

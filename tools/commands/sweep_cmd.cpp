@@ -117,8 +117,7 @@ int write_summary(const std::string& dir) {
         std::map<std::string, std::string> k;
         for (const auto& [key, v] : analyze_run(run, opt)) k[key] = v;
         rel << m.name << "," << t0 << "," << t0 + every << ","
-            << c.protocol.shear_omega_rad_s * (t0 + every - c.protocol.compress_duration_s) /
-                   (2 * M_PI);
+            << c.protocol.shear_omega_rad_s * (t0 + every - start) / (2 * M_PI);
         for (const char* col : rel_columns) rel << "," << k[col];
         rel << "\n";
       }
