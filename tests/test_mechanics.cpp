@@ -2,6 +2,7 @@
 // third law, the angular-momentum balance of the integrator), their bits on any thread
 // count, and the torque-limited wheel.
 #include <catch2/catch.hpp>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -167,6 +168,47 @@ TEST_CASE("a torque-limited wheel whose limit is never reached keeps the rate dr
   // A limit that is reached changes them (so the comparison can fail).
   CHECK(hash_after({"shear.drive=\"torque_limited\"", "shear.max_torque=1e-7",
                     "shear.wheel_inertia=1e-3"}) != rate);
+}
+
+TEST_CASE("a torque-limited wheel's steps in one advance keep the bits of one advance a step",
+          "[mechanics]") {
+  // A motor the grains overcome, so that its rate changes from step to step; the wheel's rate
+  // read and set after every step, once inside one advance (its after_each), once by the
+  // loop of single steps the drive ran before.
+  const WheelDrive drive{DriveKind::torque_limited, 2e-5, 1e-5};
+  const double target = 2.0;
+  const auto run = [&](bool one_advance, int threads) {
+    test::CompressedCell cell = test::compressed_small_cell(
+        {"shear.omega=2", "shear.drive=\"torque_limited\"", "shear.max_torque=2e-5",
+         "shear.wheel_inertia=1e-5"});
+    Simulation& sim = cell.sc.sim;
+    omp_set_num_threads(threads);
+    WallProbe probe;
+    int changed = 0;
+    const Simulation::AfterStep motor = [&](Simulation& s) {
+      const double omega = s.wall_state().wheel_omega_rad_s;
+      const double next =
+          driven_omega(drive, omega, target, probe.grains_on_wheel(s), s.model().dt_s);
+      changed += next != omega;
+      if (next != omega) s.set_wheel_omega(next);
+    };
+    if (one_advance) {
+      sim.advance(1500, motor);
+    } else {
+      for (int k = 0; k < 1500; ++k) {
+        sim.advance(1);
+        motor(sim);
+      }
+    }
+    omp_set_num_threads(1);
+    return std::pair{state_hash(sim.state(), sim.properties()), changed};
+  };
+  const auto [steps, changed] = run(false, 1);
+  INFO("the wheel's rate changed after " << changed << " of 1500 steps");
+  CHECK(changed > 100);
+  CHECK(run(true, 1).first == steps);
+  CHECK(run(true, 2).first == steps);
+  CHECK(run(false, 2).first == steps);
 }
 
 TEST_CASE("the motor's step: exact at the target, T/I beyond the limit", "[mechanics]") {

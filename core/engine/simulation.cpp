@@ -141,7 +141,12 @@ StepPlan Simulation::plan(std::size_t threads) const {
   cell.listed_pairs = list_.pair_count();
   cell.touching_at_build = list_.touching_at_build();
   cell.mass_classes = classes_.usable();
-  return plan_step(cell, widest_kernels(), tuning_);
+  if (after_each_ == nullptr) return plan_step(cell, widest_kernels(), tuning_);
+  EngineTuning read_each_step = tuning_;  // every step's end in the disks' arrays
+  read_each_step.passes = Passes::two;
+  read_each_step.sweeps = Sweeps::never;
+  read_each_step.step_pairs = StepPairs::never;
+  return plan_step(cell, widest_kernels(), read_each_step);
 }
 
 // The table laid out for a sweep by `threads` threads by their shares, all +0.0 and no
@@ -191,6 +196,22 @@ void Simulation::advance(std::uint64_t steps) {
     for (std::uint64_t k = 0; k < steps; ++k) step_reference();
   else if (steps > 0)
     (this->*run_fn_)(steps);
+}
+
+void Simulation::advance(std::uint64_t steps, const AfterStep& after_each) {
+  if (model_.integrator == Integrator::gear5 || reference_) {
+    for (std::uint64_t k = 0; k < steps; ++k) {
+      advance(1);
+      after_each(*this);
+    }
+    return;
+  }
+  struct Scope {
+    const AfterStep*& hook;
+    ~Scope() { hook = nullptr; }
+  } scope{after_each_};
+  after_each_ = &after_each;
+  advance(steps);
 }
 
 void Simulation::move_walls() {

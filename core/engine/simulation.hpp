@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <utility>
 #include <vector>
 
@@ -51,12 +52,22 @@ class Simulation {
   // operations, so the same bits as steps one at a time.
   void step() { advance(1); }
   void advance(std::uint64_t steps);
+  // advance(steps) with `after_each` called after every step, on one thread, while the
+  // others wait: what a torque-limited wheel reads (kinematics(), wall_state()) and sets
+  // (set_wheel_omega) each step. It sees the disks where the step left them, but neither
+  // state() nor the step count, which an advance brings up to date at its end. The same
+  // bits as advance(1) then after_each, step by step, in one parallel region: the steps
+  // take two passes (step_plan.hpp), whose gather leaves every disk's state in its arrays.
+  using AfterStep = std::function<void(Simulation&)>;
+  void advance(std::uint64_t steps, const AfterStep& after_each);
 
   const Model& model() const { return model_; }
   const DiskProperties& properties() const { return props_; }
   const WallGeometry& wall_geometry() const { return walls_; }
   // The state, disks by id.
   const State& state() const;
+  // The walls' state now (also within advance's after_each).
+  const WallState& wall_state() const { return state_.walls; }
   // Disk `id`'s position, velocity, spin and radius now, from its slot: what state() holds,
   // without refreshing all of it (a torque-limited wheel reads its contacts every step).
   DiskKinematics kinematics(std::uint32_t id) const {
@@ -142,6 +153,7 @@ class Simulation {
   bool move_wall_disks(std::uint64_t next_step);
   bool ring_in_hot(const WallState& w) const;
   void finish_step();
+  void end_of_step(Worker& w);
   stages::DiskArrays disk_arrays();  // the step's per-disk arrays, by slot
   void renumber_in_space();
   void restore_id_order();
@@ -207,6 +219,7 @@ class Simulation {
   ThreadShares shares_;  // the threads' split of the step's work: speed only, never bits
   SpinBarrier meet_;     // where the step's threads meet twice per step
   bool reference_ = false;
+  const AfterStep* after_each_ = nullptr;  // advance's, while it runs
   // The ring (radius, velocity) whose disks the hot lines and positions hold, once placed
   // by move_wall_disks.
   bool ring_in_hot_ = false;

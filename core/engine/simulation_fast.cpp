@@ -265,6 +265,7 @@ void Simulation::unswept_step(Worker& w, std::uint64_t step, bool last, double a
     stages::gather_kick<kBottomFriction>(k, arrays, hot_.data(), sums_.values(), rows,
                                          slot_props_.kind.data(), slot_props_.mass_kg.data(),
                                          model_.bottom, model_.dt_s, w.d0, w.d1);
+  if (after_each_ != nullptr) end_of_step(w);
   if (last) return;
   w.moved = w.walls && move_wall_disks(step + 2);
   if (plan_.one_pass())
@@ -272,6 +273,14 @@ void Simulation::unswept_step(Worker& w, std::uint64_t step, bool last, double a
                                                            finish_inputs(rows), w.d0, w.d1);
   else
     w.fastest2 = stages::kick_drift_best<kPredict>(k, arrays, hot_.data(), model_.dt_s, w.d0, w.d1);
+}
+
+// advance's after_each, once every thread's gather has ended the step (two passes: the
+// disks' arrays then hold it), on one thread, before any thread begins the next.
+void Simulation::end_of_step(Worker& w) {
+  meet_.wait(w.tid);
+#pragma omp single
+  (*after_each_)(*this);  // implicit barrier
 }
 
 // The swept step (sweep_plan.hpp) from step `step`, or up to kSweepSteps steps in one sweep

@@ -58,13 +58,12 @@ void advance_driven(Simulation& sim, const WheelDrive& drive, double target,
     sim.advance(steps);
     return;
   }
-  for (std::uint64_t k = 0; k < steps; ++k) {
-    sim.advance(1);
-    const double grains_on_wheel = probe.grains_on_wheel(sim);
-    const double omega = sim.state().walls.wheel_omega_rad_s;
-    const double next = driven_omega(drive, omega, target, grains_on_wheel, sim.model().dt_s);
-    if (next != omega) sim.set_wheel_omega(next);
-  }
+  sim.advance(steps, [&](Simulation& s) {
+    const double grains_on_wheel = probe.grains_on_wheel(s);
+    const double omega = s.wall_state().wheel_omega_rad_s;
+    const double next = driven_omega(drive, omega, target, grains_on_wheel, s.model().dt_s);
+    if (next != omega) s.set_wheel_omega(next);
+  });
 }
 
 }  // namespace shearcell

@@ -53,8 +53,8 @@ double driven_omega(const WheelDrive& drive, double omega, double target,
                     double grains_on_wheel_Nm, double dt_s);
 
 // Advance `steps` steps in a phase whose wheel turns at `target` under `drive`: one
-// advance for the rate drive; step by step for a torque-limited one, the wheel's rate set
-// after each step from the grains' torque on it.
+// advance for either; a torque-limited wheel's rate is set after each step from the
+// grains' torque on it (Simulation::advance's after_each).
 void advance_driven(Simulation& sim, const WheelDrive& drive, double target,
                     std::uint64_t steps, WallProbe& probe);
 
