@@ -1,12 +1,14 @@
 // Same config, same bits: twice over, and with 1 or 2 threads (SPEC.md §3.1).
 #include <algorithm>
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 
 #include "checkpoint.hpp"
+#include "config.hpp"
 #include "frames.hpp"
 #include "test_support.hpp"
 
@@ -287,6 +289,34 @@ TEST_CASE("bench times a run directory from its newest checkpoint", "[determinis
   CHECK(empty.status == 2);
   CHECK(empty.err.find("not a run directory") != std::string::npos);
   CHECK(bad.status == 2);
+}
+
+TEST_CASE("bench takes the steps a run takes, a torque-limited wheel's motor included",
+          "[determinism]") {
+  // A motor the grains overcome: the wheel's rate changes, so a bench that stepped the rate
+  // drive would end elsewhere.
+  test::TempDir dir;
+  const std::string cell = test::source_path("tests/data/small_cell.toml"), run = dir / "run";
+  const std::vector<std::string> motor = {"shear.omega=2", "shear.drive=\"torque_limited\"",
+                                          "shear.max_torque=2e-5", "shear.wheel_inertia=1e-5"};
+  std::vector<std::string> args = {"run", cell, "--out", run, "--until", "1.2"};
+  for (const std::string& m : motor) args.insert(args.end(), {"--set", m});
+  REQUIRE(test::run_cli(args).status == 0);
+  const test::CliResult b = run_process("bench '" + run + "' --threads 1,2 --steps 300 --warmup 0");
+  INFO(b.out);
+  REQUIRE(b.status == 0);
+  const std::vector<std::string> hashes = bench_hashes(b.out);
+  REQUIRE(hashes.size() == 2);
+  CHECK(hashes[0] == hashes[1]);
+  // The run resumed for the same 300 steps.
+  const double dt = load_config(cell, motor).model.dt_s;
+  char until[64];
+  std::snprintf(until, sizeof until, "%.17g",
+                static_cast<double>(std::llround(1.2 / dt) + 300) * dt);
+  const test::CliResult r = test::run_cli({"resume", run, "--until", until});
+  INFO(r.out << r.err);
+  REQUIRE(r.status == 0);
+  CHECK(r.out.find("state_hash = " + hashes[0]) != std::string::npos);
 }
 
 TEST_CASE("accuracy --quick measures errors that shrink with dt; stress --quick finds the limit",

@@ -279,8 +279,8 @@ void Simulation::unswept_step(Worker& w, std::uint64_t step, bool last, double a
 // disks' arrays then hold it), on one thread, before any thread begins the next.
 void Simulation::end_of_step(Worker& w) {
   meet_.wait(w.tid);
-#pragma omp single
-  (*after_each_)(*this);  // implicit barrier
+  if (w.walls) (*after_each_)(*this);  // the thread that moves the walls next
+  meet_.wait(w.tid);
 }
 
 // The swept step (sweep_plan.hpp) from step `step`, or up to kSweepSteps steps in one sweep

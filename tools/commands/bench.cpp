@@ -97,14 +97,17 @@ struct Timing {
   SweepPlan::Counts sweep{};
 };
 
-// `steps` steps of a copy of `start` on `threads` threads.
-Timing time_steps(const Simulation& start, int threads, unsigned long long steps, double omega,
-                  double dt) {
+// `steps` steps of a copy of `start` on `threads` threads, through its phases as a run
+// takes them (a torque-limited wheel's motor included).
+Timing time_steps(const Simulation& start, const PhasePlan& plan, int threads,
+                  unsigned long long steps, double omega, double dt) {
   omp_set_num_threads(threads);
   Simulation sim = start;
   const std::uint64_t rebuilds0 = sim.neighbours().rebuilds(), paired0 = sim.paired_steps();
+  const std::uint64_t stop = sim.state().step + steps;
   const auto t0 = std::chrono::steady_clock::now();
-  sim.advance(steps);
+  run_plan(sim, plan, stop);
+  if (sim.state().step < stop) sim.advance(stop - sim.state().step);  // past the last phase
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   Timing t;
   t.threads = threads;
@@ -224,7 +227,7 @@ int run_bench(const BenchOptions& o) {
     sc.sim.set_tuning(tuning);
     Variant v{kernels_name(set), "two"};
     for (std::size_t k = 0; k < o.threads.size(); ++k) {
-      const Timing timing = time_steps(sc.sim, o.threads[k], o.steps, omega, config.model.dt_s);
+      const Timing timing = time_steps(sc.sim, sc.plan, o.threads[k], o.steps, omega, config.model.dt_s);
       if (first_us == 0.0) first_us = timing.us;
       // The step the timed steps took (a sweep waits for a table that is not sparse).
       v.step = timing.paired > 0                                                ? "paired"
