@@ -227,7 +227,8 @@ int run_bench(const BenchOptions& o) {
     sc.sim.set_tuning(tuning);
     Variant v{kernels_name(set), "two"};
     for (std::size_t k = 0; k < o.threads.size(); ++k) {
-      const Timing timing = time_steps(sc.sim, sc.plan, o.threads[k], o.steps, omega, config.model.dt_s);
+      const Timing timing =
+          time_steps(sc.sim, sc.plan, o.threads[k], o.steps, omega, config.model.dt_s);
       if (first_us == 0.0) first_us = timing.us;
       // The step the timed steps took (a sweep waits for a table that is not sparse).
       v.step = timing.paired > 0                                                ? "paired"
