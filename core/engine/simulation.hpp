@@ -52,8 +52,8 @@ class Simulation {
   // operations, so the same bits as steps one at a time.
   void step() { advance(1); }
   void advance(std::uint64_t steps);
-  // advance(steps) with `after_each` called after every step, on one thread, while the
-  // others wait: what a torque-limited wheel reads (kinematics(), wall_state()) and sets
+  // advance(steps) with `after_each` called after every step, on the thread that moves the
+  // walls, while the others wait: what a torque-limited wheel reads (kinematics(), wall_state()) and sets
   // (set_wheel_omega) each step. It sees the disks where the step left them, but neither
   // state() nor the step count, which an advance brings up to date at its end. The same
   // bits as advance(1) then after_each, step by step, in one parallel region: the steps

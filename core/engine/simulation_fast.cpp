@@ -276,7 +276,7 @@ void Simulation::unswept_step(Worker& w, std::uint64_t step, bool last, double a
 }
 
 // advance's after_each, once every thread's gather has ended the step (two passes: the
-// disks' arrays then hold it), on one thread, before any thread begins the next.
+// disks' arrays then hold it), on the walls' thread, before any thread begins the next.
 void Simulation::end_of_step(Worker& w) {
   meet_.wait(w.tid);
   if (w.walls) (*after_each_)(*this);  // the thread that moves the walls next
