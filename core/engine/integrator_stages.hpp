@@ -106,10 +106,10 @@ inline void finish_kick(const DiskArrays& s, const HotDisk* __restrict hot,
     s.fx[d] = fx;
     s.fy[d] = fy;
     s.torque[d] = c_torque[q];
-    using lanes::scalar::at_rest, lanes::scalar::half_kick;
-    s.vx[d] = at_rest(s.vx[d] + half_kick(half, fx, s.inv_mass[d]));
-    s.vy[d] = at_rest(s.vy[d] + half_kick(half, fy, s.inv_mass[d]));
-    s.spin[d] = at_rest(s.spin[d] + half_kick(half, c_torque[q], s.inv_inertia[d]));
+    using lanes::scalar::end_kick, lanes::scalar::half_kick;
+    s.vx[d] = end_kick(s.vx[d], half_kick(half, fx, s.inv_mass[d]));
+    s.vy[d] = end_kick(s.vy[d], half_kick(half, fy, s.inv_mass[d]));
+    s.spin[d] = end_kick(s.spin[d], half_kick(half, c_torque[q], s.inv_inertia[d]));
   }
 }
 

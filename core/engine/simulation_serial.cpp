@@ -27,7 +27,7 @@ void Simulation::step_reference() {
   const double dt = model_.dt_s, half = 0.5 * model_.dt_s;
   DiskState& s = state_.disks;
   DiskState seen = s;  // positions and the velocities the forces see
-  using lanes::scalar::at_rest;
+  using lanes::scalar::end_kick, lanes::scalar::half_kick;
   for (const std::uint32_t d : mobile_slots_) {
     s.vx[d] += half * s.fx[d] * slot_props_.inv_mass[d];
     s.vy[d] += half * s.fy[d] * slot_props_.inv_mass[d];
@@ -50,9 +50,9 @@ void Simulation::step_reference() {
     s.fx[d] = seen.fx[d];
     s.fy[d] = seen.fy[d];
     s.torque[d] = seen.torque[d];
-    s.vx[d] = at_rest(s.vx[d] + half * s.fx[d] * slot_props_.inv_mass[d]);
-    s.vy[d] = at_rest(s.vy[d] + half * s.fy[d] * slot_props_.inv_mass[d]);
-    s.spin[d] = at_rest(s.spin[d] + half * s.torque[d] * slot_props_.inv_inertia[d]);
+    s.vx[d] = end_kick(s.vx[d], half_kick(half, s.fx[d], slot_props_.inv_mass[d]));
+    s.vy[d] = end_kick(s.vy[d], half_kick(half, s.fy[d], slot_props_.inv_mass[d]));
+    s.spin[d] = end_kick(s.spin[d], half_kick(half, s.torque[d], slot_props_.inv_inertia[d]));
   }
   finish_step();
 }

@@ -165,9 +165,10 @@ void finish_pairs(const DiskArrays& s, HotDisk* __restrict hot, const FinishInpu
     four::load_pairs(hot, d, &HotDisk::x, xa, ya);
     four::load_pairs(hot, d + kSumLanes, &HotDisk::x, xb, yb);
     const Drift<F64x8> r =
-        drift<kPredict, F64x8>(step, join(xa, xb), join(ya, yb), select(is_free, at_rest(vx0 + ax), vx0),
-                               select(is_free, at_rest(vy0 + ay), vy0),
-                               select(is_free, at_rest(w0 + aw), w0), _mm512_loadu_pd(s.angle + d),
+        drift<kPredict, F64x8>(step, join(xa, xb), join(ya, yb),
+                               select(is_free, end_kick(vx0, ax), vx0),
+                               select(is_free, end_kick(vy0, ay), vy0),
+                               select(is_free, end_kick(w0, aw), w0), _mm512_loadu_pd(s.angle + d),
                                ax, ay, aw);
     fastest = _mm512_max_pd(store_drift8(s, hot, d, r), fastest);
   }

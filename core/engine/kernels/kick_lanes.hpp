@@ -36,8 +36,8 @@ inline void store_free(double* p, std::size_t d, __m256d v, __m256d free) {
 // v[d .. d+3] += half f inv where the lane is free.
 inline void kick_free(double* v, __m256d inv, std::size_t d, __m256d half, __m256d f,
                       __m256d free) {
-  using lanes::avx2::at_rest, lanes::avx2::half_kick;
-  store_free(v, d, at_rest<F64x4>(F64x4(_mm256_loadu_pd(v + d)) + half_kick<F64x4>(half, f, inv)),
+  using lanes::avx2::end_kick, lanes::avx2::half_kick;
+  store_free(v, d, end_kick<F64x4>(_mm256_loadu_pd(v + d), half_kick<F64x4>(half, f, inv)),
              free);
 }
 

@@ -114,6 +114,13 @@ inline V at_rest(V v) {
   return select(less(magnitude(v), V(kRestSpeed)), V(0.0), v);
 }
 
+// The second half kick, which ends a step: v(t+dt) = v(t+dt/2) + a (a = half_kick), at
+// rest below kRestSpeed.
+template <class V>
+inline V end_kick(V v, V a) {
+  return at_rest(v + a);
+}
+
 // A disk's motion through the first half of a step: v(t+dt/2) = v + a (a = half_kick),
 // x += dt v(t+dt/2), angle += dt ω(t+dt/2); the velocity the forces see, v* = v(t+dt/2) + a
 // when kPredict (verlet), else v(t+dt/2) (verlet_half); and |v(t+dt/2)|², by which the
