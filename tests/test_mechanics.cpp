@@ -186,11 +186,7 @@ TEST_CASE("a torque-limited wheel's steps in one advance keep the bits of one ad
     WallProbe probe;
     int changed = 0;
     const Simulation::AfterStep motor = [&](Simulation& s) {
-      const double omega = s.wall_state().wheel_omega_rad_s;
-      const double next =
-          driven_omega(drive, omega, target, probe.grains_on_wheel(s), s.model().dt_s);
-      changed += next != omega;
-      if (next != omega) s.set_wheel_omega(next);
+      changed += motor_step(s, drive, target, probe);
     };
     if (one_advance) {
       sim.advance(1500, motor);

@@ -52,18 +52,22 @@ double driven_omega(const WheelDrive& drive, double omega, double target,
   return omega + dt_s * (grains_on_wheel_Nm + motor) / inertia;
 }
 
+bool motor_step(Simulation& sim, const WheelDrive& drive, double target, WallProbe& probe) {
+  const double omega = sim.wall_state().wheel_omega_rad_s;
+  const double next =
+      driven_omega(drive, omega, target, probe.grains_on_wheel(sim), sim.model().dt_s);
+  if (next == omega) return false;
+  sim.set_wheel_omega(next);
+  return true;
+}
+
 void advance_driven(Simulation& sim, const WheelDrive& drive, double target,
                     std::uint64_t steps, WallProbe& probe) {
   if (drive.kind == DriveKind::rate || sim.wall_geometry().empty()) {
     sim.advance(steps);
     return;
   }
-  sim.advance(steps, [&](Simulation& s) {
-    const double grains_on_wheel = probe.grains_on_wheel(s);
-    const double omega = s.wall_state().wheel_omega_rad_s;
-    const double next = driven_omega(drive, omega, target, grains_on_wheel, s.model().dt_s);
-    if (next != omega) s.set_wheel_omega(next);
-  });
+  sim.advance(steps, [&](Simulation& s) { motor_step(s, drive, target, probe); });
 }
 
 }  // namespace shearcell

@@ -52,6 +52,10 @@ class WallProbe {
 double driven_omega(const WheelDrive& drive, double omega, double target,
                     double grains_on_wheel_Nm, double dt_s);
 
+// The motor's step after a step: the wheel's rate from the grains' torque on it now
+// (driven_omega), set when it changed; whether it changed.
+bool motor_step(Simulation& sim, const WheelDrive& drive, double target, WallProbe& probe);
+
 // Advance `steps` steps in a phase whose wheel turns at `target` under `drive`: one
 // advance for either; a torque-limited wheel's rate is set after each step from the
 // grains' torque on it (Simulation::advance's after_each).
