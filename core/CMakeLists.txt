@@ -32,6 +32,7 @@ add_library(shearcell_engine
   engine/disk_order.cpp
   engine/forces.cpp
   engine/neighbour_list.cpp
+  engine/pair_split.cpp
   engine/simulation.cpp
   engine/simulation_fast.cpp
   engine/simulation_paired.cpp

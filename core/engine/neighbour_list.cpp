@@ -300,34 +300,57 @@ std::size_t NeighbourList::sum_table_size() const {
 
 void NeighbourList::sort_blocks(std::uint8_t* live, std::size_t begin, std::size_t end) {
   constexpr std::size_t kBlock = kPairBlock;
-  std::uint32_t pi[kBlock], pj[kBlock], at[2 * kBlock];
-  std::uint8_t cls[kBlock];
-  const bool classes = !pair_class_.empty();
+  std::uint32_t from[kBlock], pi[kBlock], pj[kBlock], at[2 * kBlock];
+  std::uint8_t cls[kBlock], flags[kBlock];
+  const PairScratch scratch{pi, pj, at, cls, flags};
   for (std::size_t b = (begin + kBlock - 1) / kBlock * kBlock; b + kBlock <= end; b += kBlock) {
     std::size_t q = b;
     while (q < b + kBlock && live[q] != 0) ++q;
     while (q < b + kBlock && live[q] == 0) ++q;
     if (q == b + kBlock) continue;  // in order already
-    std::size_t n = 0, live_count = 0;
-    for (int pass = 1; pass >= 0; --pass) {
+    std::size_t n = 0;
+    for (int pass = 1; pass >= 0; --pass)
       for (std::size_t p = b; p < b + kBlock; ++p)
-        if (live[p] == pass) {
-          pi[n] = pair_i_[p];
-          pj[n] = pair_j_[p];
-          at[2 * n] = sum_at_[2 * p];
-          at[2 * n + 1] = sum_at_[2 * p + 1];
-          if (classes) cls[n] = pair_class_[p];
-          ++n;
-        }
-      if (pass == 1) live_count = n;
-    }
-    std::copy(pi, pi + kBlock, pair_i_.begin() + static_cast<std::ptrdiff_t>(b));
-    std::copy(pj, pj + kBlock, pair_j_.begin() + static_cast<std::ptrdiff_t>(b));
-    std::copy(at, at + 2 * kBlock, sum_at_.begin() + static_cast<std::ptrdiff_t>(2 * b));
-    if (classes) std::copy(cls, cls + kBlock, pair_class_.begin() + static_cast<std::ptrdiff_t>(b));
-    std::fill(live + b, live + b + live_count, std::uint8_t{1});
-    std::fill(live + b + live_count, live + b + kBlock, std::uint8_t{0});
+        if (live[p] == pass) from[n++] = static_cast<std::uint32_t>(p);
+    move_pairs(live, b, from, kBlock, scratch);
   }
+}
+
+void NeighbourList::move_pairs(std::uint8_t* live, std::size_t begin, const std::uint32_t* from,
+                               std::size_t n, const PairScratch& s) {
+  const bool classes = !pair_class_.empty();
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t p = from[k];
+    s.i[k] = pair_i_[p];
+    s.j[k] = pair_j_[p];
+    s.at[2 * k] = sum_at_[2 * p];
+    s.at[2 * k + 1] = sum_at_[2 * p + 1];
+    if (classes) s.cls[k] = pair_class_[p];
+    s.live[k] = live[p];
+  }
+  const auto to = static_cast<std::ptrdiff_t>(begin);
+  std::copy(s.i, s.i + n, pair_i_.begin() + to);
+  std::copy(s.j, s.j + n, pair_j_.begin() + to);
+  std::copy(s.at, s.at + 2 * n, sum_at_.begin() + 2 * to);
+  if (classes) std::copy(s.cls, s.cls + n, pair_class_.begin() + to);
+  std::copy(s.live, s.live + n, live + begin);
+}
+
+std::size_t NeighbourList::partition_pairs(std::uint8_t* live, std::size_t begin, std::size_t end,
+                                           const std::vector<std::uint8_t>& first, PairMoves& m) {
+  m.from.clear();
+  for (int pass = 1; pass >= 0; --pass)
+    for (std::size_t p = begin; p < end; ++p)
+      if (first[p - begin] == pass) m.from.push_back(static_cast<std::uint32_t>(p));
+  const std::size_t n = end - begin;
+  m.i.resize(n);
+  m.j.resize(n);
+  m.at.resize(2 * n);
+  m.cls.resize(n);
+  m.live.resize(n);
+  move_pairs(live, begin, m.from.data(), n,
+             {m.i.data(), m.j.data(), m.at.data(), m.cls.data(), m.live.data()});
+  return begin + static_cast<std::size_t>(std::count(first.begin(), first.end(), std::uint8_t{1}));
 }
 
 }  // namespace shearcell

@@ -128,7 +128,27 @@ class NeighbourList {
   // disjoint ranges may be sorted at once.
   void sort_blocks(std::uint8_t* live, std::size_t begin, std::size_t end);
 
+  // Where pairs move to, and their fields on the way (kept to avoid reallocation).
+  struct PairMoves {
+    std::vector<std::uint32_t> from, i, j, at;
+    std::vector<std::uint8_t> cls, live;
+  };
+  // Pairs [begin, end) reordered so that those whose flag in `first` (one per pair of the
+  // range, 0 or 1) is set come first, each part in its order; their table places, radius
+  // classes and flags in `live` (one per pair) move with them. Returns where the second
+  // part begins. Only the pairs' order changes (nothing may depend on it).
+  std::size_t partition_pairs(std::uint8_t* live, std::size_t begin, std::size_t end,
+                              const std::vector<std::uint8_t>& first, PairMoves& moves);
+
  private:
+  // Pairs [begin, begin + n) become the pairs from[0 .. n) (a permutation of them), by way
+  // of the scratch arrays (n entries each; at: 2n).
+  struct PairScratch {
+    std::uint32_t *i, *j, *at;
+    std::uint8_t *cls, *live;
+  };
+  void move_pairs(std::uint8_t* live, std::size_t begin, const std::uint32_t* from, std::size_t n,
+                  const PairScratch& scratch);
   void sort_into_cells(const DiskProperties& props, const DiskState& disks);
   // finish_build's stages, in order.
   void join_parts();

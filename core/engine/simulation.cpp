@@ -124,7 +124,7 @@ std::size_t Simulation::slot_cut(std::size_t t, std::size_t threads) const {
   if (m == 0 || t == 0) return 0;
   if (t == threads) return mobile_slots_[m - 1] + 1;
   const auto k =
-      static_cast<std::size_t>(static_cast<double>(m) * shares_.cut(ThreadShares::disks, t));
+      static_cast<std::size_t>(static_cast<double>(m) * shares_.cut(t));
   return mobile_slots_[std::min(k, m - 1)] / kRangeAlign * kRangeAlign;
 }
 

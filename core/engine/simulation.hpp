@@ -21,6 +21,7 @@
 #include "mass_classes.hpp"
 #include "model.hpp"
 #include "neighbour_list.hpp"
+#include "pair_split.hpp"
 #include "spin_barrier.hpp"
 #include "state.hpp"
 #include "step_bound.hpp"
@@ -53,8 +54,8 @@ class Simulation {
   void step() { advance(1); }
   void advance(std::uint64_t steps);
   // advance(steps) with `after_each` called after every step, on the thread that moves the
-  // walls, while the others wait: what a torque-limited wheel reads (kinematics(), wall_state()) and sets
-  // (set_wheel_omega) each step. It sees the disks where the step left them, but neither
+  // walls, while the others wait: what a torque-limited wheel reads (kinematics(), wall_state())
+  // and sets (set_wheel_omega) each step. It sees the disks where the step left them, but neither
   // state() nor the step count, which an advance brings up to date at its end. The same
   // bits as advance(1) then after_each, step by step, in one parallel region: the steps
   // take two passes (step_plan.hpp), whose gather leaves every disk's state in its arrays.
@@ -134,7 +135,7 @@ class Simulation {
   void run_fast(std::uint64_t steps);
   void begin_advance(std::size_t threads);
   void take_range(Worker& w) const;
-  std::size_t pair_cut(std::size_t t, std::size_t threads) const;
+  void split_pairs(std::size_t threads);
   void meet_after_drift(Worker& w);
   void rebalance(Worker& w);
   bool list_stale(Worker& w, double& all_fastest2);
@@ -216,8 +217,10 @@ class Simulation {
   std::uint64_t paired_ = 0;
   std::vector<std::uint8_t> moved_;  // per-thread flags, one cache line apart
   std::vector<double> reach_;        // per thread, a line apart: fastest |v|^2, farthest^2
-  ThreadShares shares_;  // the threads' split of the step's work: speed only, never bits
-  SpinBarrier meet_;     // where the step's threads meet twice per step
+  ThreadShares shares_;      // the threads' split of the step's work: speed only, never bits
+  PairSplit split_;          // the threads' pairs in the unswept schedules
+  SpinBarrier meet_;         // where the step's threads meet, once a step
+  SpinBarrier shared_done_;  // each thread's pairs that touch other threads' lines computed
   bool reference_ = false;
   const AfterStep* after_each_ = nullptr;  // advance's, while it runs
   // The ring (radius, velocity) whose disks the hot lines and positions hold, once placed

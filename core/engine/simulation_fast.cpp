@@ -10,9 +10,11 @@
 //                 swept_step    the pair pass and the one pass in one sweep, or several
 //                               steps a sweep (simulation_paired.cpp)
 //
-// Each thread keeps a range of disks; between the stages that read other threads' disks
-// (the pair pass reads every hot line, the gather every pair) the threads meet at a barrier
-// (meet_, spin_barrier.hpp; the rare rebuilds and rebalancings use OpenMP's).
+// Each thread keeps a range of disks and their pairs. The threads meet once a step, after
+// the drift (meet_, spin_barrier.hpp; the rare rebuilds and rebalancings use OpenMP's); in
+// the unswept schedules each computes first the pairs that touch other threads' lines and
+// waits only for the others' such pairs before its gather and drift (shared_done_,
+// pair_split.hpp).
 
 #include <omp.h>
 
@@ -77,12 +79,14 @@ void Simulation::select_step(bool bottom) {
 void Simulation::begin_advance(std::size_t threads) {
   shares_.resize(threads);
   meet_.reset(threads);
+  shared_done_.reset(threads);
   sums_.use_sets(threads);
   plan_ = plan(threads);
   if (plan_.swept())
     plan_sweep(threads);
   else
     unsweep();
+  split_pairs(threads);
   if (plan_.bounded)
     start_bound();
   else
@@ -97,19 +101,20 @@ void Simulation::take_range(Worker& w) const {
   w.d1 = slot_cut(w.tid + 1, w.threads);
 }
 
-// The pairs' range of thread t by the threads' shares.
-std::size_t Simulation::pair_cut(std::size_t t, std::size_t threads) const {
-  const std::size_t np = list_.pair_count();
-  if (t == threads) return np;
-  return std::min(
-      np, static_cast<std::size_t>(static_cast<double>(np) * shares_.cut(ThreadShares::pairs, t)));
+// The threads' pairs (pair_split.hpp) for their disk ranges as they are now, when the
+// step is unswept (a sweep splits its pairs its own way).
+void Simulation::split_pairs(std::size_t threads) {
+  if (plan_.swept()) return;
+  std::vector<std::size_t> cut(threads + 1);
+  for (std::size_t t = 0; t <= threads; ++t) cut[t] = slot_cut(t, threads);
+  split_.split(list_, sums_.terms().live, cut);
 }
 
 // Meet: what the thread's drift measured, published for every thread, then the barrier.
 void Simulation::meet_after_drift(Worker& w) {
   moved_[w.tid * kFlagStride] = w.moved ? 1 : 0;
   reach_[w.tid * kReachStride] = w.fastest2;
-  shares_.add_busy(ThreadShares::disks, w.tid, now_us() - w.busy_from);
+  shares_.add_busy(w.tid, now_us() - w.busy_from);
   meet_.wait(w.tid);
 }
 
@@ -118,7 +123,8 @@ void Simulation::rebalance(Worker& w) {
   {
     shares_.rebalance();
     if (sweep_.active()) plan_sweep(w.threads);  // its groups by the new shares
-  }                                              // implicit barrier
+    split_pairs(w.threads);
+  }  // implicit barrier
   take_range(w);
 }
 
@@ -175,6 +181,7 @@ void Simulation::rebuild(Worker& w) {
       plan_sweep(w.threads);
     else
       reset_sums();
+    split_pairs(w.threads);
   }  // implicit barrier
 }
 
@@ -239,14 +246,16 @@ double Simulation::sweep_pairs(std::size_t tid, bool last, const stages::DiskArr
 }
 
 // Two passes or one pass (step_plan.hpp) of step `step`: the pair pass of the thread's
-// pairs; the threads meet; the gather and second kick of its disks, and unless it is the
-// last step the walls and the next step's kick and drift (in one pass over the disks for
-// the one pass).
+// pairs, those that touch other threads' lines first (pair_split.hpp); once every thread
+// has computed those, the gather and second kick of its disks, and unless it is the last
+// step the walls and the next step's kick and drift (in one pass over the disks for the
+// one pass).
 template <bool kClampAttraction, bool kBottomFriction, bool kPredict>
 void Simulation::unswept_step(Worker& w, std::uint64_t step, bool last, double all_fastest2) {
   const stages::DiskArrays arrays = disk_arrays();
   const Kernels k = plan_.kernels;
-  const std::size_t p0 = pair_cut(w.tid, w.threads), p1 = pair_cut(w.tid + 1, w.threads);
+  const std::size_t p0 = split_.begin(w.tid), shared = split_.shared_end(w.tid);
+  const std::size_t p1 = split_.end(w.tid);
   w.busy_from = now_us();
   double deepest = 0.0;
   SumTerms terms = sums_.terms(w.tid);
@@ -254,11 +263,16 @@ void Simulation::unswept_step(Worker& w, std::uint64_t step, bool last, double a
     bound_.begin_step(std::sqrt(all_fastest2));
     terms.deepest = &deepest;
   }
-  pair_pass_best<kClampAttraction>(k, model_.contact, hot_.data(), list_, p0, p1, terms);
+  pair_pass_best<kClampAttraction>(k, model_.contact, hot_.data(), list_, p0, shared, terms);
+  shared_done_.arrive(w.tid);
+  pair_pass_best<kClampAttraction>(k, model_.contact, hot_.data(), list_, shared, p1, terms);
   if (plan_.bounded) bound_.end_step(deepest);
-  if (step % kSortPairsEvery == 0) list_.sort_blocks(sums_.terms(w.tid).live, p0, p1);
-  shares_.add_busy(ThreadShares::pairs, w.tid, now_us() - w.busy_from);
-  meet_.wait(w.tid);
+  if (step % kSortPairsEvery == 0) {
+    list_.sort_blocks(terms.live, p0, shared);
+    list_.sort_blocks(terms.live, shared, p1);
+  }
+  shares_.add_busy(w.tid, now_us() - w.busy_from);
+  shared_done_.wait_for_others(w.tid);
   w.busy_from = now_us();
   const SumRows rows = SumRows::packed(list_.sum_rows().data());
   if (!plan_.one_pass() || last)
@@ -313,7 +327,7 @@ std::uint64_t Simulation::swept_step(Worker& w, std::uint64_t step, std::uint64_
   if (plan_.bounded) bound_.end_step(deepest);
   if (step % kSortPairsEvery == 0)
     list_.sort_blocks(sums_.terms(w.tid).live, sweep_.pair_begin(w.tid), sweep_.pair_end(w.tid));
-  shares_.add_busy(ThreadShares::disks, w.tid, now_us() - w.busy_from);
+  shares_.add_busy(w.tid, now_us() - w.busy_from);
   meet_.wait(w.tid);
   w.busy_from = now_us();
   // The groups another thread's pairs touch, after the threads meet; the walls then.

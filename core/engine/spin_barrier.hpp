@@ -1,5 +1,5 @@
 #pragma once
-// A barrier for the threads of the step's parallel region, where they meet twice per step.
+// A barrier for the threads of the step's parallel region, where they meet at each step.
 // Each thread publishes how many barriers it has reached on a cache line of its own and
 // waits until every other thread has reached as many: a fraction of an OpenMP barrier's
 // cost (tools/bench/README.md).
@@ -45,8 +45,20 @@ class SpinBarrier {
 
   // Thread `tid`'s arrival; returns when every thread has arrived as often.
   void wait(std::size_t tid) {
-    const std::uint64_t mine = reached_[tid].n.load(std::memory_order_relaxed) + 1;
-    reached_[tid].n.store(mine, std::memory_order_release);
+    arrive(tid);
+    wait_for_others(tid);
+  }
+
+  // The same in two halves, as C++20's std::barrier's arrive and wait: what thread `tid`
+  // wrote before arrive() is seen by every thread once its wait_for_others() has returned;
+  // in between, the thread may work on what no other thread reads before the barrier.
+  void arrive(std::size_t tid) {
+    reached_[tid].n.store(reached_[tid].n.load(std::memory_order_relaxed) + 1,
+                          std::memory_order_release);
+  }
+  // Returns when every thread has arrived as often as thread `tid`.
+  void wait_for_others(std::size_t tid) {
+    const std::uint64_t mine = reached_[tid].n.load(std::memory_order_relaxed);
     for (std::size_t t = 0; t < threads_; ++t) {
       if (t == tid) continue;
       for (std::uint32_t spins = 0; reached_[t].n.load(std::memory_order_acquire) < mine;)
