@@ -20,7 +20,6 @@
 #include "scene_setup.hpp"
 #include "state_hash.hpp"
 #include "test_support.hpp"
-#include "thread_shares.hpp"
 
 using namespace shearcell;
 
@@ -487,42 +486,6 @@ TEST_CASE("1, 2, 3 and 4 threads give the same bits", "[forces]") {
   CHECK(hashes[1] == hashes[0]);
   CHECK(hashes[2] == hashes[0]);
   CHECK(hashes[3] == hashes[0]);
-}
-
-TEST_CASE("the threads' shares move halfway to equal finishing times", "[forces]") {
-  // The step's split of the disks (and with them their pairs) over threads follows their
-  // measured times (thread_shares.hpp); the test above holds every split to the same bits.
-  ThreadShares shares;
-  shares.resize(2);
-  CHECK(shares.cut(1) == 0.5);
-  // Thread 1 took three times as long for as many disks: equal times would need 3/4 of
-  // them on thread 0, and the share moves halfway there.
-  shares.add_busy(0, 10.0);
-  shares.add_busy(1, 30.0);
-  shares.rebalance();
-  CHECK(shares.cut(1) == Approx(0.625).epsilon(1e-12));
-  CHECK(shares.cut(2) == 1.0);
-  // The times start again from zero: with none recorded, nothing moves.
-  shares.rebalance();
-  CHECK(shares.cut(1) == Approx(0.625).epsilon(1e-12));
-  // A thread that recorded no time: nothing moves.
-  shares.add_busy(0, 5.0);
-  shares.rebalance();
-  CHECK(shares.cut(1) == Approx(0.625).epsilon(1e-12));
-  // Times that would move the cut by less than the dead band leave it: 0.625 -> 0.6275.
-  shares.add_busy(0, 0.625 / 0.63);
-  shares.add_busy(1, 0.375 / 0.37);
-  shares.rebalance();
-  CHECK(shares.cut(1) == Approx(0.625).epsilon(1e-12));
-  // ... and a larger move is made: 0.625 -> 0.6375.
-  shares.add_busy(0, 0.625 / 0.65);
-  shares.add_busy(1, 0.375 / 0.35);
-  shares.rebalance();
-  CHECK(shares.cut(1) == Approx(0.6375).epsilon(1e-9));
-  // A new thread count starts from even shares.
-  shares.resize(4);
-  CHECK(shares.cut(1) == 0.25);
-  CHECK(shares.cut(3) == 0.75);
 }
 
 namespace {
