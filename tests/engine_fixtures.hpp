@@ -1,14 +1,17 @@
 #pragma once
-// Scenes the engine's tests share: random disks, the small cell after its compression, and
-// a loop over the kernel sets this processor runs.
+// Scenes the engine's tests share: random disks, the small cell after its compression, a
+// loop over the kernel sets this processor runs, and the listed pairs as a reordering of
+// them must carry them.
 #include <omp.h>
 
 #include <cstdint>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "config.hpp"
 #include "force_kernel.hpp"
+#include "neighbour_list.hpp"
 #include "particles_scene.hpp"
 #include "rng.hpp"
 #include "run_driver.hpp"
@@ -105,6 +108,26 @@ void each_kernel_set(F f) {
     TuningScope scope(forcing(&EngineTuning::widest, set));
     f(set);
   }
+}
+
+// A live flag per pair, each 0 or 1 at random from generator state `rng`.
+inline std::vector<std::uint8_t> random_flags(std::size_t pairs, std::uint64_t rng) {
+  std::vector<std::uint8_t> live(pairs);
+  for (std::uint8_t& f : live) f = uniform01(rng) < 0.5 ? 1 : 0;
+  return live;
+}
+
+// Each listed pair as (i, j, its two table places, its flag in `live`), in the list's order:
+// what a reordering of the pairs (sort_blocks, partition_pairs) must move together.
+using ListedPair =
+    std::tuple<std::uint32_t, std::uint32_t, std::uint32_t, std::uint32_t, std::uint8_t>;
+inline std::vector<ListedPair> pairs_with_places(const NeighbourList& list,
+                                                 const std::vector<std::uint8_t>& live) {
+  std::vector<ListedPair> out;
+  for (std::size_t p = 0; p < list.pair_count(); ++p)
+    out.emplace_back(list.pair_i()[p], list.pair_j()[p], list.sum_at()[2 * p],
+                     list.sum_at()[2 * p + 1], live[p]);
+  return out;
 }
 
 }  // namespace shearcell::test

@@ -111,18 +111,9 @@ TEST_CASE("re-sorting the pairs by touching moves each pair's slots and table pl
   list.build(sim.properties(), disks);
   const std::size_t np = list.pair_count(), block = NeighbourList::kPairBlock;
   REQUIRE(np > 3 * block);
-  std::vector<std::uint8_t> live(np);
-  std::uint64_t rng = 5;
-  for (std::uint8_t& f : live) f = uniform01(rng) < 0.5 ? 1 : 0;
-  // Each pair as (i, j, its two table places, its flag), before and after.
-  using Pair = std::tuple<std::uint32_t, std::uint32_t, std::uint32_t, std::uint32_t, std::uint8_t>;
-  const auto pairs = [&] {
-    std::vector<Pair> out;
-    for (std::size_t p = 0; p < np; ++p)
-      out.emplace_back(list.pair_i()[p], list.pair_j()[p], list.sum_at()[2 * p],
-                       list.sum_at()[2 * p + 1], live[p]);
-    return out;
-  };
+  std::vector<std::uint8_t> live = test::random_flags(np, 5);
+  using Pair = test::ListedPair;
+  const auto pairs = [&] { return test::pairs_with_places(list, live); };
   const std::vector<Pair> before = pairs();
   const std::size_t begin = 3, end = np - 5;  // the first and the last block are not whole
   list.sort_blocks(live.data(), begin, end);

@@ -5,12 +5,10 @@
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cstdint>
-#include <tuple>
 #include <vector>
 
 #include "engine_fixtures.hpp"
 #include "pair_split.hpp"
-#include "rng.hpp"
 #include "test_support.hpp"
 #include "thread_shares.hpp"
 
@@ -65,17 +63,9 @@ TEST_CASE("each thread's pairs: those that touch other threads' lines first, eve
   NeighbourList list(sim.model().skin_m);
   list.build(props, sim.state().disks);
   const std::size_t np = list.pair_count();
-  std::vector<std::uint8_t> live(np);
-  std::uint64_t rng = 7;
-  for (std::uint8_t& f : live) f = uniform01(rng) < 0.5 ? 1 : 0;
-  using Pair = std::tuple<std::uint32_t, std::uint32_t, std::uint32_t, std::uint32_t, std::uint8_t>;
-  const auto pairs = [&] {
-    std::vector<Pair> out;
-    for (std::size_t p = 0; p < np; ++p)
-      out.emplace_back(list.pair_i()[p], list.pair_j()[p], list.sum_at()[2 * p],
-                       list.sum_at()[2 * p + 1], live[p]);
-    return out;
-  };
+  std::vector<std::uint8_t> live = test::random_flags(np, 7);
+  using Pair = test::ListedPair;
+  const auto pairs = [&] { return test::pairs_with_places(list, live); };
   std::vector<Pair> before = pairs();
   const std::vector<std::size_t> cut = {0, free_end / 3 / 8 * 8, 2 * free_end / 3 / 8 * 8,
                                         free_end};
