@@ -339,9 +339,12 @@ void NeighbourList::move_pairs(std::uint8_t* live, std::size_t begin, const std:
 std::size_t NeighbourList::partition_pairs(std::uint8_t* live, std::size_t begin, std::size_t end,
                                            const std::vector<std::uint8_t>& first, PairMoves& m) {
   m.from.clear();
-  for (int pass = 1; pass >= 0; --pass)
+  std::size_t split = begin;
+  for (int pass = 1; pass >= 0; --pass) {
     for (std::size_t p = begin; p < end; ++p)
       if (first[p - begin] == pass) m.from.push_back(static_cast<std::uint32_t>(p));
+    if (pass == 1) split += m.from.size();
+  }
   const std::size_t n = end - begin;
   m.i.resize(n);
   m.j.resize(n);
@@ -350,7 +353,7 @@ std::size_t NeighbourList::partition_pairs(std::uint8_t* live, std::size_t begin
   m.live.resize(n);
   move_pairs(live, begin, m.from.data(), n,
              {m.i.data(), m.j.data(), m.at.data(), m.cls.data(), m.live.data()});
-  return begin + static_cast<std::size_t>(std::count(first.begin(), first.end(), std::uint8_t{1}));
+  return split;
 }
 
 }  // namespace shearcell
