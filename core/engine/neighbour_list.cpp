@@ -47,10 +47,7 @@ void NeighbourList::begin_build(const DiskProperties& props, const DiskState& di
     radius_table_.resize(PairRadii::kClasses, 0.0);
   } else
     radius_ = radius;
-  part_i_.resize(parts);
-  part_j_.resize(parts);
-  part_touch_.resize(parts);
-  part_key_.resize(parts);
+  parts_.resize(parts);
   sort_into_cells(props, disks);
 }
 
@@ -119,10 +116,10 @@ std::vector<std::uint32_t> NeighbourList::cell_order(const DiskProperties& props
 void NeighbourList::scan(const DiskProperties& props, const DiskState& disks, std::size_t part,
                          std::size_t parts) {
   const std::size_t n = disks.size();
-  std::vector<std::uint32_t>& out_i = part_i_[part];
-  std::vector<std::uint32_t>& out_j = part_j_[part];
-  std::vector<std::uint8_t>& out_touch = part_touch_[part];
-  std::vector<std::uint32_t>& out_key = part_key_[part];
+  std::vector<std::uint32_t>& out_i = parts_[part].i;
+  std::vector<std::uint32_t>& out_j = parts_[part].j;
+  std::vector<std::uint8_t>& out_touch = parts_[part].touch;
+  std::vector<std::uint32_t>& out_key = parts_[part].key;
   out_i.clear();
   out_j.clear();
   out_touch.clear();
@@ -183,19 +180,19 @@ void NeighbourList::finish_build() {
 void NeighbourList::join_parts() {
   const std::size_t n = anchor_x_.size();
   key_start_.assign(n + 1, 0);
-  for (const auto& keys : part_key_)
-    for (const std::uint32_t key : keys) ++key_start_[key + 1];
+  for (const ScanPart& part : parts_)
+    for (const std::uint32_t key : part.key) ++key_start_[key + 1];
   for (std::size_t d = 0; d < n; ++d) key_start_[d + 1] += key_start_[d];
   const std::size_t total = key_start_[n];
   joined_i_.resize(total);
   joined_j_.resize(total);
   joined_touch_.resize(total);
-  for (std::size_t k = 0; k < part_i_.size(); ++k)
-    for (std::size_t q = 0; q < part_i_[k].size(); ++q) {
-      const std::uint32_t at = key_start_[part_key_[k][q]]++;
-      joined_i_[at] = part_i_[k][q];
-      joined_j_[at] = part_j_[k][q];
-      joined_touch_[at] = part_touch_[k][q];
+  for (const ScanPart& part : parts_)
+    for (std::size_t q = 0; q < part.i.size(); ++q) {
+      const std::uint32_t at = key_start_[part.key[q]]++;
+      joined_i_[at] = part.i[q];
+      joined_j_[at] = part.j[q];
+      joined_touch_[at] = part.touch[q];
     }
 }
 

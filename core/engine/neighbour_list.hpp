@@ -171,9 +171,15 @@ class NeighbourList {
   std::vector<std::uint32_t> cell_start_, cell_disks_, cell_of_;
   std::vector<std::uint32_t> place_;  // where each disk is in cell_disks_
   std::size_t nx_ = 0, ny_ = 0;
-  std::vector<std::vector<std::uint32_t>> part_i_, part_j_;  // pairs found by each part
-  std::vector<std::vector<std::uint8_t>> part_touch_;        // ... and whether they touch
-  std::vector<std::vector<std::uint32_t>> part_key_;         // ... and their first free slot
+  // The pairs one part of the scan found, and whether they touch, and their first free slot.
+  // Each part's own cache lines: its thread grows these vectors at every pair found, and
+  // two parts' vectors side by side made the two threads' scan 2.5 times slower than one
+  // thread's (2.4 µs/step of the paper's cell).
+  struct alignas(64) ScanPart {
+    std::vector<std::uint32_t> i, j, key;
+    std::vector<std::uint8_t> touch;
+  };
+  std::vector<ScanPart> parts_;
   std::vector<std::uint32_t> joined_i_, joined_j_, slot_;    // finish_build's scratch
   std::vector<std::uint32_t> gather_offset_, gather_entry_, gather_key_;
   std::vector<std::uint8_t> joined_touch_;
