@@ -72,6 +72,9 @@ const std::vector<KeySpec>& config_schema() {
        "steps per shortest contact duration when time.dt = 0"},
       {"neighbours.skin", 'r', "6e-4", "m", "positive", "all",
        "Verlet-list skin; the list is rebuilt when a disk has moved half of it"},
+      {"neighbours.wall_skin", 'r', "1.8e-3", "m", "positive", "all",
+       "the same for the wall (and fixed) disks, which move rigidly with their wall; a free "
+       "disk's pair with one of them is listed within the mean of the two skins"},
       {"compress.omega", 'r', "0.1", "1/s", "non-negative", "couette",
        "wheel rate while the ring is compressed"},
       {"compress.duration", 'r', "2.0", "s", "positive", "couette",
@@ -328,6 +331,7 @@ void read_model(Config& c) {
   c.model.bottom.g_m_s2 = real(c, "bottom.g");
   c.model.bottom.v_reg_m_s = real(c, "bottom.v_reg");
   c.model.skin_m = real(c, "neighbours.skin");
+  c.model.wall_skin_m = real(c, "neighbours.wall_skin");
   {
     const std::string integrator = std::get<std::string>(c.values.at("time.integrator"));
     if (integrator == "verlet")

@@ -23,6 +23,7 @@ std::string why_fixed(const std::string& key) {
   if (key == "shear.omega" || key == "shear.until" || key == "shear.drive" ||
       key == "shear.max_torque" || key == "shear.wheel_inertia" || key == "particles.until" ||
       key == "contact.mu" || key == "bottom.mu" || key == "neighbours.skin" ||
+      key == "neighbours.wall_skin" ||
       starts_with(key, "output.") || starts_with(key, "watchdog."))
     return "";
   if (starts_with(key, "disks.") || starts_with(key, "walls.") || key == "seed" || key == "scene" ||

@@ -4,6 +4,7 @@ add_executable(shearcell_tests
   test_energy.cpp
   test_couette.cpp
   test_forces.cpp
+  test_neighbours.cpp
   test_threads.cpp
   test_paired.cpp
   test_determinism.cpp

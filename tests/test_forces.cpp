@@ -301,7 +301,8 @@ TEST_CASE("the one pass writes every position back before a rebuild the wheel ca
   // nearly every rebuild, long before the free disks' travel bound asks for their
   // distances (which writes the positions back too): the rebuild must bin the free disks
   // where they are, not where the last write-back left them, or the list misses pairs.
-  const Config c = load_config(test::source_path("tests/data/small_cell.toml"), {"shear.omega=2"});
+  const Config c = load_config(test::source_path("tests/data/small_cell.toml"),
+                               {"shear.omega=2", "neighbours.wall_skin=6e-4"});
   for (const int threads : {1, 3}) {
     test::ThreadsScope scope(threads);
     std::uint64_t hashes[2], rebuilds[2];
@@ -330,7 +331,8 @@ TEST_CASE("the swept step gives the one pass's bits, through rebuilds, re-plans 
   // threads' shares (every 128 steps), and the groups at the cuts wait for the threads to
   // meet. Chunks of 64 pairs give small rings that wrap around.
   each_kernel_set_on_1_and_3_threads([&](Kernels set, int threads) {
-    test::CompressedCell cell = test::compressed_small_cell({"shear.omega=2"});
+    test::CompressedCell cell =
+        test::compressed_small_cell({"shear.omega=2", "neighbours.wall_skin=6e-4"});
     const Scenario& start = cell.sc;
     const std::uint64_t compressed = cell.compressed_step;
     struct Variant {

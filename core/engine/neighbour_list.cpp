@@ -10,19 +10,12 @@
 
 namespace shearcell {
 
-bool NeighbourList::needs_rebuild(const DiskState& disks) const {
-  const double limit2 = 0.25 * skin_m_ * skin_m_;
+bool NeighbourList::needs_rebuild(const DiskProperties& props, const DiskState& disks) const {
   const std::size_t n = disks.size();
-  const double* x = disks.x.data();
-  const double* y = disks.y.data();
-  const double* ax = anchor_x_.data();
-  const double* ay = anchor_y_.data();
   bool moved = false;
-  for (std::size_t d = 0; d < n; ++d) {
-    const double dx = x[d] - ax[d];
-    const double dy = y[d] - ay[d];
-    moved |= dx * dx + dy * dy > limit2;
-  }
+  for (std::size_t d = 0; d < n; ++d)
+    moved |= is_mobile(props.kind[d]) ? moved_far(d, disks.x[d], disks.y[d])
+                                      : wall_moved_far(d, disks.x[d], disks.y[d]);
   return moved;
 }
 
@@ -69,7 +62,8 @@ void NeighbourList::sort_into_cells(const DiskProperties& props, const DiskState
   // flung far away (an unstable run) cannot make the grid huge.
   const double extent = std::max(xmax - xmin, ymax - ymin);
   const double cell =
-      std::max(2.0 * max_radius + skin_m_, extent / std::sqrt(4.0 * static_cast<double>(n) + 64.0));
+      std::max(2.0 * max_radius + std::max(skin_m_, mixed_skin_m()),
+               extent / std::sqrt(4.0 * static_cast<double>(n) + 64.0));
   const auto cells_along = [cell](double length) {
     return static_cast<std::size_t>(std::floor(length / cell)) + 1;
   };
@@ -130,13 +124,15 @@ void NeighbourList::scan(const DiskProperties& props, const DiskState& disks, st
   const double* __restrict y = disks.y.data();
   const double* __restrict radius = props.radius_m.data();
   const DiskKind* __restrict kind = props.kind.data();
+  const double mixed_skin = mixed_skin_m();
   const auto look = [&](std::size_t i, bool i_mobile, std::uint32_t from, std::uint32_t to) {
     for (std::uint32_t k = from; k < to; ++k) {
       const std::uint32_t j = cell_disks_[k];
-      if (!i_mobile && !is_mobile(kind[j])) continue;  // walls never meet walls
+      const bool j_mobile = is_mobile(kind[j]);
+      if (!i_mobile && !j_mobile) continue;  // walls never meet walls
       const double dx = x[i] - x[j];
       const double dy = y[i] - y[j];
-      const double reach = radius[i] + radius[j] + skin_m_;
+      const double reach = radius[i] + radius[j] + (i_mobile && j_mobile ? skin_m_ : mixed_skin);
       if (dx * dx + dy * dy < reach * reach) partners.push_back(j);
     }
   };

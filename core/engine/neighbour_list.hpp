@@ -1,7 +1,11 @@
 #pragma once
 // Cell list plus Verlet pair list with a skin. The list holds every pair whose surfaces
-// are closer than the skin when it is built; it is rebuilt only when some disk has moved
-// more than half the skin since, so every touching pair is always in it. Because forces
+// are closer than the pair's skin when it is built; it is rebuilt only when some disk has
+// moved more than half its own skin since, so every touching pair is always in it: two
+// free disks' skin is s, and a free disk's pair with a wall (or fixed) disk, whose skin is
+// S, has the mean (s + S) / 2, which their two moves of at most s/2 and S/2 cannot close.
+// A wall disk moves rigidly with its wall, and the wheel's disks outrun the grains; a
+// wider S lets the wheel turn further between rebuilds (neighbours.wall_skin). Because forces
 // are then gathered by partner id (forces.hpp), results do not depend on when the list
 // was rebuilt: the list is derived data, not state.
 //
@@ -37,7 +41,9 @@ struct PairRadii {
 
 class NeighbourList {
  public:
-  explicit NeighbourList(double skin_m = 0.0) : skin_m_(skin_m) {}
+  // wall_skin_m: the skin of the disks that are not free (0: skin_m).
+  explicit NeighbourList(double skin_m = 0.0, double wall_skin_m = 0.0)
+      : skin_m_(skin_m), wall_skin_m_(wall_skin_m > 0.0 ? wall_skin_m : skin_m) {}
 
   // Rebuild from scratch.
   void build(const DiskProperties& props, const DiskState& disks,
@@ -59,18 +65,19 @@ class NeighbourList {
   // an order in which neighbours sit close in memory.
   std::vector<std::uint32_t> cell_order(const DiskProperties& props, const DiskState& disks,
                                         std::size_t prefix);
-  // True when some disk has moved more than half the skin since the last build.
-  bool needs_rebuild(const DiskState& disks) const;
+  // True when some disk has moved more than half its skin since the last build.
+  bool needs_rebuild(const DiskProperties& props, const DiskState& disks) const;
   void update(const DiskProperties& props, const DiskState& disks) {
     if (pair_i_.empty() && anchor_x_.empty()) return build(props, disks);
-    if (needs_rebuild(disks)) build(props, disks);
+    if (needs_rebuild(props, disks)) build(props, disks);
   }
 
-  // True when disk d, now at (x, y), is more than half the skin from where it was at the
-  // last build.
-  bool moved_far(std::size_t d, double x, double y) const {
-    const double dx = x - anchor_x_[d], dy = y - anchor_y_[d];
-    return dx * dx + dy * dy > limit2();
+  // True when free disk d, now at (x, y), is more than half the skin from where it was at
+  // the last build.
+  bool moved_far(std::size_t d, double x, double y) const { return moved2(d, x, y) > limit2(); }
+  // The same for a wall (or fixed) disk d, by half the walls' skin.
+  bool wall_moved_far(std::size_t d, double x, double y) const {
+    return moved2(d, x, y) > wall_limit2();
   }
 
   // The largest squared distance of disks [begin, end), now at x, y, from where they were
@@ -85,7 +92,9 @@ class NeighbourList {
     return far2;
   }
   double limit2() const { return 0.25 * skin_m_ * skin_m_; }
+  double wall_limit2() const { return 0.25 * wall_skin_m_ * wall_skin_m_; }
   double skin_m() const { return skin_m_; }
+  double wall_skin_m() const { return wall_skin_m_; }
   std::uint64_t rebuilds() const { return rebuilds_; }
   std::size_t pair_count() const { return pair_i_.size(); }
   // How many of the pairs touched when the list was built.
@@ -156,7 +165,14 @@ class NeighbourList {
   void build_gather();
   void lay_sum_table();
 
-  double skin_m_;
+  double moved2(std::size_t d, double x, double y) const {
+    const double dx = x - anchor_x_[d], dy = y - anchor_y_[d];
+    return dx * dx + dy * dy;
+  }
+  // The skin of a pair with a wall (or fixed) disk: the mean of the two.
+  double mixed_skin_m() const { return 0.5 * (skin_m_ + wall_skin_m_); }
+
+  double skin_m_, wall_skin_m_;
   std::uint64_t rebuilds_ = 0;
   std::size_t touching_at_build_ = 0;
   const std::uint32_t* id_ = nullptr;  // of the build in progress

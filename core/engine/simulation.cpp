@@ -27,7 +27,7 @@ Simulation::Simulation(Model model, DiskProperties props, WallGeometry walls, St
       walls_(std::move(walls)),
       state_(std::move(state)),
       slot_props_(props_),
-      list_(model.skin_m) {
+      list_(model.skin_m, model.wall_skin_m) {
   classes_.assign(slot_props_);
   const std::size_t n = props_.size();
   if (state_.disks.size() != n)
@@ -232,7 +232,7 @@ bool Simulation::move_wall_disks(std::uint64_t next_step) {
     bool moved = false;
     for (const std::uint32_t d : ids) {
       hot_[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d]};
-      moved |= list_.moved_far(d, s.x[d], s.y[d]);
+      moved |= list_.wall_moved_far(d, s.x[d], s.y[d]);
     }
     return moved;
   };

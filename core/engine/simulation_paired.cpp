@@ -73,7 +73,7 @@ int Simulation::stage_walls(std::uint64_t next_step, int extra) {
     if (!ring_in_hot(w)) return stop(j);
     place_wheel_disks(walls_, w, s);
     for (const std::uint32_t d : walls_.wheel_ids)
-      if (list_.moved_far(d, s.x[d], s.y[d])) return stop(j);
+      if (list_.wall_moved_far(d, s.x[d], s.y[d])) return stop(j);
     HotDisk* line = staged_.data() + static_cast<std::size_t>(j) * (n - from);
     for (std::size_t d = from; d < n; ++d)
       line[d - from] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d]};

@@ -87,7 +87,7 @@ void Simulation::step_gear() {
   for (const auto* ids : {&walls_.wheel_ids, &walls_.ring_ids})
     for (const std::uint32_t d : *ids) {
       hot_[d] = {s.x[d], s.y[d], s.vx[d], s.vy[d], s.spin[d]};
-      stale |= list_.moved_far(d, s.x[d], s.y[d]);
+      stale |= list_.wall_moved_far(d, s.x[d], s.y[d]);
     }
   if (stale) {
     list_.build(slot_props_, s);

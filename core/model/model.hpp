@@ -43,7 +43,8 @@ struct Model {
   BottomFriction bottom;
   Integrator integrator = Integrator::verlet;
   double dt_s = 0.0;
-  double skin_m = 0.0;  // Verlet-list skin
+  double skin_m = 0.0;       // Verlet-list skin of the free disks
+  double wall_skin_m = 0.0;  // ... of the others (wall and fixed disks); 0: skin_m
 };
 
 }  // namespace shearcell

@@ -309,7 +309,7 @@ void add_branch(CLI::App& app, Commands& commands) {
       ->required();
   branch->add_option("--set", rq->sets,
                      "change a key, key=value (shear.omega, shear.until, contact.mu, bottom.mu, "
-                     "output.*, watchdog.*, neighbours.skin)");
+                     "output.*, watchdog.*, neighbours.skin, neighbours.wall_skin)");
   branch->add_option("--until", rq->until_s, "simulated time to stop at, s");
   branch->add_option(
       "--perturb", rq->perturb_d,
