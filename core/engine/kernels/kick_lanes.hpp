@@ -2,8 +2,8 @@
 // The four-lane pieces of the one pass and the kicks (kick_avx.cpp), shared with the
 // eight-lane one pass (kick_avx512.cpp), which takes a disk group's sums, masses and
 // bottom friction four lanes at a time as these do and joins two groups' lanes. The
-// arithmetic is the law's (lanes/law.inl); what is here is how the lanes are loaded and
-// stored. Compiled for AVX2: included by the x86-64 kernels alone.
+// arithmetic is the law's (lanes/law.inl), composed once in finish.inl; what is here is
+// how the lanes are loaded and stored. Compiled for AVX2: included by the x86-64 kernels alone.
 
 #include <immintrin.h>
 
@@ -26,6 +26,32 @@ inline void load_pairs(const HotDisk* hot, std::size_t d, double HotDisk::*first
   const __m256d hi = _mm256_insertf128_pd(_mm256_castpd128_pd256(r1), r3, 1);  // a1 b1 a3 b3
   a = _mm256_unpacklo_pd(lo, hi);                                              // a0 a1 a2 a3
   b = _mm256_unpackhi_pd(lo, hi);
+}
+
+// The lanes of disks d .. d+3 that are free: DiskKind::free is 0, so where the kind byte,
+// widened to 64 bits, is 0.
+inline lanes::Mask4 free_lanes(const DiskKind* __restrict kind, std::size_t d) {
+  std::int32_t kinds;
+  std::memcpy(&kinds, kind + d, sizeof kinds);
+  return {_mm256_castsi256_pd(
+      _mm256_cmpeq_epi64(_mm256_cvtepu8_epi64(_mm_cvtsi32_si128(kinds)), _mm256_setzero_si256()))};
+}
+
+// Disks d .. d+3's hot lines: x, y, vx, vy (the velocities the forces see) by a 4x4
+// transpose (every other disk's line across two cache lines), spin one by one.
+inline void store_hot(HotDisk* __restrict hot, std::size_t d, __m256d x, __m256d y, __m256d vx,
+                      __m256d vy, __m256d spin) {
+  const __m256d t0 = _mm256_unpacklo_pd(x, y), t1 = _mm256_unpackhi_pd(x, y);
+  const __m256d t2 = _mm256_unpacklo_pd(vx, vy), t3 = _mm256_unpackhi_pd(vx, vy);
+  _mm256_storeu_pd(&hot[d].x, _mm256_permute2f128_pd(t0, t2, 0x20));
+  _mm256_storeu_pd(&hot[d + 1].x, _mm256_permute2f128_pd(t1, t3, 0x20));
+  _mm256_storeu_pd(&hot[d + 2].x, _mm256_permute2f128_pd(t0, t2, 0x31));
+  _mm256_storeu_pd(&hot[d + 3].x, _mm256_permute2f128_pd(t1, t3, 0x31));
+  const __m128d w01 = _mm256_castpd256_pd128(spin), w23 = _mm256_extractf128_pd(spin, 1);
+  _mm_storel_pd(&hot[d].spin, w01);
+  _mm_storeh_pd(&hot[d + 1].spin, w01);
+  _mm_storel_pd(&hot[d + 2].spin, w23);
+  _mm_storeh_pd(&hot[d + 3].spin, w23);
 }
 
 // p[d .. d+3] = v where the lane is free.
@@ -86,14 +112,14 @@ inline MassLanes masses_by_class(const ClassLanes& c, const std::uint8_t* __rest
 inline void sum_group(double* __restrict table, const SumRows& rows, std::size_t g, __m256d& fx,
                       __m256d& fy, __m256d& torque) {
   const __m256d zero = _mm256_setzero_pd();
-  __m256d a = zero, b = a, c = a;
+  F64x4 a = zero, b = a, c = a;  // the law's additions, lane by lane
   // Each row cleared as soon as it is read: a loop of stores alone would become a call to
   // memset for a few hundred bytes (4 % of a swept 300k step).
   for (std::uint32_t r = rows.first[g]; r < rows.end[g]; ++r) {
     double* row = table + r * kSumRow;
-    a = _mm256_add_pd(a, _mm256_load_pd(row));
-    b = _mm256_add_pd(b, _mm256_load_pd(row + 4));
-    c = _mm256_add_pd(c, _mm256_load_pd(row + 8));
+    a = a + F64x4(_mm256_load_pd(row));
+    b = b + F64x4(_mm256_load_pd(row + 4));
+    c = c + F64x4(_mm256_load_pd(row + 8));
     if (rows.clear) {
       _mm256_store_pd(row, zero);
       _mm256_store_pd(row + 4, zero);
