@@ -189,8 +189,8 @@ class NeighbourList {
   std::size_t nx_ = 0, ny_ = 0;
   // The pairs one part of the scan found, and whether they touch, and their first free slot.
   // Each part's own cache lines: its thread grows these vectors at every pair found, and
-  // two parts' vectors side by side made the two threads' scan 2.5 times slower than one
-  // thread's (2.4 µs/step of the paper's cell).
+  // two parts' vectors side by side made the two threads' scan slower than one thread's
+  // (tools/bench/README.md).
   struct alignas(64) ScanPart {
     std::vector<std::uint32_t> i, j, key;
     std::vector<std::uint8_t> touch;
