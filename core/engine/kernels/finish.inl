@@ -1,4 +1,5 @@
-// The one pass (the end of a step and the start of the next) and the kick and drift,
+// The one pass (the end of a step and the start of the next), the gather and kick and the
+// kick and drift of the two-pass step,
 // kWidth disks at a time, written once over a width W (kick_avx.cpp: four lanes,
 // kick_avx512.cpp: eight). The arithmetic is lanes/law.inl's; what W gives is memory:
 //   V, Mask, kWidth, kAllLanes   the lane type, its mask, the disks a step of the loop takes
@@ -51,6 +52,36 @@ inline void drift_range(const DiskArrays& s, HotDisk* __restrict hot, double dt,
   const typename W::Constants k = W::constants(dt, BottomFriction{});
   for (; d + W::kWidth <= end; d += W::kWidth)
     fastest = larger(fastest, drift_lanes<W, kPredict>(s, hot, k, d));
+}
+
+// gather_kick of the disks from slot d (a group's first) while kWidth fit before `end`:
+// their forces (contact sums, then the bottom friction when kBottomFriction), stored for
+// the two-pass step's kick_drift, and the kick that ends the step. A lane whose disk is
+// not free keeps its force and its velocity.
+template <class W, bool kBottomFriction>
+inline void kick_range(const DiskArrays& s, const HotDisk* __restrict hot, const FinishInputs& in,
+                       std::size_t& d, std::size_t end) {
+  using V = typename W::V;
+  const typename W::Constants k = W::constants(in.dt, in.bottom);
+  for (; d + W::kWidth <= end; d += W::kWidth) {
+    const typename W::Masses m = W::masses_of(s, in.mass, d);
+    V fx, fy, torque;
+    W::template forces<kBottomFriction, false>(hot, in, m, k, d, fx, fy, torque);
+    const typename W::Mask free = W::free_lanes(in.kind, d);
+    fx = select(free, fx, W::load(s.fx + d));
+    fy = select(free, fy, W::load(s.fy + d));
+    torque = select(free, torque, W::load(s.torque + d));
+    W::store(s.fx + d, fx);
+    W::store(s.fy + d, fy);
+    W::store(s.torque + d, torque);
+    const V ax = law::half_kick<V>(k.half, fx, m.inv_mass);
+    const V ay = law::half_kick<V>(k.half, fy, m.inv_mass);
+    const V aw = law::half_kick<V>(k.half, torque, m.inv_inertia);
+    const V vx = W::load(s.vx + d), vy = W::load(s.vy + d), spin = W::load(s.spin + d);
+    W::store(s.vx + d, select(free, law::end_kick(vx, ax), vx));
+    W::store(s.vy + d, select(free, law::end_kick(vy, ay), vy));
+    W::store(s.spin + d, select(free, law::end_kick(spin, aw), spin));
+  }
 }
 
 // The one pass of the disks from slot d (a group's first) while kWidth fit before `end`:

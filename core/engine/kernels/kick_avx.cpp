@@ -15,40 +15,10 @@ namespace {
 
 using namespace four;
 
-// gather_kick of the four disks d .. d+3, a group of the table (a non-free lane keeps
-// the force it has), their forces stored for the two-pass step's kick_drift.
-template <bool kBottomFriction>
-inline void kick_group(const DiskArrays& s, const HotDisk* __restrict hot, double* __restrict table,
-                       const SumRows& rows, const DiskKind* __restrict kind, const MassLanes& m,
-                       const DriftConstants& k, std::size_t d) {
-  const __m256d free = free_lanes(kind, d).m;
-  __m256d fx, fy, torque;
-  group_forces<kBottomFriction>(hot, table, rows, m.mass, k, d, true, fx, fy, torque);
-  store_free(s.fx, d, fx, free);
-  store_free(s.fy, d, fy, free);
-  store_free(s.torque, d, torque, free);
-  kick_free(s.vx, m.inv_mass, d, k.half, fx, free);
-  kick_free(s.vy, m.inv_mass, d, k.half, fy, free);
-  kick_free(s.spin, m.inv_inertia, d, k.half, torque, free);
-}
-
 template <bool kBottomFriction>
 void kick4(const DiskArrays& s, const HotDisk* __restrict hot, double* __restrict table,
            const SumRows& rows, const DiskKind* __restrict kind, const double* __restrict mass,
-           const BottomFriction& bottom, double dt, std::size_t begin, std::size_t count) {
-  const DriftConstants k = drift_constants(dt, bottom);
-  std::size_t q = 0;
-  for (; q + 4 <= count; q += 4)
-    kick_group<kBottomFriction>(s, hot, table, rows, kind, masses_of(s, mass, begin + q), k,
-                                begin + q);
-  if (q == count) return;
-  // The last 1-3 disks, the scalar way (their group's sums, lane by lane).
-  alignas(32) double c_fx[kSumLanes], c_fy[kSumLanes], c_torque[kSumLanes];
-  const std::size_t last = (begin + q) / kSumLanes;
-  sum_groups(table, rows, last, last + 1, c_fx, c_fy, c_torque);
-  finish_kick<kBottomFriction>(s, hot, c_fx, c_fy, c_torque, kind, mass, bottom, dt, begin + q,
-                               count - q);
-}
+           const BottomFriction& bottom, double dt, std::size_t begin, std::size_t count);
 
 // Four disks a lane each, a group of the table (finish.inl).
 struct Width4 {
@@ -111,6 +81,24 @@ struct Width4 {
 
 namespace law = lanes::avx2;
 #include "finish.inl"
+
+// gather_kick of disks [begin, begin + count) (begin: a group's first slot): a group at a
+// time (finish.inl), the last 1-3 disks the scalar way (their group's sums, lane by lane).
+template <bool kBottomFriction>
+void kick4(const DiskArrays& s, const HotDisk* __restrict hot, double* __restrict table,
+           const SumRows& rows, const DiskKind* __restrict kind, const double* __restrict mass,
+           const BottomFriction& bottom, double dt, std::size_t begin, std::size_t count) {
+  const FinishInputs in{table, rows, GroupCounts{nullptr, 0, 0, 0}, kind, mass, nullptr, bottom,
+                        dt};
+  std::size_t d = begin;
+  const std::size_t end = begin + count;
+  kick_range<Width4, kBottomFriction>(s, hot, in, d, end);
+  if (d == end) return;
+  alignas(32) double c_fx[kSumLanes], c_fy[kSumLanes], c_torque[kSumLanes];
+  const std::size_t last = d / kSumLanes;
+  sum_groups(table, rows, last, last + 1, c_fx, c_fy, c_torque);
+  finish_kick<kBottomFriction>(s, hot, c_fx, c_fy, c_torque, kind, mass, bottom, dt, d, end - d);
+}
 
 }  // namespace
 

@@ -89,8 +89,9 @@ struct Width8 {
     four::prefetch_live_rows(in, d / kSumLanes + 1 + four::kRowsAhead);
   }
   template <bool kBottomFriction, bool kSparse>
-  [[gnu::always_inline]] static void forces(const HotDisk* hot, const FinishInputs& in, const Masses& m,
-                     const Constants& k, std::size_t d, V& fx, V& fy, V& torque) {
+  [[gnu::always_inline]] static void forces(const HotDisk* hot, const FinishInputs& in,
+                                            const Masses& m, const Constants& k, std::size_t d,
+                                            V& fx, V& fy, V& torque) {
     const std::size_t g = d / kSumLanes;
     __m256d fx0, fy0, t0, fx1, fy1, t1;
     four::group_forces<kBottomFriction>(hot, in.table, in.rows, _mm512_castpd512_pd256(m.mass),

@@ -54,19 +54,6 @@ inline void store_hot(HotDisk* __restrict hot, std::size_t d, __m256d x, __m256d
   _mm_storeh_pd(&hot[d + 3].spin, w23);
 }
 
-// p[d .. d+3] = v where the lane is free.
-inline void store_free(double* p, std::size_t d, __m256d v, __m256d free) {
-  _mm256_storeu_pd(p + d, _mm256_blendv_pd(_mm256_loadu_pd(p + d), v, free));
-}
-
-// v[d .. d+3] += half f inv where the lane is free.
-inline void kick_free(double* v, __m256d inv, std::size_t d, __m256d half, __m256d f,
-                      __m256d free) {
-  using lanes::avx2::end_kick, lanes::avx2::half_kick;
-  store_free(v, d, end_kick<F64x4>(_mm256_loadu_pd(v + d), half_kick<F64x4>(half, f, inv)),
-             free);
-}
-
 // The masses of four disks, a register each.
 struct MassLanes {
   __m256d mass, inv_mass, inv_inertia;
