@@ -136,7 +136,8 @@ class Simulation {
   void begin_advance(std::size_t threads);
   void take_range(Worker& w) const;
   void split_pairs(std::size_t threads);
-  void meet_after_drift(Worker& w);
+  template <bool kClampAttraction>
+  void meet_after_drift(Worker& w, std::uint64_t step);
   void rebalance(Worker& w);
   bool list_stale(Worker& w, double& all_fastest2);
   void rebuild(Worker& w);

@@ -1,7 +1,8 @@
 // The fast path's advance (Simulation::run_fast): the steps of one advance() in one
 // parallel region, each step as its named stages in order (core/README.md, "The step"):
 //
-//   meet        the threads publish what their drifts measured and meet
+//   meet        the threads publish what their drifts measured, compute the first half of
+//               their own pairs of the next step, and meet
 //   rebalance   every kRebalanceEvery steps, the threads' shares of disks and pairs
 //   list test   whether some disk moved half the skin since the list was built
 //   rebuild     the list, the slots' order and the table, when it did
@@ -56,6 +57,7 @@ struct Simulation::Worker {
   std::size_t d0 = 0, d1 = 0;  // its free disks' slots
   bool walls = false;          // the last thread moves the walls: their disks come last
   bool moved = false;          // a wall disk moved half the skin since the build
+  bool ahead = false;          // its first own pairs of this step computed before the meet
   double fastest2 = 0.0;       // its disks' largest |v(t+dt/2)|^2 in the last drift
   double travel = std::numeric_limits<double>::infinity();  // not known yet: measure
   double busy_from = 0.0;                                   // when its timed work began (µs)
@@ -111,11 +113,25 @@ void Simulation::split_pairs(std::size_t threads) {
 }
 
 // Meet: what the thread's drift measured, published for every thread, then the barrier.
-void Simulation::meet_after_drift(Worker& w) {
+// Between its arrival and its wait the thread computes the first of the next step's pairs
+// that touch only its own lines (up to PairSplit::ahead_end), so that it waits only for
+// what another thread has not yet done: the same pairs, from the same hot lines, as it
+// would compute after the meet. Not when something at the meet may change which pairs are
+// its own (a rebalancing) or what they read (an after_each); a rebuild at the meet lays out
+// a new table, and what was computed ahead goes with the old one (w.ahead false).
+template <bool kClampAttraction>
+void Simulation::meet_after_drift(Worker& w, std::uint64_t step) {
   moved_[w.tid * kFlagStride] = w.moved ? 1 : 0;
   reach_[w.tid * kReachStride] = w.fastest2;
+  meet_.arrive(w.tid);
+  w.ahead = w.threads > 1 && !plan_.swept() && after_each_ == nullptr &&
+            step % kRebalanceEvery != 0;
+  if (w.ahead)
+    pair_pass_best<kClampAttraction>(plan_.kernels, model_.contact, hot_.data(), list_,
+                                     split_.shared_end(w.tid), split_.ahead_end(w.tid),
+                                     sums_.terms(w.tid));
   shares_.add_busy(w.tid, now_us() - w.busy_from);
-  meet_.wait(w.tid);
+  meet_.wait_for_others(w.tid);
 }
 
 void Simulation::rebalance(Worker& w) {
@@ -159,6 +175,7 @@ bool Simulation::list_stale(Worker& w, double& all_fastest2) {
 void Simulation::rebuild(Worker& w) {
   DiskState& s = state_.disks;
   w.travel = 0.0;
+  w.ahead = false;
   if (plan_.one_pass()) {  // every disk's position, before one thread renumbers and bins them
     stages::sync_positions(disk_arrays(), hot_.data(), w.d0, w.d1);
 #pragma omp barrier
@@ -265,7 +282,8 @@ void Simulation::unswept_step(Worker& w, std::uint64_t step, bool last, double a
   }
   pair_pass_best<kClampAttraction>(k, model_.contact, hot_.data(), list_, p0, shared, terms);
   shared_done_.arrive(w.tid);
-  pair_pass_best<kClampAttraction>(k, model_.contact, hot_.data(), list_, shared, p1, terms);
+  pair_pass_best<kClampAttraction>(k, model_.contact, hot_.data(), list_,
+                                   w.ahead ? split_.ahead_end(w.tid) : shared, p1, terms);
   if (plan_.bounded) bound_.end_step(deepest);
   if (step % kSortPairsEvery == 0) {
     list_.sort_blocks(terms.live, p0, shared);
@@ -388,7 +406,7 @@ void Simulation::run_fast(std::uint64_t steps) {
                                                    model_.dt_s, w.d0, w.d1);
     for (std::uint64_t k = 0; k < steps;) {
       const std::uint64_t step = first + k;
-      meet_after_drift(w);
+      meet_after_drift<kClampAttraction>(w, step);
       if (step % kRebalanceEvery == 0) rebalance(w);
       double all_fastest2;
       if (list_stale(w, all_fastest2)) rebuild(w);
