@@ -207,20 +207,23 @@ void NeighbourList::order_blocks() {
   pair_i_.resize(np);
   pair_j_.resize(np);
   pair_class_.resize(radius_table_.empty() ? 0 : np);
+  // Each pair's place at once, without a branch on its flag (which follows no pattern): the
+  // touching pairs from the block's start, the others after them, each in their order.
+  const bool classes = !radius_table_.empty();
   for (std::size_t b = 0; b < np; b += kPairBlock) {
     const std::size_t e = std::min(b + kPairBlock, np);
-    std::size_t at = b;
-    for (int pass = 1; pass >= 0; --pass)
-      for (std::size_t p = b; p < e; ++p)
-        if (touch[p] == pass) {
-          slot_[p] = static_cast<std::uint32_t>(at);
-          pair_i_[at] = si[p];
-          pair_j_[at] = sj[p];
-          if (!radius_table_.empty())
-            pair_class_[at] =
-                static_cast<std::uint8_t>(radius_class_[si[p]] | radius_class_[sj[p]] << 4);
-          ++at;
-        }
+    std::size_t touching = 0;
+    for (std::size_t p = b; p < e; ++p) touching += touch[p];
+    std::size_t next[2] = {b + touching, b};  // by the flag: apart, touching
+    for (std::size_t p = b; p < e; ++p) {
+      const std::size_t at = next[touch[p]]++;
+      slot_[p] = static_cast<std::uint32_t>(at);
+      pair_i_[at] = si[p];
+      pair_j_[at] = sj[p];
+      if (classes)
+        pair_class_[at] =
+            static_cast<std::uint8_t>(radius_class_[si[p]] | radius_class_[sj[p]] << 4);
+    }
   }
 }
 
@@ -248,21 +251,38 @@ void NeighbourList::build_gather() {
     gather_entry_[at_j] = e + 1;
     gather_key_[at_j] = id_of(si[p]);
   }
-  for (std::size_t d = 0; d < n; ++d) {
-    // Insertion sort: a few entries per disk, partner ids unique.
-    std::uint32_t* g = gather_entry_.data() + gather_offset_[d];
-    std::uint32_t* key = gather_key_.data() + gather_offset_[d];
-    const std::size_t count = gather_offset_[d + 1] - gather_offset_[d];
-    for (std::size_t a = 1; a < count; ++a) {
-      const std::uint32_t e = g[a], k = key[a];
-      std::size_t b = a;
-      for (; b > 0 && key[b - 1] > k; --b) {
-        g[b] = g[b - 1];
-        key[b] = key[b - 1];
-      }
-      g[b] = e;
-      key[b] = k;
+  for (std::size_t d = 0; d < n; ++d)
+    sort_by_key(gather_entry_.data() + gather_offset_[d], gather_key_.data() + gather_offset_[d],
+                gather_offset_[d + 1] - gather_offset_[d]);
+}
+
+// A disk's entries in ascending key (partner ids: unique). A few each: each entry goes
+// straight to its rank, the number of smaller keys, counted without a branch (an insertion
+// sort's branches follow no pattern, and took three quarters of build_gather); more than
+// kRankedMost by insertion.
+void NeighbourList::sort_by_key(std::uint32_t* entry, std::uint32_t* key, std::size_t count) {
+  constexpr std::size_t kRankedMost = 16;
+  if (count <= kRankedMost) {
+    std::uint32_t e[kRankedMost], k[kRankedMost];
+    std::copy(entry, entry + count, e);
+    std::copy(key, key + count, k);
+    for (std::size_t a = 0; a < count; ++a) {
+      std::size_t rank = 0;
+      for (std::size_t b = 0; b < count; ++b) rank += k[b] < k[a] ? 1 : 0;
+      entry[rank] = e[a];
+      key[rank] = k[a];
     }
+    return;
+  }
+  for (std::size_t a = 1; a < count; ++a) {
+    const std::uint32_t e = entry[a], k = key[a];
+    std::size_t b = a;
+    for (; b > 0 && key[b - 1] > k; --b) {
+      entry[b] = entry[b - 1];
+      key[b] = key[b - 1];
+    }
+    entry[b] = e;
+    key[b] = k;
   }
 }
 

@@ -163,6 +163,7 @@ class NeighbourList {
   void join_parts();
   void order_blocks();
   void build_gather();
+  static void sort_by_key(std::uint32_t* entry, std::uint32_t* key, std::size_t count);
   void lay_sum_table();
 
   double moved2(std::size_t d, double x, double y) const {
