@@ -147,7 +147,9 @@ void NeighbourList::scan(const DiskProperties& props, const DiskState& disks, st
       const std::size_t first = cx == 0 ? above : above - 1, last = cx + 1 < nx ? above + 1 : above;
       look(i, i_mobile, cell_start_[first], cell_start_[last + 1]);  // a run of cells in a row
     }
-    std::sort(partners.begin(), partners.end());  // keys unique: the order is unique
+    // The partners in the order their cells were looked at, a function of the positions
+    // alone: no thread count changes it, and no sum depends on it (the gather lists sort
+    // by id).
     const auto slot_i = static_cast<std::uint32_t>(i);
     for (std::uint32_t j : partners) {
       const bool i_first = id_ == nullptr ? slot_i < j : id_[i] < id_[j];
