@@ -260,8 +260,7 @@ void NeighbourList::build_gather() {
 
 // A disk's entries in ascending key (partner ids: unique). A few each: each entry goes
 // straight to its rank, the number of smaller keys, counted without a branch (an insertion
-// sort's branches follow no pattern, and took three quarters of build_gather); more than
-// kRankedMost by insertion.
+// sort's branches follow no pattern); more than kRankedMost by insertion.
 void NeighbourList::sort_by_key(std::uint32_t* entry, std::uint32_t* key, std::size_t count) {
   constexpr std::size_t kRankedMost = 16;
   if (count <= kRankedMost) {
