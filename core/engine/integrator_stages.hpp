@@ -113,6 +113,26 @@ inline void finish_kick(const DiskArrays& s, const HotDisk* __restrict hot,
   }
 }
 
+// Contact forces per disk from the sum table, then bottom friction, then the second half
+// kick, width 1, in blocks of disks: first each block's sums, then finish_kick on the
+// block. `begin` is the first slot of a group of the table.
+template <bool kBottomFriction>
+inline void gather_kick_scalar(const DiskArrays& s, const HotDisk* __restrict hot,
+                               double* __restrict table, const SumRows& rows,
+                               const DiskKind* __restrict kind, const double* __restrict mass,
+                               const BottomFriction& bottom, double dt, std::size_t begin,
+                               std::size_t end) {
+  constexpr std::size_t kBlock = 64;
+  static_assert(kBlock % kSumLanes == 0);
+  for (std::size_t b = begin; b < end; b += kBlock) {
+    const std::size_t count = std::min(kBlock, end - b);
+    alignas(32) double c_fx[kBlock], c_fy[kBlock], c_torque[kBlock];
+    sum_groups(table, rows, b / kSumLanes, (b + count + kSumLanes - 1) / kSumLanes, c_fx, c_fy,
+               c_torque);
+    finish_kick<kBottomFriction>(s, hot, c_fx, c_fy, c_torque, kind, mass, bottom, dt, b, count);
+  }
+}
+
 // gather_kick four disks (a group of the table) at a time with AVX (kick_avx.cpp), each
 // lane the scalar stages' operations in the same order, so the same bits.
 template <bool kBottomFriction>
@@ -121,8 +141,8 @@ void gather_kick_avx(const DiskArrays& s, const HotDisk* hot, double* table, con
                      double dt, std::size_t begin, std::size_t end);
 
 // Contact forces per disk in partner-id order from the sum table, then bottom friction,
-// then the second half kick, in blocks of disks: first each block's sums, then finish_kick
-// on the block. `begin` is the first slot of a group of the table.
+// then the second half kick, by the plan's kernel set. `begin` is the first slot of a
+// group of the table.
 template <bool kBottomFriction>
 inline void gather_kick(Kernels kernels, const DiskArrays& s, const HotDisk* __restrict hot,
                         double* __restrict table, const SumRows& rows,
@@ -136,15 +156,7 @@ inline void gather_kick(Kernels kernels, const DiskArrays& s, const HotDisk* __r
 #else
   (void)kernels;  // the scalar set alone off x86-64
 #endif
-  constexpr std::size_t kBlock = 64;
-  static_assert(kBlock % kSumLanes == 0);
-  for (std::size_t b = begin; b < end; b += kBlock) {
-    const std::size_t count = std::min(kBlock, end - b);
-    alignas(32) double c_fx[kBlock], c_fy[kBlock], c_torque[kBlock];
-    sum_groups(table, rows, b / kSumLanes, (b + count + kSumLanes - 1) / kSumLanes, c_fx, c_fy,
-               c_torque);
-    finish_kick<kBottomFriction>(s, hot, c_fx, c_fy, c_torque, kind, mass, bottom, dt, b, count);
-  }
+  gather_kick_scalar<kBottomFriction>(s, hot, table, rows, kind, mass, bottom, dt, begin, end);
 }
 
 // s.x, s.y of disks [begin, end) from their hot lines, where finish() leaves the positions.

@@ -5,8 +5,6 @@
 
 #include <immintrin.h>
 
-#include <cstring>
-
 #include "kick_lanes.hpp"
 
 SHEARCELL_TARGET_BEGIN("avx2")
@@ -83,7 +81,7 @@ namespace law = lanes::avx2;
 #include "finish.inl"
 
 // gather_kick of disks [begin, begin + count) (begin: a group's first slot): a group at a
-// time (finish.inl), the last 1-3 disks the scalar way (their group's sums, lane by lane).
+// time (finish.inl), the last 1-3 disks by the scalar stage (integrator_stages.hpp).
 template <bool kBottomFriction>
 void kick4(const DiskArrays& s, const HotDisk* __restrict hot, double* __restrict table,
            const SumRows& rows, const DiskKind* __restrict kind, const double* __restrict mass,
@@ -93,11 +91,7 @@ void kick4(const DiskArrays& s, const HotDisk* __restrict hot, double* __restric
   std::size_t d = begin;
   const std::size_t end = begin + count;
   kick_range<Width4, kBottomFriction>(s, hot, in, d, end);
-  if (d == end) return;
-  alignas(32) double c_fx[kSumLanes], c_fy[kSumLanes], c_torque[kSumLanes];
-  const std::size_t last = d / kSumLanes;
-  sum_groups(table, rows, last, last + 1, c_fx, c_fy, c_torque);
-  finish_kick<kBottomFriction>(s, hot, c_fx, c_fy, c_torque, kind, mass, bottom, dt, d, end - d);
+  gather_kick_scalar<kBottomFriction>(s, hot, table, rows, kind, mass, bottom, dt, d, end);
 }
 
 }  // namespace
