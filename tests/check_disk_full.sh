@@ -10,7 +10,14 @@ set -u
 if [ "$(id -u)" -ne 0 ]; then
   unshare -Urm true 2> /dev/null ||
     { echo "SKIPPED: not root, and unprivileged user namespaces are off (unshare -Urm)"; exit 77; }
-  exec unshare -Urm bash "$0" "$@"
+  SHEARCELL_OWN_NAMESPACE=1 exec unshare -Urm bash "$0" "$@"
+fi
+# In its own namespace the test is uid 0, so OpenMP's runtime (libomp) names its file in
+# /dev/shm as root's processes do (__KMP_REGISTERED_LIB_<pid>_0); a file left there by a
+# killed process of the real root under the same pid, which it may not open, aborts it. A
+# /dev/shm of its own holds no such file.
+if [ -n "${SHEARCELL_OWN_NAMESPACE:-}" ]; then
+  mount -t tmpfs -o size=4m tmpfs /dev/shm || { echo "FAIL: cannot mount a /dev/shm of its own"; exit 1; }
 fi
 bin=$1
 config=$2
