@@ -85,215 +85,264 @@ std::ofstream open_out(const fs::path& p) {
   return out;
 }
 
-Result analyze_one(const std::string& dir, const AnalyzeOptions& opt) {
-  const auto t_start = std::chrono::steady_clock::now();
-  const RunRecord rec = read_run_record(dir);
-  const Config config = load_config(dir + "/config.toml");
-  if (config.scene != Scene::couette)
-    throw InputError(dir + ": analyze needs a couette run (its profiles are ring averages)");
-  const DiskProperties props = run_properties(rec);
+// What analyze reads of a run: its config, its disks, every closed frame, and when its
+// shear began (a branch's first event, if it is one).
+struct RunData {
+  Config config;
+  DiskProperties props;
+  std::vector<std::uint8_t> free_disk;
+  std::vector<Frame> all;
   double shear_start = 0.0;
+};
+
+RunData load_run(const std::string& dir) {
+  const RunRecord rec = read_run_record(dir);
+  RunData run;
+  run.config = load_config(dir + "/config.toml");
+  if (run.config.scene != Scene::couette)
+    throw InputError(dir + ": analyze needs a couette run (its profiles are ring averages)");
+  run.props = run_properties(rec);
   for (const EventLine& e : rec.log.events)
     if (e.type == "phase_started" && e.payload.find("\"shear\"") != std::string::npos)
-      shear_start = e.time_s;
-  if (rec.log.events.front().type == "branched") shear_start = rec.log.events.front().time_s;
-  const std::vector<Frame> all = read_frames(dir + "/frames");
-  if (all.empty()) throw InputError(dir + ": the run has no closed frame segment to analyze");
+      run.shear_start = e.time_s;
+  if (rec.log.events.front().type == "branched") run.shear_start = rec.log.events.front().time_s;
+  run.all = read_frames(dir + "/frames");
+  if (run.all.empty()) throw InputError(dir + ": the run has no closed frame segment to analyze");
+  run.free_disk.resize(run.props.size());
+  for (std::size_t k = 0; k < run.props.size(); ++k)
+    run.free_disk[k] = run.props.kind[k] == DiskKind::free;
+  return run;
+}
 
-  // The window, clipped to what the run has.
+FrameInput frame_input(const Frame& f, const RunData& run) {
+  return FrameInput{f.position.data(),         f.velocity.data(),    f.spin.data(),
+                    run.props.radius_m.data(), run.free_disk.data(), run.props.size()};
+}
+
+// The frames of the window T0:T1, clipped to what the run has; with none there, the second
+// half of its shear (and a note that says so).
+struct Window {
+  std::vector<const Frame*> frames;
+  std::string note;
+};
+
+Window select_window(const std::string& dir, const RunData& run, const std::string& spec) {
   double t0 = 0, t1 = 0;
-  parse_window(opt.window, t0, t1);
-  std::string window_note;
-  const double t_last = all.back().time_s;
-  if (t0 > t_last || t1 < all.front().time_s) {
-    t0 = shear_start + 0.5 * (t_last - shear_start);
+  parse_window(spec, t0, t1);
+  Window w;
+  const double t_last = run.all.back().time_s, t_first = run.all.front().time_s;
+  if (t0 > t_last || t1 < t_first) {
+    t0 = run.shear_start + 0.5 * (t_last - run.shear_start);
     t1 = t_last;
-    window_note =
-        "the run has no frames in " + opt.window + " s; using the second half of its shear";
-  } else if (t1 > t_last + 1e-9 || t0 < all.front().time_s - 1e-9) {
-    window_note = "window clipped to the run's frames";
+    w.note = "the run has no frames in " + spec + " s; using the second half of its shear";
+  } else if (t1 > t_last + 1e-9 || t0 < t_first - 1e-9) {
+    w.note = "window clipped to the run's frames";
   }
   t1 = std::min(t1, t_last);
-  std::vector<const Frame*> win;
-  for (const Frame& f : all)
-    if (f.time_s >= t0 - 1e-9 && f.time_s <= t1 + 1e-9) win.push_back(&f);
-  if (win.size() < 2)
+  for (const Frame& f : run.all)
+    if (f.time_s >= t0 - 1e-9 && f.time_s <= t1 + 1e-9) w.frames.push_back(&f);
+  if (w.frames.size() < 2)
     throw InputError(dir + ": fewer than 2 frames in the window " + short_text(t0) + ":" +
                      short_text(t1));
+  return w;
+}
 
-  RingBins bins;
-  bins.wheel_radius_m = config.couette.wheel_radius_m;
-  bins.ring_radius_m = config.couette.ring_radius_m;
-  bins.d_m = config.couette.small.diameter_m;
-  bins.bin_d = opt.bin_d;
-  const double omega = config.protocol.shear_omega_rad_s;
-  if (!(omega > 0.0)) throw InputError(dir + ": shear.omega is 0: no profile in units of Omega R");
-  std::vector<std::uint8_t> free_disk(props.size());
-  for (std::size_t k = 0; k < props.size(); ++k) free_disk[k] = props.kind[k] == DiskKind::free;
-  const auto input = [&](const Frame& f) {
-    return FrameInput{f.position.data(),     f.velocity.data(), f.spin.data(),
-                      props.radius_m.data(), free_disk.data(),  props.size()};
-  };
+// The window's ring profiles and, per frame, the wheel's contact fraction (frames are
+// independent; results by index, so the threads change nothing).
+struct Profiles {
+  ProfileStats st;
+  std::vector<double> x;  // bin centres, in d
+  std::vector<double> contact;
+};
 
-  // Per-frame profiles and wheel contacts (frames are independent; results by index).
-  std::vector<FrameProfile> prof(win.size());
-  std::vector<double> contact(win.size());
-  omp_set_num_threads(opt.threads);
+Profiles window_profiles(const RunData& run, const Window& w, const RingBins& bins, double omega,
+                         int threads) {
+  std::vector<FrameProfile> prof(w.frames.size());
+  Profiles p;
+  p.contact.resize(w.frames.size());
+  omp_set_num_threads(threads);
 #pragma omp parallel for schedule(dynamic)
-  for (std::size_t t = 0; t < win.size(); ++t) {
-    prof[t] = frame_profile(bins, input(*win[t]), omega);
-    contact[t] = wheel_contact_fraction(*win[t], props, bins.wheel_radius_m, bins.d_m);
+  for (std::size_t t = 0; t < w.frames.size(); ++t) {
+    prof[t] = frame_profile(bins, frame_input(*w.frames[t], run), omega);
+    p.contact[t] = wheel_contact_fraction(*w.frames[t], run.props, bins.wheel_radius_m, bins.d_m);
   }
-  const ProfileStats st = profile_stats(prof, 10);
-  const std::size_t nb = bins.count();
-  std::vector<double> x(nb);
-  for (std::size_t k = 0; k < nb; ++k) x[k] = bins.centre_d(k);
-  const double x_max = (bins.ring_radius_m - bins.wheel_radius_m) / bins.d_m;
+  p.st = profile_stats(prof, 10);
+  p.x.resize(bins.count());
+  for (std::size_t k = 0; k < p.x.size(); ++k) p.x[k] = bins.centre_d(k);
+  return p;
+}
 
-  // Distributions for 0 < x < 1 (disk centres within one d of the wheel).
-  Histogram hv(kVLo, kVHi, kHistBins), hs(kSLo, kSHi, kHistBins);
-  Histogram2D joint(kVLo, kVHi, kHistBins, kSLo, kSHi, kHistBins);
+// Distributions of v_theta and spin for free disks centred at 0 < x < 1 (within one d of
+// the wheel: the paper's Fig. 6).
+struct NearWheel {
+  Histogram v{kVLo, kVHi, kHistBins}, s{kSLo, kSHi, kHistBins};
+  Histogram2D joint{kVLo, kVHi, kHistBins, kSLo, kSHi, kHistBins};
+};
+
+NearWheel near_wheel(const RunData& run, const Window& w, const RingBins& bins, double omega) {
+  NearWheel h;
   const double v_unit = omega * bins.wheel_radius_m,
                s_unit = omega * 2.0 * bins.wheel_radius_m / bins.d_m;
-  for (const Frame* f : win)
-    for (std::size_t k = 0; k < props.size(); ++k) {
-      if (!free_disk[k]) continue;
+  for (const Frame* f : w.frames)
+    for (std::size_t k = 0; k < run.props.size(); ++k) {
+      if (!run.free_disk[k]) continue;
       const double px = f->position[2 * k], py = f->position[2 * k + 1];
       const double xd = (std::hypot(px, py) - bins.wheel_radius_m) / bins.d_m;
       if (!(xd > 0.0 && xd < 1.0)) continue;
       const double v =
           tangential_velocity(px, py, f->velocity[2 * k], f->velocity[2 * k + 1]) / v_unit;
       const double s = f->spin[k] / s_unit;
-      hv.add(v);
-      hs.add(s);
-      joint.add(v, s);
+      h.v.add(v);
+      h.s.add(s);
+      h.joint.add(v, s);
     }
+  return h;
+}
 
-  // Shear band, with the spread of its widths over the blocks.
-  const ExpFit fit = fit_exponential_decay(x, st.v, st.v_err);
-  const double v0 = fit.ok ? fit.v0 : (st.v.empty() ? 0.0 : st.v[0]);
-  double plateau = 0.0;
-  const double bw_v = band_width_velocity(x, st.v, st.v_err, v0);
-  const double bw_n = band_width_density(x, st.nu, x_max, 0.02, &plateau);
+// The standard error of the band widths over the blocks that found one (a width < 0 found
+// none); 0 for fewer than 2.
+double width_spread(const std::vector<double>& widths) {
+  double m = 0, ss = 0;
+  std::size_t n = 0;
+  for (double a : widths)
+    if (a >= 0) m += a, ++n;
+  if (n < 2) return 0.0;
+  m /= static_cast<double>(n);
+  for (double a : widths)
+    if (a >= 0) ss += (a - m) * (a - m);
+  return std::sqrt(ss / (static_cast<double>(n) * static_cast<double>(n - 1)));
+}
+
+// The shear band: the exponential fit of v(x), the widths by velocity and by density, and
+// the widths' spread over the blocks.
+struct Band {
+  ExpFit fit;
+  double v0 = 0, bw_v = 0, bw_v_err = 0, bw_n = 0, bw_n_err = 0, plateau = 0;
+};
+
+Band shear_band(const Profiles& p, double x_max) {
+  const ProfileStats& st = p.st;
+  Band b;
+  b.fit = fit_exponential_decay(p.x, st.v, st.v_err);
+  b.v0 = b.fit.ok ? b.fit.v0 : (st.v.empty() ? 0.0 : st.v[0]);
+  b.bw_v = band_width_velocity(p.x, st.v, st.v_err, b.v0);
+  b.bw_n = band_width_density(p.x, st.nu, x_max, 0.02, &b.plateau);
   std::vector<double> bw_v_blocks, bw_n_blocks;
-  for (const ProfileStats& b : st.per_block) {
-    bw_v_blocks.push_back(band_width_velocity(x, b.v, st.v_err, v0));
-    bw_n_blocks.push_back(band_width_density(x, b.nu, x_max));
+  for (const ProfileStats& block : st.per_block) {
+    bw_v_blocks.push_back(band_width_velocity(p.x, block.v, st.v_err, b.v0));
+    bw_n_blocks.push_back(band_width_density(p.x, block.nu, x_max));
   }
-  const auto spread = [](const std::vector<double>& v) {
-    double m = 0, ss = 0;
-    std::size_t n = 0;
-    for (double a : v)
-      if (a >= 0) m += a, ++n;
-    if (n < 2) return 0.0;
-    m /= static_cast<double>(n);
-    for (double a : v)
-      if (a >= 0) ss += (a - m) * (a - m);
-    return std::sqrt(ss / (static_cast<double>(n) * static_cast<double>(n - 1)));
-  };
-  double contact_mean = 0, contact_err = 0;
-  block_mean(contact, 10, contact_mean, contact_err);
-  const RegimeVerdict regime =
-      classify_regime({contact_mean, v0, st.v.empty() ? 0.0 : st.v[0], bw_v});
-  double area_sum = 0, nu_area = 0;
-  for (std::size_t k = 0; k < nb; ++k)
-    area_sum += bins.area_m2(k), nu_area += st.nu[k] * bins.area_m2(k);
-  const double nu_mean = nu_area / area_sum;
-  const double nu_check = couette_layout(config.couette).packing_fraction;
+  b.bw_v_err = width_spread(bw_v_blocks);
+  b.bw_n_err = width_spread(bw_n_blocks);
+  return b;
+}
 
-  // Density evolution (the paper's Fig. 2): nu(x) at 6 times from the start of shear,
-  // each the mean of the 5 frames nearest to it.
-  std::vector<double> evo_t;
-  std::vector<std::vector<double>> evo_nu;
-  {
-    std::vector<const Frame*> shear;
-    for (const Frame& f : all)
-      if (f.time_s >= shear_start - 1e-9) shear.push_back(&f);
-    const std::size_t n_times = std::min<std::size_t>(6, shear.size());
-    for (std::size_t i = 0; i < n_times; ++i) {
-      const std::size_t c = n_times == 1 ? 0 : i * (shear.size() - 1) / (n_times - 1);
-      const std::size_t a = c >= 2 ? c - 2 : 0, b = std::min(shear.size() - 1, c + 2);
-      std::vector<double> nu(nb, 0.0);
-      for (std::size_t j = a; j <= b; ++j) {
-        const FrameProfile p = frame_profile(bins, input(*shear[j]), omega);
-        for (std::size_t k = 0; k < nb; ++k) nu[k] += p.nu[k] / static_cast<double>(b - a + 1);
-      }
-      evo_t.push_back(shear[c]->time_s);
-      evo_nu.push_back(nu);
-    }
-  }
+// Density evolution (the paper's Fig. 2): nu(x) at 6 times from the start of shear, each
+// the mean of the 5 frames nearest to it.
+struct Evolution {
+  std::vector<double> t;
+  std::vector<std::vector<double>> nu;
+};
 
-  // Files.
-  const fs::path out = fs::path(dir) / "analysis";
-  fs::create_directories(out);
-  {
-    auto f = open_out(out / "profiles.csv");
-    f << "# shearcell analyze " << dir << ": ring averages over " << win.size()
-      << " frames, t = " << short_text(win.front()->time_s) << " .. "
-      << short_text(win.back()->time_s) << " s; bins of " << short_text(opt.bin_d)
-      << " d (d = " << short_text(bins.d_m) << " m); errors: block averages, " << st.blocks
-      << " blocks of " << st.block_frames << " frames\n";
-    f << "# x_d = (r - R)/d at the bin centre; nu: area fraction (each disk's area split between "
-         "the bins it crosses, wall disks included); v_theta_norm = v_theta/(Omega R); "
-         "spin_norm = S d/(Omega D), D = 2R; count: free disks centred in the bin per frame\n";
-    f << "x_d,nu,nu_err,v_theta_norm,v_theta_norm_err,spin_norm,spin_norm_err,count\n";
-    for (std::size_t k = 0; k < nb; ++k)
-      f << short_text(x[k]) << "," << short_text(st.nu[k]) << "," << short_text(st.nu_err[k]) << ","
-        << short_text(st.v[k]) << "," << short_text(st.v_err[k]) << "," << short_text(st.s[k])
-        << "," << short_text(st.s_err[k]) << "," << short_text(st.count[k]) << "\n";
-  }
-  {
-    auto f = open_out(out / "distributions.csv");
-    f << "# shearcell analyze " << dir << ": free disks centred at 0 < x < 1, " << win.size()
-      << " frames; probability densities (1/unit, 1/unit^2 for joint); samples " << hv.total
-      << ", outside the range: v " << hv.outside << ", spin " << hs.outside << "\n";
-    f << "quantity,lo,hi,lo2,hi2,density\n";
-    for (std::size_t k = 0; k < kHistBins; ++k)
-      f << "v_theta_norm," << short_text(hv.edge(k)) << "," << short_text(hv.edge(k + 1)) << ",,,"
-        << short_text(hv.density(k)) << "\n";
-    for (std::size_t k = 0; k < kHistBins; ++k)
-      f << "spin_norm," << short_text(hs.edge(k)) << "," << short_text(hs.edge(k + 1)) << ",,,"
-        << short_text(hs.density(k)) << "\n";
-    for (std::size_t i = 0; i < kHistBins; ++i)
-      for (std::size_t j = 0; j < kHistBins; ++j)
-        f << "joint," << short_text(hv.edge(i)) << "," << short_text(hv.edge(i + 1)) << ","
-          << short_text(hs.edge(j)) << "," << short_text(hs.edge(j + 1)) << ","
-          << short_text(joint.density(i, j)) << "\n";
-  }
-  {
-    auto f = open_out(out / "density_evolution.csv");
-    f << "# nu(x) at times from the start of shear (t = " << short_text(shear_start)
-      << " s), each the mean of the 5 frames nearest to it\n";
-    f << "time_s,x_d,nu\n";
-    for (std::size_t i = 0; i < evo_t.size(); ++i)
-      for (std::size_t k = 0; k < nb; ++k)
-        f << short_text(evo_t[i]) << "," << short_text(x[k]) << "," << short_text(evo_nu[i][k])
-          << "\n";
-  }
-  {
-    auto f = open_out(out / "cell.csv");
-    const Frame& last = *win.back();
-    f << "# the last frame of the window, t = " << short_text(last.time_s)
-      << " s; kind 0 free, 2 wheel, 3 ring\n";
-    f << "x_m,y_m,radius_m,v_theta_norm,kind\n";
-    for (std::size_t k = 0; k < props.size(); ++k) {
-      const double px = last.position[2 * k], py = last.position[2 * k + 1];
-      f << short_text(px) << "," << short_text(py) << "," << short_text(props.radius_m[k]) << ","
-        << short_text(tangential_velocity(px, py, last.velocity[2 * k], last.velocity[2 * k + 1]) /
-                      v_unit)
-        << "," << static_cast<int>(props.kind[k]) << "\n";
+Evolution density_evolution(const RunData& run, const RingBins& bins, double omega) {
+  std::vector<const Frame*> shear;
+  for (const Frame& f : run.all)
+    if (f.time_s >= run.shear_start - 1e-9) shear.push_back(&f);
+  Evolution e;
+  const std::size_t nb = bins.count();
+  const std::size_t n_times = std::min<std::size_t>(6, shear.size());
+  for (std::size_t i = 0; i < n_times; ++i) {
+    const std::size_t c = n_times == 1 ? 0 : i * (shear.size() - 1) / (n_times - 1);
+    const std::size_t a = c >= 2 ? c - 2 : 0, b = std::min(shear.size() - 1, c + 2);
+    std::vector<double> nu(nb, 0.0);
+    for (std::size_t j = a; j <= b; ++j) {
+      const FrameProfile p = frame_profile(bins, frame_input(*shear[j], run), omega);
+      for (std::size_t k = 0; k < nb; ++k) nu[k] += p.nu[k] / static_cast<double>(b - a + 1);
     }
+    e.t.push_back(shear[c]->time_s);
+    e.nu.push_back(nu);
   }
-  Result r;
-  r.dir = dir;
-  r.nu_bar = nu_check;
-  r.omega = omega;
-  auto& s = r.summary;
+  return e;
+}
+
+void write_profiles(const fs::path& out, const std::string& dir, const Window& w, const Profiles& p,
+                    const RingBins& bins) {
+  const ProfileStats& st = p.st;
+  auto f = open_out(out / "profiles.csv");
+  f << "# shearcell analyze " << dir << ": ring averages over " << w.frames.size()
+    << " frames, t = " << short_text(w.frames.front()->time_s) << " .. "
+    << short_text(w.frames.back()->time_s) << " s; bins of " << short_text(bins.bin_d)
+    << " d (d = " << short_text(bins.d_m) << " m); errors: block averages, " << st.blocks
+    << " blocks of " << st.block_frames << " frames\n";
+  f << "# x_d = (r - R)/d at the bin centre; nu: area fraction (each disk's area split between "
+       "the bins it crosses, wall disks included); v_theta_norm = v_theta/(Omega R); "
+       "spin_norm = S d/(Omega D), D = 2R; count: free disks centred in the bin per frame\n";
+  f << "x_d,nu,nu_err,v_theta_norm,v_theta_norm_err,spin_norm,spin_norm_err,count\n";
+  for (std::size_t k = 0; k < p.x.size(); ++k)
+    f << short_text(p.x[k]) << "," << short_text(st.nu[k]) << "," << short_text(st.nu_err[k]) << ","
+      << short_text(st.v[k]) << "," << short_text(st.v_err[k]) << "," << short_text(st.s[k]) << ","
+      << short_text(st.s_err[k]) << "," << short_text(st.count[k]) << "\n";
+}
+
+void write_distributions(const fs::path& out, const std::string& dir, const Window& w,
+                         const NearWheel& h) {
+  auto f = open_out(out / "distributions.csv");
+  f << "# shearcell analyze " << dir << ": free disks centred at 0 < x < 1, " << w.frames.size()
+    << " frames; probability densities (1/unit, 1/unit^2 for joint); samples " << h.v.total
+    << ", outside the range: v " << h.v.outside << ", spin " << h.s.outside << "\n";
+  f << "quantity,lo,hi,lo2,hi2,density\n";
+  for (std::size_t k = 0; k < kHistBins; ++k)
+    f << "v_theta_norm," << short_text(h.v.edge(k)) << "," << short_text(h.v.edge(k + 1)) << ",,,"
+      << short_text(h.v.density(k)) << "\n";
+  for (std::size_t k = 0; k < kHistBins; ++k)
+    f << "spin_norm," << short_text(h.s.edge(k)) << "," << short_text(h.s.edge(k + 1)) << ",,,"
+      << short_text(h.s.density(k)) << "\n";
+  for (std::size_t i = 0; i < kHistBins; ++i)
+    for (std::size_t j = 0; j < kHistBins; ++j)
+      f << "joint," << short_text(h.v.edge(i)) << "," << short_text(h.v.edge(i + 1)) << ","
+        << short_text(h.s.edge(j)) << "," << short_text(h.s.edge(j + 1)) << ","
+        << short_text(h.joint.density(i, j)) << "\n";
+}
+
+void write_evolution(const fs::path& out, double shear_start, const Evolution& e,
+                     const std::vector<double>& x) {
+  auto f = open_out(out / "density_evolution.csv");
+  f << "# nu(x) at times from the start of shear (t = " << short_text(shear_start)
+    << " s), each the mean of the 5 frames nearest to it\n";
+  f << "time_s,x_d,nu\n";
+  for (std::size_t i = 0; i < e.t.size(); ++i)
+    for (std::size_t k = 0; k < x.size(); ++k)
+      f << short_text(e.t[i]) << "," << short_text(x[k]) << "," << short_text(e.nu[i][k]) << "\n";
+}
+
+void write_cell(const fs::path& out, const RunData& run, const Frame& last, double v_unit) {
+  auto f = open_out(out / "cell.csv");
+  f << "# the last frame of the window, t = " << short_text(last.time_s)
+    << " s; kind 0 free, 2 wheel, 3 ring\n";
+  f << "x_m,y_m,radius_m,v_theta_norm,kind\n";
+  for (std::size_t k = 0; k < run.props.size(); ++k) {
+    const double px = last.position[2 * k], py = last.position[2 * k + 1];
+    f << short_text(px) << "," << short_text(py) << "," << short_text(run.props.radius_m[k]) << ","
+      << short_text(tangential_velocity(px, py, last.velocity[2 * k], last.velocity[2 * k + 1]) /
+                    v_unit)
+      << "," << static_cast<int>(run.props.kind[k]) << "\n";
+  }
+}
+
+// The printed keys of the kinematics, in order.
+using Keys = std::vector<std::pair<std::string, std::string>>;
+
+Keys kinematic_keys(const std::string& dir, const Window& w, const Profiles& p, const Band& b,
+                    const RegimeVerdict& regime, double omega, double nu_mean, double nu_check,
+                    double contact_mean, double contact_err) {
+  const ProfileStats& st = p.st;
+  const ExpFit& fit = b.fit;
+  Keys s;
   s.emplace_back("run_dir", dir);
   s.emplace_back("window_s",
-                 short_text(win.front()->time_s) + ":" + short_text(win.back()->time_s));
-  if (!window_note.empty()) s.emplace_back("window_note", window_note);
-  s.emplace_back("frames", std::to_string(win.size()));
+                 short_text(w.frames.front()->time_s) + ":" + short_text(w.frames.back()->time_s));
+  if (!w.note.empty()) s.emplace_back("window_note", w.note);
+  s.emplace_back("frames", std::to_string(w.frames.size()));
   s.emplace_back("blocks",
                  std::to_string(st.blocks) + " of " + std::to_string(st.block_frames) + " frames");
   s.emplace_back("omega_rad_s", short_text(omega));
@@ -306,55 +355,100 @@ Result analyze_one(const std::string& dir, const AnalyzeOptions& opt) {
   s.emplace_back("fit_range_d",
                  fit.ok ? short_text(fit.x_begin) + ":" + short_text(fit.x_end) : "");
   s.emplace_back("fit_chi2_dof", fit.ok ? short_text(fit.chi2_dof) : "");
-  s.emplace_back("band_width_velocity_d", bw_v >= 0 ? short_text(bw_v) : "");
-  s.emplace_back("band_width_velocity_d_err", bw_v >= 0 ? short_text(spread(bw_v_blocks)) : "");
-  s.emplace_back("band_width_density_d", bw_n >= 0 ? short_text(bw_n) : "");
-  s.emplace_back("band_width_density_d_err", bw_n >= 0 ? short_text(spread(bw_n_blocks)) : "");
-  s.emplace_back("nu_plateau", short_text(plateau));
+  s.emplace_back("band_width_velocity_d", b.bw_v >= 0 ? short_text(b.bw_v) : "");
+  s.emplace_back("band_width_velocity_d_err", b.bw_v >= 0 ? short_text(b.bw_v_err) : "");
+  s.emplace_back("band_width_density_d", b.bw_n >= 0 ? short_text(b.bw_n) : "");
+  s.emplace_back("band_width_density_d_err", b.bw_n >= 0 ? short_text(b.bw_n_err) : "");
+  s.emplace_back("nu_plateau", short_text(b.plateau));
   s.emplace_back("wheel_contact_fraction", short_text(contact_mean));
   s.emplace_back("wheel_contact_fraction_err", short_text(contact_err));
   s.emplace_back("first_bin_v_theta_norm", st.v.empty() ? "" : short_text(st.v[0]));
   s.emplace_back("regime", regime.regime);
   s.emplace_back("regime_reason", regime.reason);
+  return s;
+}
+
+void write_analysis_h5(const fs::path& path, const Keys& keys, const Profiles& p,
+                       const NearWheel& h) {
+  const ProfileStats& st = p.st;
+  Hdf5File f = Hdf5File::create(path.string());
+  f.attr("/", "format", "shearcell-analysis");
+  f.attr("/", "format_version", std::uint64_t{1});
+  for (const auto& [k, v] : keys) f.attr("/", k, v);
+  f.create_group("/profiles");
+  f.write("/profiles/x_d", p.x);
+  f.write("/profiles/nu", st.nu);
+  f.write("/profiles/nu_err", st.nu_err);
+  f.write("/profiles/v_theta_norm", st.v);
+  f.write("/profiles/v_theta_norm_err", st.v_err);
+  f.write("/profiles/spin_norm", st.s);
+  f.write("/profiles/spin_norm_err", st.s_err);
+  f.create_group("/distributions");
+  std::vector<double> dv(kHistBins), ds(kHistBins), dj(kHistBins * kHistBins);
+  for (std::size_t k = 0; k < kHistBins; ++k) dv[k] = h.v.density(k), ds[k] = h.s.density(k);
+  for (std::size_t i = 0; i < kHistBins; ++i)
+    for (std::size_t j = 0; j < kHistBins; ++j) dj[i * kHistBins + j] = h.joint.density(i, j);
+  f.write("/distributions/v_theta_norm", dv);
+  f.write("/distributions/spin_norm", ds);
+  f.write("/distributions/joint", dj, kHistBins);
+  f.close();
+}
+
+// The mean packing fraction over the bins, weighted by their areas.
+double area_mean_nu(const RingBins& bins, const std::vector<double>& nu) {
+  double area_sum = 0, nu_area = 0;
+  for (std::size_t k = 0; k < bins.count(); ++k)
+    area_sum += bins.area_m2(k), nu_area += nu[k] * bins.area_m2(k);
+  return nu_area / area_sum;
+}
+
+Result analyze_one(const std::string& dir, const AnalyzeOptions& opt) {
+  const auto t_start = std::chrono::steady_clock::now();
+  const RunData run = load_run(dir);
+  const Window win = select_window(dir, run, opt.window);
+  const RingBins bins{run.config.couette.wheel_radius_m, run.config.couette.ring_radius_m,
+                      run.config.couette.small.diameter_m, opt.bin_d};
+  const double omega = run.config.protocol.shear_omega_rad_s;
+  if (!(omega > 0.0)) throw InputError(dir + ": shear.omega is 0: no profile in units of Omega R");
+
+  const Profiles prof = window_profiles(run, win, bins, omega, opt.threads);
+  const NearWheel near = near_wheel(run, win, bins, omega);
+  const Band band = shear_band(prof, (bins.ring_radius_m - bins.wheel_radius_m) / bins.d_m);
+  double contact_mean = 0, contact_err = 0;
+  block_mean(prof.contact, 10, contact_mean, contact_err);
+  const RegimeVerdict regime =
+      classify_regime({contact_mean, band.v0, prof.st.v.empty() ? 0.0 : prof.st.v[0], band.bw_v});
+  const double nu_check = couette_layout(run.config.couette).packing_fraction;
+
+  const fs::path out = fs::path(dir) / "analysis";
+  fs::create_directories(out);
+  write_profiles(out, dir, win, prof, bins);
+  write_distributions(out, dir, win, near);
+  write_evolution(out, run.shear_start, density_evolution(run, bins, omega), prof.x);
+  write_cell(out, run, *win.frames.back(), omega * bins.wheel_radius_m);
+
+  Result r{dir,
+           kinematic_keys(dir, win, prof, band, regime, omega, area_mean_nu(bins, prof.st.nu),
+                          nu_check, contact_mean, contact_err),
+           nu_check, omega};
+  const fs::path h5 = out / "analysis.h5";
+  write_analysis_h5(h5, r.summary, prof, near);
+  const MechanicsSummary mech = analyze_mechanics(run.all, win.frames, run.props, run.config, bins,
+                                                  prof.st, omega, out.string(), h5.string());
   {
-    Hdf5File h = Hdf5File::create((out / "analysis.h5").string());
-    h.attr("/", "format", "shearcell-analysis");
-    h.attr("/", "format_version", std::uint64_t{1});
-    for (const auto& [k, v] : s) h.attr("/", k, v);
-    h.create_group("/profiles");
-    h.write("/profiles/x_d", x);
-    h.write("/profiles/nu", st.nu);
-    h.write("/profiles/nu_err", st.nu_err);
-    h.write("/profiles/v_theta_norm", st.v);
-    h.write("/profiles/v_theta_norm_err", st.v_err);
-    h.write("/profiles/spin_norm", st.s);
-    h.write("/profiles/spin_norm_err", st.s_err);
-    h.create_group("/distributions");
-    std::vector<double> dv(kHistBins), ds(kHistBins), dj(kHistBins * kHistBins);
-    for (std::size_t k = 0; k < kHistBins; ++k) dv[k] = hv.density(k), ds[k] = hs.density(k);
-    for (std::size_t i = 0; i < kHistBins; ++i)
-      for (std::size_t j = 0; j < kHistBins; ++j) dj[i * kHistBins + j] = joint.density(i, j);
-    h.write("/distributions/v_theta_norm", dv);
-    h.write("/distributions/spin_norm", ds);
-    h.write("/distributions/joint", dj, kHistBins);
-    h.close();
-  }
-  const MechanicsSummary mech = analyze_mechanics(all, win, props, config, bins, st, omega,
-                                                  out.string(), (out / "analysis.h5").string());
-  {
-    Hdf5File h = Hdf5File::open_write((out / "analysis.h5").string());
+    Hdf5File h = Hdf5File::open_write(h5.string());
     for (const auto& [k, v] : mech.keys) h.attr("/", k, v);
     h.close();
   }
-  s.insert(s.end(), mech.keys.begin(), mech.keys.end());
+  r.summary.insert(r.summary.end(), mech.keys.begin(), mech.keys.end());
   {
     auto f = open_out(out / "summary.toml");
     f << "# shearcell analyze: the printed keys\n";
-    for (const auto& [k, v] : s) f << k << " = \"" << v << "\"\n";
+    for (const auto& [k, v] : r.summary) f << k << " = \"" << v << "\"\n";
   }
   const double analysis_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  s.emplace_back("analysis_wall_s", short_text(analysis_s));
+  r.summary.emplace_back("analysis_wall_s", short_text(analysis_s));
   return r;
 }
 
