@@ -187,33 +187,14 @@ Scenario bench_scenario(const std::string& path, std::vector<std::string> sets, 
   return restore_scenario(config, c.state, c.props);
 }
 
-int run_bench(const BenchOptions& o) {
-  if (o.tune) {
-    const fs::path dir(o.config_path);
-    return run_bench_tune(
-        o, load_config(fs::is_directory(dir) ? (dir / "config.toml").string() : o.config_path,
-                       o.sets));
-  }
-  const std::vector<Kernels> sets = kernel_sets(o);
-  const std::vector<StepChoice> pass_list = pass_sets(o);
-  Config config;
-  Scenario sc = bench_scenario(o.config_path, o.sets, o.warmup_s + 1e6, config);
+namespace {
 
-  // Warm up through the plan (compression included) to the timing window.
-  const std::uint64_t warm_steps = steps_for(o.warmup_s, config.model.dt_s);
-  if (sc.sim.state().step == 0) enter_phase(sc.sim, 0, sc.plan[0]);
-  if (warm_steps > sc.sim.state().step) run_plan(sc.sim, sc.plan, warm_steps);
-
+// Times every kernel set and step asked for, on each thread count; the first timing's
+// us/step (the base of the output costs).
+double time_variants(const BenchOptions& o, const std::vector<Kernels>& sets,
+                     const std::vector<StepChoice>& pass_list, Scenario& sc, const Config& config) {
   const double omega = sc.sim.state().walls.wheel_omega_rad_s;
   const std::size_t n = sc.sim.properties().size();
-  if (!o.json)
-    std::printf(
-        "# %s: %zu disks (%zu free), dt = %.6g s, timed from t = %.3g s, %llu timed steps\n",
-        o.config_path.c_str(), n, sc.sim.mobile_ids().size(), config.model.dt_s,
-        sc.sim.state().time_s, o.steps);
-  if (!o.json)
-    std::printf("%8s %12s %16s %16s %10s %10s %10s %18s\n", "threads", "us/step",
-                "particle-steps/s", "s/rotation", "rebuilds", "pairs", "contacts", "state_hash");
   double first_us = 0.0;
   std::vector<std::pair<Kernels, StepChoice>> variants;
   for (const Kernels set : sets)
@@ -251,97 +232,153 @@ int run_bench(const BenchOptions& o) {
     }
   }
   sc.sim.set_tuning(EngineTuning{});  // the widest again, and the step by size, for what follows
-  if (o.stages > 0) {
-    if (config.model.integrator == Integrator::gear5)
-      throw InputError(
-          "bench --stages: times the velocity-Verlet step's stages; this scene "
-          "uses time.integrator = 'gear5'");
-    omp_set_num_threads(1);
-    const Simulation::StageTimes st = sc.sim.time_stages(o.stages);
-    const double sum = st.pair_pass_us + st.gather_kick_us + st.kick_drift_us + st.walls_us;
-    std::printf(
-        "stages, 1 thread, fastest of %d runs each (us): pair pass %.2f (%.3f ns/pair), "
-        "gather+kick %.2f, kick+drift %.2f, walls %.2f; sum %.2f\n",
-        o.stages, st.pair_pass_us,
-        1e3 * st.pair_pass_us /
-            static_cast<double>(std::max<std::size_t>(sc.sim.neighbours().pair_count(), 1)),
-        st.gather_kick_us, st.kick_drift_us, st.walls_us, sum);
-  }
-  if (o.output) {
-    // Checkpoint and frame cost on the warmed state, into a scratch directory.
-    const fs::path scratch =
-        fs::temp_directory_path() / ("shearcell-bench-" + std::to_string(::getpid()));
-    fs::create_directories(scratch);
-    const std::string events = "{}\n";
-    const std::string toml = resolved_toml(config);
-    constexpr int kRepeats = 5;
-    double write_s = 0.0, read_s = 0.0;
-    std::uintmax_t bytes = 0;
-    for (int k = 0; k < kRepeats; ++k) {
-      char name[32];
-      std::snprintf(name, sizeof name, "c%d.h5", k);
-      const std::string path = (scratch / name).string();
-      const auto t0 = std::chrono::steady_clock::now();
-      write_checkpoint(path, sc.sim.state(), sc.sim.properties(), toml, events);
-      const auto t1 = std::chrono::steady_clock::now();
-      read_checkpoint(path);
-      const auto t2 = std::chrono::steady_clock::now();
-      write_s += std::chrono::duration<double>(t1 - t0).count();
-      read_s += std::chrono::duration<double>(t2 - t1).count();
-      bytes = fs::file_size(path);
-    }
-    constexpr int kFrames = 20;
+  return first_us;
+}
+
+// --stages: the velocity-Verlet step's stages on 1 thread, the fastest of `runs` each.
+void print_stages(const Simulation& sim, const Config& config, int runs) {
+  if (config.model.integrator == Integrator::gear5)
+    throw InputError(
+        "bench --stages: times the velocity-Verlet step's stages; this scene "
+        "uses time.integrator = 'gear5'");
+  omp_set_num_threads(1);
+  const Simulation::StageTimes st = sim.time_stages(runs);
+  const double sum = st.pair_pass_us + st.gather_kick_us + st.kick_drift_us + st.walls_us;
+  std::printf(
+      "stages, 1 thread, fastest of %d runs each (us): pair pass %.2f (%.3f ns/pair), "
+      "gather+kick %.2f, kick+drift %.2f, walls %.2f; sum %.2f\n",
+      runs, st.pair_pass_us,
+      1e3 * st.pair_pass_us /
+          static_cast<double>(std::max<std::size_t>(sim.neighbours().pair_count(), 1)),
+      st.gather_kick_us, st.kick_drift_us, st.walls_us, sum);
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// A checkpoint of the state written and read back `repeats` times into `scratch`.
+struct CheckpointCost {
+  double write_s = 0.0, read_s = 0.0;  // each, on average
+  std::uintmax_t bytes = 0;
+};
+
+CheckpointCost checkpoint_cost(const Simulation& sim, const Config& config, const fs::path& scratch,
+                               int repeats) {
+  const std::string events = "{}\n";
+  const std::string toml = resolved_toml(config);
+  CheckpointCost c;
+  for (int k = 0; k < repeats; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "c%d.h5", k);
+    const std::string path = (scratch / name).string();
     const auto t0 = std::chrono::steady_clock::now();
-    {
-      FrameSegment seg(scratch.string(), sc.sim.state().step, n);
-      WallProbe probe;  // what a run measures for each frame, with it
-      for (int k = 0; k < kFrames; ++k)
-        seg.append(sc.sim.state(), state_hash(sc.sim.state(), sc.sim.properties()),
-                   mechanics_row(probe.measure(sc.sim), sc.sim.state().walls));
-      seg.close();
-    }
-    const double frame_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / kFrames;
-    std::uintmax_t frame_bytes = 0;
-    for (const auto& e : fs::directory_iterator(scratch))
-      if (e.path().filename().string().rfind("segment_", 0) == 0)
-        frame_bytes = fs::file_size(e.path());
-    const double per_frame = static_cast<double>(frame_bytes) / kFrames;
-    const double rate = config.frame_every_s > 0 ? per_frame / config.frame_every_s / 1e6 : 0.0;
-    std::printf("checkpoint: %ju bytes, write %.2f ms (fsync included), read+verify %.2f ms\n",
-                bytes, 1e3 * write_s / kRepeats, 1e3 * read_s / kRepeats);
-    std::printf(
-        "frames: %.0f bytes/frame, %.2f ms/frame; at output.frame_every = %g s: %.3f MB per "
-        "simulated "
-        "second, %.1f MB for 360 s\n",
-        per_frame, 1e3 * frame_s, config.frame_every_s, rate, rate * 360.0);
-    const double steps_per_s_sim = 1.0 / config.model.dt_s;
-    // The walls' reactions alone, as each frame measures them (README "Mechanics"), and
-    // as a torque-limited wheel measures them every step (its wall pairs only).
-    const auto probe_us = [&](bool per_step) {
-      WallProbe probe;
-      probe.measure(sc.sim);  // its pairs taken from the list once
-      const auto a = std::chrono::steady_clock::now();
-      for (int k = 0; k < kFrames; ++k)
-        per_step ? (void)probe.grains_on_wheel(sc.sim) : (void)probe.measure(sc.sim);
-      return 1e6 * std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count() /
-             kFrames;
-    };
-    const double frame_probe_us = probe_us(false), step_probe_us = probe_us(true);
-    std::printf(
-        "wall reactions: %.1f us per frame (%.4f%% of the 1-thread step time at "
-        "output.frame_every), %.1f us per step of a torque-limited wheel (%.1f%% of a step)\n",
-        frame_probe_us,
-        100.0 * frame_probe_us * 1e-6 / (config.frame_every_s * steps_per_s_sim * first_us * 1e-6),
-        step_probe_us, 100.0 * step_probe_us / first_us);
-    std::printf(
-        "output cost at the defaults: checkpoints %.3f%%, frames %.3f%% of the 1-thread step "
-        "time\n",
-        100.0 * (write_s / kRepeats) /
-            (config.checkpoint_every_s * steps_per_s_sim * first_us * 1e-6),
-        100.0 * frame_s / (config.frame_every_s * steps_per_s_sim * first_us * 1e-6));
-    fs::remove_all(scratch);
+    write_checkpoint(path, sim.state(), sim.properties(), toml, events);
+    c.write_s += seconds_since(t0);
+    const auto t1 = std::chrono::steady_clock::now();
+    read_checkpoint(path);
+    c.read_s += seconds_since(t1);
+    c.bytes = fs::file_size(path);
   }
+  c.write_s /= repeats;
+  c.read_s /= repeats;
+  return c;
+}
+
+// `frames` frames of the state appended to one segment in `scratch`, each with what a run
+// measures for it: seconds per frame and bytes per frame.
+std::pair<double, double> frame_cost(Simulation& sim, const fs::path& scratch, int frames) {
+  const auto t0 = std::chrono::steady_clock::now();
+  {
+    FrameSegment seg(scratch.string(), sim.state().step, sim.properties().size());
+    WallProbe probe;
+    for (int k = 0; k < frames; ++k)
+      seg.append(sim.state(), state_hash(sim.state(), sim.properties()),
+                 mechanics_row(probe.measure(sim), sim.state().walls));
+    seg.close();
+  }
+  const double frame_s = seconds_since(t0) / frames;
+  std::uintmax_t bytes = 0;
+  for (const auto& e : fs::directory_iterator(scratch))
+    if (e.path().filename().string().rfind("segment_", 0) == 0) bytes = fs::file_size(e.path());
+  return {frame_s, static_cast<double>(bytes) / frames};
+}
+
+// The walls' reactions alone, as each frame measures them (README "Mechanics"), or as a
+// torque-limited wheel measures them every step (its wall pairs only): us each.
+double probe_us(Simulation& sim, bool per_step, int repeats) {
+  WallProbe probe;
+  probe.measure(sim);  // its pairs taken from the list once
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int k = 0; k < repeats; ++k)
+    per_step ? (void)probe.grains_on_wheel(sim) : (void)probe.measure(sim);
+  return 1e6 * seconds_since(t0) / repeats;
+}
+
+// --output: checkpoint, frame and wall-probe costs on the warmed state, against the
+// 1-thread step time `step_us`, into a scratch directory removed afterwards.
+void print_output_costs(Simulation& sim, const Config& config, double step_us) {
+  const fs::path scratch =
+      fs::temp_directory_path() / ("shearcell-bench-" + std::to_string(::getpid()));
+  fs::create_directories(scratch);
+  constexpr int kRepeats = 5, kFrames = 20;
+  const CheckpointCost ck = checkpoint_cost(sim, config, scratch, kRepeats);
+  const auto [frame_s, per_frame] = frame_cost(sim, scratch, kFrames);
+  const double rate = config.frame_every_s > 0 ? per_frame / config.frame_every_s / 1e6 : 0.0;
+  std::printf("checkpoint: %ju bytes, write %.2f ms (fsync included), read+verify %.2f ms\n",
+              ck.bytes, 1e3 * ck.write_s, 1e3 * ck.read_s);
+  std::printf(
+      "frames: %.0f bytes/frame, %.2f ms/frame; at output.frame_every = %g s: %.3f MB per "
+      "simulated "
+      "second, %.1f MB for 360 s\n",
+      per_frame, 1e3 * frame_s, config.frame_every_s, rate, rate * 360.0);
+  const double steps_per_s_sim = 1.0 / config.model.dt_s;
+  const double frame_probe_us = probe_us(sim, false, kFrames),
+               step_probe_us = probe_us(sim, true, kFrames);
+  std::printf(
+      "wall reactions: %.1f us per frame (%.4f%% of the 1-thread step time at "
+      "output.frame_every), %.1f us per step of a torque-limited wheel (%.1f%% of a step)\n",
+      frame_probe_us,
+      100.0 * frame_probe_us * 1e-6 / (config.frame_every_s * steps_per_s_sim * step_us * 1e-6),
+      step_probe_us, 100.0 * step_probe_us / step_us);
+  std::printf(
+      "output cost at the defaults: checkpoints %.3f%%, frames %.3f%% of the 1-thread step "
+      "time\n",
+      100.0 * ck.write_s / (config.checkpoint_every_s * steps_per_s_sim * step_us * 1e-6),
+      100.0 * frame_s / (config.frame_every_s * steps_per_s_sim * step_us * 1e-6));
+  fs::remove_all(scratch);
+}
+
+}  // namespace
+
+int run_bench(const BenchOptions& o) {
+  if (o.tune) {
+    const fs::path dir(o.config_path);
+    return run_bench_tune(
+        o, load_config(fs::is_directory(dir) ? (dir / "config.toml").string() : o.config_path,
+                       o.sets));
+  }
+  const std::vector<Kernels> sets = kernel_sets(o);  // bad names refused before the warm-up
+  const std::vector<StepChoice> pass_list = pass_sets(o);
+  Config config;
+  Scenario sc = bench_scenario(o.config_path, o.sets, o.warmup_s + 1e6, config);
+
+  // Warm up through the plan (compression included) to the timing window.
+  const std::uint64_t warm_steps = steps_for(o.warmup_s, config.model.dt_s);
+  if (sc.sim.state().step == 0) enter_phase(sc.sim, 0, sc.plan[0]);
+  if (warm_steps > sc.sim.state().step) run_plan(sc.sim, sc.plan, warm_steps);
+
+  if (!o.json) {
+    std::printf(
+        "# %s: %zu disks (%zu free), dt = %.6g s, timed from t = %.3g s, %llu timed steps\n",
+        o.config_path.c_str(), sc.sim.properties().size(), sc.sim.mobile_ids().size(),
+        config.model.dt_s, sc.sim.state().time_s, o.steps);
+    std::printf("%8s %12s %16s %16s %10s %10s %10s %18s\n", "threads", "us/step",
+                "particle-steps/s", "s/rotation", "rebuilds", "pairs", "contacts", "state_hash");
+  }
+  const double first_us = time_variants(o, sets, pass_list, sc, config);
+  if (o.stages > 0) print_stages(sc.sim, config, o.stages);
+  if (o.output) print_output_costs(sc.sim, config, first_us);
   return 0;
 }
 
