@@ -115,6 +115,102 @@ void write_series_csv(const fs::path& path, const std::vector<Frame>& all,
   if (!f) throw InputError(path.string() + ": could not be written");
 }
 
+// Mean and block error of every stress quantity, bin by bin.
+struct StressStats {
+  BinStats rr, tt, rt, p, torque, residual;
+};
+
+StressStats stress_stats(const StressSeries& s, std::size_t bins) {
+  return {bin_stats(s.rr, bins), bin_stats(s.tt, bins),     bin_stats(s.rt, bins),
+          bin_stats(s.p, bins),  bin_stats(s.torque, bins), bin_stats(s.residual, bins)};
+}
+
+void write_stress_csv(const fs::path& path, std::size_t frames, const RingBins& bins,
+                      const RadialBins& radial, const StressSeries& s, const StressStats& q) {
+  std::ofstream f(path);
+  f << "# stress across the gap over " << frames << " frames (README \"Mechanics\"): "
+    << "compression positive, N/m (2D); contact part by the line integral over each "
+       "contact's branch, plus the kinetic part about the bins' mean rotation; sigma_rt: "
+       "force theta on normal r; pressure = (rr + tt)/2; mu_eff = sigma_rt/pressure; z: "
+       "contacts per free disk centred in the bin; torque_Nm: T(r) across the circle at "
+       "torque_x_d (the bin's outer edge), torque_expected_Nm = wheel torque + the bottom's "
+       "torque inside r, "
+       "torque_residual_Nm = their difference frame by frame, averaged\n";
+  f << "x_d,sigma_rr,sigma_rr_err,sigma_tt,sigma_tt_err,sigma_rt,sigma_rt_err,pressure,"
+       "pressure_err,mu_eff,mu_eff_err,z,torque_x_d,torque_Nm,torque_Nm_err,torque_expected_Nm,"
+       "torque_residual_Nm,torque_residual_Nm_err\n";
+  const BinStats &rr = q.rr, &tt = q.tt, &rt = q.rt, &p = q.p, &torque = q.torque,
+                 &residual = q.residual;
+  for (std::size_t k = 0; k < radial.count; ++k) {
+    const double mu = rt.mean[k] / p.mean[k];
+    const double mu_err = std::fabs(mu) * std::hypot(rt.err[k] / rt.mean[k], p.err[k] / p.mean[k]);
+    f << text(bins.centre_d(k)) << "," << text(rr.mean[k]) << "," << text(rr.err[k]) << ","
+      << text(tt.mean[k]) << "," << text(tt.err[k]) << "," << text(rt.mean[k]) << ","
+      << text(rt.err[k]) << "," << text(p.mean[k]) << "," << text(p.err[k]) << "," << text(mu)
+      << "," << text(mu_err) << ","
+      << text(s.free_disks[k] > 0 ? s.contacts[k] / s.free_disks[k] : 0.0) << ","
+      << text((radial.edge(k + 1) - radial.r0_m) / bins.d_m) << "," << text(torque.mean[k]) << ","
+      << text(torque.err[k]) << "," << text(torque.mean[k] - residual.mean[k]) << ","
+      << text(residual.mean[k]) << "," << text(residual.err[k]) << "\n";
+  }
+  if (!f) throw InputError(path.string() + ": could not be written");
+}
+
+void write_stress_h5(const std::string& h5_path, const StressStats& q,
+                     const std::vector<std::vector<double>>& all_rows) {
+  Hdf5File h = Hdf5File::open_write(h5_path);
+  h.create_group("/stress");
+  h.write("/stress/sigma_rr", q.rr.mean), h.write("/stress/sigma_rr_err", q.rr.err);
+  h.write("/stress/sigma_tt", q.tt.mean), h.write("/stress/sigma_tt_err", q.tt.err);
+  h.write("/stress/sigma_rt", q.rt.mean), h.write("/stress/sigma_rt_err", q.rt.err);
+  h.write("/stress/pressure", q.p.mean), h.write("/stress/pressure_err", q.p.err);
+  h.write("/stress/torque_Nm", q.torque.mean), h.write("/stress/torque_Nm_err", q.torque.err);
+  std::vector<double> flat;
+  for (const auto& r : all_rows) flat.insert(flat.end(), r.begin(), r.end());
+  h.create_group("/walls");
+  h.write("/walls/mechanics", flat, kMechanicsCount);
+  h.attr("/walls/mechanics", "columns", kMechanicsColumns);
+  h.close();
+}
+
+// The torque that slides the whole packing over the bottom as a body at the ring's radius,
+// μ_b g M R_o: the largest the bottom friction can resist with.
+double slide_torque(const DiskProperties& props, const Config& c) {
+  double free_mass = 0.0;
+  for (std::size_t k = 0; k < props.size(); ++k)
+    if (props.kind[k] == DiskKind::free) free_mass += props.mass_kg[k];
+  return c.model.bottom.mu_b * c.model.bottom.g_m_s2 * free_mass * c.couette.ring_radius_m;
+}
+
+// The worst torque-balance residual in units of its error, the error no smaller than a
+// millionth of the cell's torque scale (the walls', or the bottom's sliding torque): a cell
+// at rest has torques of 1e-14 N m whose errors are rounding.
+double balance_residual(const BinStats& residual, double scale) {
+  double worst = 0.0;
+  for (std::size_t k = 0; k < residual.mean.size(); ++k) {
+    const double err = std::max(residual.err[k], 1e-6 * scale);
+    if (err > 0.0 && std::isfinite(residual.mean[k]))
+      worst = std::max(worst, std::fabs(residual.mean[k]) / err);
+  }
+  return worst;
+}
+
+// The wheel's rate over the frames that recorded it, and how many of them it stalled in.
+struct WheelRate {
+  std::size_t stalled = 0, recorded = 0;
+  double sum = 0.0;
+};
+
+WheelRate wheel_rate(const std::vector<std::vector<double>>& rows, double omega) {
+  WheelRate w;
+  for (const auto& r : rows)
+    if (!std::isnan(r[kWheelOmega])) {
+      ++w.recorded, w.sum += r[kWheelOmega];
+      w.stalled += std::fabs(r[kWheelOmega]) < kStalled * omega;
+    }
+  return w;
+}
+
 }  // namespace
 
 MechanicsSummary analyze_mechanics(const std::vector<Frame>& all,
@@ -135,86 +231,25 @@ MechanicsSummary analyze_mechanics(const std::vector<Frame>& all,
   for (std::size_t k = 0; k < nb; ++k)
     mean_omega[k] = kin.v[k] * omega * wheel_r / radial.centre(k);
   const StressSeries s = stress_series(win, props, c, radial, mean_omega, rows);
-  const BinStats rr = bin_stats(s.rr, nb), tt = bin_stats(s.tt, nb), rt = bin_stats(s.rt, nb),
-                 p = bin_stats(s.p, nb), torque = bin_stats(s.torque, nb),
-                 residual = bin_stats(s.residual, nb);
+  const StressStats q = stress_stats(s, nb);
 
   const ScalarStat wheel = scalar_stat(rows, kWheelTorque), ring = scalar_stat(rows, kRingTorque),
                    bottom = scalar_stat(rows, kBottomTorque),
                    p_wheel = scalar_stat(rows, kWheelPressure),
                    p_ring = scalar_stat(rows, kRingPressure);
-  // The residual in units of its error, the error no smaller than a millionth of the cell's
-  // torque scale (the walls', or the bottom's full sliding torque μ_b g M R_o): a cell at
-  // rest has torques of 1e-14 N m whose errors are rounding.
-  double free_mass = 0.0;
-  for (std::size_t k = 0; k < props.size(); ++k)
-    if (props.kind[k] == DiskKind::free) free_mass += props.mass_kg[k];
-  // The torque that slides the whole packing over the bottom as a body at the ring's radius:
-  // the largest the bottom friction can resist with.
-  const double slide = c.model.bottom.mu_b * c.model.bottom.g_m_s2 * free_mass * ring_r;
-  const double scale = std::max({std::fabs(wheel.mean), std::fabs(ring.mean), slide});
-  double worst = 0.0, contacts = 0.0, disks = 0.0;
-  for (std::size_t k = 0; k < nb; ++k) {
-    const double err = std::max(residual.err[k], 1e-6 * scale);
-    if (err > 0.0 && std::isfinite(residual.mean[k]))
-      worst = std::max(worst, std::fabs(residual.mean[k]) / err);
-    contacts += s.contacts[k], disks += s.free_disks[k];
-  }
+  const double slide = slide_torque(props, c);
+  const double worst =
+      balance_residual(q.residual, std::max({std::fabs(wheel.mean), std::fabs(ring.mean), slide}));
+  double contacts = 0.0, disks = 0.0;
+  for (std::size_t k = 0; k < nb; ++k) contacts += s.contacts[k], disks += s.free_disks[k];
   const double two_pi = 2.0 * std::acos(-1.0);
   const double mu_wheel = wheel.mean / (two_pi * wheel_r * wheel_r * p_wheel.mean);
-  std::size_t stalled = 0, recorded = 0;
-  double omega_sum = 0.0;
-  for (const auto& r : rows)
-    if (!std::isnan(r[kWheelOmega])) {
-      ++recorded, omega_sum += r[kWheelOmega];
-      stalled += std::fabs(r[kWheelOmega]) < kStalled * omega;
-    }
+  const WheelRate rate = wheel_rate(rows, omega);
 
   const fs::path out(out_dir);
-  {
-    std::ofstream f(out / "stress.csv");
-    f << "# stress across the gap over " << win.size() << " frames (README \"Mechanics\"): "
-      << "compression positive, N/m (2D); contact part by the line integral over each "
-         "contact's branch, plus the kinetic part about the bins' mean rotation; sigma_rt: "
-         "force theta on normal r; pressure = (rr + tt)/2; mu_eff = sigma_rt/pressure; z: "
-         "contacts per free disk centred in the bin; torque_Nm: T(r) across the circle at "
-         "torque_x_d (the bin's outer edge), torque_expected_Nm = wheel torque + the bottom's "
-         "torque inside r, "
-         "torque_residual_Nm = their difference frame by frame, averaged\n";
-    f << "x_d,sigma_rr,sigma_rr_err,sigma_tt,sigma_tt_err,sigma_rt,sigma_rt_err,pressure,"
-         "pressure_err,mu_eff,mu_eff_err,z,torque_x_d,torque_Nm,torque_Nm_err,torque_expected_Nm,"
-         "torque_residual_Nm,torque_residual_Nm_err\n";
-    for (std::size_t k = 0; k < nb; ++k) {
-      const double mu = rt.mean[k] / p.mean[k];
-      const double mu_err =
-          std::fabs(mu) * std::hypot(rt.err[k] / rt.mean[k], p.err[k] / p.mean[k]);
-      f << text(bins.centre_d(k)) << "," << text(rr.mean[k]) << "," << text(rr.err[k]) << ","
-        << text(tt.mean[k]) << "," << text(tt.err[k]) << "," << text(rt.mean[k]) << ","
-        << text(rt.err[k]) << "," << text(p.mean[k]) << "," << text(p.err[k]) << "," << text(mu)
-        << "," << text(mu_err) << ","
-        << text(s.free_disks[k] > 0 ? s.contacts[k] / s.free_disks[k] : 0.0) << ","
-        << text((radial.edge(k + 1) - wheel_r) / bins.d_m) << "," << text(torque.mean[k]) << ","
-        << text(torque.err[k]) << "," << text(torque.mean[k] - residual.mean[k]) << ","
-        << text(residual.mean[k]) << "," << text(residual.err[k]) << "\n";
-    }
-    if (!f) throw InputError((out / "stress.csv").string() + ": could not be written");
-  }
+  write_stress_csv(out / "stress.csv", win.size(), bins, radial, s, q);
   write_series_csv(out / "wall_series.csv", all, all_rows);
-  {
-    Hdf5File h = Hdf5File::open_write(h5_path);
-    h.create_group("/stress");
-    h.write("/stress/sigma_rr", rr.mean), h.write("/stress/sigma_rr_err", rr.err);
-    h.write("/stress/sigma_tt", tt.mean), h.write("/stress/sigma_tt_err", tt.err);
-    h.write("/stress/sigma_rt", rt.mean), h.write("/stress/sigma_rt_err", rt.err);
-    h.write("/stress/pressure", p.mean), h.write("/stress/pressure_err", p.err);
-    h.write("/stress/torque_Nm", torque.mean), h.write("/stress/torque_Nm_err", torque.err);
-    std::vector<double> flat;
-    for (const auto& r : all_rows) flat.insert(flat.end(), r.begin(), r.end());
-    h.create_group("/walls");
-    h.write("/walls/mechanics", flat, kMechanicsCount);
-    h.attr("/walls/mechanics", "columns", kMechanicsColumns);
-    h.close();
-  }
+  write_stress_h5(h5_path, q, all_rows);
   MechanicsSummary m;
   auto& k = m.keys;
   k.emplace_back("wheel_torque_Nm", text(wheel.mean));
@@ -230,10 +265,11 @@ MechanicsSummary analyze_mechanics(const std::vector<Frame>& all,
   k.emplace_back("z_mean", text(disks > 0 ? contacts / disks : 0.0));
   k.emplace_back("torque_balance_residual", text(worst));
   k.emplace_back("wheel_omega_mean_rad_s",
-                 recorded > 0 ? text(omega_sum / static_cast<double>(recorded)) : "");
-  k.emplace_back(
-      "wheel_stalled_fraction",
-      recorded > 0 ? text(static_cast<double>(stalled) / static_cast<double>(recorded)) : "");
+                 rate.recorded > 0 ? text(rate.sum / static_cast<double>(rate.recorded)) : "");
+  k.emplace_back("wheel_stalled_fraction",
+                 rate.recorded > 0
+                     ? text(static_cast<double>(rate.stalled) / static_cast<double>(rate.recorded))
+                     : "");
   return m;
 }
 
