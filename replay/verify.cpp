@@ -110,50 +110,65 @@ struct Loaded {
   std::vector<bool> can_start;                         // content is what the log recorded
 };
 
-SegmentResult replay_segment(const Loaded& L, const Segment& seg, int threads) {
-  omp_set_num_threads(threads);
-  SegmentResult out;
-  const RunRecord& rec = *L.rec;
-  const auto& events = rec.log.events;
-  std::optional<Scenario> sc;
-  int entered = -1;
-  if (seg.start_checkpoint >= 0) {
-    const Checkpoint& c = *L.checkpoints[static_cast<std::size_t>(seg.start_checkpoint)];
-    sc.emplace(restore_scenario(*L.config, c.state, c.props));
-    entered = static_cast<int>(c.state.phase);
-  } else {
-    sc.emplace(build_scenario(*L.config));
-    sc->sim.compute_initial_forces();
+// A segment's replay: a simulation from the segment's start, advanced through its events,
+// each event's hash, each frame and the checkpoint that ends the segment checked against
+// the replayed state.
+class SegmentReplay {
+ public:
+  SegmentReplay(const Loaded& L, const Segment& seg) : L_(L), seg_(seg) {
+    if (seg.start_checkpoint >= 0) {
+      const Checkpoint& c = *L.checkpoints[static_cast<std::size_t>(seg.start_checkpoint)];
+      sc_.emplace(restore_scenario(*L.config, c.state, c.props));
+      entered_ = static_cast<int>(c.state.phase);
+    } else {
+      sc_.emplace(build_scenario(*L.config));
+      sc_->sim.compute_initial_forces();
+    }
   }
-  Simulation& sim = sc->sim;
-  const PhasePlan& plan = sc->plan;
-  const auto found = [&](const std::string& item, const std::string& what) {
-    out.findings.push_back({sim.state().step, sim.state().time_s, item, what});
-  };
-  WallProbe probe;
-  const auto advance_to = [&](std::uint64_t step) {
-    const std::uint64_t from = sim.state().step;
-    while (sim.state().step < step && sim.state().phase < plan.size()) {
-      const std::uint32_t ph = sim.state().phase;
-      if (sim.state().step >= plan[ph].end_step) {
+
+  SegmentResult run() {
+    const auto& events = L_.rec->log.events;
+    for (std::size_t k = seg_.first_event; k <= seg_.last_event && k < events.size(); ++k)
+      if (!replay_event(k)) break;
+    check_frames_through(sim().state().step);
+    return out_;
+  }
+
+ private:
+  Simulation& sim() { return sc_->sim; }
+
+  void found(const std::string& item, const std::string& what) {
+    out_.findings.push_back({sim().state().step, sim().state().time_s, item, what});
+  }
+
+  // Steps to `step`, entering each phase of the plan where it begins.
+  void advance_to(std::uint64_t step) {
+    const PhasePlan& plan = sc_->plan;
+    const std::uint64_t from = sim().state().step;
+    while (sim().state().step < step && sim().state().phase < plan.size()) {
+      const std::uint32_t ph = sim().state().phase;
+      if (sim().state().step >= plan[ph].end_step) {
         if (ph + 1 == plan.size()) break;
-        enter_phase(sim, ph + 1, plan[ph + 1]);
-        entered = static_cast<int>(ph + 1);
+        enter_phase(sim(), ph + 1, plan[ph + 1]);
+        entered_ = static_cast<int>(ph + 1);
         continue;
       }
-      advance_in_phase(sim, plan[ph], std::min(plan[ph].end_step, step) - sim.state().step, probe);
+      advance_in_phase(sim(), plan[ph], std::min(plan[ph].end_step, step) - sim().state().step,
+                       probe_);
     }
-    out.steps += sim.state().step - from;
-  };
-  std::size_t next_frame = 0;
-  const auto check_frames_through = [&](std::uint64_t step) {
-    for (; next_frame < seg.frames.size() && seg.frames[next_frame]->step <= step; ++next_frame) {
-      const Frame& f = *seg.frames[next_frame];
+    out_.steps += sim().state().step - from;
+  }
+
+  // Every frame not yet checked up to `step`: its hash and its data.
+  void check_frames_through(std::uint64_t step) {
+    for (; next_frame_ < seg_.frames.size() && seg_.frames[next_frame_]->step <= step;
+         ++next_frame_) {
+      const Frame& f = *seg_.frames[next_frame_];
       advance_to(f.step);
-      ++out.frames;
+      ++out_.frames;
       const std::string item = "frame " + std::to_string(f.index) + " of frames/" + f.file;
-      const std::uint64_t h = state_hash(sim.state(), sim.properties());
-      const std::string data = frame_difference(f, sim.state());
+      const std::uint64_t h = state_hash(sim().state(), sim().properties());
+      const std::string data = frame_difference(f, sim().state());
       if (h != f.state_hash || !data.empty())
         found(item, (h != f.state_hash ? "state hash recorded " + hash_hex(f.state_hash) +
                                              ", replayed " + hash_hex(h)
@@ -161,13 +176,17 @@ SegmentResult replay_segment(const Loaded& L, const Segment& seg, int threads) {
                         (data.empty() ? "; its data match the replayed state"
                                       : "; first difference: " + data));
     }
-  };
-  for (std::size_t k = seg.first_event; k <= seg.last_event && k < events.size(); ++k) {
-    const EventLine& e = events[k];
-    if (e.step < sim.state().step) {
-      found("event " + std::to_string(k) + " (" + e.type + ")",
-            "its step " + std::to_string(e.step) + " is before the replayed step");
-      break;
+  }
+
+  // Event k: the frames before it, the steps to it, the phase it starts, its hash and, when
+  // it writes the segment's last checkpoint, that checkpoint's state. False: the event lies
+  // before the replayed step, and nothing after it can be checked.
+  bool replay_event(std::size_t k) {
+    const EventLine& e = L_.rec->log.events[k];
+    const std::string item = "event " + std::to_string(k) + " (" + e.type + ")";
+    if (e.step < sim().state().step) {
+      found(item, "its step " + std::to_string(e.step) + " is before the replayed step");
+      return false;
     }
     // A frame is written before the events that close its step (a new run's first frame
     // follows run_started and phase_started).
@@ -176,36 +195,56 @@ SegmentResult replay_segment(const Loaded& L, const Segment& seg, int threads) {
                              e.type == "instability_detected";
     if (closes_step || e.step > 0) check_frames_through(closes_step ? e.step : e.step - 1);
     advance_to(e.step);
-    if (e.type == "phase_started") {
-      const std::string name = json_field(e.payload, "phase");
-      const auto idx = static_cast<std::size_t>(entered + 1);
-      if (idx < plan.size() && plan[idx].name == name) {
-        enter_phase(sim, static_cast<std::uint32_t>(idx), plan[idx]);
-        entered = static_cast<int>(idx);
-      }
-    }
-    ++out.events;
-    const std::string h = hash_hex(state_hash(sim.state(), sim.properties()));
-    const std::string item = "event " + std::to_string(k) + " (" + e.type + ")";
-    std::string stored_diff;
-    if (e.type == "checkpoint_written" && seg.end_checkpoint >= 0 &&
-        rec.checkpoints[static_cast<std::size_t>(seg.end_checkpoint)].event == k) {
-      ++out.checkpoints;
-      const auto& c = L.checkpoints[static_cast<std::size_t>(seg.end_checkpoint)];
-      if (c) stored_diff = first_difference(c->state, sim.state());
-      if (!stored_diff.empty())
-        found(rec.checkpoints[static_cast<std::size_t>(seg.end_checkpoint)].file,
-              "its state differs from the replayed state; first difference: " + stored_diff);
-    }
+    if (e.type == "phase_started") enter_named_phase(json_field(e.payload, "phase"));
+    ++out_.events;
+    const std::string h = hash_hex(state_hash(sim().state(), sim().properties()));
+    const std::string stored_diff = e.type == "checkpoint_written" ? check_end_checkpoint(k) : "";
     if (h != e.state_hash)
       found(item, "state hash recorded " + e.state_hash + ", replayed " + h +
                       (stored_diff.empty() && e.type == "checkpoint_written"
                            ? " (the checkpoint itself matches the replayed state: the log was "
                              "edited)"
                            : ""));
+    return true;
   }
-  check_frames_through(sim.state().step);
-  return out;
+
+  // A phase_started event enters the plan's next phase when that is the phase it names.
+  void enter_named_phase(const std::string& name) {
+    const PhasePlan& plan = sc_->plan;
+    const auto idx = static_cast<std::size_t>(entered_ + 1);
+    if (idx < plan.size() && plan[idx].name == name) {
+      enter_phase(sim(), static_cast<std::uint32_t>(idx), plan[idx]);
+      entered_ = static_cast<int>(idx);
+    }
+  }
+
+  // When event k writes the checkpoint that ends the segment: its state against the
+  // replayed one (the first difference, "" when they agree or it could not be read).
+  std::string check_end_checkpoint(std::size_t k) {
+    if (seg_.end_checkpoint < 0) return "";
+    const auto end = static_cast<std::size_t>(seg_.end_checkpoint);
+    if (L_.rec->checkpoints[end].event != k) return "";
+    ++out_.checkpoints;
+    const auto& c = L_.checkpoints[end];
+    const std::string diff = c ? first_difference(c->state, sim().state()) : "";
+    if (!diff.empty())
+      found(L_.rec->checkpoints[end].file,
+            "its state differs from the replayed state; first difference: " + diff);
+    return diff;
+  }
+
+  const Loaded& L_;
+  const Segment& seg_;
+  std::optional<Scenario> sc_;
+  int entered_ = -1;  // the plan's last phase entered
+  WallProbe probe_;
+  std::size_t next_frame_ = 0;
+  SegmentResult out_;
+};
+
+SegmentResult replay_segment(const Loaded& L, const Segment& seg, int threads) {
+  omp_set_num_threads(threads);
+  return SegmentReplay(L, seg).run();
 }
 
 std::time_t parse_utc(const std::string& s, double& frac) {
