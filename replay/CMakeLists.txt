@@ -1,5 +1,6 @@
 add_library(shearcell_replay
   run_driver.cpp
+  progress.cpp
   run_dir.cpp
   branch.cpp
   verify.cpp

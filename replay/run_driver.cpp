@@ -16,6 +16,7 @@
 #include "checkpoint.hpp"
 #include "input_error.hpp"
 #include "particles_csv.hpp"
+#include "progress.hpp"
 #include "state_hash.hpp"
 
 namespace shearcell {
@@ -60,65 +61,9 @@ std::string read_file(const fs::path& p) {
   return ss.str();
 }
 
-std::string clock_text(double s) {
-  if (!std::isfinite(s) || s < 0) return "--:--:--";
-  const auto t = static_cast<long long>(s + 0.5);
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%02lld:%02lld:%02lld", t / 3600, (t / 60) % 60, t % 60);
-  return buf;
-}
-
 std::uint64_t every(double interval_s, double dt_s) {
   return interval_s > 0.0 ? std::max<std::uint64_t>(1, steps_for(interval_s, dt_s)) : 0;
 }
-
-class Progress {
- public:
-  Progress(const RunOptions& o, double interval_s, std::uint64_t end_step, double dt_s,
-           std::uint64_t step0)
-      : out_(o.progress),
-        tty_(o.progress_is_terminal),
-        interval_s_(tty_ ? 0.5 : interval_s),
-        end_step_(end_step),
-        dt_s_(dt_s),
-        start_(clock::now()),
-        last_(start_),
-        last_step_(step0) {}
-
-  void maybe_report(const State& s, const std::string& phase) {
-    if (!out_) return;
-    const auto now = clock::now();
-    const double since = std::chrono::duration<double>(now - last_).count();
-    if (since < interval_s_) return;
-    const double rate = static_cast<double>(s.step - last_step_) / since;
-    last_ = now;
-    last_step_ = s.step;
-    const double left = static_cast<double>(end_step_ - std::min(end_step_, s.step)) / rate;
-    char buf[256];
-    std::snprintf(buf, sizeof buf,
-                  "t = %.3f s of %.3f s | %s | rotations %.3f | %.0f steps/s | left %s", s.time_s,
-                  static_cast<double>(end_step_) * dt_s_, phase.c_str(),
-                  s.walls.wheel_angle_rad / (2.0 * M_PI), rate, clock_text(left).c_str());
-    if (tty_)
-      *out_ << "\r" << buf << "\x1b[K" << std::flush;
-    else
-      *out_ << buf << "\n" << std::flush;
-  }
-  void finish() {
-    if (out_ && tty_) *out_ << "\n";
-  }
-  double elapsed_s() const { return std::chrono::duration<double>(clock::now() - start_).count(); }
-
- private:
-  using clock = std::chrono::steady_clock;
-  std::ostream* out_;
-  bool tty_;
-  double interval_s_;
-  std::uint64_t end_step_;
-  double dt_s_;
-  clock::time_point start_, last_;
-  std::uint64_t last_step_;
-};
 
 std::string checkpoint_name(std::uint64_t step, std::uint32_t phase) {
   char buf[64];
@@ -449,14 +394,39 @@ bool Run::stop_requested() const {
   return options_.handle_signals && g_signal != 0;
 }
 
+// The phase `ph` has ended: the next one entered, logged and checkpointed; false after the
+// plan's last phase.
+bool Run::enter_next_phase(std::uint32_t ph) {
+  Simulation& sim = sc_.sim;
+  const PhasePlan& plan = sc_.plan;
+  event("phase_finished", JsonObject().add("phase", plan[ph].name));
+  if (ph + 1 == plan.size()) {
+    sim.set_phase(ph + 1);
+    return false;
+  }
+  enter_phase(sim, ph + 1, plan[ph + 1]);
+  event("phase_started", JsonObject().add("phase", plan[ph + 1].name));
+  checkpoint("phase boundary");
+  return true;
+}
+
+// The frame and the periodic checkpoint due at the step reached, `target` (a phase's end
+// takes its checkpoint at the boundary instead).
+void Run::write_due(std::uint32_t ph, std::uint64_t target) {
+  const std::uint64_t step = sc_.sim.state().step;
+  if (step != target) return;
+  if (frame_steps_ && step % frame_steps_ == 0) frame();
+  if (checkpoint_steps_ && step % checkpoint_steps_ == 0 && step < sc_.plan[ph].end_step)
+    checkpoint("periodic");
+}
+
 RunResult Run::execute() {
   SignalGuard guard(options_.handle_signals);
   Simulation& sim = sc_.sim;
   const PhasePlan& plan = sc_.plan;
   const std::uint64_t stop_step = steps_for(config_.until_s(), config_.model.dt_s);
-  Progress progress(options_, config_.progress_every_s, stop_step, config_.model.dt_s,
-                    sim.state().step);
-  RunResult result;
+  Progress progress(options_.progress, options_.progress_is_terminal, config_.progress_every_s,
+                    stop_step, config_.model.dt_s, sim.state().step);
   const auto phase_name = [&] {
     return plan[std::min<std::size_t>(sim.state().phase, plan.size() - 1)].name;
   };
@@ -471,14 +441,7 @@ RunResult Run::execute() {
   while (sim.state().phase < plan.size() && !stopped && !unstable) {
     const std::uint32_t ph = sim.state().phase;
     if (sim.state().step >= plan[ph].end_step) {
-      event("phase_finished", JsonObject().add("phase", plan[ph].name));
-      if (ph + 1 == plan.size()) {
-        sim.set_phase(ph + 1);
-        break;
-      }
-      enter_phase(sim, ph + 1, plan[ph + 1]);
-      event("phase_started", JsonObject().add("phase", plan[ph + 1].name));
-      checkpoint("phase boundary");
+      if (!enter_next_phase(ph)) break;
       continue;
     }
     if (sim.state().step >= stop_step) break;  // `until` inside a phase (compression)
@@ -492,16 +455,20 @@ RunResult Run::execute() {
       stopped = stop_requested();
       if (config_.watchdog_every > 0) unstable = check_stability(sim, config_.watchdog);
     }
-    if (unstable) break;
-    if (frame_steps_ && sim.state().step % frame_steps_ == 0 && sim.state().step == target) frame();
-    if (checkpoint_steps_ && sim.state().step % checkpoint_steps_ == 0 &&
-        sim.state().step < plan[ph].end_step && sim.state().step == target)
-      checkpoint("periodic");
+    if (!unstable) write_due(ph, target);
   }
   progress.finish();
   if (stopped && finished()) stopped = false;  // the signal came as the run ended anyway
+  return conclude(stopped, unstable ? &*unstable : nullptr, progress);
+}
+
+// The run's end as the loop left it: an instability logged (and no checkpoint of the bad
+// state), a stop checkpointed and logged, or the end checkpoint and final_state.csv.
+RunResult Run::conclude(bool stopped, const Instability* unstable, const Progress& progress) {
+  const Simulation& sim = sc_.sim;
+  RunResult result;
   if (unstable) {
-    // The state is bad: no checkpoint of it; the last good one stays the newest.
+    // The last good checkpoint stays the newest.
     result.end = RunEnd::unstable;
     const Instability& u = *unstable;
     result.instability = u.cause + " at step " + std::to_string(u.step) + ", disk " +

@@ -20,6 +20,9 @@
 
 namespace shearcell {
 
+class Progress;
+struct Instability;
+
 struct RunOptions {
   int threads = 1;
   std::ostream* progress = nullptr;  // null: silent
@@ -80,6 +83,9 @@ class Run {
   void frame();
   void close_segment();
   bool stop_requested() const;
+  bool enter_next_phase(std::uint32_t phase);
+  void write_due(std::uint32_t phase, std::uint64_t target);
+  RunResult conclude(bool stopped, const Instability* unstable, const Progress& progress);
 
   Config config_;
   std::string config_toml_;
