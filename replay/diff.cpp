@@ -43,22 +43,21 @@ std::string relation(const RunRecord& a, const RunRecord& b) {
   return "no common ancestry (runs " + a.run_id + " and " + b.run_id + ")";
 }
 
-}  // namespace
-
-DiffReport diff_runs(const std::string& dir_a, const std::string& dir_b) {
-  DiffReport rep;
-  rep.dir_a = dir_a;
-  rep.dir_b = dir_b;
-  const RunRecord a = read_run_record(dir_a), b = read_run_record(dir_b);
-  const DiskProperties pa = run_properties(a), pb = run_properties(b);
+// Refuses two runs whose disks differ in number, size, mass or kind.
+void require_same_scene(const std::string& dir_a, const std::string& dir_b,
+                        const DiskProperties& pa, const DiskProperties& pb) {
   if (pa.size() != pb.size())
     throw InputError("diff: " + dir_a + " has " + std::to_string(pa.size()) + " disks, " + dir_b +
                      " has " + std::to_string(pb.size()) + ": not the same scene");
   if (pa.radius_m != pb.radius_m || pa.mass_kg != pb.mass_kg || pa.kind != pb.kind)
     throw InputError("diff: " + dir_a + " and " + dir_b +
                      " have disks of other sizes, masses or kinds: not the same scene");
-  const Config config = load_config(dir_a + "/config.toml");
-  rep.length_m = length_unit_m(config, pa);
+}
+
+// The units of the separations: d, Omega R and Omega in a sheared Couette cell; otherwise
+// the smallest free diameter (or d), m/s and rad/s.
+void set_units(DiffReport& rep, const Config& config, const DiskProperties& props) {
+  rep.length_m = length_unit_m(config, props);
   if (config.scene == Scene::couette && config.protocol.shear_omega_rad_s > 0.0) {
     rep.rate_1_s = config.protocol.shear_omega_rad_s;
     rep.velocity_m_s = rep.rate_1_s * config.couette.wheel_radius_m;
@@ -67,28 +66,84 @@ DiffReport diff_runs(const std::string& dir_a, const std::string& dir_b) {
     rep.rate_unit = "rad/s";
   }
   if (config.scene != Scene::couette) rep.length_unit = "smallest free diameter";
-  rep.ancestry = relation(a, b);
+}
 
-  // First recorded state that differs: checkpoints and frames both runs have at a step.
+// A recorded state of both runs that differs: kept when it is the earliest so far.
+void note_difference(DiffReport& rep, std::uint64_t step, double t, const std::string& item) {
+  if (rep.differs && rep.first_difference_step <= step) return;
+  rep.differs = true;
+  rep.first_difference_step = step;
+  rep.first_difference_time_s = t;
+  rep.first_difference_item = item;
+}
+
+// The checkpoints both runs wrote at a step, their hashes compared.
+void compare_checkpoints(DiffReport& rep, const RunRecord& a, const RunRecord& b) {
   std::map<std::uint64_t, std::pair<std::string, std::string>> ck;  // step -> file, hash of a
   for (const LoggedCheckpoint& c : a.checkpoints)
     ck.emplace(c.step, std::make_pair(c.file, c.state_hash));
-  const auto note = [&](std::uint64_t step, double t, const std::string& item) {
-    if (rep.differs && rep.first_difference_step <= step) return;
-    rep.differs = true;
-    rep.first_difference_step = step;
-    rep.first_difference_time_s = t;
-    rep.first_difference_item = item;
-  };
   for (const LoggedCheckpoint& c : b.checkpoints) {
     const auto it = ck.find(c.step);
     if (it == ck.end()) continue;
     ++rep.common_checkpoints;
     if (it->second.second != c.state_hash)
-      note(c.step, c.time_s,
-           "checkpoint at step " + std::to_string(c.step) + " (A " + it->second.first + ", B " +
-               c.file + ")");
+      note_difference(rep, c.step, c.time_s,
+                      "checkpoint at step " + std::to_string(c.step) + " (A " + it->second.first +
+                          ", B " + c.file + ")");
   }
+}
+
+// Frame e of A against frame f of B at the same step: the largest and RMS separations of
+// the free disks' positions, velocities and spins, in the report's units.
+DiffRow frame_row(const Frame& e, const Frame& f, const DiskProperties& props,
+                  const DiffReport& rep) {
+  DiffRow row;
+  row.step = f.step;
+  row.time_s = f.time_s;
+  row.same_state = e.state_hash == f.state_hash;
+  double sp = 0, sv = 0, sw = 0;
+  std::size_t n_free = 0;
+  for (std::size_t k = 0; k < props.size(); ++k) {
+    if (props.kind[k] != DiskKind::free) continue;
+    ++n_free;
+    const double dx = (e.position[2 * k] - f.position[2 * k]) / rep.length_m;
+    const double dy = (e.position[2 * k + 1] - f.position[2 * k + 1]) / rep.length_m;
+    const double ux = (e.velocity[2 * k] - f.velocity[2 * k]) / rep.velocity_m_s;
+    const double uy = (e.velocity[2 * k + 1] - f.velocity[2 * k + 1]) / rep.velocity_m_s;
+    const double w = (e.spin[k] - f.spin[k]) / rep.rate_1_s;
+    const double p2 = dx * dx + dy * dy, v2 = ux * ux + uy * uy;
+    if (p2 > row.max_position * row.max_position) {
+      row.max_position = std::sqrt(p2);
+      row.farthest_disk = k;
+    }
+    row.max_velocity = std::max(row.max_velocity, std::sqrt(v2));
+    row.max_spin = std::max(row.max_spin, std::fabs(w));
+    sp += p2, sv += v2, sw += w * w;
+  }
+  if (n_free > 0) {
+    const double nf = static_cast<double>(n_free);
+    row.rms_position = std::sqrt(sp / nf);
+    row.rms_velocity = std::sqrt(sv / nf);
+    row.rms_spin = std::sqrt(sw / nf);
+  }
+  return row;
+}
+
+}  // namespace
+
+DiffReport diff_runs(const std::string& dir_a, const std::string& dir_b) {
+  DiffReport rep;
+  rep.dir_a = dir_a;
+  rep.dir_b = dir_b;
+  const RunRecord a = read_run_record(dir_a), b = read_run_record(dir_b);
+  const DiskProperties pa = run_properties(a), pb = run_properties(b);
+  require_same_scene(dir_a, dir_b, pa, pb);
+  set_units(rep, load_config(dir_a + "/config.toml"), pa);
+  rep.ancestry = relation(a, b);
+
+  // The first recorded state that differs, of the checkpoints and frames both runs have at
+  // a step; the RMS separation's growth after it.
+  compare_checkpoints(rep, a, b);
   const std::vector<Frame> fa = read_frames(dir_a + "/frames"), fb = read_frames(dir_b + "/frames");
   std::map<std::uint64_t, const Frame*> by_step;
   for (const Frame& f : fa) by_step.emplace(f.step, &f);
@@ -96,37 +151,9 @@ DiffReport diff_runs(const std::string& dir_a, const std::string& dir_b) {
   for (const Frame& f : fb) {
     const auto it = by_step.find(f.step);
     if (it == by_step.end()) continue;
-    const Frame& e = *it->second;
-    DiffRow row;
-    row.step = f.step;
-    row.time_s = f.time_s;
-    row.same_state = e.state_hash == f.state_hash;
-    if (!row.same_state) note(f.step, f.time_s, "frame at step " + std::to_string(f.step));
-    double sp = 0, sv = 0, sw = 0;
-    std::size_t n_free = 0;
-    for (std::size_t k = 0; k < pa.size(); ++k) {
-      if (pa.kind[k] != DiskKind::free) continue;
-      ++n_free;
-      const double dx = (e.position[2 * k] - f.position[2 * k]) / rep.length_m;
-      const double dy = (e.position[2 * k + 1] - f.position[2 * k + 1]) / rep.length_m;
-      const double ux = (e.velocity[2 * k] - f.velocity[2 * k]) / rep.velocity_m_s;
-      const double uy = (e.velocity[2 * k + 1] - f.velocity[2 * k + 1]) / rep.velocity_m_s;
-      const double w = (e.spin[k] - f.spin[k]) / rep.rate_1_s;
-      const double p2 = dx * dx + dy * dy, v2 = ux * ux + uy * uy;
-      if (p2 > row.max_position * row.max_position) {
-        row.max_position = std::sqrt(p2);
-        row.farthest_disk = k;
-      }
-      row.max_velocity = std::max(row.max_velocity, std::sqrt(v2));
-      row.max_spin = std::max(row.max_spin, std::fabs(w));
-      sp += p2, sv += v2, sw += w * w;
-    }
-    if (n_free > 0) {
-      const double nf = static_cast<double>(n_free);
-      row.rms_position = std::sqrt(sp / nf);
-      row.rms_velocity = std::sqrt(sv / nf);
-      row.rms_spin = std::sqrt(sw / nf);
-    }
+    const DiffRow row = frame_row(*it->second, f, pa, rep);
+    if (!row.same_state)
+      note_difference(rep, f.step, f.time_s, "frame at step " + std::to_string(f.step));
     if (rep.differs && f.step >= rep.first_difference_step) {
       t_after.push_back(row.time_s);
       s_after.push_back(row.rms_position);
