@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "event_log.hpp"
+#include "sweep_cmd.hpp"
 #include "test_support.hpp"
 
 using namespace shearcell;
@@ -258,4 +259,17 @@ TEST_CASE("SIGINT or SIGTERM to a sweep stops every running member at a checkpoi
       CHECK(events[events.size() - 2].step == events.back().step);
     }
   }
+}
+
+TEST_CASE("relaxation windows: a run that ends half a step before its until keeps its last window",
+          "[sweep]") {
+  // tests/data/sweep's cells, sheared from 1 s to until = 1.5 s: the nearest step ends at
+  // t = 1.499983679744584 s (dt = 4.35308e-5 s), 1.6e-5 s short, more than 1e-6 of a window.
+  const double dt = 4.35308e-5, end = 1.499983679744584;
+  CHECK(relaxation_windows(1.0, 0.25, end, dt) == 2);
+  CHECK(relaxation_windows(1.0, 0.5, end, dt) == 1);
+  CHECK(relaxation_windows(1.0, 0.5, 2.50002, dt) == 3);
+  // A window that ends more than a step after the run is not whole.
+  CHECK(relaxation_windows(1.0, 0.25, 1.5 - 2 * dt, dt) == 1);
+  CHECK(relaxation_windows(1.0, 0.25, 0.9, dt) == 0);
 }

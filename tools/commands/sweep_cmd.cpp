@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -47,19 +48,36 @@ int print_status(const std::string& dir) {
   return 0;
 }
 
-int write_summary(const std::string& dir) {
-  const auto members = read_members(dir);
-  // The sweep file's analysis settings, as prepare_sweep_dir wrote them.
+// The sweep file's analysis settings, as prepare_sweep_dir wrote them to analysis.txt.
+struct AnalysisSettings {
   std::string window = "180:360";
-  double every = 0.0;
-  {
-    std::ifstream in(fs::path(dir) / "analysis.txt");
-    for (std::string l; std::getline(in, l);) {
-      if (l.rfind("window = ", 0) == 0) window = l.substr(9);
-      if (l.rfind("every = ", 0) == 0) every = std::stod(l.substr(8));
-    }
+  double every = 0.0;  // > 0: relaxation windows of this length, s
+};
+
+AnalysisSettings read_analysis_settings(const std::string& dir) {
+  AnalysisSettings a;
+  std::ifstream in(fs::path(dir) / "analysis.txt");
+  for (std::string l; std::getline(in, l);) {
+    if (l.rfind("window = ", 0) == 0) a.window = l.substr(9);
+    if (l.rfind("every = ", 0) == 0) a.every = std::stod(l.substr(8));
   }
-  // Each member's analyze keys, kinematics then mechanics (README "Mechanics").
+  return a;
+}
+
+// A run's analyze keys over `window`, without figures.
+std::map<std::string, std::string> analyze_keys(const std::string& run, const std::string& window) {
+  AnalyzeOptions opt;
+  opt.window = window;
+  opt.plots = false;
+  std::map<std::string, std::string> k;
+  for (const auto& [key, v] : analyze_run(run, opt)) k[key] = v;
+  return k;
+}
+
+// summary.csv: each member's analyze keys, kinematics then mechanics (README "Mechanics"),
+// its state and final hash; the number of members analysed.
+std::size_t write_member_table(const std::string& dir, const std::vector<SweepMember>& members,
+                               const std::string& window) {
   const std::vector<const char*> columns = keys_around_band(
       {"nu_check", "omega_rad_s", "regime"},
       {"first_bin_v_theta_norm", "wheel_torque_Nm", "wheel_torque_Nm_err", "ring_torque_Nm",
@@ -75,11 +93,8 @@ int write_summary(const std::string& dir) {
     const MemberStatus st = member_status(dir, m);
     std::map<std::string, std::string> k;
     if (st.state == "finished") {
-      AnalyzeOptions opt;
-      opt.window = window;
-      opt.plots = false;
       try {
-        for (const auto& [key, v] : analyze_run((fs::path(dir) / m.name).string(), opt)) k[key] = v;
+        k = analyze_keys((fs::path(dir) / m.name).string(), window);
         ++done;
       } catch (const InputError& e) {
         std::cerr << m.name << ": not analyzed: " << e.what() << "\n";
@@ -89,54 +104,77 @@ int write_summary(const std::string& dir) {
     for (const char* c : columns) out << "," << k[c];
     out << "," << st.state << "," << st.state_hash << "\n";
   }
-  out.close();
-  if (every > 0.0) {
-    // Relaxation: the shear band in consecutive windows of `every` seconds over each run.
-    std::ofstream rel(fs::path(dir) / "relaxation.csv");
-    const std::vector<const char*> rel_columns = keys_around_band(
-        {"regime"}, {"first_bin_v_theta_norm", "wheel_torque_Nm", "wheel_torque_Nm_err",
-                     "ring_pressure_N_m", "ring_pressure_N_m_err", "mu_eff_wheel", "z_mean"});
-    rel << "member,window_start_s,window_end_s,rotations";
-    for (const char* col : rel_columns) rel << "," << col;
-    rel << "\n";
-    for (const SweepMember& m : members) {
-      const MemberStatus st = member_status(dir, m);
-      if (st.state != "finished") continue;
-      const std::string run = (fs::path(dir) / m.name).string();
-      const Config c = load_config(run + "/config.toml");
-      // Window k starts at k windows from the compression's end (no sum of rounded steps,
-      // so the last whole window is kept).
-      const double start = c.protocol.compress_duration_s;
-      for (int n = 0; start + (n + 1) * every <= st.time_s + 1e-6 * every; ++n) {
-        const double t0 = start + n * every;
-        AnalyzeOptions opt;
-        char w[96];
-        std::snprintf(w, sizeof w, "%.10g:%.10g", t0, t0 + every);
-        opt.window = w;
-        opt.plots = false;
-        std::map<std::string, std::string> k;
-        for (const auto& [key, v] : analyze_run(run, opt)) k[key] = v;
-        rel << m.name << "," << t0 << "," << t0 + every << ","
-            << c.protocol.shear_omega_rad_s * (t0 + every - start) / (2 * M_PI);
-        for (const char* col : rel_columns) rel << "," << k[col];
-        rel << "\n";
-      }
+  return done;
+}
+
+// relaxation.csv: the shear band in consecutive windows of `every` seconds over each
+// finished member.
+void write_relaxation(const std::string& dir, const std::vector<SweepMember>& members,
+                      double every) {
+  std::ofstream rel(fs::path(dir) / "relaxation.csv");
+  const std::vector<const char*> rel_columns = keys_around_band(
+      {"regime"}, {"first_bin_v_theta_norm", "wheel_torque_Nm", "wheel_torque_Nm_err",
+                   "ring_pressure_N_m", "ring_pressure_N_m_err", "mu_eff_wheel", "z_mean"});
+  rel << "member,window_start_s,window_end_s,rotations";
+  for (const char* col : rel_columns) rel << "," << col;
+  rel << "\n";
+  for (const SweepMember& m : members) {
+    const MemberStatus st = member_status(dir, m);
+    if (st.state != "finished") continue;
+    const std::string run = (fs::path(dir) / m.name).string();
+    const Config c = load_config(run + "/config.toml");
+    // Window n starts n windows from the compression's end (no sum of rounded steps).
+    const double start = c.protocol.compress_duration_s;
+    const int windows = relaxation_windows(start, every, st.time_s, c.model.dt_s);
+    for (int n = 0; n < windows; ++n) {
+      const double t0 = start + n * every;
+      char w[96];
+      std::snprintf(w, sizeof w, "%.10g:%.10g", t0, t0 + every);
+      std::map<std::string, std::string> k = analyze_keys(run, w);
+      rel << m.name << "," << t0 << "," << t0 + every << ","
+          << c.protocol.shear_omega_rad_s * (t0 + every - start) / (2 * M_PI);
+      for (const char* col : rel_columns) rel << "," << k[col];
+      rel << "\n";
     }
-    std::cout << "relaxation = " << dir << "/relaxation.csv\n";
   }
-  std::cout << "summary = " << dir << "/summary.csv\nanalyzed = " << done << "\n";
-  if (done > 0 && run_plot_script("plot_sweep.py", {dir + "/summary.csv", dir}) != 0)
+}
+
+// The sweep's figures, and every analysed member's profiles in one plot each (the paper's
+// Figs. 4 and 5; for an Omega scan, rate (in)dependence).
+void draw_sweep(const std::string& dir, const std::vector<SweepMember>& members) {
+  if (run_plot_script("plot_sweep.py", {dir + "/summary.csv", dir}) != 0)
     throw InputError("tools/plots/plot_sweep.py could not draw the sweep's figures");
-  // Every analysed member's profiles in one plot each (the paper's Figs. 4 and 5; for an
-  // Omega scan, rate (in)dependence).
   std::vector<std::string> args = {dir};
   for (const SweepMember& m : members)
     if (fs::exists(fs::path(dir) / m.name / "analysis" / "summary.toml"))
       args.push_back((fs::path(dir) / m.name / "analysis").string());
   if (args.size() > 2 && run_plot_script("plot_compare.py", args) != 0)
     throw InputError("tools/plots/plot_compare.py could not draw the sweep's profiles");
+}
+
+int write_summary(const std::string& dir) {
+  const auto members = read_members(dir);
+  const AnalysisSettings settings = read_analysis_settings(dir);
+  const std::size_t done = write_member_table(dir, members, settings.window);
+  if (settings.every > 0.0) {
+    write_relaxation(dir, members, settings.every);
+    std::cout << "relaxation = " << dir << "/relaxation.csv\n";
+  }
+  std::cout << "summary = " << dir << "/summary.csv\nanalyzed = " << done << "\n";
+  if (done > 0) draw_sweep(dir, members);
   return 0;
 }
+
+}  // namespace
+
+int relaxation_windows(double start_s, double every_s, double end_s, double dt_s) {
+  const double slack = std::max(1e-6 * every_s, dt_s);
+  int n = 0;
+  while (start_s + (n + 1) * every_s <= end_s + slack) ++n;
+  return n;
+}
+
+namespace {
 
 // A job array over members [first, last] (their indices in members.tsv).
 std::string sbatch_script(const SweepCommand& c, const std::string& dir, std::size_t first,

@@ -20,4 +20,9 @@ struct SweepCommand {
 
 int run_sweep_command(const SweepCommand& command);
 
+// How many whole relaxation windows of `every_s` fit between `start_s` and a run's end at
+// `end_s`. A run ends on the step nearest its `until` (up to half a step of `dt_s` before
+// it), so a window that ends within one step after `end_s` counts as whole.
+int relaxation_windows(double start_s, double every_s, double end_s, double dt_s);
+
 }  // namespace shearcell
