@@ -1,5 +1,6 @@
 #include "accuracy.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -71,6 +72,60 @@ ShearRun shear_from(const Simulation& start, Model model, const WallGeometry& wa
   return out;
 }
 
+// The errors of one integrator at one step: the two-disk collision's restitution and
+// duration against the exact ones, the undamped gas's energy, and the sheared cell's
+// positions (at the horizon) and profile (over the window) against the reference run.
+struct AccuracyRow {
+  Integrator integrator;
+  double steps_per_contact = 0.0, dt_s = 0.0, wall_per_sim_s = 0.0;
+  double err_e = 0.0, err_tc = 0.0, err_energy = 0.0, err_x = 0.0, err_profile = 0.0;
+};
+
+AccuracyRow measure(Integrator integrator, double spc, const Model& base, const PairTiming& exact,
+                    const Simulation& start, const ShearRun& ref, const AccuracyOptions& o,
+                    double d) {
+  const double tc = exact.contact_duration_s;
+  Model model = base;
+  model.integrator = integrator;
+  model.dt_s = tc / spc;
+  AccuracyRow row{integrator, spc, model.dt_s};
+  Model collision_model = model;
+  collision_model.bottom.mu_b = 0.0;
+  const CollisionResult c = probe_collision(CollisionSetup{}, collision_model);
+  row.err_e = std::fabs(c.restitution / exact.restitution - 1.0);
+  row.err_tc = std::fabs(c.contact_duration_s / tc - 1.0);
+  row.err_energy = probe_undamped_gas(spc, integrator).worst;
+  const ShearRun run = shear_from(start, model, start.wall_geometry(), o.horizon_s, o.window_s, d);
+  row.wall_per_sim_s = run.wall_per_sim_s;
+  double sq = 0.0;
+  for (std::size_t k = 0; k < run.x.size(); ++k)
+    sq += (run.x[k] - ref.x[k]) * (run.x[k] - ref.x[k]) +
+          (run.y[k] - ref.y[k]) * (run.y[k] - ref.y[k]);
+  row.err_x = std::sqrt(sq / static_cast<double>(run.x.size())) / d;
+  for (std::size_t b = 0; b < ref.profile.size(); ++b)
+    row.err_profile = std::max(row.err_profile, std::fabs(run.profile[b] - ref.profile[b]));
+  return row;
+}
+
+void print_row(const AccuracyRow& r, std::ofstream& csv) {
+  std::printf("%-12s %6.0f %12.4e %14.2f %12.3e %12.3e %12.3e %14.3e %12.3e\n",
+              name_of(r.integrator), r.steps_per_contact, r.dt_s, r.wall_per_sim_s, r.err_e,
+              r.err_tc, r.err_energy, r.err_x, r.err_profile);
+  std::fflush(stdout);
+  csv << name_of(r.integrator) << "," << r.steps_per_contact << "," << r.dt_s << ","
+      << r.wall_per_sim_s << "," << r.err_e << "," << r.err_tc << "," << r.err_energy << ","
+      << r.err_x << "," << r.err_profile << "\n";
+}
+
+// The compressed cell the runs start from: compression at the config's dt, then 0.1 s of
+// shear.
+Scenario compressed_cell(const Config& config) {
+  Scenario sc = build_scenario(config);
+  enter_phase(sc.sim, 0, sc.plan[0]);
+  run_plan(sc.sim, sc.plan, sc.plan[1].end_step + steps_for(0.1, config.model.dt_s));
+  return sc;
+}
+
 }  // namespace
 
 int run_accuracy(const AccuracyOptions& o) {
@@ -85,13 +140,9 @@ int run_accuracy(const AccuracyOptions& o) {
   const PairTiming exact = pair_timing(config.model.contact, m, m);
   const double tc = exact.contact_duration_s;
 
-  // The compressed cell: compression at the default dt, then 0.1 s of shear.
   std::cerr << "accuracy: preparing the compressed cell from " << o.config_path << "\n";
-  Scenario sc = build_scenario(config);
-  enter_phase(sc.sim, 0, sc.plan[0]);
-  run_plan(sc.sim, sc.plan, sc.plan[1].end_step + steps_for(0.1, config.model.dt_s));
+  const Scenario sc = compressed_cell(config);
   const Simulation& start = sc.sim;
-
   Model ref_model = config.model;
   ref_model.dt_s = tc / 400.0;
   std::cerr << "accuracy: reference run at t_c/400\n";
@@ -111,41 +162,16 @@ int run_accuracy(const AccuracyOptions& o) {
           : std::vector<Integrator>{Integrator::verlet, Integrator::verlet_half, Integrator::gear5};
   const std::vector<double> steps = o.quick ? std::vector<double>{20.0, 50.0}
                                             : std::vector<double>{10.0, 20.0, 50.0, 100.0, 200.0};
-  for (const Integrator integrator : integrators) {
+  for (const Integrator integrator : integrators)
     for (const double spc : steps) {
-      Model model = config.model;
-      model.integrator = integrator;
-      model.dt_s = tc / spc;
-      Model collision_model = model;
-      collision_model.bottom.mu_b = 0.0;
-      const CollisionResult c = probe_collision(CollisionSetup{}, collision_model);
-      const double err_e = std::fabs(c.restitution / exact.restitution - 1.0);
-      const double err_tc = std::fabs(c.contact_duration_s / tc - 1.0);
-      const EnergyRun energy = probe_undamped_gas(spc, integrator);
-      const ShearRun run =
-          shear_from(start, model, start.wall_geometry(), o.horizon_s, o.window_s, d);
-      double sq = 0.0;
-      for (std::size_t k = 0; k < run.x.size(); ++k)
-        sq += (run.x[k] - ref.x[k]) * (run.x[k] - ref.x[k]) +
-              (run.y[k] - ref.y[k]) * (run.y[k] - ref.y[k]);
-      const double err_x = std::sqrt(sq / static_cast<double>(run.x.size())) / d;
-      double err_profile = 0.0;
-      for (std::size_t b = 0; b < ref.profile.size(); ++b)
-        err_profile = std::max(err_profile, std::fabs(run.profile[b] - ref.profile[b]));
-      std::printf("%-12s %6.0f %12.4e %14.2f %12.3e %12.3e %12.3e %14.3e %12.3e\n",
-                  name_of(integrator), spc, model.dt_s, run.wall_per_sim_s, err_e, err_tc,
-                  energy.worst, err_x, err_profile);
-      std::fflush(stdout);
-      csv << name_of(integrator) << "," << spc << "," << model.dt_s << "," << run.wall_per_sim_s
-          << "," << err_e << "," << err_tc << "," << energy.worst << "," << err_x << ","
-          << err_profile << "\n";
+      const AccuracyRow r = measure(integrator, spc, config.model, exact, start, ref, o, d);
+      print_row(r, csv);
       // Recommended: the largest verlet step with collisions within 0.5 % and energy
       // within 5e-3.
-      if (integrator == Integrator::verlet && err_e < 0.005 && err_tc < 0.005 &&
-          energy.worst < 5e-3 && model.dt_s > recommended)
-        recommended = model.dt_s;
+      if (integrator == Integrator::verlet && r.err_e < 0.005 && r.err_tc < 0.005 &&
+          r.err_energy < 5e-3 && r.dt_s > recommended)
+        recommended = r.dt_s;
     }
-  }
   csv.close();
   std::printf(
       "recommended dt = %.4e s = t_c/%.0f (verlet: collision errors < 0.5 %%, energy error < "
