@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 
 #include "input_error.hpp"
 #include "json.hpp"
@@ -23,8 +24,7 @@ std::string why_fixed(const std::string& key) {
   if (key == "shear.omega" || key == "shear.until" || key == "shear.drive" ||
       key == "shear.max_torque" || key == "shear.wheel_inertia" || key == "particles.until" ||
       key == "contact.mu" || key == "bottom.mu" || key == "neighbours.skin" ||
-      key == "neighbours.wall_skin" ||
-      starts_with(key, "output.") || starts_with(key, "watchdog."))
+      key == "neighbours.wall_skin" || starts_with(key, "output.") || starts_with(key, "watchdog."))
     return "";
   if (starts_with(key, "disks.") || starts_with(key, "walls.") || key == "seed" || key == "scene" ||
       key == "particles.file")
@@ -83,6 +83,79 @@ Scenario branch_scenario(const Config& child, const Checkpoint& parent,
   return sc;
 }
 
+namespace {
+
+// --at as a time (or the newest checkpoint for 'end'), refused outside the run's
+// checkpoints; `slack` allows the time's rounding.
+struct BranchPoint {
+  bool at_end = false;
+  double at = 0.0, slack = 0.0;
+};
+
+BranchPoint branch_point(const BranchRequest& rq, const RunRecord& parent) {
+  BranchPoint p;
+  p.at_end = rq.at == "end";
+  p.at = p.at_end ? 0.0 : parse_at(rq.at);
+  const LoggedCheckpoint& first = parent.checkpoints.front();
+  const LoggedCheckpoint& last = parent.checkpoints.back();
+  p.slack = 1e-9 * std::max(1.0, p.at);
+  if (!p.at_end && p.at < first.time_s - p.slack)
+    throw InputError("--at " + rq.at + " s is before the run's first checkpoint (t = " +
+                     number_text(first.time_s) + " s)");
+  if (!p.at_end && p.at > last.time_s + p.slack)
+    throw InputError("--at " + rq.at + " s is after the run's newest checkpoint (t = " +
+                     number_text(last.time_s) + " s): the run has no state there");
+  return p;
+}
+
+// The child's config: the parent's with the --set changes and --until.
+Config child_config(const BranchRequest& rq, const Config& parent_config) {
+  std::vector<std::string> sets = rq.sets;
+  if (rq.until_s > 0.0)
+    sets.push_back(
+        std::string(parent_config.scene == Scene::couette ? "shear.until=" : "particles.until=") +
+        config_value_text(rq.until_s));
+  return load_config(rq.parent_dir + "/config.toml", sets);
+}
+
+// The checkpoint at `path` when it reads and its hash is the log's; otherwise a warning
+// in `notes`, and none.
+std::optional<Checkpoint> intact_checkpoint(const std::string& path, const std::string& hash,
+                                            std::string& notes) {
+  Checkpoint c;
+  try {
+    c = read_checkpoint(path);
+  } catch (const CheckpointError& e) {
+    notes += std::string("warning: skipping ") + e.what() + "\n";
+    return std::nullopt;
+  }
+  if (c.state_hash != hash) {
+    notes += "warning: skipping " + path + ": its hash differs from the event log's\n";
+    return std::nullopt;
+  }
+  return c;
+}
+
+// The changes and the perturbation in words ("key from -> to; ..."), and the changes as
+// a JSON array.
+std::pair<std::string, std::string> describe_changes(const std::vector<ConfigChange>& changes,
+                                                     const BranchRequest& rq) {
+  std::string summary, json = "[";
+  for (const ConfigChange& ch : changes) {
+    summary += (summary.empty() ? "" : "; ") + ch.key + " " + ch.from + " -> " + ch.to;
+    json += std::string(json.size() > 1 ? "," : "") +
+            JsonObject().add("key", ch.key).add("from", ch.from).add("to", ch.to).str();
+  }
+  json += "]";
+  if (rq.perturb_d > 0.0)
+    summary += (summary.empty() ? "" : "; ") + std::string("perturb ") + number_text(rq.perturb_d) +
+               " d (seed " + std::to_string(rq.perturb_seed) + ")";
+  if (summary.empty()) summary = "no changes";
+  return {summary, json};
+}
+
+}  // namespace
+
 std::unique_ptr<Run> branch_run(const BranchRequest& rq, const RunOptions& options,
                                 std::string& notes) {
   const RunRecord parent = read_run_record(rq.parent_dir);
@@ -91,74 +164,38 @@ std::unique_ptr<Run> branch_run(const BranchRequest& rq, const RunOptions& optio
   if (parent.checkpoints.empty())
     throw InputError(rq.parent_dir + ": the run has no checkpoint to branch from");
   require_fresh_run_dir(rq.out_dir);
-
-  // The newest logged checkpoint at or before --at whose file is intact.
-  const bool at_end = rq.at == "end";
-  const double at = at_end ? 0.0 : parse_at(rq.at);
-  const LoggedCheckpoint& first = parent.checkpoints.front();
-  const LoggedCheckpoint& last = parent.checkpoints.back();
-  const double slack = 1e-9 * std::max(1.0, at);
-  if (!at_end && at < first.time_s - slack)
-    throw InputError("--at " + rq.at + " s is before the run's first checkpoint (t = " +
-                     number_text(first.time_s) + " s)");
-  if (!at_end && at > last.time_s + slack)
-    throw InputError("--at " + rq.at + " s is after the run's newest checkpoint (t = " +
-                     number_text(last.time_s) + " s): the run has no state there");
+  const BranchPoint point = branch_point(rq, parent);
   const Config parent_config = load_config(rq.parent_dir + "/config.toml");
-  std::vector<std::string> sets = rq.sets;
-  if (rq.until_s > 0.0)
-    sets.push_back(
-        std::string(parent_config.scene == Scene::couette ? "shear.until=" : "particles.until=") +
-        config_value_text(rq.until_s));
-  const Config child = load_config(rq.parent_dir + "/config.toml", sets);
+  const Config child = child_config(rq, parent_config);
   const std::vector<ConfigChange> changes = branch_changes(parent_config, child);
 
+  // The newest logged checkpoint at or before --at whose file is intact.
   for (auto it = parent.checkpoints.rbegin(); it != parent.checkpoints.rend(); ++it) {
-    if (!at_end && it->time_s > at + slack) continue;
+    if (!point.at_end && it->time_s > point.at + point.slack) continue;
     const std::string path = rq.parent_dir + "/" + it->file;
-    Checkpoint c;
-    try {
-      c = read_checkpoint(path);
-    } catch (const CheckpointError& e) {
-      notes += std::string("warning: skipping ") + e.what() + "\n";
-      continue;
-    }
-    if (c.state_hash != it->state_hash) {
-      notes += "warning: skipping " + path + ": its hash differs from the event log's\n";
-      continue;
-    }
-    if (c.state.step >= steps_for(child.until_s(), child.model.dt_s))
+    const std::optional<Checkpoint> c = intact_checkpoint(path, it->state_hash, notes);
+    if (!c) continue;
+    if (c->state.step >= steps_for(child.until_s(), child.model.dt_s))
       throw InputError("the branch would end (t = " + number_text(child.until_s()) +
-                       " s) at or before its branch point (t = " + number_text(c.state.time_s) +
+                       " s) at or before its branch point (t = " + number_text(c->state.time_s) +
                        " s); give a later --until");
-    Scenario sc = branch_scenario(child, c, changes, rq.perturb_d, rq.perturb_seed);
-
-    std::string summary, changes_json = "[";
-    for (const ConfigChange& ch : changes) {
-      summary += (summary.empty() ? "" : "; ") + ch.key + " " + ch.from + " -> " + ch.to;
-      changes_json += std::string(changes_json.size() > 1 ? "," : "") +
-                      JsonObject().add("key", ch.key).add("from", ch.from).add("to", ch.to).str();
-    }
-    changes_json += "]";
-    if (rq.perturb_d > 0.0)
-      summary += (summary.empty() ? "" : "; ") + std::string("perturb ") +
-                 number_text(rq.perturb_d) + " d (seed " + std::to_string(rq.perturb_seed) + ")";
-    if (summary.empty()) summary = "no changes";
+    Scenario sc = branch_scenario(child, *c, changes, rq.perturb_d, rq.perturb_seed);
+    const auto [summary, changes_json] = describe_changes(changes, rq);
     const JsonObject payload =
         JsonObject()
             .add("parent_dir", fs::absolute(rq.parent_dir).lexically_normal().string())
             .add("parent_run_id", parent.run_id)
             .add("parent_checkpoint", it->file)
-            .add("parent_step", c.state.step)
-            .add("parent_time", c.state.time_s)
-            .add("parent_state_hash", c.state_hash)
+            .add("parent_step", c->state.step)
+            .add("parent_time", c->state.time_s)
+            .add("parent_state_hash", c->state_hash)
             .add("perturb_d", rq.perturb_d)
             .add("perturb_seed", rq.perturb_seed)
             .add("summary", summary)
             .add_raw("changes", changes_json)
             .add_raw("ancestry", ancestry_json(parent.ancestry));
-    notes += "branching from " + path + " (step " + std::to_string(c.state.step) +
-             ", t = " + number_text(c.state.time_s) + " s): " + summary + "\n";
+    notes += "branching from " + path + " (step " + std::to_string(c->state.step) +
+             ", t = " + number_text(c->state.time_s) + " s): " + summary + "\n";
     return Run::create_branch(child, std::move(sc), rq.out_dir, options, payload);
   }
   throw InputError(notes + rq.parent_dir + ": no intact checkpoint at or before --at " + rq.at);
