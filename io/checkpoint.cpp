@@ -143,74 +143,99 @@ std::string write_checkpoint(const std::string& path, const State& st, const Dis
   return hash;
 }
 
+namespace {
+
+// The file is a checkpoint of this build's format version, its contents attribute intact.
+void require_format(const Hdf5File& f, const std::string& path) {
+  if (f.attr_string("/", "format") != kCheckpointFormat)
+    throw CheckpointError(path + ": not a shearcell checkpoint (format '" +
+                          f.attr_string("/", "format") + "')");
+  const std::uint64_t version = f.attr_u64("/", "format_version");
+  if (version == kCheckpointVersion && f.attr_string("/", "contents") != kCheckpointContents)
+    throw CheckpointError(path + ": its contents attribute is not this format's (damaged)");
+  if (version != kCheckpointVersion)
+    throw CheckpointError(path + ": checkpoint format version " + std::to_string(version) +
+                          " is not supported by this build (it reads version " +
+                          std::to_string(kCheckpointVersion) + ")");
+}
+
+// The state's step, time, phase, random state and walls (the attributes of /state).
+void read_state_attrs(const Hdf5File& f, State& st) {
+  st.step = f.attr_u64("/state", "step");
+  st.time_s = f.attr_double("/state", "time_s");
+  st.phase = static_cast<std::uint32_t>(f.attr_u64("/state", "phase"));
+  st.rng = f.attr_u64("/state", "rng");
+  WallState& w = st.walls;
+  w.wheel_angle_rad = f.attr_double("/state/walls", "wheel_angle_rad");
+  w.wheel_omega_rad_s = f.attr_double("/state/walls", "wheel_omega_rad_s");
+  w.ring_radius_m = f.attr_double("/state/walls", "ring_radius_m");
+  w.ring_velocity_m_s = f.attr_double("/state/walls", "ring_velocity_m_s");
+  w.ramp_from_m = f.attr_double("/state/walls", "ramp_from_m");
+  w.ramp_to_m = f.attr_double("/state/walls", "ramp_to_m");
+  w.ramp_start_step = f.attr_u64("/state/walls", "ramp_start_step");
+  w.ramp_steps = f.attr_u64("/state/walls", "ramp_steps");
+}
+
+// The disks' radii, masses and kinds; a free disk's inverse mass and inertia as the
+// scenes compute them.
+DiskProperties read_properties(const Hdf5File& f, const std::string& path) {
+  const auto kind = f.read_bytes("/properties/kind");
+  if (f.attr_string("/properties/kind", "meaning") != kKindMeaning)
+    throw CheckpointError(path + ": /properties/kind@meaning is not this format's (damaged)");
+  const std::size_t n = kind.size();
+  DiskProperties p;
+  assign(p.radius_m, f.read_doubles("/properties/radius", n));
+  assign(p.mass_kg, f.read_doubles("/properties/mass", n));
+  p.kind.resize(n);
+  p.inv_mass.assign(n, 0.0);
+  p.inv_inertia.assign(n, 0.0);
+  for (std::size_t k = 0; k < n; ++k) {
+    if (kind[k] > 3) throw CheckpointError(path + ": /properties/kind has an unknown value");
+    p.kind[k] = static_cast<DiskKind>(kind[k]);
+    if (p.kind[k] == DiskKind::free) {
+      const double dia = 2.0 * p.radius_m[k];
+      p.inv_mass[k] = 1.0 / p.mass_kg[k];
+      p.inv_inertia[k] = 8.0 / (p.mass_kg[k] * dia * dia);  // as the scenes compute it
+    }
+  }
+  return p;
+}
+
+// The n disks' state arrays (row-major N x 2 for the vectors), and the gear derivatives
+// when the file holds them.
+void read_disks(const Hdf5File& f, std::size_t n, DiskState& d) {
+  split(f.read_doubles("/state/disks/position", n, 2), d.x, d.y);
+  split(f.read_doubles("/state/disks/velocity", n, 2), d.vx, d.vy);
+  assign(d.angle, f.read_doubles("/state/disks/angle", n));
+  assign(d.spin, f.read_doubles("/state/disks/spin", n));
+  split(f.read_doubles("/state/disks/force", n, 2), d.fx, d.fy);
+  assign(d.torque, f.read_doubles("/state/disks/torque", n));
+  if (f.exists("/state/disks/gear"))
+    d.gear = f.read_doubles("/state/disks/gear", n, DiskState::kGearValues);
+}
+
+}  // namespace
+
 Checkpoint read_checkpoint(const std::string& path, bool verify_hash) {
   try {
     const Hdf5File f = Hdf5File::open_read(path);
-    if (f.attr_string("/", "format") != kCheckpointFormat)
-      throw CheckpointError(path + ": not a shearcell checkpoint (format '" +
-                            f.attr_string("/", "format") + "')");
-    const std::uint64_t version = f.attr_u64("/", "format_version");
-    if (version == kCheckpointVersion && f.attr_string("/", "contents") != kCheckpointContents)
-      throw CheckpointError(path + ": its contents attribute is not this format's (damaged)");
-    if (version != kCheckpointVersion)
-      throw CheckpointError(path + ": checkpoint format version " + std::to_string(version) +
-                            " is not supported by this build (it reads version " +
-                            std::to_string(kCheckpointVersion) + ")");
+    require_format(f, path);
     Checkpoint c;
     c.state_hash = f.attr_string("/", "state_hash");
     c.build_version = f.attr_string("/", "build_version");
     c.build_commit = f.attr_string("/", "build_commit");
     c.build_compiler = f.attr_string("/", "build_compiler");
     c.build_flags = f.attr_string("/", "build_flags");
-    State& st = c.state;
-    st.step = f.attr_u64("/state", "step");
-    st.time_s = f.attr_double("/state", "time_s");
-    st.phase = static_cast<std::uint32_t>(f.attr_u64("/state", "phase"));
-    st.rng = f.attr_u64("/state", "rng");
-    WallState& w = st.walls;
-    w.wheel_angle_rad = f.attr_double("/state/walls", "wheel_angle_rad");
-    w.wheel_omega_rad_s = f.attr_double("/state/walls", "wheel_omega_rad_s");
-    w.ring_radius_m = f.attr_double("/state/walls", "ring_radius_m");
-    w.ring_velocity_m_s = f.attr_double("/state/walls", "ring_velocity_m_s");
-    w.ramp_from_m = f.attr_double("/state/walls", "ramp_from_m");
-    w.ramp_to_m = f.attr_double("/state/walls", "ramp_to_m");
-    w.ramp_start_step = f.attr_u64("/state/walls", "ramp_start_step");
-    w.ramp_steps = f.attr_u64("/state/walls", "ramp_steps");
-    const auto kind = f.read_bytes("/properties/kind");
-    if (f.attr_string("/properties/kind", "meaning") != kKindMeaning)
-      throw CheckpointError(path + ": /properties/kind@meaning is not this format's (damaged)");
-    const std::size_t n = kind.size();
-    DiskProperties& p = c.props;
-    assign(p.radius_m, f.read_doubles("/properties/radius", n));
-    assign(p.mass_kg, f.read_doubles("/properties/mass", n));
-    p.kind.resize(n);
-    p.inv_mass.assign(n, 0.0);
-    p.inv_inertia.assign(n, 0.0);
-    for (std::size_t k = 0; k < n; ++k) {
-      if (kind[k] > 3) throw CheckpointError(path + ": /properties/kind has an unknown value");
-      p.kind[k] = static_cast<DiskKind>(kind[k]);
-      if (p.kind[k] == DiskKind::free) {
-        const double dia = 2.0 * p.radius_m[k];
-        p.inv_mass[k] = 1.0 / p.mass_kg[k];
-        p.inv_inertia[k] = 8.0 / (p.mass_kg[k] * dia * dia);  // as the scenes compute it
-      }
-    }
-    DiskState& d = st.disks;
-    split(f.read_doubles("/state/disks/position", n, 2), d.x, d.y);
-    split(f.read_doubles("/state/disks/velocity", n, 2), d.vx, d.vy);
-    assign(d.angle, f.read_doubles("/state/disks/angle", n));
-    assign(d.spin, f.read_doubles("/state/disks/spin", n));
-    split(f.read_doubles("/state/disks/force", n, 2), d.fx, d.fy);
-    assign(d.torque, f.read_doubles("/state/disks/torque", n));
-    if (f.exists("/state/disks/gear"))
-      d.gear = f.read_doubles("/state/disks/gear", n, DiskState::kGearValues);
+    read_state_attrs(f, c.state);
+    c.props = read_properties(f, path);
+    read_disks(f, c.props.size(), c.state.disks);
     c.config_toml = f.read_text("/config");
     c.events = f.read_text("/events");
-    const std::string actual = hash_hex(state_hash(st, p));
-    c.computed_hash = actual;
-    if (verify_hash && actual != c.state_hash)
-      throw CheckpointError(path + ": state hash " + actual + " does not match the recorded " +
-                            c.state_hash + " (corrupt checkpoint)");
+    c.computed_hash = hash_hex(state_hash(c.state, c.props));
+    if (verify_hash && c.computed_hash != c.state_hash)
+      throw CheckpointError(path + ": state hash " + c.computed_hash +
+                            " does not match the recorded " + c.state_hash +
+                            " (corrupt checkpoint)");
     return c;
   } catch (const Hdf5Error& e) {
     throw CheckpointError(e.what());
