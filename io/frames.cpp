@@ -69,10 +69,13 @@ void FrameSegment::close() {
   fsync_dir_of(final_);
 }
 
-std::vector<Frame> read_frames(const std::string& dir, bool with_data) {
+namespace {
+
+// The closed segments in `dir` (segment_<first step>.h5), in the order of their names.
+std::vector<fs::path> segment_files(const std::string& dir) {
   std::vector<fs::path> files;
   std::error_code ec;
-  if (!fs::is_directory(dir, ec)) return {};
+  if (!fs::is_directory(dir, ec)) return files;
   for (const auto& e : fs::directory_iterator(dir)) {
     unsigned long long first = 0;
     const std::string name = e.path().filename().string();
@@ -80,65 +83,93 @@ std::vector<Frame> read_frames(const std::string& dir, bool with_data) {
       files.push_back(e.path());
   }
   std::sort(files.begin(), files.end());
+  return files;
+}
+
+// The segment's format version: this build's, or version 1 (no mechanics) with its own
+// contents attribute.
+std::uint64_t segment_version(const Hdf5File& f, const fs::path& path) {
+  if (f.attr_string("/", "format") != kFramesFormat)
+    throw Hdf5Error(path.string() + ": not a shearcell frame segment");
+  const std::uint64_t version = f.attr_u64("/", "format_version");
+  if (!(version == kFramesVersion && f.attr_string("/", "contents") == kFramesContents) &&
+      !(version == 1 && f.attr_string("/", "contents") == kFramesContentsV1))
+    throw Hdf5Error(path.string() +
+                    ": its format version or contents attribute is not this "
+                    "build's (damaged or foreign frame segment)");
+  return version;
+}
+
+// A segment's per-frame arrays, all of its n frames.
+struct SegmentSeries {
+  std::size_t n = 0, disks = 0;
+  std::vector<std::uint64_t> steps, hashes;
+  std::vector<double> times, mech, pos, vel, spin;
+};
+
+SegmentSeries read_series(const Hdf5File& f, const fs::path& path, std::uint64_t version,
+                          bool with_data) {
+  SegmentSeries s;
+  std::size_t n_time = 0, n_hash = 0;
+  s.steps = f.read_series_u64("/step", s.n);
+  unsigned long long named = 0;
+  std::sscanf(path.filename().string().c_str(), "segment_%llu.h5", &named);
+  if (f.attr_u64("/", "first_step") != named || (s.n > 0 && s.steps[0] != named))
+    throw Hdf5Error(path.string() + ": its first_step, file name and first frame disagree");
+  s.times = f.read_series_doubles("/time_s", 1, 0, n_time);
+  s.hashes = f.read_series_u64("/state_hash", n_hash);
+  if (n_time != s.n || n_hash != s.n) throw Hdf5Error(path.string() + ": frame counts differ");
+  if (version >= 2) {
+    if (f.attr_string("/mechanics", "columns") != kMechanicsColumns)
+      throw Hdf5Error(path.string() + ": its mechanics columns are not this build's");
+    std::size_t n_mech = 0;
+    s.mech = f.read_series_doubles("/mechanics", kMechanicsCount, 0, n_mech);
+    if (n_mech != s.n) throw Hdf5Error(path.string() + ": frame counts differ");
+  }
+  if (with_data && s.n > 0) {
+    H5Id ds(H5Dopen2(f.id(), "/spin", H5P_DEFAULT), H5Dclose);
+    H5Id space(H5Dget_space(ds.get()), H5Sclose);
+    hsize_t dims[2] = {0, 0};
+    H5Sget_simple_extent_dims(space.get(), dims, nullptr);
+    s.disks = static_cast<std::size_t>(dims[1]);
+    std::size_t a = 0, b = 0, c = 0;
+    s.pos = f.read_series_doubles("/position", s.disks, 2, a);
+    s.vel = f.read_series_doubles("/velocity", s.disks, 2, b);
+    s.spin = f.read_series_doubles("/spin", s.disks, 0, c);
+    if (a != s.n || b != s.n || c != s.n) throw Hdf5Error(path.string() + ": frame counts differ");
+  }
+  return s;
+}
+
+// Frame k of a segment's series.
+Frame frame_of(const SegmentSeries& s, std::size_t k, const std::string& file, bool with_data) {
+  Frame fr;
+  fr.step = s.steps[k];
+  fr.time_s = s.times[k];
+  fr.state_hash = s.hashes[k];
+  fr.file = file;
+  fr.index = k;
+  if (!s.mech.empty())
+    fr.mechanics.assign(s.mech.begin() + static_cast<std::ptrdiff_t>(k * kMechanicsCount),
+                        s.mech.begin() + static_cast<std::ptrdiff_t>((k + 1) * kMechanicsCount));
+  if (with_data) {
+    const std::size_t d = s.disks;
+    fr.position.assign(s.pos.begin() + 2 * k * d, s.pos.begin() + 2 * (k + 1) * d);
+    fr.velocity.assign(s.vel.begin() + 2 * k * d, s.vel.begin() + 2 * (k + 1) * d);
+    fr.spin.assign(s.spin.begin() + k * d, s.spin.begin() + (k + 1) * d);
+  }
+  return fr;
+}
+
+}  // namespace
+
+std::vector<Frame> read_frames(const std::string& dir, bool with_data) {
   std::vector<Frame> out;
-  for (const fs::path& path : files) {
+  for (const fs::path& path : segment_files(dir)) {
     const Hdf5File f = Hdf5File::open_read(path.string());
-    if (f.attr_string("/", "format") != kFramesFormat)
-      throw Hdf5Error(path.string() + ": not a shearcell frame segment");
-    const std::uint64_t version = f.attr_u64("/", "format_version");
-    if (!(version == kFramesVersion && f.attr_string("/", "contents") == kFramesContents) &&
-        !(version == 1 && f.attr_string("/", "contents") == kFramesContentsV1))
-      throw Hdf5Error(path.string() +
-                      ": its format version or contents attribute is not this "
-                      "build's (damaged or foreign frame segment)");
-    std::size_t n = 0, n_time = 0, n_hash = 0;
-    const auto steps = f.read_series_u64("/step", n);
-    unsigned long long named = 0;
-    std::sscanf(path.filename().string().c_str(), "segment_%llu.h5", &named);
-    if (f.attr_u64("/", "first_step") != named || (n > 0 && steps[0] != named))
-      throw Hdf5Error(path.string() + ": its first_step, file name and first frame disagree");
-    const auto times = f.read_series_doubles("/time_s", 1, 0, n_time);
-    const auto hashes = f.read_series_u64("/state_hash", n_hash);
-    if (n_time != n || n_hash != n) throw Hdf5Error(path.string() + ": frame counts differ");
-    std::vector<double> mech;
-    if (version >= 2) {
-      if (f.attr_string("/mechanics", "columns") != kMechanicsColumns)
-        throw Hdf5Error(path.string() + ": its mechanics columns are not this build's");
-      std::size_t n_mech = 0;
-      mech = f.read_series_doubles("/mechanics", kMechanicsCount, 0, n_mech);
-      if (n_mech != n) throw Hdf5Error(path.string() + ": frame counts differ");
-    }
-    std::vector<double> pos, vel, spin;
-    std::size_t disks = 0;
-    if (with_data && n > 0) {
-      H5Id ds(H5Dopen2(f.id(), "/spin", H5P_DEFAULT), H5Dclose);
-      H5Id space(H5Dget_space(ds.get()), H5Sclose);
-      hsize_t dims[2] = {0, 0};
-      H5Sget_simple_extent_dims(space.get(), dims, nullptr);
-      disks = static_cast<std::size_t>(dims[1]);
-      std::size_t a = 0, b = 0, c = 0;
-      pos = f.read_series_doubles("/position", disks, 2, a);
-      vel = f.read_series_doubles("/velocity", disks, 2, b);
-      spin = f.read_series_doubles("/spin", disks, 0, c);
-      if (a != n || b != n || c != n) throw Hdf5Error(path.string() + ": frame counts differ");
-    }
-    for (std::size_t k = 0; k < n; ++k) {
-      Frame fr;
-      fr.step = steps[k];
-      fr.time_s = times[k];
-      fr.state_hash = hashes[k];
-      fr.file = path.filename().string();
-      fr.index = k;
-      if (!mech.empty())
-        fr.mechanics.assign(mech.begin() + static_cast<std::ptrdiff_t>(k * kMechanicsCount),
-                            mech.begin() + static_cast<std::ptrdiff_t>((k + 1) * kMechanicsCount));
-      if (with_data) {
-        fr.position.assign(pos.begin() + 2 * k * disks, pos.begin() + 2 * (k + 1) * disks);
-        fr.velocity.assign(vel.begin() + 2 * k * disks, vel.begin() + 2 * (k + 1) * disks);
-        fr.spin.assign(spin.begin() + k * disks, spin.begin() + (k + 1) * disks);
-      }
-      out.push_back(std::move(fr));
-    }
+    const SegmentSeries s = read_series(f, path, segment_version(f, path), with_data);
+    for (std::size_t k = 0; k < s.n; ++k)
+      out.push_back(frame_of(s, k, path.filename().string(), with_data));
   }
   return out;
 }

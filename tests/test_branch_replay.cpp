@@ -3,6 +3,7 @@
 // should, and replay finds any changed value that only the state hash can catch.
 #include <hdf5.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <regex>
@@ -199,8 +200,8 @@ TEST_CASE("replay of an untouched run is bit-identical, with 1 or 2 jobs", "[rep
 TEST_CASE("replay --from/--to verifies only that stretch; analyze says when it clips the window",
           "[replay]") {
   const auto all = test::run_cli({"replay", parent_run(), "--jobs", "1"});
-  const auto part = test::run_cli({"replay", parent_run(), "--from", "0.5", "--to", "1.2",
-                                   "--jobs", "1"});
+  const auto part =
+      test::run_cli({"replay", parent_run(), "--from", "0.5", "--to", "1.2", "--jobs", "1"});
   INFO(part.out << part.err);
   REQUIRE(part.status == 0);
   CHECK(test::output_value(part.out, "result") == "bit-identical");
@@ -227,9 +228,11 @@ TEST_CASE("diff --plot draws the separation and its local rate", "[branch]") {
   const std::string a = shared_dir() / "ref", b = shared_dir() / "perturbed";
   if (!fs::exists(a) || !fs::exists(b)) {  // the growth test's pair, when run alone
     REQUIRE(test::run_cli({"branch", parent_run(), "--at", "1.5", "--out", a, "--until", "2.5",
-                           "--set", "output.frame_every=0.05"}).status == 0);
+                           "--set", "output.frame_every=0.05"})
+                .status == 0);
     REQUIRE(test::run_cli({"branch", parent_run(), "--at", "1.5", "--out", b, "--until", "2.5",
-                           "--set", "output.frame_every=0.05", "--perturb", "1e-12"}).status == 0);
+                           "--set", "output.frame_every=0.05", "--perturb", "1e-12"})
+                .status == 0);
   }
   const auto d = test::run_cli({"diff", a, b, "--csv", shared_dir() / "sep.csv", "--plot", png});
   INFO(d.out << d.err);
@@ -310,6 +313,14 @@ TEST_CASE("branch, replay and diff refuse bad input with status 2 and write noth
           .status == 0);
   const std::string garbled = copy_run(parent_run(), "garbled");
   test::write_text(garbled + "/frames/segment_000000000000.h5", "not HDF5");
+  // A segment renamed: its name no longer gives its first step.
+  const std::string misnamed = copy_run(parent_run(), "misnamed");
+  std::vector<fs::path> segments;
+  for (const auto& e : fs::directory_iterator(misnamed + "/frames"))
+    if (e.path().extension() == ".h5") segments.push_back(e.path());
+  std::sort(segments.begin(), segments.end());
+  REQUIRE(segments.size() >= 2);
+  fs::rename(segments[1], misnamed + "/frames/segment_000000000001.h5");
   fs::create_directories(shared_dir() / "full");
   test::write_text(shared_dir() / "full/x", "x");
   struct Case {
@@ -333,6 +344,8 @@ TEST_CASE("branch, replay and diff refuse bad input with status 2 and write noth
       {{"replay", shared_dir() / "full"}, "not a shearcell run"},
       {{"diff", parent_run(), other}, "not the same scene"},
       {{"diff", parent_run(), garbled}, "segment_000000000000.h5: not a readable HDF5 file"},
+      {{"diff", parent_run(), misnamed},
+       "segment_000000000001.h5: its first_step, file name and first frame disagree"},
   };
   for (const Case& c : cases) {
     std::string line;
