@@ -296,78 +296,110 @@ int run_member(const std::string& dir, std::size_t index, int threads, const std
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
+namespace {
+
+// A local sweep: up to `jobs` members at a time, each started once its base has finished,
+// and each one's end recorded as it comes.
+class LocalSweep {
+ public:
+  LocalSweep(const SweepOptions& opt, int jobs, int threads)
+      : opt_(opt), dir_(opt.out_dir), members_(read_members(dir_)), jobs_(jobs), threads_(threads) {
+    for (const SweepMember& m : members_) {
+      const MemberStatus st = member_status(dir_, m);
+      if (st.state == "failed" && opt.retry_failed)
+        fs::remove(fs::path(dir_) / "logs" / (m.name + ".failed"));
+      state_[m.name] = st.state;
+    }
+  }
+
+  int run() {
+    for (;;) {
+      start_ready();
+      if (running_.empty()) break;
+      int status = 0;
+      std::vector<pid_t> pids;
+      for (const auto& [p, k] : running_) pids.push_back(p);
+      const pid_t pid = wait_forwarding_stop(-1, pids, status, forwarded_);
+      if (pid < 0) break;
+      ended(pid, status);
+    }
+    if (g_stop) return 130;
+    for (const auto& [name, s] : state_) any_failed_ = any_failed_ || s == "failed";
+    return any_failed_ ? 1 : 0;
+  }
+
+ private:
+  std::string log_of(const SweepMember& m) const {
+    return (fs::path(dir_) / "logs" / (m.name + ".log")).string();
+  }
+
+  // Starts every member that is ready, while there is room and no stop signal came.
+  void start_ready() {
+    for (std::size_t k = 0;
+         k < members_.size() && !g_stop && static_cast<int>(running_.size()) < jobs_; ++k) {
+      const SweepMember& m = members_[k];
+      std::string& s = state_[m.name];
+      // A failed member runs again once per sweep with --retry-failed (its config may have
+      // been mended); an unstable one never: resumed, it would meet the same instability, bit
+      // for bit (and a retry that ends as it began must not start it again and again).
+      const bool retry = s == "failed" && opt_.retry_failed && !retried_.count(m.name);
+      const bool todo = s == "pending" || s == "stopped" || s == "interrupted" || retry;
+      if (!todo) continue;
+      if (retry) retried_.insert(m.name);
+      if (!m.base.empty() && state_[m.base] != "finished") continue;
+      const MemberStatus st = member_status(dir_, m);
+      running_[spawn_logged(member_command(dir_, m, st, threads_, opt_.binary), log_of(m))] = k;
+      if (opt_.progress) *opt_.progress << "sweep: started " << m.name << " (" << s << ")\n";
+      s = "running";
+    }
+  }
+
+  // Member process `pid` ended with `status`: failed (bad input, or an error that is not an
+  // instability or a signal; the reason in logs/NAME.failed), or as its log says.
+  void ended(pid_t pid, int status) {
+    const auto it = running_.find(pid);
+    if (it == running_.end()) return;
+    const SweepMember& m = members_[it->second];
+    running_.erase(it);
+    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    const MemberStatus st = member_status(dir_, m);
+    std::string& s = state_[m.name];
+    if (code == 2 || (code != 0 && code != 3 && !WIFSIGNALED(status))) {
+      s = "failed";
+      any_failed_ = true;
+      std::ofstream(fs::path(dir_) / "logs" / (m.name + ".failed"))
+          << "exit status " << code << ": " << tail_of(log_of(m));
+    } else {
+      s = st.state;
+    }
+    if (opt_.progress)
+      *opt_.progress << "sweep: " << m.name << " " << s << " (exit " << code << ")\n";
+  }
+
+  const SweepOptions& opt_;
+  const std::string& dir_;
+  const std::vector<SweepMember> members_;
+  const int jobs_, threads_;
+  std::map<std::string, std::string> state_;  // name -> state at the start or as it ended
+  std::map<pid_t, std::size_t> running_;
+  std::set<std::string> retried_;
+  bool any_failed_ = false;
+  bool forwarded_ = false;  // SIGTERM sent to the members running when a stop signal came
+};
+
+}  // namespace
+
 int run_sweep(const SweepFile& sweep, const SweepOptions& opt) {
   prepare_sweep_dir(sweep, opt.out_dir);
-  const std::string& dir = opt.out_dir;
-  const std::vector<SweepMember> members = read_members(dir);
   int threads = opt.threads_per_job > 0 ? opt.threads_per_job : sweep.threads_per_job;
   int jobs = opt.jobs;
   std::string why;
   default_jobs(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())), jobs, threads,
                why);
-  if (opt.progress) *opt.progress << "sweep: " << members.size() << " members; " << why << "\n";
-
+  if (opt.progress)
+    *opt.progress << "sweep: " << read_members(opt.out_dir).size() << " members; " << why << "\n";
   const StopSignals guard;
-
-  std::map<std::string, std::string> state;  // name -> state at the start or as it ended
-  for (const SweepMember& m : members) {
-    MemberStatus st = member_status(dir, m);
-    if (st.state == "failed" && opt.retry_failed)
-      fs::remove(fs::path(dir) / "logs" / (m.name + ".failed"));
-    state[m.name] = st.state;
-  }
-  std::map<pid_t, std::size_t> running;
-  std::set<std::string> retried;
-  bool any_failed = false;
-  bool forwarded = false;  // SIGTERM sent to the members running when a stop signal came
-  for (;;) {
-    // Start what is ready.
-    for (std::size_t k = 0;
-         k < members.size() && !g_stop && static_cast<int>(running.size()) < jobs; ++k) {
-      const SweepMember& m = members[k];
-      std::string& s = state[m.name];
-      // A failed member runs again once per sweep with --retry-failed (its config may have
-      // been mended); an unstable one never: resumed, it would meet the same instability, bit
-      // for bit (and a retry that ends as it began must not start it again and again).
-      const bool retry = s == "failed" && opt.retry_failed && !retried.count(m.name);
-      const bool todo = s == "pending" || s == "stopped" || s == "interrupted" || retry;
-      if (!todo) continue;
-      if (retry) retried.insert(m.name);
-      if (!m.base.empty() && state[m.base] != "finished") continue;
-      const MemberStatus st = member_status(dir, m);
-      const std::string log = (fs::path(dir) / "logs" / (m.name + ".log")).string();
-      running[spawn_logged(member_command(dir, m, st, threads, opt.binary), log)] = k;
-      if (opt.progress) *opt.progress << "sweep: started " << m.name << " (" << s << ")\n";
-      s = "running";
-    }
-    if (running.empty()) break;
-    int status = 0;
-    std::vector<pid_t> pids;
-    for (const auto& [p, k] : running) pids.push_back(p);
-    const pid_t pid = wait_forwarding_stop(-1, pids, status, forwarded);
-    if (pid < 0) break;
-    const auto it = running.find(pid);
-    if (it == running.end()) continue;
-    const SweepMember& m = members[it->second];
-    running.erase(it);
-    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    const MemberStatus st = member_status(dir, m);
-    std::string& s = state[m.name];
-    if (code == 2 || (code != 0 && code != 3 && !WIFSIGNALED(status))) {
-      s = "failed";
-      any_failed = true;
-      std::ofstream(fs::path(dir) / "logs" / (m.name + ".failed"))
-          << "exit status " << code << ": "
-          << tail_of((fs::path(dir) / "logs" / (m.name + ".log")).string());
-    } else {
-      s = st.state;
-    }
-    if (opt.progress)
-      *opt.progress << "sweep: " << m.name << " " << s << " (exit " << code << ")\n";
-  }
-  if (g_stop) return 130;
-  for (const auto& [name, s] : state) any_failed = any_failed || s == "failed";
-  return any_failed ? 1 : 0;
+  return LocalSweep(opt, jobs, threads).run();
 }
 
 }  // namespace shearcell

@@ -145,6 +145,9 @@ TEST_CASE(
   CHECK(status.find("failed = 1") != std::string::npos);
   CHECK(status.find("unstable = 1") != std::string::npos);
   CHECK(test::read_text(dir / "mixed/logs/bad.failed").find("n_small") != std::string::npos);
+  // The watchdog's exit (3) records an instability, not a failure.
+  CHECK_FALSE(fs::exists(dir / "mixed/logs/shaky.failed"));
+  CHECK(r.err.find("shaky unstable (exit 3)") != std::string::npos);
   // Mended, the failed member runs again only when asked to.
   test::write_text(dir / "bad.toml", cell);
   CHECK(test::run_cli({"sweep", file, "--out", dir / "mixed", "--jobs", "2"}).status == 1);
