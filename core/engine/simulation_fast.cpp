@@ -118,7 +118,8 @@ void Simulation::split_pairs(std::size_t threads) {
 // what another thread has not yet done: the same pairs, from the same hot lines, as it
 // would compute after the meet. Not when something at the meet may change which pairs are
 // its own (a rebalancing) or what they read (an after_each); a rebuild at the meet lays out
-// a new table, and what was computed ahead goes with the old one (w.ahead false).
+// a new table, and what was computed ahead goes with the old one (w.ahead false); the
+// rebuild waits at a full barrier first, for every thread's ahead part to end.
 template <bool kClampAttraction>
 void Simulation::meet_after_drift(Worker& w, std::uint64_t step) {
   moved_[w.tid * kFlagStride] = w.moved ? 1 : 0;
@@ -176,10 +177,10 @@ void Simulation::rebuild(Worker& w) {
   DiskState& s = state_.disks;
   w.travel = 0.0;
   w.ahead = false;
-  if (plan_.one_pass()) {  // every disk's position, before one thread renumbers and bins them
-    stages::sync_positions(disk_arrays(), hot_.data(), w.d0, w.d1);
+  if (plan_.one_pass()) stages::sync_positions(disk_arrays(), hot_.data(), w.d0, w.d1);
+  // Before one thread renumbers and bins them: every disk's position, and no thread still
+  // computing its next pairs ahead on the old list (meet_after_drift).
 #pragma omp barrier
-  }
 #pragma omp single
   {
     if (renumber_ && list_.rebuilds() >= next_renumber_) renumber_in_space();
