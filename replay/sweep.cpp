@@ -312,6 +312,8 @@ class LocalSweep {
     }
   }
 
+  std::size_t size() const { return members_.size(); }
+
   int run() {
     for (;;) {
       start_ready();
@@ -396,10 +398,10 @@ int run_sweep(const SweepFile& sweep, const SweepOptions& opt) {
   std::string why;
   default_jobs(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())), jobs, threads,
                why);
-  if (opt.progress)
-    *opt.progress << "sweep: " << read_members(opt.out_dir).size() << " members; " << why << "\n";
   const StopSignals guard;
-  return LocalSweep(opt, jobs, threads).run();
+  LocalSweep local(opt, jobs, threads);
+  if (opt.progress) *opt.progress << "sweep: " << local.size() << " members; " << why << "\n";
+  return local.run();
 }
 
 }  // namespace shearcell

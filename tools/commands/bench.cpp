@@ -97,6 +97,10 @@ struct Timing {
   SweepPlan::Counts sweep{};
 };
 
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
 // `steps` steps of a copy of `start` on `threads` threads, through its phases as a run
 // takes them (a torque-limited wheel's motor included).
 Timing time_steps(const Simulation& start, const PhasePlan& plan, int threads,
@@ -108,7 +112,7 @@ Timing time_steps(const Simulation& start, const PhasePlan& plan, int threads,
   const auto t0 = std::chrono::steady_clock::now();
   run_plan(sim, plan, stop);
   if (sim.state().step < stop) sim.advance(stop - sim.state().step);  // past the last phase
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double wall = seconds_since(t0);
   Timing t;
   t.threads = threads;
   t.swept = sim.swept();
@@ -251,10 +255,6 @@ void print_stages(const Simulation& sim, const Config& config, int runs) {
       1e3 * st.pair_pass_us /
           static_cast<double>(std::max<std::size_t>(sim.neighbours().pair_count(), 1)),
       st.gather_kick_us, st.kick_drift_us, st.walls_us, sum);
-}
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 // A checkpoint of the state written and read back `repeats` times into `scratch`.
