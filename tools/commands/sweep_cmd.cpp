@@ -203,62 +203,63 @@ std::string sbatch_script(const SweepCommand& c, const std::string& dir, std::si
   return s;
 }
 
-}  // namespace
+// `--member K`: a Slurm array task runs (or resumes) member K; with `--check`, exits 0 when
+// the member has nothing left to do.
+int member_command(const SweepCommand& c, const std::string& bin) {
+  const auto members = read_members(c.target);
+  const auto k = static_cast<std::size_t>(c.member);
+  if (c.check) {
+    if (k >= members.size()) throw InputError("no member " + std::to_string(k));
+    const std::string s = member_status(c.target, members[k]).state;
+    return s == "finished" || s == "unstable" || s == "failed" ? 0 : 1;
+  }
+  return run_member(c.target, k, c.threads_per_job > 0 ? c.threads_per_job : 1, bin);
+}
 
-int run_sweep_command(const SweepCommand& c) {
-  const std::string bin = shearcell_binary();
-  if (c.status) return print_status(c.target);
-  if (c.summary) return write_summary(c.target);
-  if (c.member >= 0) {
-    const auto members = read_members(c.target);
-    const auto k = static_cast<std::size_t>(c.member);
-    if (c.check) {  // is there nothing left to do for this member?
-      if (k >= members.size()) throw InputError("no member " + std::to_string(k));
-      const std::string s = member_status(c.target, members[k]).state;
-      return s == "finished" || s == "unstable" || s == "failed" ? 0 : 1;
-    }
-    return run_member(c.target, k, c.threads_per_job > 0 ? c.threads_per_job : 1, bin);
+// Submits `file` through sbatch; its job id.
+std::string sbatch_submit(const std::string& extra, const std::string& file) {
+  const std::string cmd = "sbatch --parsable " + extra + " '" + file + "'";
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) throw InputError("sbatch: cannot run");
+  char buf[256] = "";
+  const bool got = std::fgets(buf, sizeof buf, p) != nullptr;
+  const int rc = pclose(p);
+  if (!got || rc != 0) throw InputError("sbatch failed to submit " + file);
+  std::string id = buf;
+  while (!id.empty() && (id.back() == '\n' || id.back() == '\r')) id.pop_back();
+  return id.substr(0, id.find(';'));
+}
+
+// `--slurm`: run members in one job array, branch members (if any) in a second that starts
+// when every task of the first has completed successfully.
+int slurm_sweep(const SweepCommand& c, const SweepFile& sweep, const std::string& bin) {
+  prepare_sweep_dir(sweep, c.out_dir);
+  const int threads = c.threads_per_job > 0
+                          ? c.threads_per_job
+                          : (sweep.threads_per_job > 0 ? sweep.threads_per_job : 1);
+  std::size_t runs = 0;
+  while (runs < sweep.members.size() && sweep.members[runs].base.empty()) ++runs;
+  const bool has_branches = runs < sweep.members.size();
+  const std::string script = (fs::path(c.out_dir) / "sweep.sbatch").string();
+  const std::string branches = (fs::path(c.out_dir) / "sweep_branches.sbatch").string();
+  std::ofstream(script) << sbatch_script(c, c.out_dir, 0, runs - 1, threads, bin);
+  std::cout << "sbatch_script = " << script << "\n";
+  if (has_branches) {
+    std::ofstream(branches) << sbatch_script(c, c.out_dir, runs, sweep.members.size() - 1,
+                                             threads, bin);
+    std::cout << "sbatch_branches_script = " << branches << "\n";
   }
-  if (c.out_dir.empty()) throw InputError("sweep: --out DIR is required to run a sweep");
-  const SweepFile sweep = load_sweep(c.target);
-  if (c.slurm) {
-    prepare_sweep_dir(sweep, c.out_dir);
-    const int threads = c.threads_per_job > 0
-                            ? c.threads_per_job
-                            : (sweep.threads_per_job > 0 ? sweep.threads_per_job : 1);
-    // Run members first; branch members (if any) in a second array that starts when every
-    // task of the first has completed successfully.
-    std::size_t runs = 0;
-    while (runs < sweep.members.size() && sweep.members[runs].base.empty()) ++runs;
-    const std::string script = (fs::path(c.out_dir) / "sweep.sbatch").string();
-    const std::string branches = (fs::path(c.out_dir) / "sweep_branches.sbatch").string();
-    std::ofstream(script) << sbatch_script(c, c.out_dir, 0, runs - 1, threads, bin);
-    std::cout << "sbatch_script = " << script << "\n";
-    if (runs < sweep.members.size()) {
-      std::ofstream(branches) << sbatch_script(c, c.out_dir, runs, sweep.members.size() - 1,
-                                               threads, bin);
-      std::cout << "sbatch_branches_script = " << branches << "\n";
-    }
-    if (c.dry_run) return 0;
-    const auto submit = [&](const std::string& extra, const std::string& file) {
-      const std::string cmd = "sbatch --parsable " + extra + " '" + file + "'";
-      FILE* p = popen(cmd.c_str(), "r");
-      if (!p) throw InputError("sbatch: cannot run");
-      char buf[256] = "";
-      const bool got = std::fgets(buf, sizeof buf, p) != nullptr;
-      const int rc = pclose(p);
-      if (!got || rc != 0) throw InputError("sbatch failed to submit " + file);
-      std::string id = buf;
-      while (!id.empty() && (id.back() == '\n' || id.back() == '\r')) id.pop_back();
-      return id.substr(0, id.find(';'));
-    };
-    const std::string id = submit("", script);
-    std::cout << "slurm_job_id = " << id << "\n";
-    if (runs < sweep.members.size())
-      std::cout << "slurm_branches_job_id = " << submit("--dependency=afterok:" + id, branches)
-                << "\n";
-    return 0;
-  }
+  if (c.dry_run) return 0;
+  const std::string id = sbatch_submit("", script);
+  std::cout << "slurm_job_id = " << id << "\n";
+  if (has_branches)
+    std::cout << "slurm_branches_job_id = " << sbatch_submit("--dependency=afterok:" + id, branches)
+              << "\n";
+  return 0;
+}
+
+// The sweep on this machine: its members as local processes, then the status and summary.
+int local_sweep(const SweepCommand& c, const SweepFile& sweep, const std::string& bin) {
   SweepOptions o;
   o.out_dir = c.out_dir;
   o.jobs = c.jobs;
@@ -274,6 +275,18 @@ int run_sweep_command(const SweepCommand& c) {
   }
   write_summary(c.out_dir);
   return rc;
+}
+
+}  // namespace
+
+int run_sweep_command(const SweepCommand& c) {
+  const std::string bin = shearcell_binary();
+  if (c.status) return print_status(c.target);
+  if (c.summary) return write_summary(c.target);
+  if (c.member >= 0) return member_command(c, bin);
+  if (c.out_dir.empty()) throw InputError("sweep: --out DIR is required to run a sweep");
+  const SweepFile sweep = load_sweep(c.target);
+  return c.slurm ? slurm_sweep(c, sweep, bin) : local_sweep(c, sweep, bin);
 }
 
 }  // namespace shearcell

@@ -16,6 +16,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "bench.hpp"
@@ -46,12 +47,14 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+struct Options {
   int rounds = 8, threads = 1;
   double seconds = 2.0;
   std::vector<std::string> dirs;
+};
+
+Options parse_options(int argc, char** argv) {
+  Options o;
   for (int k = 1; k < argc; ++k) {
     const std::string a = argv[k];
     const auto value = [&]() -> const char* {
@@ -59,75 +62,107 @@ int main(int argc, char** argv) {
       return argv[++k];
     };
     if (a == "--rounds")
-      rounds = std::atoi(value());
+      o.rounds = std::atoi(value());
     else if (a == "--seconds")
-      seconds = std::atof(value());
+      o.seconds = std::atof(value());
     else if (a == "--threads")
-      threads = std::atoi(value());
+      o.threads = std::atoi(value());
     else if (a.rfind("--", 0) == 0)
       usage("unknown option " + a);
     else
-      dirs.push_back(a);
+      o.dirs.push_back(a);
   }
-  if (dirs.empty()) usage("no run directory");
-  if (rounds < 1 || threads < 1 || !(seconds > 0.0))
+  if (o.dirs.empty()) usage("no run directory");
+  if (o.rounds < 1 || o.threads < 1 || !(o.seconds > 0.0))
     usage("--rounds, --threads and --seconds must be positive");
-  omp_set_num_threads(threads);
-  std::vector<Scenario> states;
-  std::vector<std::uint64_t> chunk;  // steps per turn
-  for (const std::string& d : dirs) {
-    Config config;
-    try {
-      if (!std::filesystem::is_directory(d)) usage(d + ": not a run directory");
-      states.push_back(bench_scenario(d, {}, 1e6, config));
-    } catch (const InputError& e) {
-      usage(e.what());
-    }
-    Simulation& sim = states.back().sim;
-    sim.advance(1);  // the list and the table as a step leaves them
-    const double per_step = seconds_of(sim, 10) / 10;
-    chunk.push_back(std::max<std::uint64_t>(1, static_cast<std::uint64_t>(seconds / per_step)));
+  return o;
+}
+
+// One run directory's state, restored and stepped once, and the steps of about
+// `seconds` of wall time it advances each turn.
+struct Timed {
+  explicit Timed(Scenario s) : scenario(std::move(s)) {}
+
+  Scenario scenario;
+  std::uint64_t chunk = 1;
+  std::vector<double> ns, ratio, free_ratio;  // per round; ratios to the first state's
+
+  Simulation& sim() { return scenario.sim; }
+  double free_share() {
+    return static_cast<double>(sim().mobile_ids().size()) /
+           static_cast<double>(sim().properties().size());
   }
-  std::printf(
-      "# %d threads, %d rounds of about %.2g s per state; ns per particle-step (all disks)\n",
-      threads, rounds, seconds);
-  for (std::size_t s = 0; s < dirs.size(); ++s)
-    std::printf("# [%zu] %s: %zu disks (%zu free), %llu steps per turn\n", s, dirs[s].c_str(),
-                states[s].sim.properties().size(), states[s].sim.mobile_ids().size(),
-                static_cast<unsigned long long>(chunk[s]));
-  std::vector<std::vector<double>> ns(dirs.size()), ratio(dirs.size()), free_ratio(dirs.size());
-  const auto free_per_all = [&](std::size_t s) {
-    return static_cast<double>(states[s].sim.mobile_ids().size()) /
-           static_cast<double>(states[s].sim.properties().size());
-  };
-  for (int r = 0; r < rounds; ++r) {
-    std::printf("round %2d:", r + 1);
-    for (std::size_t s = 0; s < dirs.size(); ++s) {
-      Simulation& sim = states[s].sim;
-      const double wall = seconds_of(sim, chunk[s]);
-      ns[s].push_back(1e9 * wall / static_cast<double>(chunk[s] * sim.properties().size()));
-      std::printf("  [%zu] %.3f", s, ns[s].back());
-    }
-    for (std::size_t s = 1; s < dirs.size(); ++s) {
-      ratio[s].push_back(ns[s].back() / ns[0].back());
-      free_ratio[s].push_back(ratio[s].back() * free_per_all(0) / free_per_all(s));
-      std::printf("  [%zu]/[0] %.3f", s, ratio[s].back());
-    }
-    std::printf("\n");
-    std::fflush(stdout);
+};
+
+Scenario load(const std::string& dir) {
+  Config config;
+  try {
+    if (!std::filesystem::is_directory(dir)) usage(dir + ": not a run directory");
+    return bench_scenario(dir, {}, 1e6, config);
+  } catch (const InputError& e) {
+    usage(e.what());
   }
-  std::printf("median:  ");
-  for (std::size_t s = 0; s < dirs.size(); ++s) std::printf("  [%zu] %.3f", s, median(ns[s]));
-  for (std::size_t s = 1; s < dirs.size(); ++s)
-    std::printf("  [%zu]/[0] %.3f", s, median(ratio[s]));
-  std::printf("\nmedian per free disk:");
-  for (std::size_t s = 1; s < dirs.size(); ++s)
-    std::printf("  [%zu]/[0] %.3f", s, median(free_ratio[s]));
+}
+
+Timed restore(const std::string& dir, double seconds) {
+  Timed t(load(dir));
+  t.sim().advance(1);  // the list and the table as a step leaves them
+  const double per_step = seconds_of(t.sim(), 10) / 10;
+  t.chunk = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(seconds / per_step));
+  return t;
+}
+
+// One round: each state advanced its chunk in turn; prints its ns and ratios.
+void run_round(int r, std::vector<Timed>& states) {
+  std::printf("round %2d:", r + 1);
+  for (std::size_t s = 0; s < states.size(); ++s) {
+    Timed& t = states[s];
+    const double wall = seconds_of(t.sim(), t.chunk);
+    t.ns.push_back(1e9 * wall / static_cast<double>(t.chunk * t.sim().properties().size()));
+    std::printf("  [%zu] %.3f", s, t.ns.back());
+  }
+  for (std::size_t s = 1; s < states.size(); ++s) {
+    Timed& t = states[s];
+    t.ratio.push_back(t.ns.back() / states[0].ns.back());
+    t.free_ratio.push_back(t.ratio.back() * states[0].free_share() / t.free_share());
+    std::printf("  [%zu]/[0] %.3f", s, t.ratio.back());
+  }
   std::printf("\n");
-  for (std::size_t s = 0; s < dirs.size(); ++s)
+  std::fflush(stdout);
+}
+
+void print_medians(std::vector<Timed>& states) {
+  std::printf("median:  ");
+  for (std::size_t s = 0; s < states.size(); ++s)
+    std::printf("  [%zu] %.3f", s, median(states[s].ns));
+  for (std::size_t s = 1; s < states.size(); ++s)
+    std::printf("  [%zu]/[0] %.3f", s, median(states[s].ratio));
+  std::printf("\nmedian per free disk:");
+  for (std::size_t s = 1; s < states.size(); ++s)
+    std::printf("  [%zu]/[0] %.3f", s, median(states[s].free_ratio));
+  std::printf("\n");
+  for (std::size_t s = 0; s < states.size(); ++s)
     std::printf("# [%zu] state_hash %016llx at step %llu\n", s,
                 static_cast<unsigned long long>(
-                    state_hash(states[s].sim.state(), states[s].sim.properties())),
-                static_cast<unsigned long long>(states[s].sim.state().step));
+                    state_hash(states[s].sim().state(), states[s].sim().properties())),
+                static_cast<unsigned long long>(states[s].sim().state().step));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Options o = parse_options(argc, argv);
+  omp_set_num_threads(o.threads);
+  std::vector<Timed> states;
+  for (const std::string& d : o.dirs) states.push_back(restore(d, o.seconds));
+  std::printf(
+      "# %d threads, %d rounds of about %.2g s per state; ns per particle-step (all disks)\n",
+      o.threads, o.rounds, o.seconds);
+  for (std::size_t s = 0; s < states.size(); ++s)
+    std::printf("# [%zu] %s: %zu disks (%zu free), %llu steps per turn\n", s, o.dirs[s].c_str(),
+                states[s].sim().properties().size(), states[s].sim().mobile_ids().size(),
+                static_cast<unsigned long long>(states[s].chunk));
+  for (int r = 0; r < o.rounds; ++r) run_round(r, states);
+  print_medians(states);
   return 0;
 }
