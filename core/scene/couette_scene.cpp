@@ -123,10 +123,13 @@ WallGeometry couette_walls(const CouetteParams& p, std::size_t n_free) {
   return walls;
 }
 
-Simulation build_couette(const CouetteParams& p, const Model& model) {
-  const CouetteLayout L = couette_layout(p);
+namespace {
+
+// The disks' radii, masses and kinds: the free disks first (small, then large), then the
+// wheel's and the ring's wall disks, which are immovable (1/m = 0).
+DiskProperties couette_properties(const CouetteParams& p, const WallGeometry& walls,
+                                  std::size_t n) {
   const std::size_t n_free = std::size_t{p.n_small} + p.n_large;
-  const std::size_t n = n_free + L.n_wheel + L.n_ring;
   DiskProperties props;
   props.radius_m.resize(n);
   props.mass_kg.assign(n, 0.0);
@@ -140,21 +143,19 @@ Simulation build_couette(const CouetteParams& p, const Model& model) {
     props.inv_mass[d] = 1.0 / s.mass_kg;
     props.inv_inertia[d] = 8.0 / (s.mass_kg * s.diameter_m * s.diameter_m);  // I = m d²/8
   }
-
-  WallGeometry walls = couette_walls(p, n_free);
   const double wall_r = 0.5 * p.wall_disk_diameter_m;
   for (const auto* ids : {&walls.wheel_ids, &walls.ring_ids})
     for (const std::uint32_t d : *ids) props.radius_m[d] = wall_r;
   for (const std::uint32_t d : walls.wheel_ids) props.kind[d] = DiskKind::wheel;
   for (const std::uint32_t d : walls.ring_ids) props.kind[d] = DiskKind::ring;
+  return props;
+}
 
-  State state;
-  state.rng = p.seed;
-  state.walls.ring_radius_m = p.prepare_radius_m;
-  state.disks.resize(n);
-
-  // Prepare (SPEC.md §1 phase 1): random non-overlapping positions in the expanded ring,
-  // large disks first, clear of the wall disks.
+// Prepare (SPEC.md §1 phase 1): random non-overlapping positions in the expanded ring,
+// large disks first, clear of the wall disks; draws from state.rng.
+void place_free_disks(const CouetteParams& p, const DiskProperties& props, State& state) {
+  const std::size_t n_free = std::size_t{p.n_small} + p.n_large;
+  const double wall_r = 0.5 * p.wall_disk_diameter_m;
   Placer placer(p.prepare_radius_m + wall_r, std::max(p.small.diameter_m, p.large.diameter_m));
   constexpr int kAttempts = 200000;
   const auto place = [&](std::size_t d) {
@@ -179,6 +180,22 @@ Simulation build_couette(const CouetteParams& p, const Model& model) {
   };
   for (std::size_t d = p.n_small; d < n_free; ++d) place(d);
   for (std::size_t d = 0; d < p.n_small; ++d) place(d);
+}
+
+}  // namespace
+
+Simulation build_couette(const CouetteParams& p, const Model& model) {
+  const CouetteLayout L = couette_layout(p);
+  const std::size_t n_free = std::size_t{p.n_small} + p.n_large;
+  const std::size_t n = n_free + L.n_wheel + L.n_ring;
+  WallGeometry walls = couette_walls(p, n_free);
+  DiskProperties props = couette_properties(p, walls, n);
+
+  State state;
+  state.rng = p.seed;
+  state.walls.ring_radius_m = p.prepare_radius_m;
+  state.disks.resize(n);
+  place_free_disks(p, props, state);
   number_by_sector(props, state.disks, n_free, p.large.diameter_m);
 
   Simulation sim(model, std::move(props), std::move(walls), std::move(state));
