@@ -40,7 +40,7 @@ Scenario build_scenario(const Config& c) {
 
 Scenario restore_scenario(const Config& c, const State& state, const DiskProperties& props) {
   if (c.scene == Scene::couette) {
-    const std::size_t n_free = std::size_t{c.couette.n_small} + c.couette.n_large;
+    const std::size_t n_free = c.couette.n_free();
     WallGeometry walls = couette_walls(c.couette, n_free);
     if (props.size() != n_free + walls.wheel_ids.size() + walls.ring_ids.size())
       throw InputError(c.path + ": the checkpoint's disk count does not match the config");

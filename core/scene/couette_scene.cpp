@@ -129,7 +129,7 @@ namespace {
 // wheel's and the ring's wall disks, which are immovable (1/m = 0).
 DiskProperties couette_properties(const CouetteParams& p, const WallGeometry& walls,
                                   std::size_t n) {
-  const std::size_t n_free = std::size_t{p.n_small} + p.n_large;
+  const std::size_t n_free = p.n_free();
   DiskProperties props;
   props.radius_m.resize(n);
   props.mass_kg.assign(n, 0.0);
@@ -154,7 +154,7 @@ DiskProperties couette_properties(const CouetteParams& p, const WallGeometry& wa
 // Prepare (SPEC.md §1 phase 1): random non-overlapping positions in the expanded ring,
 // large disks first, clear of the wall disks; draws from state.rng.
 void place_free_disks(const CouetteParams& p, const DiskProperties& props, State& state) {
-  const std::size_t n_free = std::size_t{p.n_small} + p.n_large;
+  const std::size_t n_free = p.n_free();
   const double wall_r = 0.5 * p.wall_disk_diameter_m;
   Placer placer(p.prepare_radius_m + wall_r, std::max(p.small.diameter_m, p.large.diameter_m));
   constexpr int kAttempts = 200000;
@@ -186,7 +186,7 @@ void place_free_disks(const CouetteParams& p, const DiskProperties& props, State
 
 Simulation build_couette(const CouetteParams& p, const Model& model) {
   const CouetteLayout L = couette_layout(p);
-  const std::size_t n_free = std::size_t{p.n_small} + p.n_large;
+  const std::size_t n_free = p.n_free();
   const std::size_t n = n_free + L.n_wheel + L.n_ring;
   WallGeometry walls = couette_walls(p, n_free);
   DiskProperties props = couette_properties(p, walls, n);

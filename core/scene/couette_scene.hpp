@@ -26,6 +26,8 @@ struct CouetteParams {
   double wall_disk_diameter_m = 2.5e-3;
   double wall_spacing_m = 6.91e-3;
   std::uint64_t seed = 1;
+
+  std::size_t n_free() const { return std::size_t{n_small} + n_large; }
 };
 
 struct CouetteLayout {
